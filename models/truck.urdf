@@ -1,0 +1,287 @@
+<?xml version="1.0"?>
+<!--
+  truckride: the Type-1 heavy truck of the thesis (Table 4.2), as a full, symmetric 3D truck.
+
+  Vehicle frame: x forward, y left, z up, metres; origin on the ground (the top of the
+  shaker plates) below the chassis centre of gravity. Every pose below is the design
+  geometry, which is also the static equilibrium on the rig (the force elements are
+  preloaded to hold it).
+
+  Masses and pitch inertias are twice the half-truck values of Table 4.2 (the half truck
+  is one side of this truck); the seats are one per side, each the half truck's m5.
+  Longitudinal positions are the thesis' L1..L4 (MATLAB listing, Section 2.2.2):
+    front axle  L1 = 2.323 m ahead of the chassis CG
+    rear axle   L3 = 1.875 m behind it
+    cabin CG    above the front axle (x = L1)
+    front cabin mounts L2 = 1.160 m ahead of the cabin CG (x = 3.483)
+    rear cabin mounts  L4 = 0.402 m behind it (x = 1.921)
+    seats       at the cabin CG's x (they couple to cabin bounce only in the half truck)
+  What the thesis does not give is chosen from typical 4x2 tractors and marked "typical":
+  heights, track widths, roll and yaw inertias, lateral offsets.
+
+  Joints say how each body may move; the force elements of truck-elements.toml carry
+  the loads. URDF has no two-DOF joint, so each axle is "floating" here and its
+  heave-and-roll guide is written in truck-elements.toml ([[constraint]]).
+-->
+<robot name="type1_truck">
+  <material name="chassis_grey"><color rgba="0.35 0.36 0.38 1"/></material>
+  <material name="cabin_blue"><color rgba="0.16 0.38 0.67 1"/></material>
+  <material name="seat_black"><color rgba="0.12 0.12 0.13 1"/></material>
+  <material name="axle_steel"><color rgba="0.55 0.56 0.58 1"/></material>
+  <material name="tyre_rubber"><color rgba="0.08 0.08 0.08 1"/></material>
+  <material name="plate_orange"><color rgba="0.93 0.53 0.12 1"/></material>
+
+  <!-- The rig's ground: the vehicle frame at design ride height. -->
+  <link name="world"/>
+
+  <!-- Chassis (frame, engine, gearbox, fuel: the thesis' "equivalent mass of chassis").
+       2 x m3 = 2088 kg, 2 x I3 = 2992 kg m^2 in pitch; roll 900 and yaw 3400 kg m^2 typical.
+       CG 1.05 m above ground (typical). -->
+  <link name="chassis">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="2088"/>
+      <inertia ixx="900" ixy="0" ixz="0" iyy="2992" iyz="0" izz="3400"/>
+    </inertial>
+    <visual name="frame_rail_left">
+      <origin xyz="0.3 0.43 -0.05" rpy="0 0 0"/>
+      <geometry><box size="7.6 0.09 0.30"/></geometry>
+      <material name="chassis_grey"/>
+    </visual>
+    <visual name="frame_rail_right">
+      <origin xyz="0.3 -0.43 -0.05" rpy="0 0 0"/>
+      <geometry><box size="7.6 0.09 0.30"/></geometry>
+      <material name="chassis_grey"/>
+    </visual>
+    <visual name="cross_member_front">
+      <origin xyz="3.6 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.12 0.77 0.22"/></geometry>
+      <material name="chassis_grey"/>
+    </visual>
+    <visual name="cross_member_rear">
+      <origin xyz="-3.3 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.12 0.77 0.22"/></geometry>
+      <material name="chassis_grey"/>
+    </visual>
+    <visual name="engine">
+      <origin xyz="2.0 0 -0.15" rpy="0 0 0"/>
+      <geometry><box size="1.2 0.75 0.70"/></geometry>
+      <material name="chassis_grey"/>
+    </visual>
+    <visual name="fifth_wheel">
+      <origin xyz="-1.6 0 0.14" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.45" length="0.08"/></geometry>
+      <material name="axle_steel"/>
+    </visual>
+  </link>
+  <joint name="chassis_free" type="floating">
+    <origin xyz="0 0 1.05" rpy="0 0 0"/>
+    <parent link="world"/>
+    <child link="chassis"/>
+  </joint>
+
+  <!-- Front axle (beam, hubs, brakes, wheels): 2 x m1 = 450 kg. Wheel radius 0.50 m,
+       track 2.05 m (typical). Roll 320, pitch 30, yaw 320 kg m^2 (typical). -->
+  <link name="front_axle">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="450"/>
+      <inertia ixx="320" ixy="0" ixz="0" iyy="30" iyz="0" izz="320"/>
+    </inertial>
+    <visual name="beam">
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.07" length="1.85"/></geometry>
+      <material name="axle_steel"/>
+    </visual>
+    <visual name="wheel_left">
+      <origin xyz="0 1.025 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.50" length="0.32"/></geometry>
+      <material name="tyre_rubber"/>
+    </visual>
+    <visual name="wheel_right">
+      <origin xyz="0 -1.025 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.50" length="0.32"/></geometry>
+      <material name="tyre_rubber"/>
+    </visual>
+  </link>
+  <joint name="front_axle_guide" type="floating">
+    <origin xyz="2.323 0 -0.55" rpy="0 0 0"/>
+    <parent link="chassis"/>
+    <child link="front_axle"/>
+  </joint>
+
+  <!-- Rear axle (drive axle with twin tyres): 2 x m2 = 450 kg. Track 1.85 m between the
+       twin-tyre centres (typical). Roll 290, pitch 30, yaw 290 kg m^2 (typical). -->
+  <link name="rear_axle">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="450"/>
+      <inertia ixx="290" ixy="0" ixz="0" iyy="30" iyz="0" izz="290"/>
+    </inertial>
+    <visual name="beam">
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.09" length="1.55"/></geometry>
+      <material name="axle_steel"/>
+    </visual>
+    <visual name="differential">
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.22"/></geometry>
+      <material name="axle_steel"/>
+    </visual>
+    <visual name="twin_wheel_left">
+      <origin xyz="0 0.925 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.50" length="0.60"/></geometry>
+      <material name="tyre_rubber"/>
+    </visual>
+    <visual name="twin_wheel_right">
+      <origin xyz="0 -0.925 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.50" length="0.60"/></geometry>
+      <material name="tyre_rubber"/>
+    </visual>
+  </link>
+  <joint name="rear_axle_guide" type="floating">
+    <origin xyz="-1.875 0 -0.55" rpy="0 0 0"/>
+    <parent link="chassis"/>
+    <child link="rear_axle"/>
+  </joint>
+
+  <!-- Cabin (sleeper cab, trimmed): 2 x m4 = 1000 kg, 2 x I4 = 386 kg m^2 in pitch;
+       roll 700 and yaw 650 kg m^2 (typical). CG above the front axle (x = L1), 2.30 m
+       above ground; floor at 1.45 m. -->
+  <link name="cabin">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1000"/>
+      <inertia ixx="700" ixy="0" ixz="0" iyy="386" iyz="0" izz="650"/>
+    </inertial>
+    <visual name="shell">
+      <origin xyz="0.33 0 0.20" rpy="0 0 0"/>
+      <geometry><box size="2.10 2.30 2.10"/></geometry>
+      <material name="cabin_blue"/>
+    </visual>
+  </link>
+  <joint name="cabin_free" type="floating">
+    <origin xyz="2.323 0 1.25" rpy="0 0 0"/>
+    <parent link="chassis"/>
+    <child link="cabin"/>
+  </joint>
+
+  <!-- Driver's seat (left-hand drive, y = +0.55 m typical) with the driver:
+       m5 = 100 kg, the thesis' "seat + driver". The cushion is at the seat link's origin. -->
+  <link name="driver_seat">
+    <inertial>
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <mass value="100"/>
+      <inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="4"/>
+    </inertial>
+    <visual name="cushion">
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.50 0.50 0.10"/></geometry>
+      <material name="seat_black"/>
+    </visual>
+    <visual name="backrest">
+      <origin xyz="-0.27 0 0.35" rpy="0 -0.2 0"/>
+      <geometry><box size="0.10 0.50 0.75"/></geometry>
+      <material name="seat_black"/>
+    </visual>
+  </link>
+  <joint name="driver_seat_slide" type="prismatic">
+    <origin xyz="0 0.55 -0.40" rpy="0 0 0"/>
+    <parent link="cabin"/>
+    <child link="driver_seat"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.10" upper="0.10" effort="10000" velocity="5"/>
+  </joint>
+
+  <!-- Co-driver's seat, mirrored (y = -0.55 m), with an occupant of the same mass. -->
+  <link name="codriver_seat">
+    <inertial>
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <mass value="100"/>
+      <inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="4"/>
+    </inertial>
+    <visual name="cushion">
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.50 0.50 0.10"/></geometry>
+      <material name="seat_black"/>
+    </visual>
+    <visual name="backrest">
+      <origin xyz="-0.27 0 0.35" rpy="0 -0.2 0"/>
+      <geometry><box size="0.10 0.50 0.75"/></geometry>
+      <material name="seat_black"/>
+    </visual>
+  </link>
+  <joint name="codriver_seat_slide" type="prismatic">
+    <origin xyz="0 -0.55 -0.40" rpy="0 0 0"/>
+    <parent link="cabin"/>
+    <child link="codriver_seat"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.10" upper="0.10" effort="10000" velocity="5"/>
+  </joint>
+
+  <!-- The four shaker plates, one under each tyre, driven vertically by the rig. Their
+       mass is the actuator's business: the rig imposes their motion. -->
+  <link name="plate_front_left">
+    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <visual name="plate">
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.80 0.60 0.10"/></geometry>
+      <material name="plate_orange"/>
+    </visual>
+  </link>
+  <joint name="plate_front_left_actuator" type="prismatic">
+    <origin xyz="2.323 1.025 0" rpy="0 0 0"/>
+    <parent link="world"/>
+    <child link="plate_front_left"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+  </joint>
+
+  <link name="plate_front_right">
+    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <visual name="plate">
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.80 0.60 0.10"/></geometry>
+      <material name="plate_orange"/>
+    </visual>
+  </link>
+  <joint name="plate_front_right_actuator" type="prismatic">
+    <origin xyz="2.323 -1.025 0" rpy="0 0 0"/>
+    <parent link="world"/>
+    <child link="plate_front_right"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+  </joint>
+
+  <link name="plate_rear_left">
+    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <visual name="plate">
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.90 0.80 0.10"/></geometry>
+      <material name="plate_orange"/>
+    </visual>
+  </link>
+  <joint name="plate_rear_left_actuator" type="prismatic">
+    <origin xyz="-1.875 0.925 0" rpy="0 0 0"/>
+    <parent link="world"/>
+    <child link="plate_rear_left"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+  </joint>
+
+  <link name="plate_rear_right">
+    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <visual name="plate">
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
+      <geometry><box size="0.90 0.80 0.10"/></geometry>
+      <material name="plate_orange"/>
+    </visual>
+  </link>
+  <joint name="plate_rear_right_actuator" type="prismatic">
+    <origin xyz="-1.875 -0.925 0" rpy="0 0 0"/>
+    <parent link="world"/>
+    <child link="plate_rear_right"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+  </joint>
+</robot>

@@ -1,0 +1,91 @@
+//! `truckride modes`: natural frequencies, damping ratios and shapes of the half truck.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use serde_json::json;
+use truckride::linear::{HalfTruck, HalfTruckDof};
+
+use super::{TruckArgs, print_json};
+
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    #[command(flatten)]
+    truck: TruckArgs,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: ModesArgs) -> Result<()> {
+    let truck = a.truck.build()?;
+    let model = HalfTruck::from_truck(&truck)?;
+    let modes = model.modes()?;
+    let seat_hz = modes
+        .seat_damped_hz()
+        .context("the half truck has no lightly damped seat mode")?;
+    if a.json {
+        let list: Vec<_> = modes
+            .modes
+            .iter()
+            .map(|m| {
+                json!({
+                    "damped_hz": m.damped_hz,
+                    "undamped_hz": m.undamped_hz,
+                    "damping_ratio": m.damping_ratio,
+                    "overdamped": m.overdamped,
+                    "seat_energy_fraction": m.seat_energy_fraction,
+                    "shape": m.shape.iter().map(|z| z.re).collect::<Vec<_>>(),
+                    "shape_phase_deg": m.shape.iter().map(|z| z.arg().to_degrees()).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        return print_json(&json!({
+            "preset": truck.variant.preset,
+            "scenario": truck.variant.scenario,
+            "seat_damped_hz": seat_hz,
+            "seat_mode": modes.seat,
+            "dofs": HalfTruckDof::ALL.iter().map(|d| d.symbol()).collect::<Vec<_>>(),
+            "modes": list,
+        }));
+    }
+    println!(
+        "Modes of the 7-DOF half truck (preset {}{})",
+        truck.variant.preset,
+        truck
+            .variant
+            .scenario
+            .map(|n| format!(", scenario {n}"))
+            .unwrap_or_default()
+    );
+    println!(
+        "  {:>3} {:>10} {:>12} {:>8}   shape (largest = 1): {}",
+        "#",
+        "damped Hz",
+        "undamped Hz",
+        "zeta",
+        HalfTruckDof::ALL
+            .map(|d| format!("{:>6}", d.symbol()))
+            .join(" ")
+    );
+    for (i, m) in modes.modes.iter().enumerate() {
+        let mark = if Some(i) == modes.seat {
+            "  <- seat mode"
+        } else {
+            ""
+        };
+        println!(
+            "  {:>3} {:>10.4} {:>12.4} {:>8.4}   {}{mark}",
+            i + 1,
+            m.damped_hz,
+            m.undamped_hz,
+            m.damping_ratio,
+            m.shape
+                .iter()
+                .map(|z| format!("{:>6.3}", z.re))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
+    println!("seat damped natural frequency: {seat_hz:.4} Hz");
+    Ok(())
+}

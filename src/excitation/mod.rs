@@ -1,0 +1,263 @@
+//! Road and rig excitation: four plate channels (front-left, front-right, rear-left,
+//! rear-right), each a displacement and a velocity at any time. The excitation is a pure
+//! signal source (like a rig driver) and knows nothing of the truck but its wheelbase,
+//! which delays a road event from the front plates to the rear ones.
+
+mod iso8608;
+mod replay;
+mod road;
+mod signal;
+mod spec;
+
+use std::path::Path;
+
+pub use iso8608::{
+    RoadClass, TrackCoherence, gd_n0_m3, generate as generate_random_road, reference_psd_m3,
+};
+pub use replay::Replay;
+pub use road::{RandomProfile, RoadProfile};
+pub use signal::{SweepLaw, TimeSignal};
+pub use spec::{ExcitationSpec, PlateSelection};
+
+use crate::vehicle::Plate;
+
+/// Conversion from km/h to m/s.
+pub const KMH_TO_M_S: f64 = 1.0 / 3.6;
+
+/// The motion of one plate at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlateMotion {
+    /// Vertical displacement from the design height, m (up positive).
+    pub displacement_m: f64,
+    /// Vertical velocity, m/s.
+    pub velocity_m_s: f64,
+}
+
+impl std::ops::AddAssign for PlateMotion {
+    fn add_assign(&mut self, o: Self) {
+        self.displacement_m += o.displacement_m;
+        self.velocity_m_s += o.velocity_m_s;
+    }
+}
+
+/// Errors in an excitation: which source, which key, what is allowed.
+#[derive(Debug, thiserror::Error)]
+pub enum ExcitationError {
+    /// A value of a source is out of range.
+    #[error("excitation {index} ({kind}): {key}: {problem}")]
+    Invalid {
+        /// 1-based position of the source in the scene.
+        index: usize,
+        /// The source's type.
+        kind: &'static str,
+        /// The key.
+        key: &'static str,
+        /// What is wrong and what is allowed.
+        problem: String,
+    },
+    /// A replay file is unreadable or malformed.
+    #[error("{}{}: {problem}", path.display(), location(*line, column.as_deref()))]
+    Replay {
+        /// The CSV file.
+        path: std::path::PathBuf,
+        /// 1-based line, when the problem is on one.
+        line: Option<u64>,
+        /// Column name, when the problem is in one.
+        column: Option<String>,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
+fn location(line: Option<u64>, column: Option<&str>) -> String {
+    match (line, column) {
+        (Some(l), Some(c)) => format!(":{l}: column '{c}'"),
+        (Some(l), None) => format!(":{l}"),
+        (None, Some(c)) => format!(": column '{c}'"),
+        (None, None) => String::new(),
+    }
+}
+
+/// What one source does.
+#[derive(Debug, Clone)]
+enum Signal {
+    /// A road profile driven over at a speed: the front plates meet distance 0 at
+    /// `start_s`, the rear plates one wheelbase later.
+    Road {
+        profile: RoadProfile,
+        speed_m_s: f64,
+        start_s: f64,
+        wheelbase_m: f64,
+    },
+    /// A rig signal in time, the same on every selected plate.
+    Time(TimeSignal),
+    /// Measured or prepared plate motions.
+    Replay(Replay),
+}
+
+#[derive(Debug, Clone)]
+struct Source {
+    plates: [bool; 4],
+    signal: Signal,
+}
+
+/// The excitation of the rig: the sum of its sources on each plate.
+#[derive(Debug, Clone, Default)]
+pub struct Excitation {
+    sources: Vec<Source>,
+    shortest_feature_s: Option<(f64, String)>,
+}
+
+/// Plate motions sampled at a fixed step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlateSamples {
+    /// Sample interval, s.
+    pub step_s: f64,
+    /// Displacement of the four plates per sample, m.
+    pub displacement_m: Vec<[f64; 4]>,
+    /// Velocity of the four plates per sample, m/s.
+    pub velocity_m_s: Vec<[f64; 4]>,
+}
+
+/// What building an excitation needs to know of the run.
+#[derive(Debug, Clone, Copy)]
+pub struct BuildContext<'a> {
+    /// Wheelbase of the truck, m.
+    pub wheelbase_m: f64,
+    /// Duration of the run, s (random roads are generated this long).
+    pub duration_s: f64,
+    /// Folder that relative file names (replay CSV) are taken from.
+    pub base_dir: &'a Path,
+}
+
+impl Excitation {
+    /// No motion at all.
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    /// Builds the sources described by `specs`.
+    pub fn build(specs: &[ExcitationSpec], ctx: BuildContext<'_>) -> Result<Self, ExcitationError> {
+        let mut ex = Excitation::default();
+        for (i, s) in specs.iter().enumerate() {
+            let (plates, signal, feature) = s.build(i + 1, ctx)?;
+            ex.push(plates, signal);
+            if let Some((t, what)) = feature
+                && ex.shortest_feature_s.as_ref().is_none_or(|(t0, _)| t < *t0)
+            {
+                ex.shortest_feature_s = Some((t, what));
+            }
+        }
+        Ok(ex)
+    }
+
+    fn push(&mut self, plates: PlateSelection, signal: Signal) {
+        self.sources.push(Source {
+            plates: plates.mask(),
+            signal,
+        });
+    }
+
+    /// A single road profile driven over at `speed_m_s` on the selected plates.
+    pub fn road(
+        profile: RoadProfile,
+        speed_m_s: f64,
+        start_s: f64,
+        wheelbase_m: f64,
+        plates: PlateSelection,
+    ) -> Self {
+        let mut ex = Excitation::default();
+        ex.push(
+            plates,
+            Signal::Road {
+                profile,
+                speed_m_s,
+                start_s,
+                wheelbase_m,
+            },
+        );
+        ex
+    }
+
+    /// A single time signal on the selected plates.
+    pub fn signal(signal: TimeSignal, plates: PlateSelection) -> Self {
+        let mut ex = Excitation::default();
+        ex.push(plates, Signal::Time(signal));
+        ex
+    }
+
+    /// Adds the sources of another excitation.
+    pub fn plus(mut self, other: Excitation) -> Self {
+        self.sources.extend(other.sources);
+        self
+    }
+
+    /// The shortest feature of the excitation in time (a bump's duration, a sine's
+    /// period, a cleat ramp), s, with what it is: a time step must resolve it.
+    pub fn shortest_feature_s(&self) -> Option<(f64, &str)> {
+        self.shortest_feature_s
+            .as_ref()
+            .map(|(t, w)| (*t, w.as_str()))
+    }
+
+    /// The motion of each plate at `t_s`, in [`Plate::ALL`] order.
+    pub fn plates_at(&self, t_s: f64) -> [PlateMotion; 4] {
+        let mut out = [PlateMotion::default(); 4];
+        for src in &self.sources {
+            match &src.signal {
+                Signal::Road {
+                    profile,
+                    speed_m_s,
+                    start_s,
+                    wheelbase_m,
+                } => {
+                    for p in Plate::ALL {
+                        if !src.plates[p.index()] {
+                            continue;
+                        }
+                        let behind = if p.is_front() { 0.0 } else { *wheelbase_m };
+                        let s = speed_m_s * (t_s - start_s) - behind;
+                        let (z, slope) = profile.height(s, p.is_left());
+                        out[p.index()] += PlateMotion {
+                            displacement_m: z,
+                            velocity_m_s: slope * speed_m_s,
+                        };
+                    }
+                }
+                Signal::Time(sig) => {
+                    let m = sig.at(t_s);
+                    for p in Plate::ALL {
+                        if src.plates[p.index()] {
+                            out[p.index()] += m;
+                        }
+                    }
+                }
+                Signal::Replay(r) => {
+                    let m = r.at(t_s);
+                    for p in Plate::ALL {
+                        if src.plates[p.index()] {
+                            out[p.index()] += m[p.index()];
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Samples the four plates at `t = i * step_s`, `i = 0..n`.
+    pub fn sample(&self, step_s: f64, n: usize) -> PlateSamples {
+        let mut d = Vec::with_capacity(n);
+        let mut v = Vec::with_capacity(n);
+        for i in 0..n {
+            let m = self.plates_at(i as f64 * step_s);
+            d.push(m.map(|p| p.displacement_m));
+            v.push(m.map(|p| p.velocity_m_s));
+        }
+        PlateSamples {
+            step_s,
+            displacement_m: d,
+            velocity_m_s: v,
+        }
+    }
+}

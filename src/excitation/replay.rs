@@ -1,0 +1,142 @@
+//! Replay of plate motions from a CSV file: a header row, a time column (`t` or
+//! `time_s`) and one column per plate (`front_left`, `front_right`, `rear_left`,
+//! `rear_right`), in m. Linear interpolation between rows; the velocity is the slope of
+//! the segment; before the first and after the last row the plates hold still.
+
+use std::path::{Path, PathBuf};
+
+use super::{ExcitationError, PlateMotion};
+use crate::vehicle::Plate;
+
+/// A table of plate displacements over time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// Times, s, strictly increasing.
+    pub time_s: Vec<f64>,
+    /// Displacements of the four plates per row, m.
+    pub displacement_m: Vec<[f64; 4]>,
+}
+
+impl Replay {
+    /// Reads and checks a replay file.
+    pub fn read(path: &Path) -> Result<Self, ExcitationError> {
+        let err =
+            |line: Option<u64>, column: Option<&str>, problem: String| ExcitationError::Replay {
+                path: path.to_path_buf(),
+                line,
+                column: column.map(str::to_string),
+                problem,
+            };
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| err(None, None, format!("cannot read: {e}")))?;
+        let headers = reader
+            .headers()
+            .map_err(|e| err(Some(1), None, format!("cannot read the header row: {e}")))?
+            .clone();
+        let find = |names: &[&str]| headers.iter().position(|h| names.contains(&h));
+        let t_col = find(&["t", "time_s"]).ok_or_else(|| {
+            err(
+                Some(1),
+                None,
+                "no time column: name it 't' or 'time_s'".into(),
+            )
+        })?;
+        let mut plate_cols = [0usize; 4];
+        for p in Plate::ALL {
+            plate_cols[p.index()] = find(&[p.as_str()]).ok_or_else(|| {
+                err(
+                    Some(1),
+                    None,
+                    format!(
+                        "no column '{}'; the columns must be t, front_left, front_right, rear_left, rear_right",
+                        p.as_str()
+                    ),
+                )
+            })?;
+        }
+        let mut time_s = Vec::new();
+        let mut displacement_m = Vec::new();
+        for (i, rec) in reader.records().enumerate() {
+            let line = i as u64 + 2;
+            let rec = rec.map_err(|e| err(Some(line), None, e.to_string()))?;
+            let cell = |col: usize| -> Result<f64, ExcitationError> {
+                let name = headers.get(col).unwrap_or("?");
+                let text = rec
+                    .get(col)
+                    .ok_or_else(|| err(Some(line), Some(name), "the row is too short".into()))?;
+                let v: f64 = text.parse().map_err(|_| {
+                    err(Some(line), Some(name), format!("'{text}' is not a number"))
+                })?;
+                if !v.is_finite() {
+                    return Err(err(Some(line), Some(name), format!("{v} is not finite")));
+                }
+                Ok(v)
+            };
+            let t = cell(t_col)?;
+            if let Some(&prev) = time_s.last()
+                && t <= prev
+            {
+                return Err(err(
+                    Some(line),
+                    headers.get(t_col),
+                    format!("time {t} s does not increase (previous row: {prev} s)"),
+                ));
+            }
+            let mut row = [0.0; 4];
+            for (k, c) in plate_cols.iter().enumerate() {
+                row[k] = cell(*c)?;
+            }
+            time_s.push(t);
+            displacement_m.push(row);
+        }
+        if time_s.len() < 2 {
+            return Err(err(None, None, "needs at least two rows of data".into()));
+        }
+        Ok(Replay {
+            path: path.to_path_buf(),
+            time_s,
+            displacement_m,
+        })
+    }
+
+    /// Plate motions at `t_s`.
+    pub fn at(&self, t_s: f64) -> [PlateMotion; 4] {
+        let n = self.time_s.len();
+        if t_s <= self.time_s[0] {
+            return self.displacement_m[0].map(still);
+        }
+        if t_s >= self.time_s[n - 1] {
+            return self.displacement_m[n - 1].map(still);
+        }
+        let j = self.time_s.partition_point(|&t| t <= t_s);
+        let i = j - 1;
+        let (t0, t1) = (self.time_s[i], self.time_s[j]);
+        let u = (t_s - t0) / (t1 - t0);
+        std::array::from_fn(|k| {
+            let (a, b) = (self.displacement_m[i][k], self.displacement_m[j][k]);
+            PlateMotion {
+                displacement_m: a + u * (b - a),
+                velocity_m_s: (b - a) / (t1 - t0),
+            }
+        })
+    }
+
+    /// Smallest interval between rows, s.
+    pub fn min_interval_s(&self) -> f64 {
+        self.time_s
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+fn still(z: f64) -> PlateMotion {
+    PlateMotion {
+        displacement_m: z,
+        velocity_m_s: 0.0,
+    }
+}

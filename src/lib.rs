@@ -1,0 +1,32 @@
+//! # truckride
+//!
+//! Ride comfort of heavy trucks on a virtual four-post shaker rig: the open counterpart
+//! of a thesis on the vibration comfort of heavy trucks, with two models of one truck
+//! built from one description of it and driven by the same excitation.
+//!
+//! The flow (see `README.md`):
+//!
+//! ```text
+//! models/truck.toml + truck.urdf      scenes/*.toml
+//!          |                               |
+//!   vehicle::Truck (immutable)        scene::Scene --> excitation::Excitation (4 plates)
+//!          |                               |
+//!   linear::HalfTruck  ----  simulate  ----'
+//!          |
+//!   series::Series (named time series) --> report (summary, JSON, CSV)
+//! ```
+//!
+//! Conventions: SI units throughout (m, kg, N/m, N s/m, s, Hz), angles in radians; the
+//! vehicle frame has x forward, y left, z up. The half truck's pitch follows the thesis
+//! (positive lifts the front), which is a negative rotation about the vehicle's y axis.
+#![warn(missing_docs)]
+
+pub mod dsp;
+pub mod excitation;
+pub mod linear;
+pub mod output;
+pub mod report;
+pub mod run;
+pub mod scene;
+pub mod series;
+pub mod vehicle;

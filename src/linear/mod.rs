@@ -1,0 +1,460 @@
+//! The linear 7-DOF half truck of the thesis (Section 2.2.2, eqs. 2-6), derived from the
+//! full truck's description as the projection onto its symmetric (no roll) motions.
+//!
+//! Coordinates `q = [x1, x2, x3, th3, x4, th4, x5]`: front axle, rear axle, chassis
+//! bounce and pitch, cabin bounce and pitch, seat; displacements up, pitch positive when
+//! it lifts the front (a point `a` ahead of a CG moves `x + a th`). Each element `i` has
+//! a deflection `d_i = b_i . q - y` (the road term only for tyres), and
+//! `K = sum k_i b_i b_i^T`, `C = sum c_i b_i b_i^T`, `M = diag(m1, m2, m3, I3, m4, I4, m5)`
+//! (see `shared/notes/half-truck-model.md`; this reproduces eq. 2 and corrects the
+//! printed matrices 5 and 6).
+//!
+//! The half truck is one side of the symmetric full truck: masses and pitch inertias are
+//! halved, each element group (both sides) gives its per-side k and c, and the road input
+//! of an axle is the mean of its left and right plates.
+
+mod complex_solve;
+mod frf;
+mod modes;
+mod response;
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::vehicle::{BodyRole, Plate, Truck};
+
+pub use frf::{FrfOutput, Quantity, RoadInput};
+pub use modes::{Mode, Modes, SEAT_MODE_MAX_DAMPING_RATIO};
+pub use response::{Discretisation, LinearResponse, RoadSamples};
+
+/// Number of degrees of freedom.
+pub const N_DOF: usize = 7;
+/// A vector over the seven DOFs.
+pub type DofVector = SVector<f64, N_DOF>;
+/// A 7x7 matrix over the DOFs.
+pub type DofMatrix = SMatrix<f64, N_DOF, N_DOF>;
+
+/// The element groups of the thesis, in the order of k1..k7 and c1..c7.
+pub const THESIS_GROUPS: [&str; 7] = [
+    "tyre_front",
+    "tyre_rear",
+    "suspension_front",
+    "suspension_rear",
+    "cabin_mount_front",
+    "cabin_mount_rear",
+    "seat",
+];
+
+/// A degree of freedom of the half truck.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum HalfTruckDof {
+    /// x1, front axle bounce, m.
+    FrontAxle = 0,
+    /// x2, rear axle bounce, m.
+    RearAxle = 1,
+    /// x3, chassis bounce, m.
+    ChassisBounce = 2,
+    /// th3, chassis pitch, rad (positive lifts the front).
+    ChassisPitch = 3,
+    /// x4, cabin bounce, m.
+    CabinBounce = 4,
+    /// th4, cabin pitch, rad (positive lifts the front).
+    CabinPitch = 5,
+    /// x5, seat bounce, m.
+    Seat = 6,
+}
+
+impl HalfTruckDof {
+    /// All DOFs in coordinate order.
+    pub const ALL: [HalfTruckDof; N_DOF] = [
+        HalfTruckDof::FrontAxle,
+        HalfTruckDof::RearAxle,
+        HalfTruckDof::ChassisBounce,
+        HalfTruckDof::ChassisPitch,
+        HalfTruckDof::CabinBounce,
+        HalfTruckDof::CabinPitch,
+        HalfTruckDof::Seat,
+    ];
+
+    /// Index in `q`.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The thesis' symbol.
+    pub fn symbol(self) -> &'static str {
+        ["x1", "x2", "x3", "th3", "x4", "th4", "x5"][self.index()]
+    }
+
+    /// A readable name.
+    pub fn name(self) -> &'static str {
+        [
+            "front_axle",
+            "rear_axle",
+            "chassis",
+            "chassis_pitch",
+            "cabin",
+            "cabin_pitch",
+            "seat",
+        ][self.index()]
+    }
+
+    /// Whether the coordinate is a rotation (rad) rather than a displacement (m).
+    pub fn is_rotation(self) -> bool {
+        matches!(self, HalfTruckDof::ChassisPitch | HalfTruckDof::CabinPitch)
+    }
+}
+
+/// An axle's road input: the mean of its two plates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axle {
+    /// y1, the front plates.
+    Front = 0,
+    /// y2, the rear plates.
+    Rear = 1,
+}
+
+/// The half truck's parameters in the thesis' names (Table 4.2), derived from the truck.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HalfTruckParameters {
+    /// Front axle mass, kg.
+    pub m1_kg: f64,
+    /// Rear axle mass, kg.
+    pub m2_kg: f64,
+    /// Chassis mass, kg.
+    pub m3_kg: f64,
+    /// Cabin mass, kg.
+    pub m4_kg: f64,
+    /// Seat + driver mass, kg.
+    pub m5_kg: f64,
+    /// Chassis pitch inertia, kg m^2.
+    pub i3_kg_m2: f64,
+    /// Cabin pitch inertia, kg m^2.
+    pub i4_kg_m2: f64,
+    /// k1..k7, N/m (tyre front, tyre rear, suspension front, rear, cabin mount front,
+    /// rear, seat).
+    pub k_n_m: [f64; 7],
+    /// c1..c7, N s/m.
+    pub c_n_s_m: [f64; 7],
+    /// Front axle ahead of the chassis CG, m.
+    pub l1_m: f64,
+    /// Front cabin mount ahead of the cabin CG, m.
+    pub l2_m: f64,
+    /// Rear axle behind the chassis CG, m.
+    pub l3_m: f64,
+    /// Rear cabin mount behind the cabin CG, m.
+    pub l4_m: f64,
+}
+
+/// One spring-damper of the half truck (one group of the full truck, per side).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HalfElement {
+    /// Group name (`cabin_mount_front`, ...).
+    pub name: String,
+    /// Per-side rate, N/m.
+    pub stiffness_n_m: f64,
+    /// Per-side damping, N s/m.
+    pub damping_n_s_m: f64,
+    /// Deflection (extension) per unit of each coordinate: `d = b . q - y_axle`.
+    pub b: DofVector,
+    /// The axle whose road input acts on this element (tyres only).
+    pub road: Option<Axle>,
+    /// Whether it is a tyre (its force is the road-holding load).
+    pub is_tyre: bool,
+}
+
+/// Errors in building or using the half truck.
+#[derive(Debug, thiserror::Error)]
+pub enum LinearError {
+    /// A group the thesis model needs is not in the truck.
+    #[error("{}: the half truck needs element group '{group}' ({role})", file.display())]
+    MissingGroup {
+        /// The truck file.
+        file: std::path::PathBuf,
+        /// The group.
+        group: String,
+        /// What it is in the thesis.
+        role: &'static str,
+    },
+    /// The instances of a group sit at different longitudinal positions, so one half
+    /// truck element cannot represent them.
+    #[error("{}: group '{group}': the half truck needs its elements at one longitudinal position, but '{a}' and '{b}' differ", file.display())]
+    Asymmetric {
+        /// The truck file.
+        file: std::path::PathBuf,
+        /// The group.
+        group: String,
+        /// One element.
+        a: String,
+        /// Another.
+        b: String,
+    },
+    /// The truck cannot stand: the stiffness matrix is singular.
+    #[error(
+        "the half truck has no static equilibrium: its stiffness matrix is singular (is a rate zero?)"
+    )]
+    NoEquilibrium,
+    /// A frequency, speed or step is out of range.
+    #[error("{0}")]
+    BadArgument(String),
+}
+
+/// The linear 7-DOF half truck: an immutable model built from a [`Truck`].
+#[derive(Debug, Clone)]
+pub struct HalfTruck {
+    /// Parameters in the thesis' names.
+    pub parameters: HalfTruckParameters,
+    /// Elements: the seven of the thesis first (k1..k7), then any other vertical
+    /// spring-dampers of the truck.
+    pub elements: Vec<HalfElement>,
+    /// Mass matrix M, kg and kg m^2.
+    pub mass: DofMatrix,
+    /// Damping matrix C.
+    pub damping: DofMatrix,
+    /// Stiffness matrix K.
+    pub stiffness: DofMatrix,
+    /// Road input matrices: generalised force `F = E_k y + E_c y'`, y = [y1, y2].
+    pub road_stiffness: SMatrix<f64, N_DOF, 2>,
+    /// See `road_stiffness`.
+    pub road_damping: SMatrix<f64, N_DOF, 2>,
+    /// Each element's static load (compression positive) when the truck stands at its
+    /// design geometry under gravity, N.
+    pub static_force_n: Vec<f64>,
+    /// Wheelbase, m: the rear plates see a road event this far behind the front.
+    pub wheelbase_m: f64,
+}
+
+/// Where a body's motion enters `q`: its bounce coordinate and its pitch coordinate
+/// (with the body's CG x for the lever arm), or a road input.
+enum Place {
+    Body {
+        bounce: usize,
+        pitch: Option<usize>,
+        cg_x_m: f64,
+    },
+    Road(Axle),
+}
+
+impl HalfTruck {
+    /// Derives the half truck from a validated truck.
+    pub fn from_truck(truck: &Truck) -> Result<Self, LinearError> {
+        let body = |role| truck.body_with_role(role);
+        let (front_axle, rear_axle) = (body(BodyRole::FrontAxle), body(BodyRole::RearAxle));
+        let (chassis, cabin) = (body(BodyRole::Chassis), body(BodyRole::Cabin));
+        let seats = [body(BodyRole::DriverSeat), body(BodyRole::CodriverSeat)];
+
+        let place = |link: &str| -> Place {
+            let b = truck.body(link).expect("validated");
+            let dof = |d: HalfTruckDof| d.index();
+            match b.role {
+                BodyRole::FrontAxle => Place::Body {
+                    bounce: dof(HalfTruckDof::FrontAxle),
+                    pitch: None,
+                    cg_x_m: b.cg_m.x,
+                },
+                BodyRole::RearAxle => Place::Body {
+                    bounce: dof(HalfTruckDof::RearAxle),
+                    pitch: None,
+                    cg_x_m: b.cg_m.x,
+                },
+                BodyRole::Chassis => Place::Body {
+                    bounce: dof(HalfTruckDof::ChassisBounce),
+                    pitch: Some(dof(HalfTruckDof::ChassisPitch)),
+                    cg_x_m: b.cg_m.x,
+                },
+                BodyRole::Cabin => Place::Body {
+                    bounce: dof(HalfTruckDof::CabinBounce),
+                    pitch: Some(dof(HalfTruckDof::CabinPitch)),
+                    cg_x_m: b.cg_m.x,
+                },
+                BodyRole::DriverSeat | BodyRole::CodriverSeat => Place::Body {
+                    bounce: dof(HalfTruckDof::Seat),
+                    pitch: None,
+                    cg_x_m: b.cg_m.x,
+                },
+                BodyRole::Plate(p) => Place::Road(if p.is_front() {
+                    Axle::Front
+                } else {
+                    Axle::Rear
+                }),
+                BodyRole::Ground => unreachable!("validation keeps elements off the ground"),
+            }
+        };
+        // Vertical displacement of a point per unit of each coordinate.
+        let point_row = |link: &str, x_m: f64| -> (DofVector, Option<Axle>) {
+            let mut row = DofVector::zeros();
+            match place(link) {
+                Place::Body {
+                    bounce,
+                    pitch,
+                    cg_x_m,
+                } => {
+                    row[bounce] = 1.0;
+                    if let Some(p) = pitch {
+                        row[p] = x_m - cg_x_m;
+                    }
+                    (row, None)
+                }
+                Place::Road(axle) => (row, Some(axle)),
+            }
+        };
+
+        let mut groups: Vec<&str> = THESIS_GROUPS.to_vec();
+        for g in truck.groups() {
+            let vertical = truck.group(g).all(|e| e.role.is_vertical_spring());
+            if vertical && !groups.contains(&g) {
+                groups.push(g);
+            }
+        }
+        let roles = [
+            "k1, c1: front tyre",
+            "k2, c2: rear tyre",
+            "k3, c3: front suspension",
+            "k4, c4: rear suspension",
+            "k5, c5: front cabin mount",
+            "k6, c6: rear cabin mount",
+            "k7, c7: seat",
+        ];
+        let mut elements = Vec::with_capacity(groups.len());
+        for (gi, g) in groups.iter().enumerate() {
+            let members: Vec<_> = truck.group(g).collect();
+            if members.is_empty() {
+                return Err(LinearError::MissingGroup {
+                    file: truck.truck_file.clone(),
+                    group: g.to_string(),
+                    role: roles.get(gi).copied().unwrap_or("extra"),
+                });
+            }
+            let mut first: Option<(DofVector, Option<Axle>, &str)> = None;
+            for e in &members {
+                let (up_link, low_link) = e.upper_lower_links();
+                let (up, low) = e.upper_lower_points();
+                let (ru, au) = point_row(up_link, up.x);
+                let (rl, al) = point_row(low_link, low.x);
+                let b = ru - rl;
+                // A plate at the lower end enters as -y (d = b.q - y).
+                let road = al.or(au);
+                match &first {
+                    None => first = Some((b, road, &e.name)),
+                    Some((b0, road0, name0)) => {
+                        if (b - b0).amax() > 1e-6 || road != *road0 {
+                            return Err(LinearError::Asymmetric {
+                                file: truck.truck_file.clone(),
+                                group: g.to_string(),
+                                a: name0.to_string(),
+                                b: e.name.clone(),
+                            });
+                        }
+                    }
+                }
+            }
+            let (b, road, _) = first.expect("non-empty group");
+            let n = 2.0; // one side of the symmetric truck
+            elements.push(HalfElement {
+                name: g.to_string(),
+                stiffness_n_m: members.iter().map(|e| e.stiffness_n_m).sum::<f64>() / n,
+                damping_n_s_m: members.iter().map(|e| e.damping_n_s_m).sum::<f64>() / n,
+                b,
+                road,
+                is_tyre: members
+                    .iter()
+                    .all(|e| e.role == crate::vehicle::ElementRole::Tyre),
+            });
+        }
+
+        let half = 0.5;
+        let m = [
+            front_axle.mass_kg * half,
+            rear_axle.mass_kg * half,
+            chassis.mass_kg * half,
+            chassis.inertia_kg_m2[(1, 1)] * half,
+            cabin.mass_kg * half,
+            cabin.inertia_kg_m2[(1, 1)] * half,
+            (seats[0].mass_kg + seats[1].mass_kg) * half,
+        ];
+        let mass = DofMatrix::from_diagonal(&DofVector::from(m));
+        let mut stiffness = DofMatrix::zeros();
+        let mut damping = DofMatrix::zeros();
+        let mut road_stiffness = SMatrix::<f64, N_DOF, 2>::zeros();
+        let mut road_damping = SMatrix::<f64, N_DOF, 2>::zeros();
+        for e in &elements {
+            let bbt = e.b * e.b.transpose();
+            stiffness += bbt * e.stiffness_n_m;
+            damping += bbt * e.damping_n_s_m;
+            if let Some(axle) = e.road {
+                // d = b.q - y: the element force -(k d + c d') b contributes +k b y.
+                let col = axle as usize;
+                let mut ks = road_stiffness.column_mut(col);
+                ks += e.b * e.stiffness_n_m;
+                let mut cs = road_damping.column_mut(col);
+                cs += e.b * e.damping_n_s_m;
+            }
+        }
+
+        // Static equilibrium under gravity: K q_s = -m g on the bounce coordinates; the
+        // preload that holds the design geometry is each element's -k d(q_s).
+        let mut weight = DofVector::zeros();
+        for d in HalfTruckDof::ALL {
+            if !d.is_rotation() {
+                weight[d.index()] = -m[d.index()] * truck.gravity_m_s2;
+            }
+        }
+        let sag = stiffness
+            .lu()
+            .solve(&weight)
+            .filter(|v| v.iter().all(|x| x.is_finite()))
+            .ok_or(LinearError::NoEquilibrium)?;
+        let static_force_n = elements
+            .iter()
+            .map(|e| -e.stiffness_n_m * e.b.dot(&sag))
+            .collect();
+
+        let k = |i: usize| elements[i].stiffness_n_m;
+        let c = |i: usize| elements[i].damping_n_s_m;
+        let parameters = HalfTruckParameters {
+            m1_kg: m[0],
+            m2_kg: m[1],
+            m3_kg: m[2],
+            i3_kg_m2: m[3],
+            m4_kg: m[4],
+            i4_kg_m2: m[5],
+            m5_kg: m[6],
+            k_n_m: std::array::from_fn(k),
+            c_n_s_m: std::array::from_fn(c),
+            l1_m: front_axle.cg_m.x - chassis.cg_m.x,
+            l3_m: chassis.cg_m.x - rear_axle.cg_m.x,
+            l2_m: mean_x(truck, "cabin_mount_front") - cabin.cg_m.x,
+            l4_m: cabin.cg_m.x - mean_x(truck, "cabin_mount_rear"),
+        };
+
+        Ok(HalfTruck {
+            parameters,
+            elements,
+            mass,
+            damping,
+            stiffness,
+            road_stiffness,
+            road_damping,
+            static_force_n,
+            wheelbase_m: truck.wheelbase_m(),
+        })
+    }
+
+    /// Index of an element by group name.
+    pub fn element_index(&self, name: &str) -> Option<usize> {
+        self.elements.iter().position(|e| e.name == name)
+    }
+
+    /// The axle input `[y1, y2]` of four plate values: the mean of each axle's plates.
+    pub fn axle_inputs(plates: &[f64; 4]) -> [f64; 2] {
+        let at = |p: Plate| plates[p.index()];
+        [
+            0.5 * (at(Plate::FrontLeft) + at(Plate::FrontRight)),
+            0.5 * (at(Plate::RearLeft) + at(Plate::RearRight)),
+        ]
+    }
+}
+
+fn mean_x(truck: &Truck, group: &str) -> f64 {
+    let xs: Vec<f64> = truck.group(group).map(|e| e.child_point_m.x).collect();
+    xs.iter().sum::<f64>() / xs.len().max(1) as f64
+}

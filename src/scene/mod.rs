@@ -1,0 +1,297 @@
+//! Scene files: one runnable experiment on the rig (`scenes/*.toml`). A scene holds the
+//! truck variant (preset, scenario, overrides), the excitation, the duration, the physics
+//! time step, the output rate, the models to run and the output files.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::excitation::{BuildContext, Excitation, ExcitationError, ExcitationSpec};
+use crate::vehicle::{self, Description, ModelError, Override, Truck, Variant};
+
+/// The models a scene can run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// The linear 7-DOF half truck.
+    Linear,
+    /// The 3D multibody truck.
+    Multibody,
+}
+
+impl ModelKind {
+    /// Name as used in files and JSON keys.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModelKind::Linear => "linear",
+            ModelKind::Multibody => "multibody",
+        }
+    }
+}
+
+/// Output files a scene asks for (paths relative to the current directory).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// Time series as CSV.
+    pub csv: Option<PathBuf>,
+    /// Summary as JSON.
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    description: Option<String>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    #[serde(default)]
+    set: toml::Table,
+    duration_s: f64,
+    time_step_s: f64,
+    output_rate_hz: f64,
+    models: Option<Vec<ModelKind>>,
+    excitation: Vec<ExcitationSpec>,
+    #[serde(default)]
+    outputs: Outputs,
+}
+
+/// Errors in a scene: the file, and the key or source.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The scene file cannot be read.
+    #[error("cannot read scene {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, a missing field, an unknown key or excitation type.
+    #[error("{}: {message}", path.display())]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with the line.
+        message: String,
+    },
+    /// A value out of range.
+    #[error("{}: {key}: {problem}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The key.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The excitation is wrong.
+    #[error("{}: {source}", path.display())]
+    Excitation {
+        /// The scene file.
+        path: PathBuf,
+        /// What is wrong.
+        source: ExcitationError,
+    },
+    /// The truck (preset, scenario, overrides) is wrong.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+/// A validated scene.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene file.
+    pub path: PathBuf,
+    /// What the scene is.
+    pub description: String,
+    /// The truck file.
+    pub truck_file: PathBuf,
+    /// Preset, scenario and overrides.
+    pub variant: Variant,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Physics step of the multibody model, s.
+    pub time_step_s: f64,
+    /// Output sample rate of both models, Hz (the linear model is discretised exactly at
+    /// this interval).
+    pub output_rate_hz: f64,
+    /// Models run by default.
+    pub models: Vec<ModelKind>,
+    /// The excitation sources.
+    pub excitation: Vec<ExcitationSpec>,
+    /// Output files.
+    pub outputs: Outputs,
+}
+
+/// The default scene, the thesis bump.
+pub const DEFAULT_SCENE: &str = "scenes/bump-10kmh.toml";
+
+impl Scene {
+    /// The default scene file: `scenes/bump-10kmh.toml` under the current directory, else
+    /// the one shipped with the source tree.
+    pub fn default_path() -> PathBuf {
+        let here = PathBuf::from(DEFAULT_SCENE);
+        if here.is_file() {
+            here
+        } else {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENE)
+        }
+    }
+
+    /// Reads and checks a scene file.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// As [`Scene::load`], from the file's text.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, SceneError> {
+        let f: SceneFile = toml::from_str(text).map_err(|e| SceneError::Syntax {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let invalid = |key: &str, problem: String| SceneError::Invalid {
+            path: path.to_path_buf(),
+            key: key.to_string(),
+            problem,
+        };
+        for (key, v) in [
+            ("duration_s", f.duration_s),
+            ("time_step_s", f.time_step_s),
+            ("output_rate_hz", f.output_rate_hz),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(
+                    key,
+                    format!("{v} must be a positive, finite number"),
+                ));
+            }
+        }
+        let output_step = 1.0 / f.output_rate_hz;
+        if output_step < f.time_step_s * (1.0 - 1e-9) {
+            return Err(invalid(
+                "output_rate_hz",
+                format!(
+                    "{} Hz is faster than the physics step of {} s allows (at most {} Hz)",
+                    f.output_rate_hz,
+                    f.time_step_s,
+                    1.0 / f.time_step_s
+                ),
+            ));
+        }
+        let ratio = output_step / f.time_step_s;
+        if (ratio - ratio.round()).abs() > 1e-6 {
+            return Err(invalid(
+                "output_rate_hz",
+                format!(
+                    "the output interval {output_step} s must be a whole number of physics steps of {} s",
+                    f.time_step_s
+                ),
+            ));
+        }
+        if f.excitation.is_empty() {
+            return Err(invalid(
+                "excitation",
+                "a scene needs at least one [[excitation]] source".into(),
+            ));
+        }
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let truck_file = match &f.truck {
+            Some(t) => dir.join(t),
+            None => Description::default_path(),
+        };
+        let origin = format!("{} [set]", path.display());
+        let overrides = crate::vehicle::overrides_from_table(&f.set, &origin)?;
+        let models = f.models.unwrap_or_else(|| vec![ModelKind::Linear]);
+        if models.is_empty() {
+            return Err(invalid("models", "name at least one model".into()));
+        }
+        Ok(Scene {
+            path: path.to_path_buf(),
+            description: f.description.unwrap_or_default(),
+            truck_file,
+            variant: Variant {
+                preset: f
+                    .preset
+                    .unwrap_or_else(|| vehicle::DEFAULT_PRESET.to_string()),
+                scenario: f.scenario,
+                overrides,
+            },
+            duration_s: f.duration_s,
+            time_step_s: f.time_step_s,
+            output_rate_hz: f.output_rate_hz,
+            models,
+            excitation: f.excitation,
+            outputs: f.outputs,
+        })
+    }
+
+    /// The output interval, s.
+    pub fn output_step_s(&self) -> f64 {
+        1.0 / self.output_rate_hz
+    }
+
+    /// Number of output samples: `t = 0, dt, ..., duration`.
+    pub fn output_samples(&self) -> usize {
+        (self.duration_s * self.output_rate_hz + 1e-9).floor() as usize + 1
+    }
+
+    /// Applies command-line choices on top of the scene's: a preset, a scenario, more
+    /// overrides (after the scene's).
+    pub fn with_cli(
+        mut self,
+        preset: Option<String>,
+        scenario: Option<u32>,
+        extra: Vec<Override>,
+    ) -> Self {
+        if let Some(p) = preset {
+            self.variant.preset = p;
+        }
+        if scenario.is_some() {
+            self.variant.scenario = scenario;
+        }
+        self.variant.overrides.extend(extra);
+        self
+    }
+
+    /// Builds the scene's truck from a description.
+    pub fn truck(&self, description: &Description) -> Result<Truck, SceneError> {
+        Ok(description.truck(&self.variant)?)
+    }
+
+    /// Builds the excitation for a truck, and checks that `step_s` resolves it (at least
+    /// ten samples over its shortest feature).
+    pub fn excitation(&self, truck: &Truck, step_s: f64) -> Result<Excitation, SceneError> {
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        let ex = Excitation::build(
+            &self.excitation,
+            BuildContext {
+                wheelbase_m: truck.wheelbase_m(),
+                duration_s: self.duration_s,
+                base_dir: dir,
+            },
+        )
+        .map_err(|source| SceneError::Excitation {
+            path: self.path.clone(),
+            source,
+        })?;
+        if let Some((feature_s, what)) = ex.shortest_feature_s()
+            && step_s > feature_s / 10.0 * (1.0 + 1e-9)
+        {
+            return Err(SceneError::Invalid {
+                path: self.path.clone(),
+                key: "output_rate_hz".into(),
+                problem: format!(
+                    "a step of {step_s} s does not resolve {what} ({feature_s:.4} s needs at least 10 samples): raise the rate to at least {:.0} Hz",
+                    10.0 / feature_s
+                ),
+            });
+        }
+        Ok(ex)
+    }
+}

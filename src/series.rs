@@ -1,0 +1,97 @@
+//! Named time series, in one shape for every model, so that the summary, the CSV and the
+//! recordings each read one thing. Channel names carry their unit.
+
+use std::collections::BTreeMap;
+
+/// One named signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    /// Name with unit, e.g. `seat.acceleration_m_s2`.
+    pub name: String,
+    /// Values, one per sample.
+    pub values: Vec<f64>,
+}
+
+/// The time series of one model run, at the output rate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Series {
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// Channels, each as long as `time_s`.
+    pub channels: Vec<Channel>,
+    /// Static force of each element group at the design geometry (compression
+    /// positive), N: the preload that holds the truck's weight.
+    pub static_force_n: BTreeMap<String, f64>,
+}
+
+impl Series {
+    /// A channel's values by name.
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        self.channels
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.values.as_slice())
+    }
+
+    /// Adds a channel.
+    pub fn push(&mut self, name: impl Into<String>, values: Vec<f64>) {
+        debug_assert_eq!(values.len(), self.time_s.len());
+        self.channels.push(Channel {
+            name: name.into(),
+            values,
+        });
+    }
+
+    /// Output interval, s.
+    pub fn step_s(&self) -> f64 {
+        if self.time_s.len() < 2 {
+            0.0
+        } else {
+            self.time_s[1] - self.time_s[0]
+        }
+    }
+}
+
+/// The channel names both models write.
+pub mod names {
+    /// Seat vertical acceleration (the driver's seat in 3D), m/s^2.
+    pub const SEAT_ACCELERATION: &str = "seat.acceleration_m_s2";
+    /// Seat vertical displacement from equilibrium, m.
+    pub const SEAT_DISPLACEMENT: &str = "seat.displacement_m";
+    /// Cabin vertical acceleration at its CG, m/s^2.
+    pub const CABIN_ACCELERATION: &str = "cabin.acceleration_m_s2";
+    /// Cabin vertical displacement at its CG, m.
+    pub const CABIN_DISPLACEMENT: &str = "cabin.displacement_m";
+    /// Cabin pitch, rad (positive lifts the front).
+    pub const CABIN_PITCH: &str = "cabin.pitch_rad";
+    /// Chassis vertical acceleration at its CG, m/s^2.
+    pub const CHASSIS_ACCELERATION: &str = "chassis.acceleration_m_s2";
+    /// Chassis vertical displacement at its CG, m.
+    pub const CHASSIS_DISPLACEMENT: &str = "chassis.displacement_m";
+    /// Chassis pitch, rad (positive lifts the front).
+    pub const CHASSIS_PITCH: &str = "chassis.pitch_rad";
+    /// Front axle vertical displacement, m.
+    pub const FRONT_AXLE_DISPLACEMENT: &str = "front_axle.displacement_m";
+    /// Rear axle vertical displacement, m.
+    pub const REAR_AXLE_DISPLACEMENT: &str = "rear_axle.displacement_m";
+
+    /// Deflection of an element group (extension positive), m.
+    pub fn deflection(element: &str) -> String {
+        format!("element.{element}.deflection_m")
+    }
+
+    /// Dynamic force of an element group (compression positive), N.
+    pub fn force(element: &str) -> String {
+        format!("element.{element}.force_n")
+    }
+
+    /// Total load of a tyre group (static plus dynamic; negative would be tension), N.
+    pub fn tyre_load(element: &str) -> String {
+        format!("tyre.{element}.load_n")
+    }
+
+    /// Displacement of a plate, m.
+    pub fn plate(plate: &str) -> String {
+        format!("plate.{plate}.displacement_m")
+    }
+}

@@ -1,0 +1,246 @@
+//! Force elements (spring-dampers, tyres, anti-roll bars) and guides, as written in the
+//! truck's TOML file.
+
+use nalgebra::Point3;
+use serde::Deserialize;
+
+/// What a force element is in the truck; it decides the force law a model applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ElementRole {
+    /// Tyre: plate to axle, vertical rate and damping; it can only push (one-sided in
+    /// the 3D model), lateral and longitudinal rates hold the truck on the rig.
+    Tyre,
+    /// Leaf spring with its damper: axle to chassis.
+    LeafSpring,
+    /// Cabin mount: chassis to cabin, with bushing rates across the mount.
+    CabinMount,
+    /// Seat suspension: cabin floor to seat.
+    SeatSuspension,
+    /// Torsion (anti-roll) bar: a roll rate between two bodies; no vertical rate.
+    AntiRollBar,
+}
+
+impl ElementRole {
+    /// The role as written in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ElementRole::Tyre => "tyre",
+            ElementRole::LeafSpring => "leaf_spring",
+            ElementRole::CabinMount => "cabin_mount",
+            ElementRole::SeatSuspension => "seat_suspension",
+            ElementRole::AntiRollBar => "anti_roll_bar",
+        }
+    }
+
+    /// Whether the element carries vertical load through a translational spring-damper
+    /// (everything but the anti-roll bar).
+    pub fn is_vertical_spring(self) -> bool {
+        !matches!(self, ElementRole::AntiRollBar)
+    }
+}
+
+/// A force element between two links, at the design geometry.
+///
+/// The vertical spring-damper acts along the parent's z axis between `parent_point_m`
+/// and `child_point_m`. Its deflection is the change of the vertical distance between
+/// the upper and the lower point (extension positive); its force is
+/// `-(k d + c d')`, positive when it pushes the bodies apart (compression).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceElement {
+    /// Unique name, e.g. `cabin_mount_front_left`.
+    pub name: String,
+    /// Group name shared by the left and right instances, e.g. `cabin_mount_front`.
+    pub group: String,
+    /// What the element is.
+    pub role: ElementRole,
+    /// Parent link.
+    pub parent: String,
+    /// Child link.
+    pub child: String,
+    /// Attachment on the parent, vehicle frame at the design pose, m.
+    pub parent_point_m: Point3<f64>,
+    /// Attachment on the child, vehicle frame at the design pose, m.
+    pub child_point_m: Point3<f64>,
+    /// Vertical rate k, N/m.
+    pub stiffness_n_m: f64,
+    /// Vertical damping c, N s/m.
+    pub damping_n_s_m: f64,
+    /// Rate along the vehicle's y axis, N/m (3D model).
+    pub lateral_stiffness_n_m: f64,
+    /// Damping along y, N s/m (3D model).
+    pub lateral_damping_n_s_m: f64,
+    /// Rate along the vehicle's x axis, N/m (3D model).
+    pub longitudinal_stiffness_n_m: f64,
+    /// Damping along x, N s/m (3D model).
+    pub longitudinal_damping_n_s_m: f64,
+    /// Torsional rate about x, N m/rad (anti-roll bar).
+    pub roll_stiffness_n_m_rad: f64,
+    /// Torsional damping about x, N m s/rad (anti-roll bar).
+    pub roll_damping_n_m_s_rad: f64,
+}
+
+/// The fields of an element that an override may set, with their meaning and unit.
+pub const ELEMENT_FIELDS: [(&str, &str); 8] = [
+    ("k", "vertical rate, N/m"),
+    ("c", "vertical damping, N s/m"),
+    ("k_lateral", "lateral rate, N/m"),
+    ("c_lateral", "lateral damping, N s/m"),
+    ("k_longitudinal", "longitudinal rate, N/m"),
+    ("c_longitudinal", "longitudinal damping, N s/m"),
+    ("k_roll", "torsional rate, N m/rad"),
+    ("c_roll", "torsional damping, N m s/rad"),
+];
+
+impl ForceElement {
+    /// The value behind an override field name (see [`ELEMENT_FIELDS`]).
+    pub fn field_mut(&mut self, field: &str) -> Option<&mut f64> {
+        Some(match field {
+            "k" => &mut self.stiffness_n_m,
+            "c" => &mut self.damping_n_s_m,
+            "k_lateral" => &mut self.lateral_stiffness_n_m,
+            "c_lateral" => &mut self.lateral_damping_n_s_m,
+            "k_longitudinal" => &mut self.longitudinal_stiffness_n_m,
+            "c_longitudinal" => &mut self.longitudinal_damping_n_s_m,
+            "k_roll" => &mut self.roll_stiffness_n_m_rad,
+            "c_roll" => &mut self.roll_damping_n_m_s_rad,
+            _ => return None,
+        })
+    }
+
+    /// All rates and dampings with their field names, for validation.
+    pub fn coefficients(&self) -> [(&'static str, f64); 8] {
+        [
+            ("k", self.stiffness_n_m),
+            ("c", self.damping_n_s_m),
+            ("k_lateral", self.lateral_stiffness_n_m),
+            ("c_lateral", self.lateral_damping_n_s_m),
+            ("k_longitudinal", self.longitudinal_stiffness_n_m),
+            ("c_longitudinal", self.longitudinal_damping_n_s_m),
+            ("k_roll", self.roll_stiffness_n_m_rad),
+            ("c_roll", self.roll_damping_n_m_s_rad),
+        ]
+    }
+
+    /// The upper and the lower attachment point (by design height).
+    pub fn upper_lower_points(&self) -> (Point3<f64>, Point3<f64>) {
+        if self.child_point_m.z >= self.parent_point_m.z {
+            (self.child_point_m, self.parent_point_m)
+        } else {
+            (self.parent_point_m, self.child_point_m)
+        }
+    }
+
+    /// The link at the upper and at the lower attachment point.
+    pub fn upper_lower_links(&self) -> (&str, &str) {
+        if self.child_point_m.z >= self.parent_point_m.z {
+            (&self.child, &self.parent)
+        } else {
+            (&self.parent, &self.child)
+        }
+    }
+}
+
+/// A degree of freedom of one body relative to another.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Dof {
+    /// Translation along x (longitudinal).
+    X,
+    /// Translation along y (lateral).
+    Y,
+    /// Translation along z (vertical).
+    Z,
+    /// Rotation about x.
+    Roll,
+    /// Rotation about y.
+    Pitch,
+    /// Rotation about z.
+    Yaw,
+}
+
+/// A guide the URDF cannot express: `link` moves relative to `relative_to` only in the
+/// `free` degrees of freedom (axes of `relative_to`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constraint {
+    /// The guided link.
+    pub link: String,
+    /// The link it is guided on.
+    pub relative_to: String,
+    /// The degrees of freedom left free.
+    pub free: Vec<Dof>,
+}
+
+/// One `[[element]]` entry of the truck file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ElementEntry {
+    pub name: String,
+    pub group: Option<String>,
+    pub role: ElementRole,
+    pub parent: String,
+    pub child: String,
+    pub parent_point: [f64; 3],
+    pub child_point: [f64; 3],
+    #[serde(default)]
+    pub k: f64,
+    #[serde(default)]
+    pub c: f64,
+    #[serde(default)]
+    pub k_lateral: f64,
+    #[serde(default)]
+    pub c_lateral: f64,
+    #[serde(default)]
+    pub k_longitudinal: f64,
+    #[serde(default)]
+    pub c_longitudinal: f64,
+    #[serde(default)]
+    pub k_roll: f64,
+    #[serde(default)]
+    pub c_roll: f64,
+}
+
+impl From<ElementEntry> for ForceElement {
+    fn from(e: ElementEntry) -> Self {
+        ForceElement {
+            group: e.group.unwrap_or_else(|| e.name.clone()),
+            name: e.name,
+            role: e.role,
+            parent: e.parent,
+            child: e.child,
+            parent_point_m: Point3::from(e.parent_point),
+            child_point_m: Point3::from(e.child_point),
+            stiffness_n_m: e.k,
+            damping_n_s_m: e.c,
+            lateral_stiffness_n_m: e.k_lateral,
+            lateral_damping_n_s_m: e.c_lateral,
+            longitudinal_stiffness_n_m: e.k_longitudinal,
+            longitudinal_damping_n_s_m: e.c_longitudinal,
+            roll_stiffness_n_m_rad: e.k_roll,
+            roll_damping_n_m_s_rad: e.c_roll,
+        }
+    }
+}
+
+/// One `[[constraint]]` entry of the truck file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ConstraintEntry {
+    pub link: String,
+    pub relative_to: String,
+    pub free: Vec<Dof>,
+}
+
+/// The truck file (`models/truck.toml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TruckFile {
+    pub urdf: String,
+    pub gravity_m_s2: f64,
+    pub presets: Option<String>,
+    pub scenarios: Option<String>,
+    #[serde(default)]
+    pub element: Vec<ElementEntry>,
+    #[serde(default)]
+    pub constraint: Vec<ConstraintEntry>,
+}

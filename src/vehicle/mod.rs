@@ -1,0 +1,377 @@
+//! The truck described once: bodies from the URDF, force elements and guides from the
+//! truck's TOML file, named presets and the thesis' design scenarios, and overrides.
+//!
+//! [`Description::load`] reads the files; [`Description::truck`] applies a [`Variant`]
+//! (preset, scenario, overrides) and returns a validated, immutable [`Truck`] that every
+//! model reads. All checks of bad input live here, so the models can trust what they get.
+
+mod body;
+mod catalogue;
+mod element;
+mod error;
+mod overrides;
+mod urdf;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+pub use body::{Body, BodyRole, Joint, JointKind, Shape, Visual};
+pub(crate) use catalogue::overrides_from_table;
+pub use catalogue::{Preset, Scenario};
+pub use element::{Constraint, Dof, ELEMENT_FIELDS, ElementRole, ForceElement};
+pub use error::ModelError;
+pub use overrides::{LINK_FIELDS, Override};
+
+/// The default preset: Table 4.2, the existing Type-1 truck.
+pub const DEFAULT_PRESET: &str = "table-4.2";
+
+/// One of the rig's four shaker plates, one under each tyre.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Plate {
+    /// Under the front-left tyre.
+    FrontLeft,
+    /// Under the front-right tyre.
+    FrontRight,
+    /// Under the rear-left tyre(s).
+    RearLeft,
+    /// Under the rear-right tyre(s).
+    RearRight,
+}
+
+impl Plate {
+    /// The four plates in channel order: front-left, front-right, rear-left, rear-right.
+    pub const ALL: [Plate; 4] = [
+        Plate::FrontLeft,
+        Plate::FrontRight,
+        Plate::RearLeft,
+        Plate::RearRight,
+    ];
+
+    /// Channel index 0..4 in [`Plate::ALL`] order.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Name as used in files (`front_left`, ...).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Plate::FrontLeft => "front_left",
+            Plate::FrontRight => "front_right",
+            Plate::RearLeft => "rear_left",
+            Plate::RearRight => "rear_right",
+        }
+    }
+
+    /// Whether the plate is under the front axle.
+    pub fn is_front(self) -> bool {
+        matches!(self, Plate::FrontLeft | Plate::FrontRight)
+    }
+
+    /// Whether the plate is on the left track.
+    pub fn is_left(self) -> bool {
+        matches!(self, Plate::FrontLeft | Plate::RearLeft)
+    }
+
+    /// The URDF link of the plate.
+    pub fn link(self) -> &'static str {
+        match self {
+            Plate::FrontLeft => links::PLATE_FRONT_LEFT,
+            Plate::FrontRight => links::PLATE_FRONT_RIGHT,
+            Plate::RearLeft => links::PLATE_REAR_LEFT,
+            Plate::RearRight => links::PLATE_REAR_RIGHT,
+        }
+    }
+}
+
+/// The URDF link names the truck is made of. Both models find their bodies by these.
+pub mod links {
+    use super::{BodyRole, Plate};
+
+    /// The rig's ground, root of the URDF tree.
+    pub const WORLD: &str = "world";
+    /// The chassis.
+    pub const CHASSIS: &str = "chassis";
+    /// The cabin.
+    pub const CABIN: &str = "cabin";
+    /// The front axle.
+    pub const FRONT_AXLE: &str = "front_axle";
+    /// The rear axle.
+    pub const REAR_AXLE: &str = "rear_axle";
+    /// The driver's seat.
+    pub const DRIVER_SEAT: &str = "driver_seat";
+    /// The co-driver's seat.
+    pub const CODRIVER_SEAT: &str = "codriver_seat";
+    /// Front-left shaker plate.
+    pub const PLATE_FRONT_LEFT: &str = "plate_front_left";
+    /// Front-right shaker plate.
+    pub const PLATE_FRONT_RIGHT: &str = "plate_front_right";
+    /// Rear-left shaker plate.
+    pub const PLATE_REAR_LEFT: &str = "plate_rear_left";
+    /// Rear-right shaker plate.
+    pub const PLATE_REAR_RIGHT: &str = "plate_rear_right";
+
+    /// Every link the truck needs.
+    pub const ALL: [&str; 11] = [
+        WORLD,
+        CHASSIS,
+        CABIN,
+        FRONT_AXLE,
+        REAR_AXLE,
+        DRIVER_SEAT,
+        CODRIVER_SEAT,
+        PLATE_FRONT_LEFT,
+        PLATE_FRONT_RIGHT,
+        PLATE_REAR_LEFT,
+        PLATE_REAR_RIGHT,
+    ];
+
+    /// The role of a link, from its name.
+    pub fn role_of(name: &str) -> Option<BodyRole> {
+        Some(match name {
+            WORLD => BodyRole::Ground,
+            CHASSIS => BodyRole::Chassis,
+            CABIN => BodyRole::Cabin,
+            FRONT_AXLE => BodyRole::FrontAxle,
+            REAR_AXLE => BodyRole::RearAxle,
+            DRIVER_SEAT => BodyRole::DriverSeat,
+            CODRIVER_SEAT => BodyRole::CodriverSeat,
+            PLATE_FRONT_LEFT => BodyRole::Plate(Plate::FrontLeft),
+            PLATE_FRONT_RIGHT => BodyRole::Plate(Plate::FrontRight),
+            PLATE_REAR_LEFT => BodyRole::Plate(Plate::RearLeft),
+            PLATE_REAR_RIGHT => BodyRole::Plate(Plate::RearRight),
+            _ => return None,
+        })
+    }
+}
+
+/// Which parameter set to build: a preset, optionally a design scenario of Table 4.3,
+/// then overrides, applied in that order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    /// Preset name (`table-4.2`, `matlab-listing`).
+    pub preset: String,
+    /// Design scenario number (1..=12), applied to the cabin mounts.
+    pub scenario: Option<u32>,
+    /// Overrides, applied last, in order.
+    pub overrides: Vec<Override>,
+}
+
+impl Default for Variant {
+    fn default() -> Self {
+        Variant {
+            preset: DEFAULT_PRESET.to_string(),
+            scenario: None,
+            overrides: Vec::new(),
+        }
+    }
+}
+
+/// The validated, immutable description of one truck on the rig.
+#[derive(Debug, Clone)]
+pub struct Truck {
+    /// The URDF robot name.
+    pub name: String,
+    /// The truck file this came from.
+    pub truck_file: PathBuf,
+    /// The URDF file this came from.
+    pub urdf_file: PathBuf,
+    /// Gravitational acceleration, m/s^2.
+    pub gravity_m_s2: f64,
+    /// Bodies (and plates, and the ground).
+    pub bodies: Vec<Body>,
+    /// URDF joints.
+    pub joints: Vec<Joint>,
+    /// Force elements.
+    pub elements: Vec<ForceElement>,
+    /// Guides the URDF cannot express.
+    pub constraints: Vec<Constraint>,
+    /// The preset, scenario and overrides that made this truck.
+    pub variant: Variant,
+}
+
+impl Truck {
+    /// The body of a link, if the truck has it.
+    pub fn body(&self, name: &str) -> Option<&Body> {
+        self.bodies.iter().find(|b| b.name == name)
+    }
+
+    /// The body with a role. Validation guarantees that every role exists.
+    pub fn body_with_role(&self, role: BodyRole) -> &Body {
+        self.bodies
+            .iter()
+            .find(|b| b.role == role)
+            .expect("a validated truck has every body")
+    }
+
+    /// The elements of a group (e.g. both `cabin_mount_front` instances).
+    pub fn group<'a>(&'a self, group: &'a str) -> impl Iterator<Item = &'a ForceElement> + 'a {
+        self.elements.iter().filter(move |e| e.group == group)
+    }
+
+    /// Group names in file order, each once.
+    pub fn groups(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for e in &self.elements {
+            if !out.contains(&e.group.as_str()) {
+                out.push(&e.group);
+            }
+        }
+        out
+    }
+
+    /// Wheelbase: front axle CG ahead of rear axle CG, m. The rear plates see a road
+    /// event one wheelbase after the front plates.
+    pub fn wheelbase_m(&self) -> f64 {
+        self.body_with_role(BodyRole::FrontAxle).cg_m.x
+            - self.body_with_role(BodyRole::RearAxle).cg_m.x
+    }
+
+    /// Total mass of the dynamic bodies, kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        self.bodies
+            .iter()
+            .filter(|b| b.role.is_dynamic())
+            .map(|b| b.mass_kg)
+            .sum()
+    }
+}
+
+/// The truck description as read from the files, with its presets and scenarios.
+#[derive(Debug, Clone)]
+pub struct Description {
+    base: Truck,
+    presets: Vec<Preset>,
+    scenarios: Vec<Scenario>,
+}
+
+impl Description {
+    /// The default truck file: `$TRUCKRIDE_MODELS/truck.toml`, else `models/truck.toml`
+    /// under the current directory, else the one shipped with the source tree.
+    pub fn default_path() -> PathBuf {
+        if let Some(dir) = std::env::var_os("TRUCKRIDE_MODELS") {
+            return PathBuf::from(dir).join("truck.toml");
+        }
+        let here = PathBuf::from("models/truck.toml");
+        if here.is_file() {
+            return here;
+        }
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/truck.toml")
+    }
+
+    /// Reads and validates a truck file, its URDF, presets and scenarios.
+    pub fn load(truck_file: &Path) -> Result<Self, ModelError> {
+        let text = read_text(truck_file)?;
+        Self::parse(&text, truck_file)
+    }
+
+    /// As [`Description::load`], from the truck file's text (other files are read
+    /// relative to `truck_file`'s folder).
+    pub fn parse(text: &str, truck_file: &Path) -> Result<Self, ModelError> {
+        let file: element::TruckFile = toml::from_str(text).map_err(|e| ModelError::Syntax {
+            path: truck_file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let dir = truck_file.parent().unwrap_or(Path::new("."));
+        let urdf_file = dir.join(&file.urdf);
+        let model = urdf::read(&urdf_file)?;
+        let base = Truck {
+            name: model.robot_name,
+            truck_file: truck_file.to_path_buf(),
+            urdf_file,
+            gravity_m_s2: file.gravity_m_s2,
+            bodies: model.bodies,
+            joints: model.joints,
+            elements: file.element.into_iter().map(ForceElement::from).collect(),
+            constraints: file
+                .constraint
+                .into_iter()
+                .map(|c| Constraint {
+                    link: c.link,
+                    relative_to: c.relative_to,
+                    free: c.free,
+                })
+                .collect(),
+            variant: Variant::default(),
+        };
+        validate::truck(&base)?;
+        let presets = match &file.presets {
+            Some(p) => catalogue::read_presets(&dir.join(p))?,
+            None => vec![Preset::identity()],
+        };
+        let scenarios = match &file.scenarios {
+            Some(s) => catalogue::read_scenarios(&dir.join(s))?,
+            None => Vec::new(),
+        };
+        Ok(Description {
+            base,
+            presets,
+            scenarios,
+        })
+    }
+
+    /// The truck as the files describe it, before any preset.
+    pub fn base(&self) -> &Truck {
+        &self.base
+    }
+
+    /// The named presets.
+    pub fn presets(&self) -> &[Preset] {
+        &self.presets
+    }
+
+    /// The design scenarios (Table 4.3).
+    pub fn scenarios(&self) -> &[Scenario] {
+        &self.scenarios
+    }
+
+    /// A design scenario by number.
+    pub fn scenario(&self, number: u32) -> Result<&Scenario, ModelError> {
+        self.scenarios
+            .iter()
+            .find(|s| s.number == number)
+            .ok_or_else(|| ModelError::UnknownScenario {
+                number: number.into(),
+                known: catalogue::scenario_range(&self.scenarios),
+            })
+    }
+
+    /// Builds the truck of a variant: preset, then scenario, then overrides; validated.
+    pub fn truck(&self, variant: &Variant) -> Result<Truck, ModelError> {
+        let preset = self
+            .presets
+            .iter()
+            .find(|p| p.name == variant.preset)
+            .ok_or_else(|| ModelError::UnknownPreset {
+                name: variant.preset.clone(),
+                known: self
+                    .presets
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })?;
+        let mut truck = self.base.clone();
+        for o in &preset.overrides {
+            o.apply(&mut truck)?;
+        }
+        if let Some(n) = variant.scenario {
+            for o in self.scenario(n)?.overrides() {
+                o.apply(&mut truck)?;
+            }
+        }
+        for o in &variant.overrides {
+            o.apply(&mut truck)?;
+        }
+        validate::truck(&truck)?;
+        truck.variant = variant.clone();
+        Ok(truck)
+    }
+}
+
+pub(crate) fn read_text(path: &Path) -> Result<String, ModelError> {
+    std::fs::read_to_string(path).map_err(|source| ModelError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}

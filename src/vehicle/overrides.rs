@@ -1,0 +1,172 @@
+//! Overrides: `NAME.FIELD=VALUE` on an element, a group of elements or a link, applied
+//! to the description so that every model sees them (`--set`, a scene's `[set]`, a
+//! preset, a design scenario).
+
+use super::Truck;
+use super::element::ELEMENT_FIELDS;
+use super::error::ModelError;
+
+/// The fields of a link that an override may set, with their meaning and unit.
+pub const LINK_FIELDS: [(&str, &str); 4] = [
+    ("mass", "mass, kg"),
+    ("ixx", "roll inertia about the CG, kg m^2"),
+    ("iyy", "pitch inertia about the CG, kg m^2"),
+    ("izz", "yaw inertia about the CG, kg m^2"),
+];
+
+/// One override: set `field` of `target` (an element, a group or a link) to `value`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// Element name, group name or link name.
+    pub target: String,
+    /// Field name (see [`ELEMENT_FIELDS`] and [`LINK_FIELDS`]).
+    pub field: String,
+    /// The new value, in the field's unit.
+    pub value: f64,
+    /// Where the override came from, for messages (`--set`, a file name).
+    pub origin: String,
+}
+
+impl Override {
+    /// Parses `NAME.FIELD=VALUE`.
+    pub fn parse(text: &str, origin: &str) -> Result<Self, ModelError> {
+        let bad = |problem: String| ModelError::BadOverride {
+            origin: origin.to_string(),
+            text: text.to_string(),
+            problem,
+        };
+        let (key, value) = text.split_once('=').ok_or_else(|| {
+            bad("expected NAME.FIELD=VALUE, e.g. cabin_mount_front.k=25000".into())
+        })?;
+        let value: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("'{}' is not a number", value.trim())))?;
+        Self::from_key(key.trim(), value, origin)
+    }
+
+    /// Builds an override from `NAME.FIELD` and a value.
+    pub fn from_key(key: &str, value: f64, origin: &str) -> Result<Self, ModelError> {
+        let (target, field) = key
+            .rsplit_once('.')
+            .ok_or_else(|| ModelError::BadOverride {
+                origin: origin.to_string(),
+                text: format!("{key}={value}"),
+                problem: "expected NAME.FIELD, e.g. cabin_mount_front.k".into(),
+            })?;
+        Ok(Override {
+            target: target.to_string(),
+            field: field.to_string(),
+            value,
+            origin: origin.to_string(),
+        })
+    }
+
+    /// The override as written.
+    pub fn text(&self) -> String {
+        format!("{}.{}={}", self.target, self.field, self.value)
+    }
+
+    fn error(&self, problem: String) -> ModelError {
+        ModelError::BadOverride {
+            origin: self.origin.clone(),
+            text: self.text(),
+            problem,
+        }
+    }
+
+    /// Applies the override to a truck. The value must be finite; rates and dampings
+    /// must not be negative; masses and inertias must be positive.
+    pub fn apply(&self, truck: &mut Truck) -> Result<(), ModelError> {
+        if !self.value.is_finite() {
+            return Err(self.error("the value must be a finite number".into()));
+        }
+        let is_element = truck
+            .elements
+            .iter()
+            .any(|e| e.name == self.target || e.group == self.target);
+        if is_element {
+            if !ELEMENT_FIELDS.iter().any(|(f, _)| *f == self.field) {
+                return Err(self.error(format!(
+                    "an element has no field '{}'; the fields are: {}",
+                    self.field,
+                    list(&ELEMENT_FIELDS)
+                )));
+            }
+            if self.value < 0.0 {
+                return Err(self.error(format!(
+                    "{} must not be negative",
+                    describe(&ELEMENT_FIELDS, &self.field)
+                )));
+            }
+            for e in truck
+                .elements
+                .iter_mut()
+                .filter(|e| e.name == self.target || e.group == self.target)
+            {
+                if let Some(v) = e.field_mut(&self.field) {
+                    *v = self.value;
+                }
+            }
+            return Ok(());
+        }
+        if let Some(body) = truck.bodies.iter_mut().find(|b| b.name == self.target) {
+            if !body.role.is_dynamic() {
+                return Err(self.error(format!(
+                    "link '{}' is moved by the rig; its mass and inertia play no part",
+                    self.target
+                )));
+            }
+            if self.value <= 0.0 {
+                return Err(self.error(format!(
+                    "{} must be positive",
+                    describe(&LINK_FIELDS, &self.field)
+                )));
+            }
+            match self.field.as_str() {
+                "mass" => body.mass_kg = self.value,
+                "ixx" => body.inertia_kg_m2[(0, 0)] = self.value,
+                "iyy" => body.inertia_kg_m2[(1, 1)] = self.value,
+                "izz" => body.inertia_kg_m2[(2, 2)] = self.value,
+                other => {
+                    return Err(self.error(format!(
+                        "a link has no field '{other}'; the fields are: {}",
+                        list(&LINK_FIELDS)
+                    )));
+                }
+            }
+            return Ok(());
+        }
+        let mut names = truck.groups();
+        names.extend(truck.elements.iter().map(|e| e.name.as_str()));
+        names.dedup();
+        Err(self.error(format!(
+            "no element, group or link is named '{}'; the groups and elements are: {}; the links are: {}",
+            self.target,
+            names.join(", "),
+            truck
+                .bodies
+                .iter()
+                .filter(|b| b.role.is_dynamic())
+                .map(|b| b.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )))
+    }
+}
+
+fn list(fields: &[(&str, &str)]) -> String {
+    fields
+        .iter()
+        .map(|(f, d)| format!("{f} ({d})"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn describe(fields: &[(&str, &str)], field: &str) -> String {
+    fields
+        .iter()
+        .find(|(f, _)| *f == field)
+        .map(|(f, d)| format!("{f} ({d})"))
+        .unwrap_or_else(|| field.to_string())
+}

@@ -1,0 +1,250 @@
+//! Reading the URDF: links become [`Body`]s at their design pose in the vehicle frame,
+//! joints become [`Joint`]s. urdf-rs is lax (a link without `<inertial>` reads as zero
+//! mass); every value is checked later by [`super::validate`].
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
+
+use super::body::{Body, Joint, JointKind, Shape, Visual};
+use super::error::ModelError;
+use super::links;
+
+/// Bodies and joints read from a URDF.
+pub(crate) struct UrdfModel {
+    pub robot_name: String,
+    pub bodies: Vec<Body>,
+    pub joints: Vec<Joint>,
+}
+
+fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = p.xyz.0;
+    let [r, pi, ya] = p.rpy.0;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, pi, ya),
+    )
+}
+
+/// The 1-based line of the first occurrence of `needle` in `text`.
+pub(crate) fn line_of(text: &str, needle: &str) -> Option<usize> {
+    text.find(needle)
+        .map(|at| text[..at].bytes().filter(|&b| b == b'\n').count() + 1)
+}
+
+pub(crate) fn read(path: &Path) -> Result<UrdfModel, ModelError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse(&text, path)
+}
+
+pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Syntax {
+        path: path.to_path_buf(),
+        message: format!("not a valid URDF: {e}"),
+    })?;
+    let link_line = |name: &str| line_of(text, &format!("<link name=\"{name}\""));
+    let joint_line = |name: &str| line_of(text, &format!("<joint name=\"{name}\""));
+
+    let mut names = HashMap::new();
+    for (i, l) in robot.links.iter().enumerate() {
+        if names.insert(l.name.as_str(), i).is_some() {
+            return Err(ModelError::BadLink {
+                path: path.to_path_buf(),
+                line: link_line(&l.name),
+                link: l.name.clone(),
+                problem: "declared twice".into(),
+            });
+        }
+    }
+    // Parent of each link, through its joint.
+    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    for j in &robot.joints {
+        for end in [&j.parent.link, &j.child.link] {
+            if !names.contains_key(end.as_str()) {
+                return Err(ModelError::BadJoint {
+                    path: path.to_path_buf(),
+                    line: joint_line(&j.name),
+                    joint: j.name.clone(),
+                    problem: format!("refers to link '{end}', which the URDF does not declare"),
+                });
+            }
+        }
+        if parent_joint.insert(j.child.link.as_str(), j).is_some() {
+            return Err(ModelError::BadJoint {
+                path: path.to_path_buf(),
+                line: joint_line(&j.name),
+                joint: j.name.clone(),
+                problem: format!("link '{}' has a second parent joint", j.child.link),
+            });
+        }
+    }
+
+    // Design pose of each link: the chain of joint origins from the root.
+    let mut vehicle_from_link: HashMap<&str, Isometry3<f64>> = HashMap::new();
+    for l in &robot.links {
+        let mut chain = Vec::new();
+        let mut at = l.name.as_str();
+        while let Some(j) = parent_joint.get(at) {
+            if chain.len() > robot.links.len() {
+                return Err(ModelError::BadJoint {
+                    path: path.to_path_buf(),
+                    line: joint_line(&j.name),
+                    joint: j.name.clone(),
+                    problem: "the joints form a loop".into(),
+                });
+            }
+            chain.push(pose(&j.origin));
+            at = j.parent.link.as_str();
+        }
+        let mut iso = Isometry3::identity();
+        for p in chain.iter().rev() {
+            iso *= p;
+        }
+        vehicle_from_link.insert(l.name.as_str(), iso);
+    }
+
+    let materials: HashMap<&str, [f32; 4]> = robot
+        .materials
+        .iter()
+        .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(&c.rgba.0))))
+        .collect();
+
+    let mut bodies = Vec::with_capacity(robot.links.len());
+    for l in &robot.links {
+        let Some(role) = links::role_of(&l.name) else {
+            return Err(ModelError::BadLink {
+                path: path.to_path_buf(),
+                line: link_line(&l.name),
+                link: l.name.clone(),
+                problem: format!(
+                    "is not a body of the truck; the links are: {}",
+                    links::ALL.join(", ")
+                ),
+            });
+        };
+        let frame = vehicle_from_link[l.name.as_str()];
+        let inertial_frame = frame * pose(&l.inertial.origin);
+        let i = &l.inertial.inertia;
+        let local = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, //
+            i.ixy, i.iyy, i.iyz, //
+            i.ixz, i.iyz, i.izz,
+        );
+        let r = inertial_frame.rotation.to_rotation_matrix();
+        let inertia = r.matrix() * local * r.matrix().transpose();
+        let visuals = l
+            .visual
+            .iter()
+            .enumerate()
+            .map(|(k, v)| Visual {
+                name: v.name.clone().unwrap_or_else(|| format!("{}_{k}", l.name)),
+                shape: shape(&v.geometry),
+                link_from_visual: pose(&v.origin),
+                rgba: v
+                    .material
+                    .as_ref()
+                    .and_then(|m| {
+                        m.color
+                            .as_ref()
+                            .map(|c| rgba(&c.rgba.0))
+                            .or_else(|| materials.get(m.name.as_str()).copied())
+                    })
+                    .unwrap_or([0.6, 0.6, 0.6, 1.0]),
+            })
+            .collect();
+        bodies.push(Body {
+            name: l.name.clone(),
+            role,
+            mass_kg: l.inertial.mass.value,
+            inertia_kg_m2: inertia,
+            cg_m: Point3::from(inertial_frame.translation.vector),
+            vehicle_from_link: frame,
+            visuals,
+            urdf_line: link_line(&l.name),
+        });
+    }
+
+    let joints = robot
+        .joints
+        .iter()
+        .map(|j| {
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Floating => JointKind::Floating,
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    JointKind::Revolute
+                }
+                urdf_rs::JointType::Fixed => JointKind::Fixed,
+                urdf_rs::JointType::Planar => JointKind::Planar,
+                urdf_rs::JointType::Spherical => {
+                    return Err(ModelError::BadJoint {
+                        path: path.to_path_buf(),
+                        line: joint_line(&j.name),
+                        joint: j.name.clone(),
+                        problem: "spherical joints are not supported".into(),
+                    });
+                }
+            };
+            let parent_frame = vehicle_from_link[j.parent.link.as_str()] * pose(&j.origin);
+            let axis_local = Vector3::from(j.axis.xyz.0);
+            let axis = parent_frame.rotation * axis_local;
+            let norm = axis.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(ModelError::BadJoint {
+                    path: path.to_path_buf(),
+                    line: joint_line(&j.name),
+                    joint: j.name.clone(),
+                    problem: "its axis is zero or not finite".into(),
+                });
+            }
+            let limits = matches!(kind, JointKind::Prismatic | JointKind::Revolute)
+                .then_some((j.limit.lower, j.limit.upper))
+                .filter(|(lo, hi)| lo < hi);
+            Ok(Joint {
+                name: j.name.clone(),
+                kind,
+                parent: j.parent.link.clone(),
+                child: j.child.link.clone(),
+                axis: axis / norm,
+                limits,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+
+    Ok(UrdfModel {
+        robot_name: robot.name.clone(),
+        bodies,
+        joints,
+    })
+}
+
+fn rgba(c: &[f64; 4]) -> [f32; 4] {
+    [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32]
+}
+
+fn shape(g: &urdf_rs::Geometry) -> Shape {
+    match g {
+        urdf_rs::Geometry::Box { size } => Shape::Box {
+            size_m: Vector3::from(size.0),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius_m: *radius,
+            length_m: *length,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+            radius_m: *radius,
+            length_m: *length,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => Shape::Mesh {
+            filename: filename.clone(),
+            scale: scale
+                .map(|s| Vector3::from(s.0))
+                .unwrap_or(Vector3::repeat(1.0)),
+        },
+    }
+}

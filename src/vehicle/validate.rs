@@ -1,0 +1,157 @@
+//! Checks of a whole truck: every value finite, masses and inertias physical, every
+//! element between two existing, distinct links, every link the models need present.
+
+use std::collections::HashSet;
+
+use super::body::BodyRole;
+use super::element::ElementRole;
+use super::error::ModelError;
+use super::{Truck, links};
+
+pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
+    let file = &t.truck_file;
+    if !(t.gravity_m_s2.is_finite() && t.gravity_m_s2 >= 0.0) {
+        return Err(ModelError::Syntax {
+            path: file.clone(),
+            message: format!(
+                "gravity_m_s2 = {} must be a finite, non-negative number",
+                t.gravity_m_s2
+            ),
+        });
+    }
+    for name in links::ALL {
+        if t.body(name).is_none() {
+            return Err(ModelError::MissingLink {
+                path: urdf.clone(),
+                link: name.to_string(),
+                needed_by: "both models need it (the truck's links are: ".to_string()
+                    + &links::ALL.join(", ")
+                    + ")",
+            });
+        }
+    }
+    for b in &t.bodies {
+        let bad = |problem: String| ModelError::BadLink {
+            path: urdf.clone(),
+            line: b.urdf_line,
+            link: b.name.clone(),
+            problem: if t.variant.overrides.is_empty() {
+                problem
+            } else {
+                problem + " (after overrides)"
+            },
+        };
+        let pose_finite = b
+            .vehicle_from_link
+            .translation
+            .vector
+            .iter()
+            .all(|v| v.is_finite())
+            && b.vehicle_from_link
+                .rotation
+                .coords
+                .iter()
+                .all(|v| v.is_finite())
+            && b.cg_m.iter().all(|v| v.is_finite());
+        if !pose_finite {
+            return Err(bad("its pose or centre of gravity is not finite".into()));
+        }
+        if !b.role.is_dynamic() {
+            continue;
+        }
+        if !(b.mass_kg.is_finite() && b.mass_kg > 0.0) {
+            return Err(bad(format!(
+                "mass {} kg must be positive and finite (a missing <inertial> reads as zero)",
+                b.mass_kg
+            )));
+        }
+        let i = b.inertia_kg_m2;
+        if !i.iter().all(|v| v.is_finite()) {
+            return Err(bad("its inertia is not finite".into()));
+        }
+        let eig = i.symmetric_eigen().eigenvalues;
+        let (lo, hi) = (eig.min(), eig.max());
+        if lo <= 0.0 {
+            return Err(bad(format!(
+                "inertia is not positive definite (principal moments {:.4}, {:.4}, {:.4} kg m^2)",
+                eig[0], eig[1], eig[2]
+            )));
+        }
+        let sum = eig.sum();
+        if hi > sum - hi + 1e-9 * sum {
+            return Err(bad(format!(
+                "inertia is not physical: the largest principal moment {hi:.4} kg m^2 exceeds the sum of the other two ({:.4} kg m^2)",
+                sum - hi
+            )));
+        }
+    }
+
+    let mut seen = HashSet::new();
+    for e in &t.elements {
+        let bad = |problem: String| ModelError::BadElement {
+            path: file.clone(),
+            element: e.name.clone(),
+            problem,
+        };
+        if !seen.insert(e.name.as_str()) {
+            return Err(bad("declared twice".into()));
+        }
+        for link in [&e.parent, &e.child] {
+            if t.body(link).is_none() {
+                return Err(bad(format!(
+                    "link '{link}' does not exist in {}",
+                    urdf.display()
+                )));
+            }
+        }
+        if e.parent == e.child {
+            return Err(bad(format!("connects link '{}' to itself", e.parent)));
+        }
+        if !(e.parent_point_m.iter().chain(e.child_point_m.iter())).all(|v| v.is_finite()) {
+            return Err(bad("an attachment point is not finite".into()));
+        }
+        for (field, v) in e.coefficients() {
+            if !v.is_finite() {
+                return Err(bad(format!("{field} = {v} is not finite")));
+            }
+            if v < 0.0 {
+                return Err(bad(format!("{field} = {v} must not be negative")));
+            }
+        }
+        let role_of = |l: &str| t.body(l).map(|b| b.role);
+        if e.role == ElementRole::Tyre {
+            let plate = [&e.parent, &e.child]
+                .iter()
+                .filter(|l| matches!(role_of(l), Some(BodyRole::Plate(_))))
+                .count();
+            let axle = [&e.parent, &e.child]
+                .iter()
+                .filter(|l| matches!(role_of(l), Some(BodyRole::FrontAxle | BodyRole::RearAxle)))
+                .count();
+            if plate != 1 || axle != 1 {
+                return Err(bad("a tyre must connect a shaker plate and an axle".into()));
+            }
+        } else if [&e.parent, &e.child]
+            .iter()
+            .any(|l| matches!(role_of(l), Some(BodyRole::Plate(_) | BodyRole::Ground)))
+        {
+            return Err(bad(format!(
+                "only tyres may touch the plates or the ground; this is a {}",
+                e.role.as_str()
+            )));
+        }
+    }
+    for c in &t.constraints {
+        for link in [&c.link, &c.relative_to] {
+            if t.body(link).is_none() {
+                return Err(ModelError::BadElement {
+                    path: file.clone(),
+                    element: format!("constraint on {}", c.link),
+                    problem: format!("link '{link}' does not exist in {}", urdf.display()),
+                });
+            }
+        }
+    }
+    Ok(())
+}

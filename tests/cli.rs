@@ -1,0 +1,184 @@
+//! The command line: the JSON keys other tools rely on, CSV output, overrides.
+
+mod common;
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn truckride(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_truckride"))
+        .args(args)
+        .current_dir(common::root())
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = truckride(args);
+    assert_eq!(code, 0, "{args:?} failed: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
+}
+
+#[test]
+fn modes_json_has_the_contract_keys() {
+    let v = json(&["modes", "--json"]);
+    let seat = v["seat_damped_hz"].as_f64().unwrap();
+    assert!((seat - 1.45).abs() < 0.01, "{seat}");
+    let modes = v["modes"].as_array().unwrap();
+    assert!(modes.len() >= 7);
+    for m in modes {
+        for key in ["damped_hz", "undamped_hz", "damping_ratio"] {
+            assert!(m[key].as_f64().is_some(), "mode lacks {key}: {m}");
+        }
+        assert_eq!(m["shape"].as_array().unwrap().len(), 7);
+    }
+}
+
+#[test]
+fn set_changes_both_front_mounts_for_every_model() {
+    // Scenario 12 written out as overrides gives the scenario's seat mode.
+    let scenario = json(&["modes", "--json", "--scenario", "12"]);
+    let by_hand = json(&[
+        "modes",
+        "--json",
+        "--set",
+        "cabin_mount_front.k=25000",
+        "--set",
+        "cabin_mount_rear.k=25000",
+        "--set",
+        "cabin_mount_front.c=1500",
+        "--set",
+        "cabin_mount_rear.c=1500",
+    ]);
+    assert_eq!(scenario["seat_damped_hz"], by_hand["seat_damped_hz"]);
+    assert!((by_hand["seat_damped_hz"].as_f64().unwrap() - 1.07).abs() < 0.01);
+    let p = json(&["params", "--json", "--set", "cabin_mount_front.k=25000"]);
+    assert_eq!(p["parameters"]["k_n_m"][4].as_f64().unwrap(), 25000.0);
+    // One instance only: the half truck sees the mean of the two sides.
+    let one = json(&[
+        "params",
+        "--json",
+        "--set",
+        "cabin_mount_front_left.k=20000",
+    ]);
+    assert_eq!(one["parameters"]["k_n_m"][4].as_f64().unwrap(), 100_000.0);
+}
+
+#[test]
+fn frf_json_has_the_contract_keys_and_writes_csv() {
+    let dir = common::scratch("frf");
+    let csv = dir.join("frf.csv");
+    let v = json(&[
+        "frf",
+        "--input",
+        "both",
+        "--output",
+        "seat",
+        "--quantity",
+        "displacement",
+        "--fmin",
+        "0.01",
+        "--fmax",
+        "15",
+        "--points",
+        "200",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let f = v["frequency_hz"].as_array().unwrap();
+    let m = v["magnitude"].as_array().unwrap();
+    let p = v["phase_deg"].as_array().unwrap();
+    assert_eq!((f.len(), m.len(), p.len()), (200, 200, 200));
+    assert!((m[0].as_f64().unwrap() - 1.0).abs() < 1e-3);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("frequency_hz,magnitude,phase_deg\n"));
+    assert_eq!(text.lines().count(), 201);
+    // With a speed, the rear input lags: the response differs from the in-phase one.
+    let delayed = json(&[
+        "frf",
+        "--speed-kmh",
+        "30",
+        "--fmin",
+        "1",
+        "--fmax",
+        "2",
+        "--points",
+        "3",
+        "--json",
+    ]);
+    let inphase = json(&[
+        "frf", "--fmin", "1", "--fmax", "2", "--points", "3", "--json",
+    ]);
+    assert_ne!(delayed["magnitude"], inphase["magnitude"]);
+}
+
+#[test]
+fn run_linear_json_has_the_contract_keys() {
+    let dir = common::scratch("run");
+    let csv = dir.join("run.csv");
+    let v = json(&[
+        "run",
+        "scenes/bump-10kmh.toml",
+        "--model",
+        "linear",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let lin = &v["models"]["linear"];
+    let rms = lin["seat"]["rms_m_s2"].as_f64().unwrap();
+    let peak = lin["seat"]["peak_m_s2"].as_f64().unwrap();
+    assert!(rms > 0.5 && peak > rms, "rms {rms}, peak {peak}");
+    for name in [
+        "cabin_mount_front",
+        "cabin_mount_rear",
+        "seat",
+        "tyre_front",
+        "tyre_rear",
+        "suspension_front",
+        "suspension_rear",
+    ] {
+        let d = lin["elements"][name]["max_deflection_m"].as_f64();
+        assert!(
+            d.is_some_and(|d| d > 0.0),
+            "{name}: {:?}",
+            lin["elements"][name]
+        );
+    }
+    let header = std::fs::read_to_string(&csv).unwrap();
+    let header = header.lines().next().unwrap();
+    assert!(
+        header.starts_with("time_s,linear.seat.acceleration_m_s2"),
+        "{header}"
+    );
+}
+
+/// The thesis bump drives the linear tyres into tension: the sign that the linear model
+/// is used beyond its validity (one reason why the thesis' two models disagreed).
+#[test]
+fn thesis_bump_flags_tensile_tyre_force_in_the_linear_model() {
+    let v = json(&["run", "--model", "linear", "--json"]);
+    let tyres = &v["models"]["linear"]["tyres"];
+    assert_eq!(tyres["tyre_front"]["tensile"], Value::Bool(true));
+    let t = tyres["tyre_front"]["first_tensile_s"].as_f64().unwrap();
+    // The front tyres meet the bump at 0.5 s and leave it 0.18 s later.
+    assert!(t > 0.5 && t < 0.8, "{t}");
+    let small = json(&[
+        "run",
+        "scenes/bump-small-symmetric.toml",
+        "--model",
+        "linear",
+        "--json",
+    ]);
+    assert_eq!(
+        small["models"]["linear"]["tyres"]["tyre_front"]["tensile"],
+        Value::Bool(false)
+    );
+}

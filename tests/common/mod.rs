@@ -1,0 +1,53 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use truckride::linear::HalfTruck;
+use truckride::vehicle::{Description, Override, Truck, Variant};
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn description() -> Description {
+    Description::load(&root().join("models/truck.toml")).expect("the shipped truck loads")
+}
+
+pub fn truck(preset: &str, scenario: Option<u32>, set: &[&str]) -> Truck {
+    let overrides = set
+        .iter()
+        .map(|s| Override::parse(s, "test").expect("valid override"))
+        .collect();
+    description()
+        .truck(&Variant {
+            preset: preset.into(),
+            scenario,
+            overrides,
+        })
+        .expect("the variant builds")
+}
+
+pub fn half_truck(preset: &str, scenario: Option<u32>, set: &[&str]) -> HalfTruck {
+    HalfTruck::from_truck(&truck(preset, scenario, set)).expect("the half truck derives")
+}
+
+/// A scratch folder for a test, emptied first.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("truckride-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Copies the shipped model files into `dir` and returns the truck file there.
+pub fn copy_models(dir: &Path) -> PathBuf {
+    for f in ["truck.toml", "truck.urdf", "presets.toml", "scenarios.toml"] {
+        std::fs::copy(root().join("models").join(f), dir.join(f)).unwrap();
+    }
+    dir.join("truck.toml")
+}
+
+pub fn relative_error(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
