@@ -105,35 +105,12 @@ pub fn linear_series(
         time_s: response.time_s(),
         ..Series::default()
     };
-    use HalfTruckDof as D;
-    s.push(names::SEAT_ACCELERATION, response.acceleration(D::Seat));
-    s.push(names::SEAT_DISPLACEMENT, response.displacement(D::Seat));
-    s.push(
-        names::CABIN_ACCELERATION,
-        response.acceleration(D::CabinBounce),
-    );
-    s.push(
-        names::CABIN_DISPLACEMENT,
-        response.displacement(D::CabinBounce),
-    );
-    s.push(names::CABIN_PITCH, response.displacement(D::CabinPitch));
-    s.push(
-        names::CHASSIS_ACCELERATION,
-        response.acceleration(D::ChassisBounce),
-    );
-    s.push(
-        names::CHASSIS_DISPLACEMENT,
-        response.displacement(D::ChassisBounce),
-    );
-    s.push(names::CHASSIS_PITCH, response.displacement(D::ChassisPitch));
-    s.push(
-        names::FRONT_AXLE_DISPLACEMENT,
-        response.displacement(D::FrontAxle),
-    );
-    s.push(
-        names::REAR_AXLE_DISPLACEMENT,
-        response.displacement(D::RearAxle),
-    );
+    for dof in HalfTruckDof::ALL {
+        let [d, v, a] = names::dof(dof.name(), dof.is_rotation());
+        s.push(d, response.displacement(dof));
+        s.push(v, response.velocity(dof));
+        s.push(a, response.acceleration(dof));
+    }
     for (i, e) in model.elements.iter().enumerate() {
         s.push(names::deflection(&e.name), response.deflection(i));
         let force = response.force(i);

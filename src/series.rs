@@ -63,17 +63,36 @@ pub mod names {
     /// Cabin vertical displacement at its CG, m.
     pub const CABIN_DISPLACEMENT: &str = "cabin.displacement_m";
     /// Cabin pitch, rad (positive lifts the front).
-    pub const CABIN_PITCH: &str = "cabin.pitch_rad";
+    pub const CABIN_PITCH: &str = "cabin_pitch.angle_rad";
     /// Chassis vertical acceleration at its CG, m/s^2.
     pub const CHASSIS_ACCELERATION: &str = "chassis.acceleration_m_s2";
     /// Chassis vertical displacement at its CG, m.
     pub const CHASSIS_DISPLACEMENT: &str = "chassis.displacement_m";
     /// Chassis pitch, rad (positive lifts the front).
-    pub const CHASSIS_PITCH: &str = "chassis.pitch_rad";
+    pub const CHASSIS_PITCH: &str = "chassis_pitch.angle_rad";
     /// Front axle vertical displacement, m.
     pub const FRONT_AXLE_DISPLACEMENT: &str = "front_axle.displacement_m";
     /// Rear axle vertical displacement, m.
     pub const REAR_AXLE_DISPLACEMENT: &str = "rear_axle.displacement_m";
+
+    /// Displacement, velocity and acceleration channels of a body's vertical motion
+    /// (`seat.displacement_m`, ...) or of a rotation (`cabin_pitch.angle_rad`,
+    /// `cabin_pitch.rate_rad_s`, `cabin_pitch.acceleration_rad_s2`).
+    pub fn dof(name: &str, rotation: bool) -> [String; 3] {
+        if rotation {
+            [
+                format!("{name}.angle_rad"),
+                format!("{name}.rate_rad_s"),
+                format!("{name}.acceleration_rad_s2"),
+            ]
+        } else {
+            [
+                format!("{name}.displacement_m"),
+                format!("{name}.velocity_m_s"),
+                format!("{name}.acceleration_m_s2"),
+            ]
+        }
+    }
 
     /// Deflection of an element group (extension positive), m.
     pub fn deflection(element: &str) -> String {

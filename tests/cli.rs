@@ -155,7 +155,13 @@ fn run_linear_json_has_the_contract_keys() {
     let header = std::fs::read_to_string(&csv).unwrap();
     let header = header.lines().next().unwrap();
     assert!(
-        header.starts_with("time_s,linear.seat.acceleration_m_s2"),
+        header.starts_with("time_s,")
+            && header
+                .split(',')
+                .any(|c| c == "linear.seat.acceleration_m_s2")
+            && header
+                .split(',')
+                .any(|c| c == "linear.element.cabin_mount_front.deflection_m"),
         "{header}"
     );
 }
