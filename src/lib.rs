@@ -21,6 +21,7 @@
 //! (positive lifts the front), which is a negative rotation about the vehicle's y axis.
 #![warn(missing_docs)]
 
+pub mod comfort;
 pub mod dsp;
 pub mod excitation;
 pub mod linear;

@@ -188,3 +188,49 @@ fn thesis_bump_flags_tensile_tyre_force_in_the_linear_model() {
         Value::Bool(false)
     );
 }
+
+/// The run summary carries the Wk evaluation of the seat, and it equals what
+/// `truckride comfort` finds in the run's own CSV.
+#[test]
+fn run_seat_iso_evaluation_matches_the_comfort_command() {
+    let dir = common::scratch("run-comfort");
+    let csv = dir.join("run.csv");
+    let v = json(&[
+        "run",
+        "--model",
+        "linear",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let seat = &v["models"]["linear"]["seat"];
+    for key in [
+        "rms_m_s2",
+        "a_rms_m_s2",
+        "a_w_m_s2",
+        "vdv_m_s1_75",
+        "mtvv_m_s2",
+    ] {
+        assert!(seat[key].as_f64().is_some(), "seat.{key}: {seat}");
+    }
+    assert!(seat["comfort"].as_array().is_some_and(|c| !c.is_empty()));
+    let c = json(&[
+        "comfort",
+        csv.to_str().unwrap(),
+        "--time-column",
+        "time_s",
+        "--column",
+        "linear.seat.acceleration_m_s2",
+        "--weighting",
+        "wk",
+        "--json",
+    ]);
+    let axis = &c["axes"]["linear.seat.acceleration_m_s2"];
+    for key in ["a_w_m_s2", "vdv_m_s1_75", "mtvv_m_s2", "a_rms_m_s2"] {
+        let (a, b) = (seat[key].as_f64().unwrap(), axis[key].as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 1e-9 * a.abs(),
+            "{key}: run {a}, comfort {b}"
+        );
+    }
+}

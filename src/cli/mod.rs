@@ -1,5 +1,6 @@
 //! Command-line interface: one module per command, shared options here.
 
+mod comfort;
 mod frf;
 mod modes;
 mod params;
@@ -27,6 +28,8 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Frequency response of the 7-DOF half truck to road input.
     Frf(frf::FrfArgs),
+    /// ISO 2631-1 evaluation of measured accelerations (CSV): a_w, VDV, MTVV, comfort.
+    Comfort(comfort::ComfortArgs),
     /// The 7-DOF parameters derived from the truck description (Table 4.2's names).
     Params(params::ParamsArgs),
 }
@@ -118,5 +121,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Modes(a) => modes::run(a),
         Command::Frf(a) => frf::run(a),
         Command::Params(a) => params::run(a),
+        Command::Comfort(a) => comfort::run(a),
     }
 }

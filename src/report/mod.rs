@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::comfort::{self, ComfortBand, Weighting};
 use crate::dsp::{peak_abs, rms};
 use crate::series::{Series, names};
 
@@ -17,6 +18,41 @@ pub struct AccelerationSummary {
     pub rms_m_s2: f64,
     /// Largest absolute value, m/s^2.
     pub peak_m_s2: f64,
+}
+
+/// The seat by ISO 2631-1: unweighted r.m.s. (Table 5.2's quantity) and the
+/// Wk-weighted evaluation of the vertical seat acceleration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeatSummary {
+    /// Unweighted r.m.s. over the whole run, m/s^2.
+    pub rms_m_s2: f64,
+    /// The same value under the comfort command's name, m/s^2.
+    pub a_rms_m_s2: f64,
+    /// Largest absolute value, m/s^2.
+    pub peak_m_s2: f64,
+    /// The Wk evaluation; absent when the output rate cannot carry Wk (see `iso_note`).
+    #[serde(flatten)]
+    pub iso: Option<IsoSummary>,
+    /// Why the ISO 2631-1 evaluation is absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iso_note: Option<String>,
+}
+
+/// Wk-weighted evaluation of a vertical acceleration (ISO 2631-1).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IsoSummary {
+    /// Weighted r.m.s. a_w, m/s^2.
+    pub a_w_m_s2: f64,
+    /// Vibration dose value, m/s^1.75.
+    pub vdv_m_s1_75: f64,
+    /// Maximum transient vibration value (tau = 1 s), m/s^2.
+    pub mtvv_m_s2: f64,
+    /// Peak of the weighted signal over a_w.
+    pub crest_factor: f64,
+    /// Whether MTVV / a_w > 1.5 or VDV / (a_w T^1/4) > 1.75.
+    pub additional_methods_needed: bool,
+    /// Comfort reaction bands of Annex C.
+    pub comfort: Vec<ComfortBand>,
 }
 
 /// Travel and force of an element group.
@@ -55,8 +91,8 @@ pub struct TyreSummary {
 /// Summary of one model's run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelSummary {
-    /// Seat vertical acceleration.
-    pub seat: AccelerationSummary,
+    /// Seat vertical acceleration, with its ISO 2631-1 evaluation.
+    pub seat: SeatSummary,
     /// Cabin vertical acceleration at its CG.
     pub cabin: AccelerationSummary,
     /// Chassis vertical acceleration at its CG.
@@ -86,6 +122,33 @@ pub struct RunSummary {
     pub output_rate_hz: f64,
     /// Per model (`linear`, `multibody`).
     pub models: BTreeMap<String, ModelSummary>,
+}
+
+fn seat(series: &Series) -> SeatSummary {
+    let x = series.get(names::SEAT_ACCELERATION).unwrap_or(&[]);
+    let step = series.step_s();
+    let (iso, iso_note) = match comfort::evaluate(x, Weighting::Wk, 1.0 / step) {
+        Ok(r) => (
+            Some(IsoSummary {
+                a_w_m_s2: r.a_w_m_s2,
+                vdv_m_s1_75: r.vdv_m_s1_75,
+                mtvv_m_s2: r.mtvv_m_s2,
+                crest_factor: r.crest_factor,
+                additional_methods_needed: r.additional_methods_needed,
+                comfort: r.comfort,
+            }),
+            None,
+        ),
+        Err(e) => (None, Some(e.to_string())),
+    };
+    let rms_m_s2 = rms(x);
+    SeatSummary {
+        rms_m_s2,
+        a_rms_m_s2: rms_m_s2,
+        peak_m_s2: peak_abs(x),
+        iso,
+        iso_note,
+    }
 }
 
 fn acceleration(series: &Series, name: &str) -> AccelerationSummary {
@@ -147,7 +210,7 @@ pub fn summarise(
         );
     }
     ModelSummary {
-        seat: acceleration(series, names::SEAT_ACCELERATION),
+        seat: seat(series),
         cabin: acceleration(series, names::CABIN_ACCELERATION),
         chassis: acceleration(series, names::CHASSIS_ACCELERATION),
         elements,
@@ -183,16 +246,39 @@ impl RunSummary {
                 "  {:<22} {:>12} {:>12}",
                 "vertical acceleration", "rms m/s^2", "peak m/s^2"
             );
-            for (label, a) in [
-                ("seat", &m.seat),
-                ("cabin", &m.cabin),
-                ("chassis", &m.chassis),
-            ] {
+            let _ = writeln!(
+                s,
+                "  {:<22} {:>12.4} {:>12.4}",
+                "seat", m.seat.rms_m_s2, m.seat.peak_m_s2
+            );
+            for (label, a) in [("cabin", &m.cabin), ("chassis", &m.chassis)] {
                 let _ = writeln!(
                     s,
                     "  {:<22} {:>12.4} {:>12.4}",
                     label, a.rms_m_s2, a.peak_m_s2
                 );
+            }
+            match (&m.seat.iso, &m.seat.iso_note) {
+                (Some(i), _) => {
+                    let _ = writeln!(
+                        s,
+                        "  seat by ISO 2631-1 (Wk): a_w {:.4} m/s^2, VDV {:.4} m/s^1.75, MTVV {:.4} m/s^2, crest factor {:.2}: {}{}",
+                        i.a_w_m_s2,
+                        i.vdv_m_s1_75,
+                        i.mtvv_m_s2,
+                        i.crest_factor,
+                        comfort::describe(&i.comfort),
+                        if i.additional_methods_needed {
+                            " (additional methods needed)"
+                        } else {
+                            ""
+                        }
+                    );
+                }
+                (None, Some(note)) => {
+                    let _ = writeln!(s, "  seat by ISO 2631-1: not evaluated: {note}");
+                }
+                (None, None) => {}
             }
             let _ = writeln!(
                 s,

@@ -1,0 +1,321 @@
+//! Measured accelerations from a CSV file (a header row; a time column or a given rate),
+//! evaluated channel by channel in one streaming pass.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::bands::{ComfortBand, comfort_bands};
+use super::meter::{AxisMeter, AxisResult};
+use super::weighting::Weighting;
+use super::{Axis, ComfortError, seat_transmissibility, vibration_total_value};
+
+/// How far the time step may vary from the first one, relative.
+pub const MAX_STEP_VARIATION: f64 = 0.01;
+
+/// One channel to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelSpec {
+    /// Column name.
+    pub column: String,
+    /// Weighting.
+    pub weighting: Weighting,
+    /// The seat axis it measures, if known (for the vibration total value).
+    pub axis: Option<Axis>,
+}
+
+/// What to read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredInput {
+    /// The CSV file.
+    pub path: PathBuf,
+    /// Name of the time column (s); ignored when `rate_hz` is given.
+    pub time_column: String,
+    /// Sample rate, Hz, when the file has no time column.
+    pub rate_hz: Option<f64>,
+    /// Channels (empty: every column but the time column, weighting by axis name).
+    pub channels: Vec<ChannelSpec>,
+    /// A floor column for SEAT: paired with the first channel of the same axis (by
+    /// name), else with the first channel, and weighted as that channel.
+    pub floor_column: Option<String>,
+}
+
+/// SEAT of a seat channel on the floor channel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeatResult {
+    /// The seat channel.
+    pub seat_column: String,
+    /// The floor channel.
+    pub floor_column: String,
+    /// a_w of the floor with the seat channel's weighting, m/s^2.
+    pub floor_a_w_m_s2: f64,
+    /// SEAT = a_w(seat) / a_w(floor).
+    pub seat: f64,
+}
+
+/// The evaluation of a measured file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredReport {
+    /// The file.
+    pub file: String,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Samples per channel.
+    pub samples: u64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Per channel.
+    pub axes: BTreeMap<String, AxisResult>,
+    /// Vibration total value for comfort (seat surface, k = 1), when several axes are
+    /// known, m/s^2.
+    pub a_v_m_s2: Option<f64>,
+    /// Comfort reaction bands of a_v.
+    pub a_v_comfort: Option<Vec<ComfortBand>>,
+    /// Health: the highest k a_w of the axes (k = 1.4 for x and y), m/s^2.
+    pub health_highest_axis_m_s2: Option<f64>,
+    /// SEAT, when a floor column was given.
+    pub seat: Option<SeatResult>,
+}
+
+/// The axis a channel name suggests: a name that is, or ends in, `x`, `y` or `z`
+/// (`z`, `az`, `seat_z`, `acc.z`), case-insensitive.
+pub fn axis_of(name: &str) -> Option<Axis> {
+    let lower = name.trim().to_ascii_lowercase();
+    let last = lower
+        .rsplit(|c: char| !c.is_ascii_alphanumeric())
+        .find(|s| !s.is_empty())?;
+    match last.chars().last()? {
+        'x' => Some(Axis::X),
+        'y' => Some(Axis::Y),
+        'z' => Some(Axis::Z),
+        _ => None,
+    }
+}
+
+/// Reads and evaluates a measured file in one pass.
+pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortError> {
+    let path = &input.path;
+    let err = |line: Option<u64>, column: Option<&str>, problem: String| ComfortError::Data {
+        path: path.clone(),
+        line,
+        column: column.map(str::to_string),
+        problem,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| err(None, None, format!("cannot read: {e}")))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| err(Some(1), None, format!("cannot read the header row: {e}")))?
+        .clone();
+    let col = |name: &str| -> Result<usize, ComfortError> {
+        headers.iter().position(|h| h == name).ok_or_else(|| {
+            err(
+                Some(1),
+                Some(name),
+                format!(
+                    "no such column; the columns are: {}",
+                    headers.iter().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })
+    };
+    let time_col = match input.rate_hz {
+        Some(r) if !(r.is_finite() && r > 0.0) => {
+            return Err(ComfortError::Argument(format!(
+                "--rate {r}: must be positive and finite"
+            )));
+        }
+        Some(_) => None,
+        None => Some(col(&input.time_column)?),
+    };
+    let channels: Vec<ChannelSpec> = if input.channels.is_empty() {
+        headers
+            .iter()
+            .enumerate()
+            .filter(|(i, h)| Some(*i) != time_col && Some(*h) != input.floor_column.as_deref())
+            .map(|(_, h)| {
+                let axis = axis_of(h).ok_or_else(|| {
+                    err(
+                        Some(1),
+                        Some(h),
+                        "cannot tell its axis from its name; give --column and --weighting".into(),
+                    )
+                })?;
+                Ok(ChannelSpec {
+                    column: h.to_string(),
+                    weighting: axis.seat_weighting(),
+                    axis: Some(axis),
+                })
+            })
+            .collect::<Result<_, _>>()?
+    } else {
+        input.channels.clone()
+    };
+    if channels.is_empty() {
+        return Err(err(
+            Some(1),
+            None,
+            "no acceleration column to evaluate".into(),
+        ));
+    }
+    let idx: Vec<usize> = channels
+        .iter()
+        .map(|c| col(&c.column))
+        .collect::<Result<_, _>>()?;
+    let floor_idx = input.floor_column.as_deref().map(col).transpose()?;
+    let floor_axis = input.floor_column.as_deref().and_then(axis_of);
+    let seat_channel = channels
+        .iter()
+        .position(|c| floor_axis.is_some() && c.axis == floor_axis)
+        .unwrap_or(0);
+
+    let mut meters: Option<(Vec<AxisMeter>, Option<AxisMeter>)> = None;
+    let mut pending: Vec<Vec<f64>> = Vec::new();
+    let mut t_first: Option<f64> = None;
+    let mut t_prev = 0.0;
+    let mut dt_ref: Option<f64> = input.rate_hz.map(|r| 1.0 / r);
+    let mut samples = 0u64;
+    let mut record = csv::StringRecord::new();
+    let mut line = 1u64;
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(err(Some(line + 1), None, e.to_string())),
+        }
+        line += 1;
+        let cell = |c: usize| -> Result<f64, ComfortError> {
+            let name = headers.get(c).unwrap_or("?");
+            let text = record
+                .get(c)
+                .ok_or_else(|| err(Some(line), Some(name), "the row is too short".into()))?;
+            let v: f64 = text
+                .parse()
+                .map_err(|_| err(Some(line), Some(name), format!("'{text}' is not a number")))?;
+            if !v.is_finite() {
+                return Err(err(Some(line), Some(name), format!("{v} is not finite")));
+            }
+            Ok(v)
+        };
+        if let Some(tc) = time_col {
+            let t = cell(tc)?;
+            match t_first {
+                None => t_first = Some(t),
+                Some(_) => {
+                    let step = t - t_prev;
+                    let name = headers.get(tc);
+                    if step <= 0.0 {
+                        return Err(err(
+                            Some(line),
+                            name,
+                            format!("time {t} s does not increase (previous row: {t_prev} s)"),
+                        ));
+                    }
+                    match dt_ref {
+                        None => dt_ref = Some(step),
+                        Some(dt) if (step - dt).abs() > MAX_STEP_VARIATION * dt => {
+                            return Err(err(
+                                Some(line),
+                                name,
+                                format!(
+                                    "the time step {step} s differs from the first step {dt} s by more than {} %",
+                                    MAX_STEP_VARIATION * 100.0
+                                ),
+                            ));
+                        }
+                        Some(_) => {}
+                    }
+                }
+            }
+            t_prev = t;
+        }
+        let mut row: Vec<f64> = idx.iter().map(|&c| cell(c)).collect::<Result<_, _>>()?;
+        if let Some(f) = floor_idx {
+            row.push(cell(f)?);
+        }
+        samples += 1;
+        match (&mut meters, dt_ref) {
+            (Some((m, floor)), _) => feed(m, floor.as_mut(), &row),
+            (None, Some(dt)) => {
+                let rate = 1.0 / dt;
+                let mut m: Vec<AxisMeter> = channels
+                    .iter()
+                    .map(|c| AxisMeter::new(c.weighting, rate))
+                    .collect::<Result<_, _>>()?;
+                let mut floor = floor_idx
+                    .map(|_| AxisMeter::new(channels[seat_channel].weighting, rate))
+                    .transpose()?;
+                for r in pending.drain(..) {
+                    feed(&mut m, floor.as_mut(), &r);
+                }
+                feed(&mut m, floor.as_mut(), &row);
+                meters = Some((m, floor));
+            }
+            (None, None) => pending.push(row),
+        }
+    }
+    let Some((meters, floor)) = meters else {
+        return Err(err(
+            None,
+            None,
+            "needs at least two rows of data to know the sample rate".into(),
+        ));
+    };
+    let rate = 1.0 / dt_ref.expect("meters exist");
+    let results: Vec<AxisResult> = meters.iter().map(|m| m.result()).collect();
+    let known: Vec<(f64, Axis)> = results
+        .iter()
+        .zip(&channels)
+        .filter_map(|(r, c)| c.axis.map(|a| (r.a_w_m_s2, a)))
+        .collect();
+    let several = known.len() > 1;
+    let a_v = several.then(|| {
+        vibration_total_value(
+            &known
+                .iter()
+                .map(|(a, ax)| (*a, ax.comfort_factor()))
+                .collect::<Vec<_>>(),
+        )
+    });
+    let seat = floor.map(|f| {
+        let floor_aw = f.result().a_w_m_s2;
+        SeatResult {
+            seat_column: channels[seat_channel].column.clone(),
+            floor_column: input.floor_column.clone().unwrap_or_default(),
+            floor_a_w_m_s2: floor_aw,
+            seat: seat_transmissibility(results[seat_channel].a_w_m_s2, floor_aw),
+        }
+    });
+    Ok(MeasuredReport {
+        file: path.display().to_string(),
+        sample_rate_hz: rate,
+        samples,
+        duration_s: samples as f64 / rate,
+        a_v_comfort: a_v.map(comfort_bands),
+        a_v_m_s2: a_v,
+        health_highest_axis_m_s2: several.then(|| {
+            known
+                .iter()
+                .map(|(a, ax)| a * ax.health_factor())
+                .fold(0.0, f64::max)
+        }),
+        axes: channels
+            .iter()
+            .map(|c| c.column.clone())
+            .zip(results)
+            .collect(),
+        seat,
+    })
+}
+
+fn feed(meters: &mut [AxisMeter], floor: Option<&mut AxisMeter>, row: &[f64]) {
+    for (m, v) in meters.iter_mut().zip(row) {
+        m.push(*v);
+    }
+    if let Some(f) = floor {
+        f.push(row[meters.len()]);
+    }
+}
