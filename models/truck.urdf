@@ -35,13 +35,14 @@
   <link name="world"/>
 
   <!-- Chassis (frame, engine, gearbox, fuel: the thesis' "equivalent mass of chassis").
-       2 x m3 = 2088 kg, 2 x I3 = 2992 kg m^2 in pitch; roll 900 and yaw 3400 kg m^2 typical.
-       CG 1.05 m above ground (typical). -->
+       2 x m3 = 2088 kg. In pitch the half truck's 2 x I3 = 2992 kg m^2 is the chassis with
+       the axles, whose pitch rides on it: 2932 kg m^2 here plus the axles' 30 kg m^2 each.
+       Roll 900 and yaw 3400 kg m^2 (typical). CG 1.05 m above ground (typical). -->
   <link name="chassis">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="2088"/>
-      <inertia ixx="900" ixy="0" ixz="0" iyy="2992" iyz="0" izz="3400"/>
+      <inertia ixx="900" ixy="0" ixz="0" iyy="2932" iyz="0" izz="3400"/>
     </inertial>
     <visual name="frame_rail_left">
       <origin xyz="0.3 0.43 -0.05" rpy="0 0 0"/>
@@ -145,14 +146,15 @@
     <child link="rear_axle"/>
   </joint>
 
-  <!-- Cabin (sleeper cab, trimmed): 2 x m4 = 1000 kg, 2 x I4 = 386 kg m^2 in pitch;
-       roll 700 and yaw 650 kg m^2 (typical). CG above the front axle (x = L1), 2.30 m
-       above ground; floor at 1.45 m. -->
+  <!-- Cabin (sleeper cab, trimmed): 2 x m4 = 1000 kg. In pitch the half truck's 2 x I4 =
+       386 kg m^2 is the cabin with the seats that ride on it: 374 kg m^2 here plus the two
+       seats' 6 kg m^2. Roll 700 and yaw 650 kg m^2 (typical). CG above the front axle
+       (x = L1), 2.30 m above ground; floor at 1.45 m. -->
   <link name="cabin">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1000"/>
-      <inertia ixx="700" ixy="0" ixz="0" iyy="386" iyz="0" izz="650"/>
+      <inertia ixx="700" ixy="0" ixz="0" iyy="374" iyz="0" izz="650"/>
     </inertial>
     <visual name="shell">
       <origin xyz="0.33 0 0.20" rpy="0 0 0"/>
@@ -167,10 +169,13 @@
   </joint>
 
   <!-- Driver's seat (left-hand drive, y = +0.55 m typical) with the driver:
-       m5 = 100 kg, the thesis' "seat + driver". The cushion is at the seat link's origin. -->
+       m5 = 100 kg, the thesis' "seat + driver". The cushion is at the seat link's origin;
+       seat and seated driver have their CG 0.40 m above it (typical), level with the cabin
+       CG. Its rotation rides on the cabin (it only slides), so its 6 kg m^2 of pitch
+       inertia belongs to the half truck's I4. -->
   <link name="driver_seat">
     <inertial>
-      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <origin xyz="0 0 0.40" rpy="0 0 0"/>
       <mass value="100"/>
       <inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="4"/>
     </inertial>
@@ -196,7 +201,7 @@
   <!-- Co-driver's seat, mirrored (y = -0.55 m), with an occupant of the same mass. -->
   <link name="codriver_seat">
     <inertial>
-      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <origin xyz="0 0 0.40" rpy="0 0 0"/>
       <mass value="100"/>
       <inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="4"/>
     </inertial>

@@ -25,6 +25,7 @@ pub mod comfort;
 pub mod dsp;
 pub mod excitation;
 pub mod linear;
+pub mod multibody;
 pub mod output;
 pub mod report;
 pub mod run;

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use crate::excitation::Excitation;
 use crate::linear::{HalfTruck, HalfTruckDof, LinearError, LinearResponse, RoadSamples};
+use crate::multibody::{LiftOff, MultibodyError, MultibodyModel, Simulation};
 use crate::report::{self, RunSummary};
 use crate::scene::{ModelKind, Scene, SceneError};
 use crate::series::{Series, names};
@@ -22,9 +23,9 @@ pub enum RunError {
     /// The linear model failed.
     #[error("linear model: {0}")]
     Linear(#[from] LinearError),
-    /// A model that this build does not have.
-    #[error("the {0} model is not available in this build; use --model linear")]
-    Unavailable(&'static str),
+    /// The multibody model failed.
+    #[error(transparent)]
+    Multibody(#[from] MultibodyError),
 }
 
 /// One model's result.
@@ -34,6 +35,10 @@ pub struct ModelRun {
     pub kind: ModelKind,
     /// Its series at the output rate.
     pub series: Series,
+    /// Per tyre, whether and when it left its plate (multibody only).
+    pub lift_off: Option<BTreeMap<String, LiftOff>>,
+    /// Body poses at the animation rate (multibody only).
+    pub frames: Vec<crate::multibody::Frame>,
 }
 
 /// The result of running a scene.
@@ -62,11 +67,31 @@ pub fn run_scene(
     let plates = excitation.sample(step, n);
     let mut out = Vec::new();
     for &kind in models {
-        let series = match kind {
-            ModelKind::Linear => linear_series(&truck, &plates)?.2,
-            ModelKind::Multibody => return Err(RunError::Unavailable("multibody")),
-        };
-        out.push(ModelRun { kind, series });
+        out.push(match kind {
+            ModelKind::Linear => ModelRun {
+                kind,
+                series: linear_series(&truck, &plates)?.2,
+                lift_off: None,
+                frames: Vec::new(),
+            },
+            ModelKind::Multibody => {
+                let model = MultibodyModel::from_truck(&truck, scene.effects)?;
+                let sim = Simulation::new(&model, scene.time_step_s)?;
+                let mb_excitation = scene.excitation(&truck, scene.time_step_s)?;
+                let run = sim.run(
+                    &mb_excitation,
+                    scene.duration_s,
+                    scene.steps_per_output(),
+                    0,
+                )?;
+                ModelRun {
+                    kind,
+                    series: run.series,
+                    lift_off: Some(run.lift_off),
+                    frames: run.frames,
+                }
+            }
+        });
     }
     Ok(RunOutput {
         scene: scene.clone(),
@@ -131,29 +156,94 @@ pub fn linear_series(
     Ok((model, response, s))
 }
 
+/// What the half truck does not represent.
+pub const LINEAR_NOT_MODELLED: [&str; 5] = [
+    "roll",
+    "lateral and longitudinal motion",
+    "tyre lift-off (see tyres.NAME.tensile)",
+    "bump stops",
+    "large rotations",
+];
+
 impl RunOutput {
     /// The summary of every model.
     pub fn summary(&self) -> RunSummary {
-        let element_groups: Vec<String> =
-            self.truck.groups().into_iter().map(String::from).collect();
-        let tyre_groups: Vec<String> = self
-            .truck
-            .groups()
-            .into_iter()
-            .filter(|g| {
-                self.truck
-                    .group(g)
-                    .all(|e| e.role == crate::vehicle::ElementRole::Tyre)
-            })
-            .map(String::from)
-            .collect();
+        let truck = &self.truck;
+        let is_tyre = |g: &str| {
+            truck
+                .group(g)
+                .all(|e| e.role == crate::vehicle::ElementRole::Tyre)
+        };
         let models: BTreeMap<String, _> = self
             .models
             .iter()
             .map(|m| {
+                let facts = match m.kind {
+                    ModelKind::Linear => report::ModelFacts {
+                        elements: truck
+                            .groups()
+                            .iter()
+                            .map(|g| (g.to_string(), vec![g.to_string()]))
+                            .collect(),
+                        tyres: truck
+                            .groups()
+                            .into_iter()
+                            .filter(|g| is_tyre(g))
+                            .map(|g| (g.to_string(), vec![g.to_string()]))
+                            .collect(),
+                        lift_off: None,
+                        effects: Vec::new(),
+                        not_modelled: LINEAR_NOT_MODELLED.to_vec(),
+                    },
+                    ModelKind::Multibody => {
+                        let members =
+                            |g: &str| truck.group(g).map(|e| e.name.clone()).collect::<Vec<_>>();
+                        let mut elements: Vec<(String, Vec<String>)> = truck
+                            .groups()
+                            .iter()
+                            .map(|g| (g.to_string(), members(g)))
+                            .collect();
+                        elements.extend(
+                            truck
+                                .elements
+                                .iter()
+                                .filter(|e| e.group != e.name)
+                                .map(|e| (e.name.clone(), vec![e.name.clone()])),
+                        );
+                        let mut tyres: Vec<(String, Vec<String>)> = truck
+                            .groups()
+                            .into_iter()
+                            .filter(|g| is_tyre(g))
+                            .map(|g| (g.to_string(), members(g)))
+                            .collect();
+                        tyres.extend(
+                            truck
+                                .elements
+                                .iter()
+                                .filter(|e| {
+                                    e.role == crate::vehicle::ElementRole::Tyre && e.group != e.name
+                                })
+                                .map(|e| (e.name.clone(), vec![e.name.clone()])),
+                        );
+                        let effects = self.scene.effects;
+                        let all = crate::multibody::NonlinearEffects::default();
+                        let not_modelled = all
+                            .active()
+                            .into_iter()
+                            .filter(|e| !effects.active().contains(e))
+                            .collect();
+                        report::ModelFacts {
+                            elements,
+                            tyres,
+                            lift_off: m.lift_off.clone(),
+                            effects: effects.active(),
+                            not_modelled,
+                        }
+                    }
+                };
                 (
                     m.kind.as_str().to_string(),
-                    report::summarise(&m.series, &element_groups, &tyre_groups),
+                    report::summarise(&m.series, facts),
                 )
             })
             .collect();

@@ -113,7 +113,7 @@ fn bad_urdf_values_name_the_link_and_line() {
     let dir = with_models("urdf-inertia");
     edit(
         &dir.join("models/truck.urdf"),
-        "<inertia ixx=\"700\" ixy=\"0\" ixz=\"0\" iyy=\"386\" iyz=\"0\" izz=\"650\"/>",
+        "<inertia ixx=\"700\" ixy=\"0\" ixz=\"0\" iyy=\"374\" iyz=\"0\" izz=\"650\"/>",
         "<inertia ixx=\"700\" ixy=\"0\" ixz=\"0\" iyy=\"386\" iyz=\"0\" izz=\"5000\"/>",
     );
     refused(&dir, &["frf"], &["link 'cabin'", "not physical"]);
@@ -217,8 +217,8 @@ fn bad_scenes_name_the_file_and_key() {
 
     let dir = with_models("scene-coarse");
     let scene = dir.join("scenes/bump-10kmh.toml");
-    edit(&scene, "output_rate_hz = 1000.0", "output_rate_hz = 20.0");
-    edit(&scene, "time_step_s = 0.001", "time_step_s = 0.05");
+    edit(&scene, "output_rate_hz = 500.0", "output_rate_hz = 20.0");
+    edit(&scene, "time_step_s = 0.002", "time_step_s = 0.05");
     refused(
         &dir,
         &["run", "scenes/bump-10kmh.toml"],
@@ -256,4 +256,18 @@ fn unwritable_output_is_refused_before_the_run() {
     let (code, err) = run_in(&dir, &["run", "--csv", "blocker/out.csv"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("blocker/out.csv"), "{err}");
+}
+
+#[test]
+fn a_step_too_large_for_the_multibody_model_is_refused_with_the_limit() {
+    let dir = with_models("step");
+    let scene = dir.join("scenes/bump-10kmh.toml");
+    edit(&scene, "time_step_s = 0.002", "time_step_s = 0.02");
+    edit(&scene, "output_rate_hz = 500.0", "output_rate_hz = 50.0");
+    edit(&scene, "speed_kmh = 10.0", "speed_kmh = 0.5");
+    refused(
+        &dir,
+        &["run", "scenes/bump-10kmh.toml", "--model", "multibody"],
+        &["time step 0.02 s is too large", "time_step_s <="],
+    );
 }

@@ -234,3 +234,44 @@ fn run_seat_iso_evaluation_matches_the_comfort_command() {
         );
     }
 }
+
+/// `run` with both models: the multibody keys, lift-off per tyre, and the half truck's
+/// roll reported as not modelled (null), not zero.
+#[test]
+fn run_both_models_json_has_the_multibody_keys() {
+    let v = json(&["run", "--model", "both", "--json"]);
+    let mb = &v["models"]["multibody"];
+    assert!(mb["seat"]["rms_m_s2"].as_f64().unwrap() > 0.0);
+    assert!(mb["cabin"]["roll_rms_rad"].as_f64().is_some());
+    assert!(mb["cabin"]["pitch_rms_rad"].as_f64().unwrap() > 0.0);
+    for tyre in [
+        "tyre_front_left",
+        "tyre_front_right",
+        "tyre_rear_left",
+        "tyre_rear_right",
+    ] {
+        assert_eq!(mb["lift_off"][tyre]["lifted"], Value::Bool(true), "{tyre}");
+        assert!(mb["lift_off"][tyre]["first_s"].as_f64().is_some());
+    }
+    for name in [
+        "cabin_mount_front",
+        "cabin_mount_front_left",
+        "seat",
+        "tyre_rear",
+    ] {
+        assert!(
+            mb["elements"][name]["max_deflection_m"].as_f64().is_some(),
+            "{name}"
+        );
+    }
+    let lin = &v["models"]["linear"];
+    assert!(lin["cabin"]["roll_rms_rad"].is_null());
+    assert!(lin["lift_off"].is_null());
+    assert!(
+        lin["not_modelled"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|x| x == "roll")
+    );
+}

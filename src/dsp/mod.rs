@@ -149,3 +149,28 @@ pub fn frequency_grid(fmin: f64, fmax: f64, n: usize, logarithmic: bool) -> Vec<
         })
         .collect()
 }
+
+/// The transfer function from `input` to `output` as the ratio of their spectra over the
+/// whole record (zero-padded, no window): exact for a linear system when the record
+/// starts at rest and ends after the response has died away (a tapered sweep or a
+/// transient test). Returns the frequencies and complex gains.
+pub fn spectrum_ratio(
+    input: &[f64],
+    output: &[f64],
+    spacing: f64,
+) -> (Vec<f64>, Vec<Complex<f64>>) {
+    assert_eq!(input.len(), output.len(), "input and output lengths differ");
+    let n = (2 * input.len()).next_power_of_two();
+    let spectrum = |x: &[f64]| {
+        let mut buf: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(*v, 0.0)).collect();
+        buf.resize(n, Complex::new(0.0, 0.0));
+        FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+        buf
+    };
+    let (x, y) = (spectrum(input), spectrum(output));
+    let fs = 1.0 / spacing;
+    (
+        (0..=n / 2).map(|k| k as f64 * fs / n as f64).collect(),
+        (0..=n / 2).map(|k| y[k] / x[k]).collect(),
+    )
+}

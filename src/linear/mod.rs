@@ -362,13 +362,23 @@ impl HalfTruck {
         }
 
         let half = 0.5;
+        // A body's pitch inertia with that of the bodies whose pitch rides on it (the
+        // axles on the chassis, the seats in the cabin).
+        let pitch_inertia = |b: &crate::vehicle::Body| {
+            b.inertia_kg_m2[(1, 1)]
+                + truck
+                    .pitch_riders(&b.name)
+                    .iter()
+                    .map(|r| r.inertia_kg_m2[(1, 1)])
+                    .sum::<f64>()
+        };
         let m = [
             front_axle.mass_kg * half,
             rear_axle.mass_kg * half,
             chassis.mass_kg * half,
-            chassis.inertia_kg_m2[(1, 1)] * half,
+            pitch_inertia(chassis) * half,
             cabin.mass_kg * half,
-            cabin.inertia_kg_m2[(1, 1)] * half,
+            pitch_inertia(cabin) * half,
             (seats[0].mass_kg + seats[1].mass_kg) * half,
         ];
         let mass = DofMatrix::from_diagonal(&DofVector::from(m));

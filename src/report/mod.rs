@@ -11,13 +11,18 @@ use crate::comfort::{self, ComfortBand, Weighting};
 use crate::dsp::{peak_abs, rms};
 use crate::series::{Series, names};
 
-/// Vertical acceleration statistics of a body.
+/// Vertical acceleration statistics of a body, with its pitch and roll.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AccelerationSummary {
-    /// Unweighted r.m.s. over the whole run (Table 5.2's quantity), m/s^2.
+    /// Unweighted r.m.s. over the whole run, m/s^2.
     pub rms_m_s2: f64,
     /// Largest absolute value, m/s^2.
     pub peak_m_s2: f64,
+    /// R.m.s. pitch (positive lifts the front), rad; null when the model lacks it.
+    pub pitch_rms_rad: Option<f64>,
+    /// R.m.s. roll (positive lifts the left side), rad; null when the model lacks it
+    /// (the half truck has no roll).
+    pub roll_rms_rad: Option<f64>,
 }
 
 /// The seat by ISO 2631-1: unweighted r.m.s. (Table 5.2's quantity) and the
@@ -99,8 +104,31 @@ pub struct ModelSummary {
     pub chassis: AccelerationSummary,
     /// Element groups by name.
     pub elements: BTreeMap<String, ElementSummary>,
-    /// Tyre groups by name.
+    /// Tyre groups (and, in 3D, each tyre) by name.
     pub tyres: BTreeMap<String, TyreSummary>,
+    /// Per tyre: whether and when it left its plate; null when the model cannot lift a
+    /// tyre (the half truck: see `tyres.NAME.tensile`).
+    pub lift_off: Option<BTreeMap<String, crate::multibody::LiftOff>>,
+    /// The nonlinear effects the run had on.
+    pub effects: Vec<&'static str>,
+    /// What this model does not represent (its results for these are null, not zero).
+    pub not_modelled: Vec<&'static str>,
+}
+
+/// What a summary needs to know of the model besides its series.
+#[derive(Debug, Clone, Default)]
+pub struct ModelFacts {
+    /// Element summaries to make: a name and the element channels it covers (a group
+    /// covers its instances; the summary is the worst of them).
+    pub elements: Vec<(String, Vec<String>)>,
+    /// Tyre summaries to make, the same way.
+    pub tyres: Vec<(String, Vec<String>)>,
+    /// Lift-off per tyre, if the model can lift one.
+    pub lift_off: Option<BTreeMap<String, crate::multibody::LiftOff>>,
+    /// Nonlinear effects on.
+    pub effects: Vec<&'static str>,
+    /// What the model lacks.
+    pub not_modelled: Vec<&'static str>,
 }
 
 /// Summary of a run: what was run, and each model's results.
@@ -151,51 +179,61 @@ fn seat(series: &Series) -> SeatSummary {
     }
 }
 
-fn acceleration(series: &Series, name: &str) -> AccelerationSummary {
-    let x = series.get(name).unwrap_or(&[]);
+fn acceleration(series: &Series, body: &str) -> AccelerationSummary {
+    let x = series
+        .get(&format!("{body}.acceleration_m_s2"))
+        .unwrap_or(&[]);
+    let angle = |axis: &str| series.get(&format!("{body}_{axis}.angle_rad")).map(rms);
     AccelerationSummary {
         rms_m_s2: rms(x),
         peak_m_s2: peak_abs(x),
+        pitch_rms_rad: angle("pitch"),
+        roll_rms_rad: angle("roll"),
     }
 }
 
 /// Summarises one model's series.
-pub fn summarise(
-    series: &Series,
-    element_groups: &[String],
-    tyre_groups: &[String],
-) -> ModelSummary {
+pub fn summarise(series: &Series, facts: ModelFacts) -> ModelSummary {
     let mut elements = BTreeMap::new();
-    for g in element_groups {
-        let Some(d) = series.get(&names::deflection(g)) else {
+    for (name, members) in &facts.elements {
+        let (mut max_ext, mut max_comp, mut max_force, mut stat, mut n) =
+            (0.0f64, 0.0f64, 0.0f64, 0.0, 0);
+        for m in members {
+            let Some(d) = series.get(&names::deflection(m)) else {
+                continue;
+            };
+            max_ext = d.iter().fold(max_ext, |a, v| a.max(*v));
+            max_comp = d.iter().fold(max_comp, |a, v| a.max(-*v));
+            max_force = max_force.max(peak_abs(series.get(&names::force(m)).unwrap_or(&[])));
+            stat += series.static_force_n.get(m).copied().unwrap_or(0.0);
+            n += 1;
+        }
+        if n == 0 {
             continue;
-        };
-        let f = series.get(&names::force(g)).unwrap_or(&[]);
-        let max_ext = d.iter().fold(0.0f64, |m, v| m.max(*v));
-        let max_comp = d.iter().fold(0.0f64, |m, v| m.max(-*v));
+        }
         elements.insert(
-            g.clone(),
+            name.clone(),
             ElementSummary {
                 max_deflection_m: max_ext.max(max_comp),
                 max_compression_m: max_comp,
                 max_extension_m: max_ext,
-                static_force_n: series.static_force_n.get(g).copied().unwrap_or(0.0),
-                max_dynamic_force_n: peak_abs(f),
+                static_force_n: stat / n as f64,
+                max_dynamic_force_n: max_force,
             },
         );
     }
     let mut tyres = BTreeMap::new();
-    for g in tyre_groups {
-        let Some(load) = series.get(&names::tyre_load(g)) else {
-            continue;
-        };
-        let static_load = series.static_force_n.get(g).copied().unwrap_or(0.0);
-        let dynamic: Vec<f64> = load.iter().map(|l| l - static_load).collect();
-        let first = load.iter().position(|l| *l < 0.0);
-        let dyn_rms = rms(&dynamic);
-        tyres.insert(
-            g.clone(),
-            TyreSummary {
+    for (name, members) in &facts.tyres {
+        let mut worst: Option<TyreSummary> = None;
+        for m in members {
+            let Some(load) = series.get(&names::tyre_load(m)) else {
+                continue;
+            };
+            let static_load = series.static_force_n.get(m).copied().unwrap_or(0.0);
+            let dynamic: Vec<f64> = load.iter().map(|l| l - static_load).collect();
+            let first = load.iter().position(|l| *l < 0.0);
+            let dyn_rms = rms(&dynamic);
+            let t = TyreSummary {
                 static_load_n: static_load,
                 min_load_n: load.iter().copied().fold(f64::INFINITY, f64::min),
                 dynamic_load_rms_n: dyn_rms,
@@ -206,15 +244,35 @@ pub fn summarise(
                 },
                 tensile: first.is_some(),
                 first_tensile_s: first.map(|i| series.time_s[i]),
-            },
-        );
+            };
+            worst = Some(match worst {
+                None => t,
+                Some(w) => TyreSummary {
+                    static_load_n: 0.5 * (w.static_load_n + t.static_load_n),
+                    min_load_n: w.min_load_n.min(t.min_load_n),
+                    dynamic_load_rms_n: w.dynamic_load_rms_n.max(t.dynamic_load_rms_n),
+                    load_variation: w.load_variation.max(t.load_variation),
+                    tensile: w.tensile || t.tensile,
+                    first_tensile_s: match (w.first_tensile_s, t.first_tensile_s) {
+                        (Some(a), Some(b)) => Some(a.min(b)),
+                        (a, b) => a.or(b),
+                    },
+                },
+            });
+        }
+        if let Some(w) = worst {
+            tyres.insert(name.clone(), w);
+        }
     }
     ModelSummary {
         seat: seat(series),
-        cabin: acceleration(series, names::CABIN_ACCELERATION),
-        chassis: acceleration(series, names::CHASSIS_ACCELERATION),
+        cabin: acceleration(series, "cabin"),
+        chassis: acceleration(series, "chassis"),
         elements,
         tyres,
+        lift_off: facts.lift_off,
+        effects: facts.effects,
+        not_modelled: facts.not_modelled,
     }
 }
 
@@ -252,10 +310,17 @@ impl RunSummary {
                 "seat", m.seat.rms_m_s2, m.seat.peak_m_s2
             );
             for (label, a) in [("cabin", &m.cabin), ("chassis", &m.chassis)] {
+                let angle = |v: Option<f64>| {
+                    v.map_or("not modelled".to_string(), |r| format!("{:.5} rad", r))
+                };
                 let _ = writeln!(
                     s,
-                    "  {:<22} {:>12.4} {:>12.4}",
-                    label, a.rms_m_s2, a.peak_m_s2
+                    "  {:<22} {:>12.4} {:>12.4}   pitch rms {}, roll rms {}",
+                    label,
+                    a.rms_m_s2,
+                    a.peak_m_s2,
+                    angle(a.pitch_rms_rad),
+                    angle(a.roll_rms_rad)
                 );
             }
             match (&m.seat.iso, &m.seat.iso_note) {
@@ -294,6 +359,22 @@ impl RunSummary {
                     e.static_force_n,
                     e.max_dynamic_force_n
                 );
+            }
+            if let Some(lift) = &m.lift_off {
+                for (tyre, l) in lift {
+                    if let Some(t) = l.first_s {
+                        let _ = writeln!(s, "  {tyre} leaves its plate at {t:.3} s");
+                    }
+                }
+                if lift.values().all(|l| !l.lifted) {
+                    let _ = writeln!(s, "  every tyre stays on its plate");
+                }
+            }
+            if !m.effects.is_empty() {
+                let _ = writeln!(s, "  nonlinear effects on: {}", m.effects.join(", "));
+            }
+            if !m.not_modelled.is_empty() {
+                let _ = writeln!(s, "  not modelled: {}", m.not_modelled.join(", "));
             }
             for (g, t) in &m.tyres {
                 let _ = write!(

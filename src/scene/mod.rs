@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::excitation::{BuildContext, Excitation, ExcitationError, ExcitationSpec};
+use crate::multibody::NonlinearEffects;
 use crate::vehicle::{self, Description, ModelError, Override, Truck, Variant};
 
 /// The models a scene can run.
@@ -55,6 +56,8 @@ struct SceneFile {
     excitation: Vec<ExcitationSpec>,
     #[serde(default)]
     outputs: Outputs,
+    #[serde(default)]
+    multibody: NonlinearEffects,
 }
 
 /// Errors in a scene: the file, and the key or source.
@@ -123,6 +126,8 @@ pub struct Scene {
     pub excitation: Vec<ExcitationSpec>,
     /// Output files.
     pub outputs: Outputs,
+    /// The nonlinear effects of the multibody model (`[multibody]`, all on by default).
+    pub effects: NonlinearEffects,
 }
 
 /// The default scene, the thesis bump.
@@ -207,7 +212,9 @@ impl Scene {
         };
         let origin = format!("{} [set]", path.display());
         let overrides = crate::vehicle::overrides_from_table(&f.set, &origin)?;
-        let models = f.models.unwrap_or_else(|| vec![ModelKind::Linear]);
+        let models = f
+            .models
+            .unwrap_or_else(|| vec![ModelKind::Linear, ModelKind::Multibody]);
         if models.is_empty() {
             return Err(invalid("models", "name at least one model".into()));
         }
@@ -228,12 +235,18 @@ impl Scene {
             models,
             excitation: f.excitation,
             outputs: f.outputs,
+            effects: f.multibody,
         })
     }
 
     /// The output interval, s.
     pub fn output_step_s(&self) -> f64 {
         1.0 / self.output_rate_hz
+    }
+
+    /// Physics steps per output sample.
+    pub fn steps_per_output(&self) -> usize {
+        (self.output_step_s() / self.time_step_s).round().max(1.0) as usize
     }
 
     /// Number of output samples: `t = 0, dt, ..., duration`.

@@ -19,6 +19,8 @@ pub enum ElementRole {
     SeatSuspension,
     /// Torsion (anti-roll) bar: a roll rate between two bodies; no vertical rate.
     AntiRollBar,
+    /// A locator: horizontal rates only (fore-aft and lateral), no vertical rate.
+    Locator,
 }
 
 impl ElementRole {
@@ -30,13 +32,14 @@ impl ElementRole {
             ElementRole::CabinMount => "cabin_mount",
             ElementRole::SeatSuspension => "seat_suspension",
             ElementRole::AntiRollBar => "anti_roll_bar",
+            ElementRole::Locator => "locator",
         }
     }
 
     /// Whether the element carries vertical load through a translational spring-damper
-    /// (everything but the anti-roll bar).
+    /// (everything but the anti-roll bar and the locators).
     pub fn is_vertical_spring(self) -> bool {
-        !matches!(self, ElementRole::AntiRollBar)
+        !matches!(self, ElementRole::AntiRollBar | ElementRole::Locator)
     }
 }
 
@@ -78,10 +81,18 @@ pub struct ForceElement {
     pub roll_stiffness_n_m_rad: f64,
     /// Torsional damping about x, N m s/rad (anti-roll bar).
     pub roll_damping_n_m_s_rad: f64,
+    /// Travel from the design position to the bump stop, each way, m (the rattle space);
+    /// `None`: no stop.
+    pub travel_m: Option<f64>,
+    /// Initial rate of the bump stop, N/m.
+    pub stop_stiffness_n_m: f64,
+    /// Progression of the stop: its rate grows by its initial rate for every this much
+    /// compression of the stop, m (`F = k e (1 + e / progression)`).
+    pub stop_progression_m: f64,
 }
 
 /// The fields of an element that an override may set, with their meaning and unit.
-pub const ELEMENT_FIELDS: [(&str, &str); 8] = [
+pub const ELEMENT_FIELDS: [(&str, &str); 11] = [
     ("k", "vertical rate, N/m"),
     ("c", "vertical damping, N s/m"),
     ("k_lateral", "lateral rate, N/m"),
@@ -90,6 +101,9 @@ pub const ELEMENT_FIELDS: [(&str, &str); 8] = [
     ("c_longitudinal", "longitudinal damping, N s/m"),
     ("k_roll", "torsional rate, N m/rad"),
     ("c_roll", "torsional damping, N m s/rad"),
+    ("travel_m", "travel to the bump stop each way, m"),
+    ("stop_k", "bump-stop rate, N/m"),
+    ("stop_progression_m", "bump-stop progression, m"),
 ];
 
 impl ForceElement {
@@ -104,12 +118,15 @@ impl ForceElement {
             "c_longitudinal" => &mut self.longitudinal_damping_n_s_m,
             "k_roll" => &mut self.roll_stiffness_n_m_rad,
             "c_roll" => &mut self.roll_damping_n_m_s_rad,
+            "travel_m" => self.travel_m.get_or_insert(f64::INFINITY),
+            "stop_k" => &mut self.stop_stiffness_n_m,
+            "stop_progression_m" => &mut self.stop_progression_m,
             _ => return None,
         })
     }
 
     /// All rates and dampings with their field names, for validation.
-    pub fn coefficients(&self) -> [(&'static str, f64); 8] {
+    pub fn coefficients(&self) -> [(&'static str, f64); 11] {
         [
             ("k", self.stiffness_n_m),
             ("c", self.damping_n_s_m),
@@ -119,6 +136,9 @@ impl ForceElement {
             ("c_longitudinal", self.longitudinal_damping_n_s_m),
             ("k_roll", self.roll_stiffness_n_m_rad),
             ("c_roll", self.roll_damping_n_m_s_rad),
+            ("travel_m", self.travel_m.unwrap_or(0.0)),
+            ("stop_k", self.stop_stiffness_n_m),
+            ("stop_progression_m", self.stop_progression_m),
         ]
     }
 
@@ -198,6 +218,15 @@ pub(crate) struct ElementEntry {
     pub k_roll: f64,
     #[serde(default)]
     pub c_roll: f64,
+    pub travel_m: Option<f64>,
+    #[serde(default)]
+    pub stop_k: f64,
+    #[serde(default = "default_progression")]
+    pub stop_progression_m: f64,
+}
+
+fn default_progression() -> f64 {
+    0.01
 }
 
 impl From<ElementEntry> for ForceElement {
@@ -218,6 +247,9 @@ impl From<ElementEntry> for ForceElement {
             longitudinal_damping_n_s_m: e.c_longitudinal,
             roll_stiffness_n_m_rad: e.k_roll,
             roll_damping_n_m_s_rad: e.c_roll,
+            travel_m: e.travel_m,
+            stop_stiffness_n_m: e.stop_k,
+            stop_progression_m: e.stop_progression_m,
         }
     }
 }

@@ -15,6 +15,8 @@ mod validate;
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::Vector3;
+
 pub use body::{Body, BodyRole, Joint, JointKind, Shape, Visual};
 pub(crate) use catalogue::overrides_from_table;
 pub use catalogue::{Preset, Scenario};
@@ -167,6 +169,18 @@ impl Default for Variant {
     }
 }
 
+/// How a body is held on its parent: free only along and about these axes (vehicle
+/// frame, at the design pose).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guide {
+    /// The link it is guided on.
+    pub parent: String,
+    /// Free translation axes (unit).
+    pub free_translations: Vec<Vector3<f64>>,
+    /// Free rotation axes (unit), through the guided link's origin.
+    pub free_rotations: Vec<Vector3<f64>>,
+}
+
 /// The validated, immutable description of one truck on the rig.
 #[derive(Debug, Clone)]
 pub struct Truck {
@@ -225,6 +239,66 @@ impl Truck {
     pub fn wheelbase_m(&self) -> f64 {
         self.body_with_role(BodyRole::FrontAxle).cg_m.x
             - self.body_with_role(BodyRole::RearAxle).cg_m.x
+    }
+
+    /// How a link is held on another, if it is: a guide of the truck file, or a URDF
+    /// prismatic, revolute or fixed joint. `None` for a free (floating) body.
+    pub fn guide(&self, link: &str) -> Option<Guide> {
+        if let Some(c) = self.constraints.iter().find(|c| c.link == link) {
+            let r = self
+                .body(&c.relative_to)
+                .map(|b| b.vehicle_from_link.rotation)
+                .unwrap_or_default();
+            let mut g = Guide {
+                parent: c.relative_to.clone(),
+                free_translations: Vec::new(),
+                free_rotations: Vec::new(),
+            };
+            for d in &c.free {
+                match d {
+                    Dof::X => g.free_translations.push(r * Vector3::x()),
+                    Dof::Y => g.free_translations.push(r * Vector3::y()),
+                    Dof::Z => g.free_translations.push(r * Vector3::z()),
+                    Dof::Roll => g.free_rotations.push(r * Vector3::x()),
+                    Dof::Pitch => g.free_rotations.push(r * Vector3::y()),
+                    Dof::Yaw => g.free_rotations.push(r * Vector3::z()),
+                }
+            }
+            return Some(g);
+        }
+        let j = self.joints.iter().find(|j| j.child == link)?;
+        let parent = j.parent.clone();
+        match j.kind {
+            JointKind::Floating | JointKind::Planar => None,
+            JointKind::Prismatic => Some(Guide {
+                parent,
+                free_translations: vec![j.axis],
+                free_rotations: vec![],
+            }),
+            JointKind::Revolute => Some(Guide {
+                parent,
+                free_translations: vec![],
+                free_rotations: vec![j.axis],
+            }),
+            JointKind::Fixed => Some(Guide {
+                parent,
+                free_translations: vec![],
+                free_rotations: vec![],
+            }),
+        }
+    }
+
+    /// The bodies whose pitch rides on `link`'s (guided on it with pitch locked): their
+    /// pitch inertia belongs to `link`'s in the half truck.
+    pub fn pitch_riders(&self, link: &str) -> Vec<&Body> {
+        self.bodies
+            .iter()
+            .filter(|b| {
+                self.guide(&b.name).is_some_and(|g| {
+                    g.parent == link && !g.free_rotations.iter().any(|a| a.y.abs() > 1e-9)
+                })
+            })
+            .collect()
     }
 
     /// Total mass of the dynamic bodies, kg.

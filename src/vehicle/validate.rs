@@ -111,6 +111,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
         if !(e.parent_point_m.iter().chain(e.child_point_m.iter())).all(|v| v.is_finite()) {
             return Err(bad("an attachment point is not finite".into()));
         }
+        if e.stop_progression_m <= 0.0 {
+            return Err(bad(format!(
+                "stop_progression_m = {} must be positive",
+                e.stop_progression_m
+            )));
+        }
         for (field, v) in e.coefficients() {
             if !v.is_finite() {
                 return Err(bad(format!("{field} = {v} is not finite")));
@@ -118,6 +124,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             if v < 0.0 {
                 return Err(bad(format!("{field} = {v} must not be negative")));
             }
+        }
+        if e.role == ElementRole::Locator && (e.stiffness_n_m != 0.0 || e.damping_n_s_m != 0.0) {
+            return Err(bad(
+                "a locator has horizontal rates only; set k and c to 0 or make it another role"
+                    .into(),
+            ));
         }
         let role_of = |l: &str| t.body(l).map(|b| b.role);
         if e.role == ElementRole::Tyre {
@@ -129,17 +141,33 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
                 .iter()
                 .filter(|l| matches!(role_of(l), Some(BodyRole::FrontAxle | BodyRole::RearAxle)))
                 .count();
-            if plate != 1 || axle != 1 {
-                return Err(bad("a tyre must connect a shaker plate and an axle".into()));
+            let parent_is_plate = matches!(role_of(&e.parent), Some(BodyRole::Plate(_)));
+            if plate != 1 || axle != 1 || !parent_is_plate {
+                return Err(bad(
+                    "a tyre must connect a shaker plate (parent) and an axle (child)".into(),
+                ));
             }
         } else if [&e.parent, &e.child]
             .iter()
-            .any(|l| matches!(role_of(l), Some(BodyRole::Plate(_) | BodyRole::Ground)))
+            .any(|l| matches!(role_of(l), Some(BodyRole::Plate(_))))
         {
             return Err(bad(format!(
-                "only tyres may touch the plates or the ground; this is a {}",
+                "only tyres may touch the plates; this is a {}",
                 e.role.as_str()
             )));
+        } else if e.role != ElementRole::Locator
+            && [&e.parent, &e.child]
+                .iter()
+                .any(|l| matches!(role_of(l), Some(BodyRole::Ground)))
+        {
+            return Err(bad(format!(
+                "only a locator (the rig's restraint) may hold a body to the ground; this is a {}",
+                e.role.as_str()
+            )));
+        } else if matches!(role_of(&e.child), Some(BodyRole::Ground)) {
+            return Err(bad(
+                "the ground must be a locator's parent, not its child".into()
+            ));
         }
     }
     for c in &t.constraints {

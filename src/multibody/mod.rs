@@ -1,0 +1,138 @@
+//! The 3D multibody truck on a four-post shaker rig, simulated with rapier: chassis,
+//! cabin on four mounts and an anti-roll bar, two seats sliding in the cabin, two axles
+//! heaving and rolling under the chassis, four kinematic plates. Built from the same
+//! [`Truck`](crate::vehicle::Truck) as the half truck and driven by the same
+//! [`Excitation`](crate::excitation::Excitation).
+//!
+//! Force elements are user forces computed here, not rapier's springs (whose backward
+//! Euler adds numerical damping of about `omega h / 2`, see
+//! `shared/notes/rapier-for-suspensions.md`): rapier integrates with one substep
+//! (symplectic Euler), and each damper is fed an estimate of the velocity at the start of
+//! the step. Every element is preloaded so that the truck starts in static equilibrium
+//! at its design geometry.
+//!
+//! [`MultibodyModel`] is the immutable model; [`Simulation`] owns the changing state
+//! (rapier's sets), as MuJoCo keeps its model apart from its data. Nothing rapier-specific
+//! leaves this module.
+
+mod linearised;
+mod model;
+mod simulation;
+
+pub use linearised::Linearised;
+pub use model::MultibodyModel;
+pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Simulation};
+
+/// The effects of the 3D truck that the 7-DOF model lacks, each switchable (all on by
+/// default). With all off (or at small amplitude with `preload_geometry` off) and
+/// identical left and right inputs, the 3D model reduces to the linear half truck.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NonlinearEffects {
+    /// Exact kinematics of rotated bodies for the elastic and damping forces (off:
+    /// deflections and lever arms by small-angle kinematics about the design pose). A
+    /// second-order effect: it vanishes at small amplitude.
+    pub large_rotations: bool,
+    /// The static preloads follow the geometry: each acts along its parent's rotated axes
+    /// at its attachment point where it is, so that a weight carried above its supports
+    /// (the cabin 0.85 m above its mounts) has the pendulum stiffness -W h, and a tilted
+    /// spring's load turns with it. A first-order effect of the real geometry, present at
+    /// any amplitude (off: preloads vertical at their design lever arms, as in the half
+    /// truck).
+    pub preload_geometry: bool,
+    /// Tyres push but cannot pull: a wheel can leave its plate (off: a bilateral spring).
+    pub tyre_lift_off: bool,
+    /// Progressive bump stops beyond the travel of the cabin mounts and seats.
+    pub bump_stops: bool,
+    /// Roll of chassis, cabin and axles, which couples with pitch under uneven input
+    /// (off: roll locked, a pitch-plane truck).
+    pub roll_pitch_coupling: bool,
+    /// The seats at their lateral offsets in the cabin, where cabin roll moves them
+    /// vertically (off: both on the centreline).
+    pub seat_lateral_offset: bool,
+}
+
+impl Default for NonlinearEffects {
+    fn default() -> Self {
+        NonlinearEffects {
+            large_rotations: true,
+            preload_geometry: true,
+            tyre_lift_off: true,
+            bump_stops: true,
+            roll_pitch_coupling: true,
+            seat_lateral_offset: true,
+        }
+    }
+}
+
+impl NonlinearEffects {
+    /// Every effect off: the linearised 3D truck.
+    pub fn none() -> Self {
+        NonlinearEffects {
+            large_rotations: false,
+            preload_geometry: false,
+            tyre_lift_off: false,
+            bump_stops: false,
+            roll_pitch_coupling: false,
+            seat_lateral_offset: false,
+        }
+    }
+
+    /// The names of the effects switched on.
+    pub fn active(&self) -> Vec<&'static str> {
+        [
+            (self.large_rotations, "large_rotations"),
+            (self.preload_geometry, "preload_geometry"),
+            (self.tyre_lift_off, "tyre_lift_off"),
+            (self.bump_stops, "bump_stops"),
+            (self.roll_pitch_coupling, "roll_pitch_coupling"),
+            (self.seat_lateral_offset, "seat_lateral_offset"),
+        ]
+        .into_iter()
+        .filter_map(|(on, n)| on.then_some(n))
+        .collect()
+    }
+}
+
+/// Errors of the multibody model.
+#[derive(Debug, thiserror::Error)]
+pub enum MultibodyError {
+    /// The truck cannot be built as a multibody model.
+    #[error("multibody model: {problem}")]
+    Build {
+        /// What is wrong.
+        problem: String,
+    },
+    /// The truck has no static equilibrium (a singular stiffness).
+    #[error(
+        "multibody model: the truck has no static equilibrium on the rig (its linearised stiffness is singular: is a rate zero?)"
+    )]
+    NoEquilibrium,
+    /// The step is too large for the stiffest mode.
+    #[error(
+        "time step {step_s} s is too large for the multibody model: its fastest mode ({rate_1_s:.0} 1/s, mostly '{body}') needs time_step_s <= {limit_s:.5} s"
+    )]
+    StepTooLarge {
+        /// The step asked for, s.
+        step_s: f64,
+        /// The largest stable step, s.
+        limit_s: f64,
+        /// The fastest rate, 1/s.
+        rate_1_s: f64,
+        /// The body that moves most in that mode.
+        body: String,
+    },
+    /// The simulation diverged.
+    #[error("multibody simulation diverged at t = {time_s:.4} s: {what} (body '{body}')")]
+    Diverged {
+        /// When, s.
+        time_s: f64,
+        /// Which body.
+        body: String,
+        /// What happened.
+        what: String,
+    },
+    /// A run parameter is out of range.
+    #[error("multibody simulation: {0}")]
+    BadArgument(String),
+}

@@ -1,0 +1,312 @@
+//! The 3D multibody truck against the 7-DOF half truck: equivalence at small amplitude,
+//! nonlinearity where it belongs, rest, determinism, step convergence, bad input.
+
+mod common;
+
+use truckride::dsp::{rms, spectrum_ratio};
+use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
+use truckride::linear::{FrfOutput, HalfTruck, HalfTruckDof, Quantity, RoadInput};
+use truckride::multibody::{MultibodyError, MultibodyModel, NonlinearEffects, Simulation};
+use truckride::run::{RunOutput, run_scene};
+use truckride::scene::{ModelKind, Scene};
+use truckride::series::{Series, names};
+
+fn scene(name: &str) -> Scene {
+    Scene::load(&common::root().join("scenes").join(name)).unwrap()
+}
+
+fn run(scene: &Scene) -> RunOutput {
+    let d = common::description();
+    run_scene(scene, &d, &[ModelKind::Linear, ModelKind::Multibody]).unwrap()
+}
+
+fn series(out: &RunOutput, kind: ModelKind) -> &Series {
+    &out.models.iter().find(|m| m.kind == kind).unwrap().series
+}
+
+fn seat_rms(out: &RunOutput, kind: ModelKind) -> f64 {
+    rms(series(out, kind).get(names::SEAT_ACCELERATION).unwrap())
+}
+
+/// Small symmetric bump: the 3D truck's seat r.m.s. is the half truck's within 1 %
+/// (scenarios 1 and 12), and the seat histories differ by less than 2 % r.m.s.
+#[test]
+fn small_symmetric_bump_matches_the_half_truck() {
+    for n in [1, 12] {
+        let s = scene("bump-small-symmetric.toml").with_cli(None, Some(n), vec![]);
+        let out = run(&s);
+        let (lin, mb) = (
+            seat_rms(&out, ModelKind::Linear),
+            seat_rms(&out, ModelKind::Multibody),
+        );
+        assert!(
+            (mb / lin - 1.0).abs() < 0.01,
+            "scenario {n}: multibody {mb}, linear {lin}"
+        );
+        let a = series(&out, ModelKind::Linear)
+            .get(names::SEAT_ACCELERATION)
+            .unwrap();
+        let b = series(&out, ModelKind::Multibody)
+            .get(names::SEAT_ACCELERATION)
+            .unwrap();
+        let diff: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        let nrms = rms(&diff) / rms(a);
+        assert!(
+            nrms < 0.02,
+            "scenario {n}: normalised r.m.s. difference {nrms:.4}"
+        );
+    }
+}
+
+/// The seat/road FRF of the multibody truck, estimated from a small tapered sweep on all
+/// four plates (the ratio of the seat's and the plates' spectra over the whole record),
+/// is the analytic 7-DOF FRF within 2 % from 0.5 to 15 Hz; the estimate from the half
+/// truck's own time response is checked alongside, so that the estimator is known good.
+#[test]
+fn sweep_frf_matches_the_analytic_half_truck() {
+    let s = scene("sine-sweep-symmetric.toml");
+    let out = run(&s);
+    let model = HalfTruck::from_truck(&out.truck).unwrap();
+    let dt = 1.0 / s.output_rate_hz;
+    for kind in [ModelKind::Linear, ModelKind::Multibody] {
+        let ser = series(&out, kind);
+        let road = ser.get(&names::plate("front_left")).unwrap();
+        let seat = ser.get(names::SEAT_DISPLACEMENT).unwrap();
+        let (f, h) = spectrum_ratio(road, seat, dt);
+        let picked: Vec<(f64, f64)> = f
+            .iter()
+            .zip(&h)
+            .filter(|(f, _)| **f >= 0.5 && **f <= 15.0)
+            .map(|(f, h)| (*f, h.norm()))
+            .collect();
+        let freqs: Vec<f64> = picked.iter().map(|p| p.0).collect();
+        let exact = model
+            .frequency_response(
+                RoadInput::Both { delay_s: 0.0 },
+                FrfOutput::Dof(HalfTruckDof::Seat),
+                Quantity::Displacement,
+                &freqs,
+            )
+            .unwrap();
+        let worst = picked
+            .iter()
+            .zip(&exact)
+            .map(|((f, m), e)| (*f, (m / e.norm() - 1.0).abs()))
+            .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        assert!(
+            worst.1 < 0.02,
+            "{kind:?}: |H| off by {:.2} % at {:.2} Hz",
+            worst.1 * 100.0,
+            worst.0
+        );
+    }
+}
+
+/// The linearised 3D truck's seat mode is the 7-DOF seat mode within 1 %.
+#[test]
+fn multibody_seat_mode_matches_the_half_truck() {
+    for n in [1, 12] {
+        let truck = common::truck("table-4.2", Some(n), &[]);
+        let half = HalfTruck::from_truck(&truck)
+            .unwrap()
+            .modes()
+            .unwrap()
+            .seat_damped_hz()
+            .unwrap();
+        let mb = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+        let hz = mb.linearised.seat_mode_damped_hz(&mb).unwrap();
+        assert!(
+            (hz / half - 1.0).abs() < 0.01,
+            "scenario {n}: 3D {hz:.4} Hz, 7-DOF {half:.4} Hz"
+        );
+    }
+}
+
+fn bump(height_m: f64, speed_kmh: f64, wheelbase_m: f64) -> Excitation {
+    Excitation::road(
+        RoadProfile::Bump {
+            height_m,
+            length_m: 0.5,
+        },
+        speed_kmh * KMH_TO_M_S,
+        0.5,
+        wheelbase_m,
+        PlateSelection::all(),
+    )
+}
+
+fn simulate(
+    effects: NonlinearEffects,
+    ex: &Excitation,
+    duration_s: f64,
+    dt: f64,
+) -> truckride::multibody::MultibodyRun {
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let model = MultibodyModel::from_truck(&truck, effects).unwrap();
+    Simulation::new(&model, dt)
+        .unwrap()
+        .run(ex, duration_s, 1, 0)
+        .unwrap()
+}
+
+/// The thesis bump (0.1 m) lifts the front tyres as they leave it and the rear ones a
+/// wheelbase later, at every speed here; the seat then parts from the half truck's. With
+/// every effect off, the 3D truck follows the half truck again: the difference is the
+/// nonlinear effects, not the 3D model.
+#[test]
+fn thesis_bump_lifts_the_tyres_and_the_models_part_only_through_the_effects() {
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let wb = truck.wheelbase_m();
+    let half = HalfTruck::from_truck(&truck).unwrap();
+    for speed in [10.0, 20.0, 40.0] {
+        let ex = bump(0.1, speed, wb);
+        let run = simulate(NonlinearEffects::default(), &ex, 8.0, 0.002);
+        let v = speed * KMH_TO_M_S;
+        let front = run.lift_off["tyre_front_left"]
+            .first_s
+            .expect("the front tyre lifts");
+        let rear = run.lift_off["tyre_rear_left"]
+            .first_s
+            .expect("the rear tyre lifts");
+        // The front tyres leave their plates while on or just after the bump, the rear
+        // ones a wheelbase later.
+        assert!(
+            front > 0.5 && front < 0.5 + 0.5 / v + 0.3,
+            "{speed} km/h: front lifts at {front}"
+        );
+        assert!(
+            (rear - front - wb / v).abs() < 0.15,
+            "{speed} km/h: rear at {rear}, front at {front}"
+        );
+        assert_eq!(
+            run.lift_off["tyre_front_left"],
+            run.lift_off["tyre_front_right"]
+        );
+        if speed == 10.0 {
+            let plates = ex.sample(0.002, 4001);
+            let lin = half
+                .simulate(&truckride::run::road_samples(&plates))
+                .unwrap();
+            let lin_rms = rms(&lin.acceleration(HalfTruckDof::Seat));
+            let mb_rms = rms(run.series.get(names::SEAT_ACCELERATION).unwrap());
+            assert!(
+                mb_rms / lin_rms > 1.1,
+                "with the effects: {mb_rms} against {lin_rms}"
+            );
+            let linear_3d = simulate(NonlinearEffects::none(), &ex, 8.0, 0.002);
+            let l3 = rms(linear_3d.series.get(names::SEAT_ACCELERATION).unwrap());
+            assert!(
+                (l3 / lin_rms - 1.0).abs() < 0.01,
+                "without the effects: {l3} against {lin_rms}"
+            );
+            assert!(linear_3d.lift_off.values().all(|l| !l.lifted));
+        }
+    }
+    // The small bump lifts nothing.
+    let small = simulate(
+        NonlinearEffects::default(),
+        &bump(0.01, 10.0, wb),
+        6.0,
+        0.002,
+    );
+    assert!(small.lift_off.values().all(|l| !l.lifted));
+}
+
+/// The twist rolls the cabin; the half truck sees no input at all and reports its roll as
+/// not modelled.
+#[test]
+fn twist_rolls_the_cabin() {
+    let s = scene("twist.toml");
+    let out = run(&s);
+    let summary = out.summary();
+    let mb = &summary.models["multibody"];
+    let lin = &summary.models["linear"];
+    let roll = mb.cabin.roll_rms_rad.unwrap();
+    assert!(roll > 1e-3, "cabin roll {roll} rad");
+    assert!(mb.cabin.pitch_rms_rad.unwrap() < 0.05 * roll);
+    assert!(lin.cabin.roll_rms_rad.is_none());
+    assert!(lin.seat.rms_m_s2 < 1e-12);
+    assert!(mb.seat.rms_m_s2 > 0.01, "the seats sit off the roll axis");
+}
+
+/// With no input the truck holds still: the seat drifts less than 0.1 mm in 60 s and the
+/// vibration energy does not grow.
+#[test]
+fn truck_at_rest_holds_still() {
+    let run = simulate(
+        NonlinearEffects::default(),
+        &Excitation::none(),
+        60.0,
+        0.002,
+    );
+    let seat = run.series.get(names::SEAT_DISPLACEMENT).unwrap();
+    let drift = seat.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(drift < 1e-4, "seat drift {drift} m");
+    for name in [
+        "cabin.displacement_m",
+        "chassis.displacement_m",
+        "cabin_pitch.angle_rad",
+        "cabin_roll.angle_rad",
+    ] {
+        let x = run.series.get(name).unwrap();
+        assert!(x.iter().all(|v| v.abs() < 1e-4), "{name} drifts");
+    }
+    let energy = run.series.get("energy.vibration_j").unwrap();
+    let max = energy.iter().fold(0.0f64, |m, v| m.max(*v));
+    assert!(max < 1e-3, "vibration energy reached {max} J with no input");
+}
+
+/// Two identical runs give identical outputs; halving the step changes the seat r.m.s.
+/// of the thesis bump (lift-off, bump stops and all) by less than 0.2 %.
+#[test]
+fn deterministic_and_converged_in_the_step() {
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let ex = bump(0.1, 10.0, truck.wheelbase_m());
+    let a = simulate(NonlinearEffects::default(), &ex, 10.0, 0.002);
+    let b = simulate(NonlinearEffects::default(), &ex, 10.0, 0.002);
+    assert_eq!(a.series, b.series);
+    let half_step = {
+        let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+        Simulation::new(&model, 0.001)
+            .unwrap()
+            .run(&ex, 10.0, 2, 0)
+            .unwrap()
+    };
+    let (r1, r2) = (
+        rms(a.series.get(names::SEAT_ACCELERATION).unwrap()),
+        rms(half_step.series.get(names::SEAT_ACCELERATION).unwrap()),
+    );
+    assert!(
+        (r1 / r2 - 1.0).abs() < 0.002,
+        "seat r.m.s. {r1} at 2 ms, {r2} at 1 ms"
+    );
+}
+
+/// A step too large for the stiffest mode is refused with the limit; a run that diverges
+/// (here through a bump stop far stiffer than anything the step was chosen for) stops with
+/// the time and the body.
+#[test]
+fn too_large_a_step_and_a_divergence_are_refused() {
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+    let err = Simulation::new(&model, 0.05).expect_err("refused");
+    let msg = err.to_string();
+    assert!(matches!(err, MultibodyError::StepTooLarge { .. }), "{msg}");
+    assert!(
+        msg.contains("0.05 s") && msg.contains("time_step_s <="),
+        "{msg}"
+    );
+
+    let stiff = common::truck("table-4.2", Some(1), &["cabin_mount_rear.stop_k=1e10"]);
+    let model = MultibodyModel::from_truck(&stiff, NonlinearEffects::default()).unwrap();
+    let err = Simulation::new(&model, 0.002)
+        .unwrap()
+        .run(&bump(0.1, 10.0, stiff.wheelbase_m()), 8.0, 1, 0)
+        .expect_err("diverges");
+    let msg = err.to_string();
+    assert!(matches!(err, MultibodyError::Diverged { .. }), "{msg}");
+    assert!(
+        msg.contains("diverged at t =") && msg.contains("body '"),
+        "{msg}"
+    );
+}
