@@ -7,6 +7,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
 use truckride::multibody::{MultibodyModel, NonlinearEffects, Simulation};
+use truckride::scene::ModelKind;
 use truckride::vehicle::{Description, Variant};
 
 const DT_S: f64 = 0.002;
@@ -50,6 +51,61 @@ fn bench(c: &mut Criterion) {
             black_box(MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap())
         })
     });
+    // A whole run of the scene (both models, 20 s) against the same run recorded.
+    let scene = truckride::scene::Scene::load(std::path::Path::new("scenes/bump-10kmh.toml"))
+        .unwrap()
+        .with_cli(None, None, vec![]);
+    let mut scene20 = scene.clone();
+    scene20.duration_s = 20.0;
+    group.bench_function(
+        "20 s thesis bump, both models (run_scene and its summary)",
+        |b| {
+            b.iter(|| {
+                let out = truckride::run::run_scene(
+                    &scene20,
+                    &d,
+                    &[ModelKind::Linear, ModelKind::Multibody],
+                )
+                .unwrap();
+                black_box(out.summary())
+            })
+        },
+    );
+    let dir = std::env::temp_dir().join("truckride-bench");
+    std::fs::create_dir_all(&dir).unwrap();
+    let options = truckride::recording::RecordingOptions {
+        path: dir.join("bench.rrd"),
+        animation_rate_hz: 100.0,
+    };
+    // As `truckride run` does it: each model recorded as soon as it has run.
+    let recorded_run = || {
+        let mut session = None;
+        let out = truckride::run::run_scene_with(
+            &scene20,
+            &d,
+            &[ModelKind::Linear, ModelKind::Multibody],
+            |truck, model| {
+                if session.is_none() {
+                    session = Some(truckride::recording::Session::start(&options, truck)?);
+                }
+                session.as_mut().unwrap().log_model(truck, model)?;
+                Ok(())
+            },
+        )
+        .unwrap();
+        let summary = out.summary();
+        session.unwrap().finish(&out, &summary).unwrap()
+    };
+    group.bench_function(
+        "20 s thesis bump, both models, recorded (run_scene_with + Session)",
+        |b| b.iter(|| black_box(recorded_run())),
+    );
+    let stats = recorded_run();
+    eprintln!(
+        "recording of the 20 s bump run: {} bytes ({:.2} MiB)",
+        stats.bytes,
+        stats.bytes as f64 / 1048576.0
+    );
     group.finish();
 }
 

@@ -30,9 +30,16 @@
   <material name="axle_steel"><color rgba="0.55 0.56 0.58 1"/></material>
   <material name="tyre_rubber"><color rgba="0.08 0.08 0.08 1"/></material>
   <material name="plate_orange"><color rgba="0.93 0.53 0.12 1"/></material>
+  <material name="rig_grey"><color rgba="0.25 0.25 0.27 1"/></material>
 
-  <!-- The rig's ground: the vehicle frame at design ride height. -->
-  <link name="world"/>
+  <!-- The rig's ground: the vehicle frame at design ride height, with the rig's floor. -->
+  <link name="world">
+    <visual name="rig_floor">
+      <origin xyz="0.2 0 -0.12" rpy="0 0 0"/>
+      <geometry><box size="9.0 4.0 0.04"/></geometry>
+      <material name="rig_grey"/>
+    </visual>
+  </link>
 
   <!-- Chassis (frame, engine, gearbox, fuel: the thesis' "equivalent mass of chassis").
        2 x m3 = 2088 kg. In pitch the half truck's 2 x I3 = 2992 kg m^2 is the chassis with

@@ -27,6 +27,7 @@ pub mod excitation;
 pub mod linear;
 pub mod multibody;
 pub mod output;
+pub mod recording;
 pub mod report;
 pub mod run;
 pub mod scene;

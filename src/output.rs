@@ -42,7 +42,8 @@ fn parent(path: &Path) -> &Path {
     }
 }
 
-fn temp_path(path: &Path) -> PathBuf {
+/// A temporary file beside `path`, unique to this process.
+pub fn temp_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())

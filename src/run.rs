@@ -26,6 +26,9 @@ pub enum RunError {
     /// The multibody model failed.
     #[error(transparent)]
     Multibody(#[from] MultibodyError),
+    /// The recording failed.
+    #[error(transparent)]
+    Recording(#[from] crate::recording::RecordingError),
 }
 
 /// One model's result.
@@ -60,6 +63,17 @@ pub fn run_scene(
     description: &Description,
     models: &[ModelKind],
 ) -> Result<RunOutput, RunError> {
+    run_scene_with(scene, description, models, |_, _| Ok(()))
+}
+
+/// As [`run_scene`], handing each model's result to `on_model` as soon as it is done (a
+/// recording can then write one model while the next one runs).
+pub fn run_scene_with(
+    scene: &Scene,
+    description: &Description,
+    models: &[ModelKind],
+    mut on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), RunError>,
+) -> Result<RunOutput, RunError> {
     let truck = scene.truck(description)?;
     let step = scene.output_step_s();
     let excitation = scene.excitation(&truck, step)?;
@@ -67,7 +81,7 @@ pub fn run_scene(
     let plates = excitation.sample(step, n);
     let mut out = Vec::new();
     for &kind in models {
-        out.push(match kind {
+        let run = match kind {
             ModelKind::Linear => ModelRun {
                 kind,
                 series: linear_series(&truck, &plates)?.2,
@@ -78,11 +92,14 @@ pub fn run_scene(
                 let model = MultibodyModel::from_truck(&truck, scene.effects)?;
                 let sim = Simulation::new(&model, scene.time_step_s)?;
                 let mb_excitation = scene.excitation(&truck, scene.time_step_s)?;
+                let animation_every = (1.0 / (scene.animation_rate_hz() * scene.time_step_s))
+                    .round()
+                    .max(1.0) as usize;
                 let run = sim.run(
                     &mb_excitation,
                     scene.duration_s,
                     scene.steps_per_output(),
-                    0,
+                    animation_every,
                 )?;
                 ModelRun {
                     kind,
@@ -91,7 +108,9 @@ pub fn run_scene(
                     frames: run.frames,
                 }
             }
-        });
+        };
+        on_model(&truck, &run)?;
+        out.push(run);
     }
     Ok(RunOutput {
         scene: scene.clone(),

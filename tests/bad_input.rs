@@ -271,3 +271,16 @@ fn a_step_too_large_for_the_multibody_model_is_refused_with_the_limit() {
         &["time step 0.02 s is too large", "time_step_s <="],
     );
 }
+
+#[test]
+fn an_unwritable_recording_path_is_refused_before_the_run() {
+    let dir = with_models("rrd-blocked");
+    std::fs::write(dir.join("blocker"), "a file, not a folder").unwrap();
+    let t0 = std::time::Instant::now();
+    let (code, err) = run_in(&dir, &["run", "--rrd", "blocker/run.rrd"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("blocker/run.rrd"), "{err}");
+    assert!(!dir.join("out").exists());
+    // Refused at once, not after a simulation.
+    assert!(t0.elapsed().as_secs_f64() < 5.0);
+}

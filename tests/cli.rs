@@ -275,3 +275,29 @@ fn run_both_models_json_has_the_multibody_keys() {
             .any(|x| x == "roll")
     );
 }
+
+/// `--spawn` without a viewer on PATH: a hint with the matching version, and the file is
+/// still written.
+#[test]
+fn spawn_without_a_viewer_hints_and_still_writes_the_recording() {
+    let dir = common::scratch("spawn");
+    let rrd = dir.join("run.rrd");
+    let out = Command::new(env!("CARGO_BIN_EXE_truckride"))
+        .args([
+            "run",
+            "scenes/bump-small-symmetric.toml",
+            "--model",
+            "linear",
+            "--rrd",
+            rrd.to_str().unwrap(),
+            "--spawn",
+        ])
+        .current_dir(common::root())
+        .env("PATH", dir.to_str().unwrap())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("pip install rerun-sdk==0.36.3"), "{err}");
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
+}

@@ -38,6 +38,10 @@ pub struct Outputs {
     pub csv: Option<PathBuf>,
     /// Summary as JSON.
     pub json: Option<PathBuf>,
+    /// Rerun recording (default `out/<scene name>.rrd`).
+    pub rrd: Option<PathBuf>,
+    /// Rate of the body poses in the recording, Hz (default 100).
+    pub animation_rate_hz: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -177,6 +181,17 @@ impl Scene {
                 ));
             }
         }
+        if let Some(r) = f.outputs.animation_rate_hz
+            && !(r.is_finite() && r > 0.0 && r <= f.output_rate_hz)
+        {
+            return Err(invalid(
+                "outputs.animation_rate_hz",
+                format!(
+                    "{r} must be positive and at most output_rate_hz = {}",
+                    f.output_rate_hz
+                ),
+            ));
+        }
         let output_step = 1.0 / f.output_rate_hz;
         if output_step < f.time_step_s * (1.0 - 1e-9) {
             return Err(invalid(
@@ -242,6 +257,26 @@ impl Scene {
     /// The output interval, s.
     pub fn output_step_s(&self) -> f64 {
         1.0 / self.output_rate_hz
+    }
+
+    /// The recording's path: the scene's, or `out/<scene file stem>.rrd`.
+    pub fn rrd_path(&self) -> PathBuf {
+        self.outputs.rrd.clone().unwrap_or_else(|| {
+            let stem = self
+                .path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "run".into());
+            PathBuf::from("out").join(format!("{stem}.rrd"))
+        })
+    }
+
+    /// Rate of the recorded body poses, Hz.
+    pub fn animation_rate_hz(&self) -> f64 {
+        self.outputs
+            .animation_rate_hz
+            .unwrap_or(crate::recording::DEFAULT_ANIMATION_RATE_HZ)
+            .min(self.output_rate_hz)
     }
 
     /// Physics steps per output sample.
