@@ -35,6 +35,32 @@ pub fn check_writable(path: &Path) -> Result<(), OutputError> {
     Ok(())
 }
 
+/// Checks that files can later be written into folder `dir` without making anything
+/// now: `dir`, or the nearest folder above it that exists, must take a new file.
+pub fn check_folder_writable(dir: &Path) -> Result<(), OutputError> {
+    let err = |source| OutputError {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let mut existing = dir;
+    while !existing.exists() {
+        existing = match existing.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+    }
+    if !existing.is_dir() {
+        return Err(err(std::io::Error::other(format!(
+            "{} is a file, not a folder",
+            existing.display()
+        ))));
+    }
+    let probe = existing.join(format!(".truckride-probe.{}", std::process::id()));
+    std::fs::File::create(&probe).map_err(err)?;
+    std::fs::remove_file(&probe).map_err(err)?;
+    Ok(())
+}
+
 fn parent(path: &Path) -> &Path {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,

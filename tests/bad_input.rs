@@ -284,3 +284,99 @@ fn an_unwritable_recording_path_is_refused_before_the_run() {
     // Refused at once, not after a simulation.
     assert!(t0.elapsed().as_secs_f64() < 5.0);
 }
+
+/// The studies refuse bad grids, limits, models and parameters before any work, with
+/// exit code 2, and write neither the CSV nor the charts' folder.
+#[test]
+fn studies_refuse_bad_ranges_limits_and_parameters() {
+    let dir = with_models("studies");
+    let plot = |args: &[&'static str]| -> Vec<&'static str> {
+        let mut v = args.to_vec();
+        v.extend(["--plot", "charts"]);
+        v
+    };
+    for (args, needles) in [
+        (
+            vec!["sweep", "--k", "90000:20000:5", "--c", "500:1000:2"],
+            vec!["--k", "inverted"],
+        ),
+        (
+            vec!["sweep", "--k", "20000:90000:0", "--c", "500:1000:2"],
+            vec!["--k", "empty"],
+        ),
+        (
+            vec!["sweep", "--k", "20000:90000:5", "--c", "7:7:4"],
+            vec!["--c", "empty range"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--k",
+                "20000:200000:100",
+                "--c",
+                "500:10000:100",
+                "--model",
+                "multibody",
+            ],
+            vec!["10000 designs exceed the limit of 2500", "--model linear"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--k",
+                "20000:90000:5",
+                "--c",
+                "500:1000:2",
+                "--set",
+                "cabin_mount_front.q=3",
+            ],
+            vec!["no field 'q'"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--k",
+                "20000:90000:5",
+                "--c",
+                "500:1000:2",
+                "--set",
+                "cabin_mount_middle.k=3",
+            ],
+            vec!["cabin_mount_middle"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--k",
+                "20000:90000:5",
+                "--c",
+                "500:1000:2",
+                "--road",
+                "iso8608",
+                "--class",
+                "Z",
+            ],
+            vec!["'Z'", "ISO 8608"],
+        ),
+        (
+            vec!["scenarios", "--models", "linear,flexible"],
+            vec!["unknown model 'flexible'"],
+        ),
+        (vec!["scenarios", "--only", "13"], vec!["13"]),
+        (
+            vec!["compare", "--heights-m", "0.1,-0.2"],
+            vec!["bump heights", "-0.2"],
+        ),
+        (
+            vec!["compare", "--speeds-kmh", "0"],
+            vec!["speeds", "0 km/h"],
+        ),
+    ] {
+        let all = plot(&args);
+        refused(&dir, &all, &needles);
+        assert!(
+            !dir.join("charts").exists(),
+            "{args:?} made the charts folder"
+        );
+    }
+}

@@ -301,3 +301,69 @@ fn spawn_without_a_viewer_hints_and_still_writes_the_recording() {
     assert!(err.contains("pip install rerun-sdk==0.36.3"), "{err}");
     assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
 }
+
+/// `scenarios --json`: a row per scenario with the mounts, the seat frequency and per
+/// model the seat r.m.s., a_w, VDV and MTVV.
+#[test]
+fn scenarios_json_has_the_contract_keys_and_writes_csv() {
+    let dir = common::scratch("scenarios-cli");
+    let csv = dir.join("scenarios.csv");
+    let v = json(&[
+        "scenarios",
+        "--only",
+        "12",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let rows = v["scenarios"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "scenario 1 always comes along");
+    for row in rows {
+        for key in ["scenario", "c5", "c6", "k5", "k6", "seat_damped_hz"] {
+            assert!(row[key].is_number(), "{key} in {row}");
+        }
+        for model in ["linear", "multibody"] {
+            for key in ["rms_m_s2", "a_w_m_s2", "vdv_m_s1_75", "mtvv_m_s2"] {
+                assert!(row[model][key].as_f64().unwrap() > 0.0, "{model}.{key}");
+            }
+        }
+    }
+    assert_eq!(rows[1]["k5"].as_f64(), Some(25000.0));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 3);
+    assert!(text.lines().next().unwrap().contains("multibody.a_w_m_s2"));
+}
+
+/// `sweep --json`: the grid and the optimum with `k`, `c`, `a_w_m_s2`, `feasible`; the
+/// optimum is the grid's best feasible point.
+#[test]
+fn sweep_json_has_the_contract_keys() {
+    let v = json(&[
+        "sweep",
+        "--k",
+        "20000:200000:5",
+        "--c",
+        "1000:9000:5",
+        "--json",
+    ]);
+    let grid = v["grid"].as_array().unwrap();
+    assert_eq!(grid.len(), 25);
+    let opt = &v["optimum"];
+    for key in ["k", "c", "a_w_m_s2"] {
+        assert!(opt[key].is_number(), "optimum.{key}");
+    }
+    assert!(opt["feasible"].is_boolean());
+    let best = grid
+        .iter()
+        .filter(|p| p["feasible"] == true)
+        .map(|p| p["a_w_m_s2"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(opt["a_w_m_s2"].as_f64().unwrap(), best);
+    for p in grid {
+        for key in ["k", "c", "a_w_m_s2", "max_travel_m", "feasible"] {
+            assert!(!p[key].is_null(), "{key} in {p}");
+        }
+        // Null where the design has no lightly damped seat mode.
+        assert!(p.get("seat_damped_hz").is_some());
+    }
+}

@@ -122,8 +122,20 @@ fn matlab_listing_seat_mode_near_1_25_hz() {
 #[test]
 fn scenario_6_as_printed_would_miss_table_4_4() {
     let printed = half_truck("table-4.2", Some(6), &["cabin_mount_rear.k=6000"]);
-    let hz = printed.modes().unwrap().seat_damped_hz().unwrap();
-    assert!((hz - 1.43).abs() > 0.05, "k6 = 6000 gives {hz} Hz");
+    let modes = printed.modes().unwrap();
+    // So soft a rear mount leaves no lightly damped seat mode at all: the mode that moves
+    // the seat most is slow (below 1 Hz) and damped beyond zeta = 0.5.
+    assert_eq!(modes.seat_damped_hz(), None);
+    let seat_most = modes
+        .modes
+        .iter()
+        .filter(|m| !m.overdamped)
+        .max_by(|a, b| a.seat_energy_fraction.total_cmp(&b.seat_energy_fraction))
+        .unwrap();
+    assert!(
+        seat_most.damped_hz < 1.0 && seat_most.damping_ratio > 0.5,
+        "{seat_most:?}"
+    );
 }
 
 fn bump_seat_rms(scenario: u32) -> f64 {

@@ -1,10 +1,13 @@
 //! Command-line interface: one module per command, shared options here.
 
 mod comfort;
+mod compare;
 mod frf;
 mod modes;
 mod params;
 mod run;
+mod scenarios;
+mod sweep;
 
 use std::path::PathBuf;
 
@@ -32,6 +35,12 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// The 7-DOF parameters derived from the truck description (Table 4.2's names).
     Params(params::ParamsArgs),
+    /// The twelve cabin-suspension design scenarios (Table 4.3) through both models.
+    Scenarios(scenarios::ScenariosArgs),
+    /// A grid over cabin-mount rate and damping: seat a_w, constraints, the optimum.
+    Sweep(sweep::SweepArgs),
+    /// Linear against multibody across bump heights and speeds, and why they differ.
+    Compare(compare::CompareArgs),
 }
 
 /// Which truck: the description file, a preset, a design scenario, overrides.
@@ -67,6 +76,17 @@ impl TruckArgs {
             .or(default)
             .unwrap_or_else(Description::default_path);
         Ok(Description::load(&path)?)
+    }
+
+    /// A scene file (default: the thesis bump) with these truck options applied, and the
+    /// description its truck comes from.
+    pub fn scene(&self, path: Option<&PathBuf>) -> Result<(truckride::scene::Scene, Description)> {
+        use truckride::scene::Scene;
+        let path = path.cloned().unwrap_or_else(Scene::default_path);
+        let scene =
+            Scene::load(&path)?.with_cli(self.preset.clone(), self.scenario, self.overrides()?);
+        let description = self.description(Some(scene.truck_file.clone()))?;
+        Ok((scene, description))
     }
 
     /// The truck for commands without a scene.
@@ -110,6 +130,53 @@ impl OutputArgs {
     }
 }
 
+/// What every study command writes: CSV, charts, JSON or a table.
+#[derive(Debug, Clone, Args)]
+pub struct StudyOutputArgs {
+    /// Write the charts (PNG and SVG) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+impl StudyOutputArgs {
+    /// Refuses unwritable outputs before the study runs (making nothing).
+    pub fn check(&self) -> Result<()> {
+        self.out.check()?;
+        if let Some(d) = &self.plot {
+            truckride::output::check_folder_writable(d)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the CSV and the charts, then prints `json` (with the charts' paths under
+    /// `plots`) or `text` and the charts' paths.
+    pub fn finish(
+        &self,
+        mut json: serde_json::Value,
+        csv: impl FnOnce() -> Result<Vec<u8>, csv::Error>,
+        charts: impl FnOnce(&std::path::Path) -> Result<Vec<PathBuf>, truckride::study::StudyError>,
+        text: impl FnOnce() -> String,
+    ) -> Result<()> {
+        self.out.write_csv(csv)?;
+        let plots = match &self.plot {
+            Some(d) => charts(d)?,
+            None => Vec::new(),
+        };
+        if self.out.json {
+            json["plots"] = serde_json::json!(plots);
+            print_json(&json)
+        } else {
+            print!("{}", text());
+            for p in plots {
+                println!("chart {}", p.display());
+            }
+            Ok(())
+        }
+    }
+}
+
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
     println!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
@@ -122,5 +189,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Frf(a) => frf::run(a),
         Command::Params(a) => params::run(a),
         Command::Comfort(a) => comfort::run(a),
+        Command::Scenarios(a) => scenarios::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Compare(a) => compare::run(a),
     }
 }

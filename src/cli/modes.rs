@@ -1,6 +1,6 @@
 //! `truckride modes`: natural frequencies, damping ratios and shapes of the half truck.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use serde_json::json;
 use truckride::linear::{HalfTruck, HalfTruckDof};
@@ -20,9 +20,8 @@ pub fn run(a: ModesArgs) -> Result<()> {
     let truck = a.truck.build()?;
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
-    let seat_hz = modes
-        .seat_damped_hz()
-        .context("the half truck has no lightly damped seat mode")?;
+    // A heavily damped cabin suspension has no lightly damped seat mode: say so.
+    let seat_hz = modes.seat_damped_hz();
     if a.json {
         let list: Vec<_> = modes
             .modes
@@ -86,6 +85,13 @@ pub fn run(a: ModesArgs) -> Result<()> {
                 .join(" ")
         );
     }
-    println!("seat damped natural frequency: {seat_hz:.4} Hz");
+    match seat_hz {
+        Some(hz) => println!("seat damped natural frequency: {hz:.4} Hz"),
+        None => println!(
+            "no lightly damped seat mode (damping ratio below {} with at least {} of the kinetic energy in the seat)",
+            truckride::linear::SEAT_MODE_MAX_DAMPING_RATIO,
+            truckride::linear::SEAT_MODE_MIN_ENERGY_FRACTION
+        ),
+    }
     Ok(())
 }

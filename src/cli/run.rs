@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use truckride::output;
 use truckride::recording::{self, RecordingOptions};
 use truckride::run::run_scene_with;
-use truckride::scene::{ModelKind, Scene};
+use truckride::scene::ModelKind;
 
 use super::{OutputArgs, TruckArgs, print_json};
 
@@ -38,13 +38,7 @@ pub struct RunArgs {
 }
 
 pub fn run(a: RunArgs) -> Result<()> {
-    let path = a.scene.clone().unwrap_or_else(Scene::default_path);
-    let scene = Scene::load(&path)?.with_cli(
-        a.truck.preset.clone(),
-        a.truck.scenario,
-        a.truck.overrides()?,
-    );
-    let description = a.truck.description(Some(scene.truck_file.clone()))?;
+    let (scene, description) = a.truck.scene(a.scene.as_ref())?;
     let models = match a.model {
         None => scene.models.clone(),
         Some(ModelArg::Linear) => vec![ModelKind::Linear],

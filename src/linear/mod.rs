@@ -16,6 +16,7 @@
 mod complex_solve;
 mod frf;
 mod modes;
+mod mount_sweep;
 mod response;
 
 use nalgebra::{SMatrix, SVector};
@@ -23,7 +24,8 @@ use nalgebra::{SMatrix, SVector};
 use crate::vehicle::{BodyRole, Plate, Truck};
 
 pub use frf::{FrfOutput, Quantity, RoadInput};
-pub use modes::{Mode, Modes, SEAT_MODE_MAX_DAMPING_RATIO};
+pub use modes::{Mode, Modes, SEAT_MODE_MAX_DAMPING_RATIO, SEAT_MODE_MIN_ENERGY_FRACTION};
+pub use mount_sweep::{MountSweep, MountSweepResponse};
 pub use response::{Discretisation, LinearResponse, RoadSamples};
 
 /// Number of degrees of freedom.
@@ -447,6 +449,39 @@ impl HalfTruck {
             static_force_n,
             wheelbase_m: truck.wheelbase_m(),
         })
+    }
+
+    /// The same half truck with one element's per-side rate and damping changed (the
+    /// matrices updated by the change, `K += (k' - k) b b^T`); the static preloads stay
+    /// those of the original.
+    pub fn with_element(
+        &self,
+        name: &str,
+        stiffness_n_m: f64,
+        damping_n_s_m: f64,
+    ) -> Result<Self, LinearError> {
+        let i = self.element_index(name).ok_or_else(|| {
+            LinearError::BadArgument(format!("the half truck has no element '{name}'"))
+        })?;
+        let mut m = self.clone();
+        let e = &mut m.elements[i];
+        let bbt = e.b * e.b.transpose();
+        m.stiffness += bbt * (stiffness_n_m - e.stiffness_n_m);
+        m.damping += bbt * (damping_n_s_m - e.damping_n_s_m);
+        e.stiffness_n_m = stiffness_n_m;
+        e.damping_n_s_m = damping_n_s_m;
+        match name {
+            "cabin_mount_front" => {
+                m.parameters.k_n_m[4] = stiffness_n_m;
+                m.parameters.c_n_s_m[4] = damping_n_s_m;
+            }
+            "cabin_mount_rear" => {
+                m.parameters.k_n_m[5] = stiffness_n_m;
+                m.parameters.c_n_s_m[5] = damping_n_s_m;
+            }
+            _ => {}
+        }
+        Ok(m)
     }
 
     /// Index of an element by group name.

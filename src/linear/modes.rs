@@ -15,6 +15,12 @@ type CVector = SVector<C64, N_DOF>;
 /// moves mostly the seat.
 pub const SEAT_MODE_MAX_DAMPING_RATIO: f64 = 0.5;
 
+/// ... and in which the seat holds at least this share of the kinetic energy (the seat
+/// modes of Table 4.4 hold 0.22 to 0.25, the chassis and axle modes below 0.02). A heavily
+/// damped cabin suspension has no such mode: its seat then has no damped natural
+/// frequency to speak of, rather than the chassis mode's.
+pub const SEAT_MODE_MIN_ENERGY_FRACTION: f64 = 0.05;
+
 /// One mode of the half truck.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mode {
@@ -82,7 +88,11 @@ impl HalfTruck {
         let seat = modes
             .iter()
             .enumerate()
-            .filter(|(_, m)| !m.overdamped && m.damping_ratio < SEAT_MODE_MAX_DAMPING_RATIO)
+            .filter(|(_, m)| {
+                !m.overdamped
+                    && m.damping_ratio < SEAT_MODE_MAX_DAMPING_RATIO
+                    && m.seat_energy_fraction >= SEAT_MODE_MIN_ENERGY_FRACTION
+            })
             .max_by(|a, b| {
                 a.1.seat_energy_fraction
                     .total_cmp(&b.1.seat_energy_fraction)

@@ -38,7 +38,8 @@ pub struct NonlinearEffects {
     /// (the cabin 0.85 m above its mounts) has the pendulum stiffness -W h, and a tilted
     /// spring's load turns with it. A first-order effect of the real geometry, present at
     /// any amplitude (off: preloads vertical at their design lever arms, as in the half
-    /// truck).
+    /// truck). It acts through the rotated geometry, so it needs `large_rotations`: with
+    /// small-angle kinematics the preloads stay at their design axes and lever arms.
     pub preload_geometry: bool,
     /// Tyres push but cannot pull: a wheel can leave its plate (off: a bilateral spring).
     pub tyre_lift_off: bool,

@@ -1,0 +1,228 @@
+//! `truckride sweep`: a grid over the cabin-mount rate and damping, with constraints and
+//! the optimum under them.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use truckride::excitation::TrackCoherence;
+use truckride::study::GridAxis;
+use truckride::study::sweep::{
+    self, Constraints, IsoRoad, Mounts, Road, SweepModel, SweepResult, SweepSpec,
+};
+
+use super::{StudyOutputArgs, TruckArgs};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ModelArg {
+    Linear,
+    Multibody,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum MountsArg {
+    Both,
+    Front,
+    Rear,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum RoadArg {
+    /// The scene's own excitation (default scene: the thesis bump).
+    Scene,
+    /// An ISO 8608 road (--class, --speed-kmh).
+    Iso8608,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum TracksArg {
+    Independent,
+    Identical,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Scene file: truck, step, rate, and the road for --road scene [default: the thesis
+    /// bump, scenes/bump-10kmh.toml].
+    scene: Option<PathBuf>,
+    /// Cabin-mount rate per mount, N/m: FROM:TO:N.
+    #[arg(long, value_name = "FROM:TO:N")]
+    k: String,
+    /// Cabin-mount damping per mount, N s/m: FROM:TO:N.
+    #[arg(long, value_name = "FROM:TO:N")]
+    c: String,
+    /// Which mounts the grid sets: both alike, or the front or rear ones on their own.
+    #[arg(long, value_enum, default_value = "both")]
+    mounts: MountsArg,
+    /// Model that evaluates each design.
+    #[arg(long, value_enum, default_value = "linear")]
+    model: ModelArg,
+    /// Road: the scene's excitation, or an ISO 8608 class at a speed (the linear model
+    /// then works exactly in the frequency domain).
+    #[arg(long, value_enum, default_value = "scene")]
+    road: RoadArg,
+    /// ISO 8608 class, A to H.
+    #[arg(long, default_value = "C")]
+    class: String,
+    /// ISO 8608 road: driving speed, km/h.
+    #[arg(long, default_value_t = 60.0)]
+    speed_kmh: f64,
+    /// ISO 8608 road: left and right tracks.
+    #[arg(long, value_enum, default_value = "independent")]
+    tracks: TracksArg,
+    /// ISO 8608 road: seed of the realisation run in time.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// ISO 8608 road: length of a run in time, s [default: 600 for the linear
+    /// cross-check, 60 for multibody designs].
+    #[arg(long, value_name = "S")]
+    duration_s: Option<f64>,
+    /// Largest cabin-mount travel allowed, m [default: the mounts' travel to their bump
+    /// stops].
+    #[arg(long, value_name = "M")]
+    max_travel_m: Option<f64>,
+    /// Lowest seat damped natural frequency allowed, Hz (Section 4.2: about 1 Hz
+    /// against motion sickness).
+    #[arg(long, default_value_t = 1.0, value_name = "HZ")]
+    min_seat_hz: f64,
+    /// ISO 8608 road, linear model: skip the run in time that cross-checks the
+    /// frequency-domain optimum.
+    #[arg(long)]
+    no_cross_check: bool,
+    #[command(flatten)]
+    truck: TruckArgs,
+    #[command(flatten)]
+    out: StudyOutputArgs,
+}
+
+pub fn run(a: SweepArgs) -> Result<()> {
+    let k = GridAxis::parse(&a.k, "--k")?;
+    let c = GridAxis::parse(&a.c, "--c")?;
+    let (scene, description) = a.truck.scene(a.scene.as_ref())?;
+    let model = match a.model {
+        ModelArg::Linear => SweepModel::Linear,
+        ModelArg::Multibody => SweepModel::Multibody,
+    };
+    let road = match a.road {
+        RoadArg::Scene => Road::Scene,
+        RoadArg::Iso8608 => {
+            let mut r = IsoRoad::new(&a.class, a.speed_kmh);
+            r.tracks = match a.tracks {
+                TracksArg::Independent => TrackCoherence::Independent,
+                TracksArg::Identical => TrackCoherence::Identical,
+            };
+            r.seed = a.seed;
+            r.duration_s = a.duration_s.unwrap_or(match model {
+                SweepModel::Linear => 600.0,
+                SweepModel::Multibody => 60.0,
+            });
+            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
+                anyhow::bail!("--duration-s {}: must be positive", r.duration_s);
+            }
+            Road::Iso8608(r)
+        }
+    };
+    let truck = scene.truck(&description)?;
+    let mut constraints = Constraints::for_truck(&truck);
+    if let Some(t) = a.max_travel_m {
+        constraints.max_travel_m = t;
+    }
+    constraints.min_seat_hz = a.min_seat_hz;
+    let spec = SweepSpec {
+        k,
+        c,
+        mounts: match a.mounts {
+            MountsArg::Both => Mounts::Both,
+            MountsArg::Front => Mounts::Front,
+            MountsArg::Rear => Mounts::Rear,
+        },
+        model,
+        road,
+        constraints: Some(constraints),
+        cross_check: !a.no_cross_check,
+    };
+    a.out.check()?;
+    let result = sweep::run(&scene, &description, &spec)?;
+    a.out.finish(
+        serde_json::to_value(&result)?,
+        || sweep::csv(&result),
+        |d| sweep::plot(&result, &scene, &description, d),
+        || text(&result),
+    )
+}
+
+fn text(r: &SweepResult) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let model = match r.model {
+        SweepModel::Linear => "linear half truck",
+        SweepModel::Multibody => "multibody truck",
+    };
+    let _ = writeln!(
+        s,
+        "Sweep of the cabin mounts ({:?}): {} rates x {} dampings, {model}, {}, {}",
+        r.mounts,
+        r.k_values.len(),
+        r.c_values.len(),
+        r.method.replace('_', " "),
+        r.road
+    );
+    let _ = writeln!(
+        s,
+        "constraints: cabin-mount travel <= {:.1} mm, seat damped frequency >= {:.2} Hz",
+        r.constraints.max_travel_m * 1e3,
+        r.constraints.min_seat_hz
+    );
+    let feasible = r.grid.iter().filter(|p| p.feasible).count();
+    let _ = writeln!(s, "feasible designs: {feasible} of {}", r.grid.len());
+    let opt = |v: Option<f64>, scale: f64, p: usize| {
+        v.map_or("-".to_string(), |v| format!("{:.p$}", v * scale))
+    };
+    let _ = writeln!(
+        s,
+        "base design: k5 {:.0} N/m, c5 {:.0} N s/m, k6 {:.0} N/m, c6 {:.0} N s/m: a_w {} m/s^2",
+        r.base.k5,
+        r.base.c5,
+        r.base.k6,
+        r.base.c6,
+        opt(r.base.a_w_m_s2, 1.0, 4)
+    );
+    for (name, o) in [
+        ("optimum", &r.optimum),
+        ("unconstrained optimum", &r.unconstrained_optimum),
+    ] {
+        if let Some(o) = o {
+            let _ = writeln!(
+                s,
+                "{name}: k {:.0} N/m, c {:.0} N s/m: a_w {:.4} m/s^2 ({}% against the base), travel {} mm, seat damped frequency {}{}",
+                o.k,
+                o.c,
+                o.a_w_m_s2,
+                opt(o.a_w_change_percent, 1.0, 1),
+                opt(o.max_travel_m, 1e3, 1),
+                o.seat_damped_hz.map_or(
+                    "none (no lightly damped seat mode)".to_string(),
+                    |h| format!("{h:.3} Hz")
+                ),
+                match (o.feasible, name) {
+                    (true, _) => "",
+                    (false, "optimum") =>
+                        " (violates the constraints: no design of the grid meets them)",
+                    (false, _) => " (violates the constraints)",
+                }
+            );
+        }
+    }
+    if let Some(x) = &r.cross_check {
+        let _ = writeln!(
+            s,
+            "cross-check at the optimum: frequency domain a_w {:.4} m/s^2, run in time ({} s, seed {}) {:.4} m/s^2: {:+.2}%",
+            x.frequency_domain_a_w_m_s2,
+            x.duration_s,
+            x.seed,
+            x.time_domain_a_w_m_s2,
+            x.difference_percent
+        );
+    }
+    s
+}
