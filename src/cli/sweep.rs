@@ -160,8 +160,12 @@ fn text(r: &SweepResult) -> String {
     };
     let _ = writeln!(
         s,
-        "Sweep of the cabin mounts ({:?}): {} rates x {} dampings, {model}, {}, {}",
-        r.mounts,
+        "Sweep of the cabin mounts ({}): {} rates x {} dampings, {model}, {}, {}",
+        match r.mounts {
+            Mounts::Both => "front and rear alike",
+            Mounts::Front => "front only",
+            Mounts::Rear => "rear only",
+        },
         r.k_values.len(),
         r.c_values.len(),
         r.method.replace('_', " "),
