@@ -5,7 +5,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use truckride::dsp::frequency_grid;
-use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
+use truckride::excitation::Excitation;
 use truckride::linear::{FrfOutput, HalfTruck, HalfTruckDof, Quantity, RoadInput};
 use truckride::run::road_samples;
 use truckride::vehicle::{Description, Variant};
@@ -17,16 +17,7 @@ fn model() -> HalfTruck {
 
 fn bench(c: &mut Criterion) {
     let m = model();
-    let ex = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.1,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.5,
-        m.wheelbase_m,
-        PlateSelection::all(),
-    );
+    let ex = Excitation::thesis_bump(m.wheelbase_m);
     let road = road_samples(&ex.sample(1e-3, 10_001));
     c.bench_function("linear bump response 10 s at 1 kHz (simulate)", |b| {
         b.iter(|| black_box(m.simulate(black_box(&road)).unwrap()))

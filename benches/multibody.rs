@@ -5,7 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
+use truckride::excitation::Excitation;
 use truckride::multibody::{MultibodyModel, NonlinearEffects, Simulation};
 use truckride::scene::ModelKind;
 use truckride::vehicle::{Description, Variant};
@@ -16,16 +16,7 @@ fn bench(c: &mut Criterion) {
     let d = Description::load(&Description::default_path()).unwrap();
     let truck = d.truck(&Variant::default()).unwrap();
     let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
-    let ex = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.1,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.5,
-        truck.wheelbase_m(),
-        PlateSelection::all(),
-    );
+    let ex = Excitation::thesis_bump(truck.wheelbase_m());
     let mut group = c.benchmark_group("multibody");
     group.sample_size(20);
     group.bench_function("20 s thesis bump, dt 2 ms, 500 Hz output", |b| {

@@ -34,4 +34,5 @@ pub mod run;
 pub mod scene;
 pub mod series;
 pub mod study;
+pub mod table;
 pub mod vehicle;

@@ -4,8 +4,7 @@
 mod common;
 
 use common::{half_truck, relative_error};
-use truckride::excitation::PlateSelection;
-use truckride::excitation::{Excitation, KMH_TO_M_S, RoadProfile};
+use truckride::excitation::Excitation;
 use truckride::linear::HalfTruckDof;
 
 /// Table 4.2: the parameters derived from the full-truck description are the thesis'.
@@ -140,16 +139,7 @@ fn scenario_6_as_printed_would_miss_table_4_4() {
 
 fn bump_seat_rms(scenario: u32) -> f64 {
     let model = half_truck("table-4.2", Some(scenario), &[]);
-    let ex = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.1,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.5,
-        model.wheelbase_m,
-        PlateSelection::all(),
-    );
+    let ex = Excitation::thesis_bump(model.wheelbase_m);
     let plates = ex.sample(1e-3, 10_001);
     let r = model
         .simulate(&truckride::run::road_samples(&plates))

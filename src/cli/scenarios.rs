@@ -25,7 +25,7 @@ pub struct ScenariosArgs {
     out: StudyOutputArgs,
 }
 
-pub fn parse_models(names: &[String]) -> Result<Vec<ModelKind>> {
+fn parse_models(names: &[String]) -> Result<Vec<ModelKind>> {
     let mut models = Vec::new();
     for n in names {
         let m = match n.trim() {

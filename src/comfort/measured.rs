@@ -10,6 +10,7 @@ use super::bands::{ComfortBand, comfort_bands};
 use super::meter::{AxisMeter, AxisResult};
 use super::weighting::Weighting;
 use super::{Axis, ComfortError, seat_transmissibility, vibration_total_value};
+use crate::table::{Table, TableError};
 
 /// How far the time step may vary from the first one, relative.
 pub const MAX_STEP_VARIATION: f64 = 0.01;
@@ -95,21 +96,12 @@ pub fn axis_of(name: &str) -> Option<Axis> {
 
 /// Reads and evaluates a measured file in one pass.
 pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortError> {
+    let mut table = Table::open(&input.path)?;
+    let headers = table.headers().clone();
     let path = &input.path;
-    let err = |line: Option<u64>, column: Option<&str>, problem: String| ComfortError::Data {
-        path: path.clone(),
-        line,
-        column: column.map(str::to_string),
-        problem,
+    let err = |line: Option<u64>, column: Option<&str>, problem: String| {
+        ComfortError::from(TableError::new(path, line, column, problem))
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| err(None, None, format!("cannot read: {e}")))?;
-    let headers = reader
-        .headers()
-        .map_err(|e| err(Some(1), None, format!("cannot read the header row: {e}")))?
-        .clone();
     let col = |name: &str| -> Result<usize, ComfortError> {
         headers.iter().position(|h| h == name).ok_or_else(|| {
             err(
@@ -150,7 +142,7 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
                     axis: Some(axis),
                 })
             })
-            .collect::<Result<_, _>>()?
+            .collect::<Result<_, ComfortError>>()?
     } else {
         input.channels.clone()
     };
@@ -178,53 +170,33 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
     let mut t_prev = 0.0;
     let mut dt_ref: Option<f64> = input.rate_hz.map(|r| 1.0 / r);
     let mut samples = 0u64;
-    let mut record = csv::StringRecord::new();
-    let mut line = 1u64;
-    loop {
-        match reader.read_record(&mut record) {
-            Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => return Err(err(Some(line + 1), None, e.to_string())),
-        }
-        line += 1;
-        let cell = |c: usize| -> Result<f64, ComfortError> {
-            let name = headers.get(c).unwrap_or("?");
-            let text = record
-                .get(c)
-                .ok_or_else(|| err(Some(line), Some(name), "the row is too short".into()))?;
-            let v: f64 = text
-                .parse()
-                .map_err(|_| err(Some(line), Some(name), format!("'{text}' is not a number")))?;
-            if !v.is_finite() {
-                return Err(err(Some(line), Some(name), format!("{v} is not finite")));
-            }
-            Ok(v)
-        };
+    while table.next_row()? {
         if let Some(tc) = time_col {
-            let t = cell(tc)?;
+            let t = table.number(tc)?;
             match t_first {
                 None => t_first = Some(t),
                 Some(_) => {
                     let step = t - t_prev;
-                    let name = headers.get(tc);
                     if step <= 0.0 {
-                        return Err(err(
-                            Some(line),
-                            name,
-                            format!("time {t} s does not increase (previous row: {t_prev} s)"),
-                        ));
+                        return Err(table
+                            .cell_error(
+                                tc,
+                                format!("time {t} s does not increase (previous row: {t_prev} s)"),
+                            )
+                            .into());
                     }
                     match dt_ref {
                         None => dt_ref = Some(step),
                         Some(dt) if (step - dt).abs() > MAX_STEP_VARIATION * dt => {
-                            return Err(err(
-                                Some(line),
-                                name,
-                                format!(
-                                    "the time step {step} s differs from the first step {dt} s by more than {} %",
-                                    MAX_STEP_VARIATION * 100.0
-                                ),
-                            ));
+                            return Err(table
+                                .cell_error(
+                                    tc,
+                                    format!(
+                                        "the time step {step} s differs from the first step {dt} s by more than {} %",
+                                        MAX_STEP_VARIATION * 100.0
+                                    ),
+                                )
+                                .into());
                         }
                         Some(_) => {}
                     }
@@ -232,9 +204,12 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
             }
             t_prev = t;
         }
-        let mut row: Vec<f64> = idx.iter().map(|&c| cell(c)).collect::<Result<_, _>>()?;
+        let mut row: Vec<f64> = idx
+            .iter()
+            .map(|&c| table.number(c))
+            .collect::<Result<_, _>>()?;
         if let Some(f) = floor_idx {
-            row.push(cell(f)?);
+            row.push(table.number(f)?);
         }
         samples += 1;
         match (&mut meters, dt_ref) {

@@ -69,29 +69,11 @@ pub enum ComfortError {
         reason: String,
     },
     /// A measured data file is malformed.
-    #[error("{}{}: {problem}", path.display(), location(*line, column.as_deref()))]
-    Data {
-        /// The file.
-        path: std::path::PathBuf,
-        /// 1-based line.
-        line: Option<u64>,
-        /// Column name.
-        column: Option<String>,
-        /// What is wrong.
-        problem: String,
-    },
+    #[error(transparent)]
+    Data(#[from] crate::table::TableError),
     /// An argument is out of range.
     #[error("{0}")]
     Argument(String),
-}
-
-fn location(line: Option<u64>, column: Option<&str>) -> String {
-    match (line, column) {
-        (Some(l), Some(c)) => format!(":{l}: column '{c}'"),
-        (Some(l), None) => format!(":{l}"),
-        (None, Some(c)) => format!(": column '{c}'"),
-        (None, None) => String::new(),
-    }
 }
 
 /// Vibration total value `a_v = sqrt(sum (k_j a_wj)^2)` (eq. 9), m/s^2.

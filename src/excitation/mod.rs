@@ -56,26 +56,8 @@ pub enum ExcitationError {
         problem: String,
     },
     /// A replay file is unreadable or malformed.
-    #[error("{}{}: {problem}", path.display(), location(*line, column.as_deref()))]
-    Replay {
-        /// The CSV file.
-        path: std::path::PathBuf,
-        /// 1-based line, when the problem is on one.
-        line: Option<u64>,
-        /// Column name, when the problem is in one.
-        column: Option<String>,
-        /// What is wrong.
-        problem: String,
-    },
-}
-
-fn location(line: Option<u64>, column: Option<&str>) -> String {
-    match (line, column) {
-        (Some(l), Some(c)) => format!(":{l}: column '{c}'"),
-        (Some(l), None) => format!(":{l}"),
-        (None, Some(c)) => format!(": column '{c}'"),
-        (None, None) => String::new(),
-    }
+    #[error(transparent)]
+    Replay(#[from] crate::table::TableError),
 }
 
 /// What one source does.
@@ -156,6 +138,22 @@ impl Excitation {
             plates: plates.mask(),
             signal,
         });
+    }
+
+    /// The thesis bump (Section 4.3.1, Table 5.2; `scenes/bump-10kmh.toml`): a cosine
+    /// bump 0.1 m high and 0.5 m long driven over at 10 km/h on all four plates, the front
+    /// plates meeting it at 0.5 s.
+    pub fn thesis_bump(wheelbase_m: f64) -> Self {
+        Excitation::road(
+            RoadProfile::Bump {
+                height_m: 0.1,
+                length_m: 0.5,
+            },
+            10.0 * KMH_TO_M_S,
+            0.5,
+            wheelbase_m,
+            PlateSelection::all(),
+        )
     }
 
     /// A single road profile driven over at `speed_m_s` on the selected plates.

@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{ExcitationError, PlateMotion};
+use crate::table::Table;
 use crate::vehicle::Plate;
 
 /// A table of plate displacements over time.
@@ -22,24 +23,10 @@ pub struct Replay {
 impl Replay {
     /// Reads and checks a replay file.
     pub fn read(path: &Path) -> Result<Self, ExcitationError> {
-        let err =
-            |line: Option<u64>, column: Option<&str>, problem: String| ExcitationError::Replay {
-                path: path.to_path_buf(),
-                line,
-                column: column.map(str::to_string),
-                problem,
-            };
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| err(None, None, format!("cannot read: {e}")))?;
-        let headers = reader
-            .headers()
-            .map_err(|e| err(Some(1), None, format!("cannot read the header row: {e}")))?
-            .clone();
-        let find = |names: &[&str]| headers.iter().position(|h| names.contains(&h));
+        let mut table = Table::open(path)?;
+        let find = |names: &[&str]| table.headers().iter().position(|h| names.contains(&h));
         let t_col = find(&["t", "time_s"]).ok_or_else(|| {
-            err(
+            table.error(
                 Some(1),
                 None,
                 "no time column: name it 't' or 'time_s'".into(),
@@ -48,7 +35,7 @@ impl Replay {
         let mut plate_cols = [0usize; 4];
         for p in Plate::ALL {
             plate_cols[p.index()] = find(&[p.as_str()]).ok_or_else(|| {
-                err(
+                table.error(
                     Some(1),
                     None,
                     format!(
@@ -60,41 +47,29 @@ impl Replay {
         }
         let mut time_s = Vec::new();
         let mut displacement_m = Vec::new();
-        for (i, rec) in reader.records().enumerate() {
-            let line = i as u64 + 2;
-            let rec = rec.map_err(|e| err(Some(line), None, e.to_string()))?;
-            let cell = |col: usize| -> Result<f64, ExcitationError> {
-                let name = headers.get(col).unwrap_or("?");
-                let text = rec
-                    .get(col)
-                    .ok_or_else(|| err(Some(line), Some(name), "the row is too short".into()))?;
-                let v: f64 = text.parse().map_err(|_| {
-                    err(Some(line), Some(name), format!("'{text}' is not a number"))
-                })?;
-                if !v.is_finite() {
-                    return Err(err(Some(line), Some(name), format!("{v} is not finite")));
-                }
-                Ok(v)
-            };
-            let t = cell(t_col)?;
+        while table.next_row()? {
+            let t = table.number(t_col)?;
             if let Some(&prev) = time_s.last()
                 && t <= prev
             {
-                return Err(err(
-                    Some(line),
-                    headers.get(t_col),
-                    format!("time {t} s does not increase (previous row: {prev} s)"),
-                ));
+                return Err(table
+                    .cell_error(
+                        t_col,
+                        format!("time {t} s does not increase (previous row: {prev} s)"),
+                    )
+                    .into());
             }
             let mut row = [0.0; 4];
             for (k, c) in plate_cols.iter().enumerate() {
-                row[k] = cell(*c)?;
+                row[k] = table.number(*c)?;
             }
             time_s.push(t);
             displacement_m.push(row);
         }
         if time_s.len() < 2 {
-            return Err(err(None, None, "needs at least two rows of data".into()));
+            return Err(table
+                .error(None, None, "needs at least two rows of data".into())
+                .into());
         }
         Ok(Replay {
             path: path.to_path_buf(),

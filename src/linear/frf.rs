@@ -37,7 +37,8 @@ impl RoadInput {
         })
     }
 
-    fn amplitudes(self, omega: f64) -> [C64; 2] {
+    /// The complex amplitudes `[y1, y2]` at angular frequency `omega`, rad/s.
+    pub(crate) fn amplitudes(self, omega: f64) -> [C64; 2] {
         match self {
             RoadInput::Front => [C64::new(1.0, 0.0), C64::new(0.0, 0.0)],
             RoadInput::Rear => [C64::new(0.0, 0.0), C64::new(1.0, 0.0)],
@@ -81,7 +82,15 @@ impl HalfTruck {
         let w = std::f64::consts::TAU * frequency_hz;
         let y = input.amplitudes(w);
         let dynamic = pencil(&self.mass, &self.damping, &self.stiffness, C64::new(0.0, w));
-        let f: [C64; N_DOF] = std::array::from_fn(|i| {
+        let q =
+            solve(dynamic, self.road_force(w, &y)).unwrap_or([C64::new(f64::NAN, f64::NAN); N_DOF]);
+        (SVector::from(q), y)
+    }
+
+    /// The generalised force of road amplitudes `y` at angular frequency `w`:
+    /// `(E_k + j w E_c) Y`.
+    pub(crate) fn road_force(&self, w: f64, y: &[C64; 2]) -> [C64; N_DOF] {
+        std::array::from_fn(|i| {
             (0..2)
                 .map(|col| {
                     C64::new(
@@ -90,9 +99,7 @@ impl HalfTruck {
                     ) * y[col]
                 })
                 .sum()
-        });
-        let q = solve(dynamic, f).unwrap_or([C64::new(f64::NAN, f64::NAN); N_DOF]);
-        (SVector::from(q), y)
+        })
     }
 
     /// Frequency response of one output, per unit road displacement, at each frequency.

@@ -78,17 +78,8 @@ impl MountSweep {
         let mut at = Vec::with_capacity(frequencies_hz.len());
         for &f in frequencies_hz {
             let w = std::f64::consts::TAU * f;
-            let (_, y) = model.harmonic_response(input, f);
-            let force: [C64; N_DOF] = std::array::from_fn(|i| {
-                (0..2)
-                    .map(|col| {
-                        C64::new(
-                            bare.road_stiffness[(i, col)],
-                            w * bare.road_damping[(i, col)],
-                        ) * y[col]
-                    })
-                    .sum()
-            });
+            // The cabin mounts do not touch the road: the road force is the truck's.
+            let force = model.road_force(w, &input.amplitudes(w));
             let d0 = pencil(&bare.mass, &bare.damping, &bare.stiffness, C64::new(0.0, w));
             let fail = || {
                 LinearError::BadArgument(format!(

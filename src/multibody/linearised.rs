@@ -215,15 +215,7 @@ impl Linearised {
         // The body that holds most of that mode's kinetic energy: its shape is the null
         // vector of lambda^2 M + lambda C + K.
         let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        let pencil = c(&mass) * (lam * lam) + c(&damping) * lam + c(&stiffness);
-        let svd = pencil.svd(false, true);
-        let smallest = svd.singular_values.imin();
-        let shape = svd
-            .v_t
-            .as_ref()
-            .map(|vt| vt.row(smallest).adjoint())
-            .unwrap_or_else(|| nalgebra::DVector::from_element(nr, Complex::new(1.0, 0.0)));
-        let body_shape = c(&basis) * shape;
+        let body_shape = c(&basis) * pencil_null_vector(&mass, &damping, &stiffness, lam);
         let energy = |k: usize| {
             let part = body_shape.rows(6 * k, 6).clone_owned();
             let mb = c(&mfull.view((6 * k, 6 * k), (6, 6)).clone_owned());
@@ -251,18 +243,7 @@ impl Linearised {
     /// `lambda^2 M + lambda C + K` in reduced coordinates, mapped to the bodies.
     pub fn mode_shape(&self, lambda: Complex<f64>) -> nalgebra::DVector<Complex<f64>> {
         let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        let pencil =
-            c(&self.mass) * (lambda * lambda) + c(&self.damping) * lambda + c(&self.stiffness);
-        let svd = pencil.svd(false, true);
-        let smallest = svd.singular_values.imin();
-        let shape = svd
-            .v_t
-            .as_ref()
-            .map(|vt| vt.row(smallest).adjoint())
-            .unwrap_or_else(|| {
-                nalgebra::DVector::from_element(self.mass.nrows(), Complex::new(1.0, 0.0))
-            });
-        c(&self.basis) * shape
+        c(&self.basis) * pencil_null_vector(&self.mass, &self.damping, &self.stiffness, lambda)
     }
 
     /// The seat mode of the 3D truck, defined as for the half truck: among the lightly
@@ -338,4 +319,22 @@ impl Linearised {
         let v = rotation_rows(dynamic, b) * &self.static_body_coordinates;
         Vector3::new(v[0], v[1], v[2])
     }
+}
+
+/// The null vector of `lambda^2 M + lambda C + K` (reduced coordinates): the right
+/// singular vector of its smallest singular value.
+fn pencil_null_vector(
+    mass: &DMatrix<f64>,
+    damping: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+    lambda: Complex<f64>,
+) -> nalgebra::DVector<Complex<f64>> {
+    let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
+    let pencil = c(mass) * (lambda * lambda) + c(damping) * lambda + c(stiffness);
+    let svd = pencil.svd(false, true);
+    let smallest = svd.singular_values.imin();
+    svd.v_t
+        .as_ref()
+        .map(|vt| vt.row(smallest).adjoint())
+        .unwrap_or_else(|| nalgebra::DVector::from_element(mass.nrows(), Complex::new(1.0, 0.0)))
 }

@@ -380,7 +380,7 @@ impl<'m> Simulation<'m> {
     }
 
     /// Computes every element's force and sums the forces and torques on each body.
-    fn apply_elements(&mut self, t_s: f64) {
+    fn apply_elements(&mut self) {
         for f in self.force.iter_mut().chain(self.torque.iter_mut()) {
             *f = Vector::ZERO;
         }
@@ -499,7 +499,6 @@ impl<'m> Simulation<'m> {
                 stored_j: stored,
             };
         }
-        let _ = t_s;
         for &i in &self.model.dynamic {
             let rb = &mut self.world.bodies[self.handles[i]];
             rb.reset_forces(false);
@@ -509,13 +508,13 @@ impl<'m> Simulation<'m> {
         }
     }
 
-    /// Advances one step from `t_s`, with the plates' motion at `t_s`. The plates are
+    /// Advances one step, with the plates' motion at its start. The plates are
     /// kinematic bodies of the rig; nothing in rapier touches them (the tyres are our
     /// forces, fed the plates' analytic motion), so rapier is not told where they are
     /// every step: their pose is taken from the excitation when it is recorded.
-    fn step(&mut self, t_s: f64, plates: &[PlateMotion; 4]) {
+    fn step(&mut self, plates: &[PlateMotion; 4]) {
         self.read_state(plates);
-        self.apply_elements(t_s);
+        self.apply_elements();
         for &i in &self.model.dynamic {
             let rb = &self.world.bodies[self.handles[i]];
             self.older_velocity[i] = self.previous_velocity[i];
@@ -569,7 +568,7 @@ impl<'m> Simulation<'m> {
                     poses: self.poses(&plates),
                 });
             }
-            self.step(t, &plates);
+            self.step(&plates);
             for (k, el) in model.elements.iter().enumerate() {
                 if el.role == ElementRole::Tyre
                     && !self.elements_now[k].contact

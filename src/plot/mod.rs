@@ -203,7 +203,7 @@ enum Swatch {
     Solid,
     Dashed,
     Block,
-    Dot(RGBColor),
+    Dot,
 }
 
 /// A legend in its own panel, so it never hides the data.
@@ -231,7 +231,7 @@ where
             Swatch::Block => {
                 area.draw(&Rectangle::new([(x, y - 6), (x + 26, y + 6)], c.filled()))?
             }
-            Swatch::Dot(fill) => area.draw(&Circle::new((x + 13, y), 6, fill.filled()))?,
+            Swatch::Dot => area.draw(&Circle::new((x + 13, y), 6, c.filled()))?,
         }
         // Long labels wrap onto a second line.
         let (a, b) = wrap(label, 30);
@@ -410,7 +410,7 @@ pub fn lines(
                 }
                 for m in marks {
                     chart.draw_series([Circle::new(m.at, 7, BLACK.filled())])?;
-                    entries.push((m.label.clone(), BLACK, Swatch::Dot(BLACK)));
+                    entries.push((m.label.clone(), BLACK, Swatch::Dot));
                 }
             }};
         }
@@ -532,7 +532,7 @@ pub fn map(
         }
         for m in marks {
             chart.draw_series([Circle::new(m.at, 8, RED.filled())])?;
-            entries.push((m.label.clone(), RED, Swatch::Dot(RED)));
+            entries.push((m.label.clone(), RED, Swatch::Dot));
         }
         entries.push((
             "washed out: violates a constraint".to_string(),

@@ -153,7 +153,7 @@ pub fn cell_scene(
     wheelbase_m: f64,
 ) -> Scene {
     let start_s = 0.5;
-    let v = speed_kmh / 3.6;
+    let v = speed_kmh * crate::excitation::KMH_TO_M_S;
     let mut s = base.clone();
     s.excitation = vec![ExcitationSpec::Bump(crate::excitation::BumpSpec {
         height_m,

@@ -26,6 +26,9 @@ pub enum StudyError {
     /// The linear model failed.
     #[error(transparent)]
     Linear(#[from] LinearError),
+    /// The ISO 2631-1 evaluation failed.
+    #[error(transparent)]
+    Comfort(#[from] crate::comfort::ComfortError),
     /// A chart failed.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),

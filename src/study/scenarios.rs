@@ -77,7 +77,7 @@ fn model_row(m: &ModelSummary) -> ScenarioModelRow {
         a_w_m_s2: m.seat.iso.as_ref().map(|i| i.a_w_m_s2),
         vdv_m_s1_75: m.seat.iso.as_ref().map(|i| i.vdv_m_s1_75),
         mtvv_m_s2: m.seat.iso.as_ref().map(|i| i.mtvv_m_s2),
-        max_cabin_mount_travel_m: travel(&["cabin_mount_front", "cabin_mount_rear"]),
+        max_cabin_mount_travel_m: travel(&super::sweep::CABIN_MOUNTS),
         max_seat_travel_m: travel(&["seat"]),
         tyre_load_variation: m
             .tyres

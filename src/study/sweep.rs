@@ -30,6 +30,11 @@ use crate::run::{road_samples, run_scene};
 use crate::scene::{ModelKind, Scene};
 use crate::vehicle::{Description, Override};
 
+/// The element groups a sweep sets: the front and the rear cabin mounts.
+pub const CABIN_MOUNTS: [&str; 2] = ["cabin_mount_front", "cabin_mount_rear"];
+/// Rattle space when the mounts do not state their travel, m.
+pub const DEFAULT_RATTLE_SPACE_M: f64 = 0.04;
+
 /// Most designs a linear sweep in time may have: about 0.3 ms each for a 10 s scene,
 /// 40 000 take a minute on two cores.
 pub const MAX_POINTS_LINEAR_TIME: usize = 40_000;
@@ -55,17 +60,6 @@ pub enum Mounts {
     Rear,
 }
 
-impl Mounts {
-    /// The groups the grid sets.
-    pub fn groups(self) -> &'static [&'static str] {
-        match self {
-            Mounts::Both => &["cabin_mount_front", "cabin_mount_rear"],
-            Mounts::Front => &["cabin_mount_front"],
-            Mounts::Rear => &["cabin_mount_rear"],
-        }
-    }
-}
-
 /// The road of a sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Road {
@@ -76,14 +70,13 @@ pub enum Road {
 }
 
 /// An ISO 8608 road at a speed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct IsoRoad {
     /// Class, `A`..`H`.
     pub class: String,
     /// Driving speed, km/h.
     pub speed_kmh: f64,
     /// Left and right tracks.
-    #[serde(skip)]
     pub tracks: TrackCoherence,
     /// Band of the road, cycle/m.
     pub n_min_cycles_per_m: f64,
@@ -205,12 +198,16 @@ impl Constraints {
     /// The rattle space of the truck's cabin mounts (their travel to the bump stops) and
     /// 1 Hz.
     pub fn for_truck(truck: &crate::vehicle::Truck) -> Self {
-        let travel = ["cabin_mount_front", "cabin_mount_rear"]
+        let travel = CABIN_MOUNTS
             .iter()
             .flat_map(|g| truck.group(g).filter_map(|e| e.travel_m))
             .fold(f64::INFINITY, f64::min);
         Constraints {
-            max_travel_m: if travel.is_finite() { travel } else { 0.04 },
+            max_travel_m: if travel.is_finite() {
+                travel
+            } else {
+                DEFAULT_RATTLE_SPACE_M
+            },
             min_seat_hz: 1.0,
         }
     }
@@ -381,23 +378,25 @@ fn mount_values(mounts: Mounts, base: [f64; 4], k: f64, c: f64) -> [f64; 4] {
 }
 
 fn with_mounts(half: &HalfTruck, v: [f64; 4]) -> Result<HalfTruck, StudyError> {
+    let [front, rear] = CABIN_MOUNTS;
     Ok(half
-        .with_element("cabin_mount_front", v[0], v[1])?
-        .with_element("cabin_mount_rear", v[2], v[3])?)
+        .with_element(front, v[0], v[1])?
+        .with_element(rear, v[2], v[3])?)
 }
 
 fn overrides(v: [f64; 4]) -> Vec<Override> {
-    let set = |key: &str, value: f64| Override {
-        target: key.rsplit_once('.').map_or("", |p| p.0).to_string(),
-        field: key.rsplit_once('.').map_or("", |p| p.1).to_string(),
+    let set = |target: &str, field: &str, value: f64| Override {
+        target: target.to_string(),
+        field: field.to_string(),
         value,
         origin: "sweep".to_string(),
     };
+    let [front, rear] = CABIN_MOUNTS;
     vec![
-        set("cabin_mount_front.k", v[0]),
-        set("cabin_mount_front.c", v[1]),
-        set("cabin_mount_rear.k", v[2]),
-        set("cabin_mount_rear.c", v[3]),
+        set(front, "k", v[0]),
+        set(front, "c", v[1]),
+        set(rear, "k", v[2]),
+        set(rear, "c", v[3]),
     ]
 }
 
@@ -410,30 +409,35 @@ struct Evaluation {
     error: Option<String>,
 }
 
-/// The linear model run in time on sampled road inputs.
+impl Evaluation {
+    fn failed(why: impl std::fmt::Display) -> Self {
+        Evaluation {
+            error: Some(why.to_string()),
+            ..Evaluation::default()
+        }
+    }
+}
+
+/// The linear model run in time on sampled road inputs: the seat's Wk-weighted r.m.s.
+/// (only a_w is needed here, not the whole ISO evaluation) and the mount travel.
 fn linear_time(half: &HalfTruck, road: &RoadSamples) -> Evaluation {
     let run = || -> Result<Evaluation, StudyError> {
         let r = half.simulate(road)?;
         let seat = r.acceleration(HalfTruckDof::Seat);
-        let rate = 1.0 / road.step_s;
-        let iso = comfort::evaluate(&seat, Weighting::Wk, rate)
-            .map_err(|e| StudyError::Argument(e.to_string()))?;
-        let travel = ["cabin_mount_front", "cabin_mount_rear"]
+        let a_w = rms(&comfort::weighted(&seat, Weighting::Wk, 1.0 / road.step_s)?);
+        let travel = CABIN_MOUNTS
             .iter()
             .filter_map(|n| half.element_index(n))
             .map(|i| crate::dsp::peak_abs(&r.deflection(i)))
             .fold(0.0, f64::max);
         Ok(Evaluation {
-            a_w_m_s2: Some(iso.a_w_m_s2),
+            a_w_m_s2: Some(a_w),
             rms_m_s2: Some(rms(&seat)),
             max_travel_m: Some(travel),
             error: None,
         })
     };
-    run().unwrap_or_else(|e| Evaluation {
-        error: Some(e.to_string()),
-        ..Evaluation::default()
-    })
+    run().unwrap_or_else(Evaluation::failed)
 }
 
 /// Precomputed frequency-domain weights of an ISO 8608 road.
@@ -506,8 +510,8 @@ impl FrequencyDomain {
     }
 }
 
-fn seat_hz(half: &HalfTruck, v: [f64; 4]) -> Option<f64> {
-    with_mounts(half, v).ok()?.modes().ok()?.seat_damped_hz()
+fn seat_damped_hz(half: &HalfTruck) -> Option<f64> {
+    half.modes().ok()?.seat_damped_hz()
 }
 
 fn judge(k: f64, c: f64, e: Evaluation, hz: Option<f64>, limits: &Constraints) -> DesignPoint {
@@ -515,13 +519,12 @@ fn judge(k: f64, c: f64, e: Evaluation, hz: Option<f64>, limits: &Constraints) -
     if let Some(err) = &e.error {
         violations.push(format!("failed: {err}"));
     }
-    match e.max_travel_m {
-        Some(t) if t > limits.max_travel_m => violations.push(format!(
+    if let Some(t) = e.max_travel_m.filter(|t| *t > limits.max_travel_m) {
+        violations.push(format!(
             "cabin-mount travel {:.1} mm exceeds {:.1} mm",
             t * 1e3,
             limits.max_travel_m * 1e3
-        )),
-        _ => {}
+        ));
     }
     match hz {
         Some(h) if h < limits.min_seat_hz => violations.push(format!(
@@ -656,18 +659,19 @@ pub fn run(
             )
         }
     };
-    let evaluate = |v: [f64; 4]| -> Evaluation {
-        match &prepared {
-            Prepared::Time(road) => match with_mounts(&half, v) {
-                Ok(h) => linear_time(&h, road),
-                Err(e) => Evaluation {
-                    error: Some(e.to_string()),
-                    ..Evaluation::default()
-                },
-            },
+    // One design: the half truck with its mounts (for its seat mode, and the run when
+    // the linear model runs in time), and what the road gives.
+    let design = |v: [f64; 4]| -> (Evaluation, Option<f64>) {
+        let h = match with_mounts(&half, v) {
+            Ok(h) => h,
+            Err(e) => return (Evaluation::failed(e), None),
+        };
+        let e = match &prepared {
+            Prepared::Time(road) => linear_time(&h, road),
             Prepared::Frequency(fd) => fd.evaluate(v),
             Prepared::Multibody(s) => multibody(s, description, v),
-        }
+        };
+        (e, seat_damped_hz(&h))
     };
 
     let bar = progress(designs.len() as u64, "sweep");
@@ -675,15 +679,15 @@ pub fn run(
         .par_iter()
         .map(|&(k, c)| {
             let v = mount_values(spec.mounts, base_values, k, c);
-            let e = evaluate(v);
-            let point = judge(k, c, e, seat_hz(&half, v), &constraints);
+            let (e, hz) = design(v);
+            let point = judge(k, c, e, hz, &constraints);
             bar.inc(1);
             point
         })
         .collect();
     bar.finish_and_clear();
 
-    let base_eval = evaluate(base_values);
+    let (base_eval, _) = design(base_values);
     let base = BaseDesign {
         k5: base_values[0],
         c5: base_values[1],
@@ -749,21 +753,13 @@ fn multibody(scene: &Scene, description: &Description, v: [f64; 4]) -> Evaluatio
     let s = scene.clone().with_cli(None, None, overrides(v));
     let out = match run_scene(&s, description, &[ModelKind::Multibody]) {
         Ok(o) => o,
-        Err(e) => {
-            return Evaluation {
-                error: Some(e.to_string()),
-                ..Evaluation::default()
-            };
-        }
+        Err(e) => return Evaluation::failed(e),
     };
     let summary = out.summary();
     let Some(m) = summary.models.get("multibody") else {
-        return Evaluation {
-            error: Some("the multibody model gave no result".into()),
-            ..Evaluation::default()
-        };
+        return Evaluation::failed("the multibody model gave no result");
     };
-    let travel = ["cabin_mount_front", "cabin_mount_rear"]
+    let travel = CABIN_MOUNTS
         .iter()
         .filter_map(|g| m.elements.get(*g))
         .map(|e| e.max_deflection_m)
@@ -956,7 +952,7 @@ pub fn plot(
                     &f,
                 )?;
                 Ok(Line {
-                    label: label(k, c, seat_hz(&half, v)),
+                    label: label(k, c, seat_damped_hz(&h)),
                     points: f.iter().zip(&t).map(|(x, z)| (*x, z.norm())).collect(),
                     color: n,
                     dashed: false,
