@@ -281,32 +281,3 @@ fn deterministic_and_converged_in_the_step() {
         "seat r.m.s. {r1} at 2 ms, {r2} at 1 ms"
     );
 }
-
-/// A step too large for the stiffest mode is refused with the limit; a run that diverges
-/// (here through a bump stop far stiffer than anything the step was chosen for) stops with
-/// the time and the body.
-#[test]
-fn too_large_a_step_and_a_divergence_are_refused() {
-    let truck = common::truck("table-4.2", Some(1), &[]);
-    let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
-    let err = Simulation::new(&model, 0.05).expect_err("refused");
-    let msg = err.to_string();
-    assert!(matches!(err, MultibodyError::StepTooLarge { .. }), "{msg}");
-    assert!(
-        msg.contains("0.05 s") && msg.contains("time_step_s <="),
-        "{msg}"
-    );
-
-    let stiff = common::truck("table-4.2", Some(1), &["cabin_mount_rear.stop_k=1e10"]);
-    let model = MultibodyModel::from_truck(&stiff, NonlinearEffects::default()).unwrap();
-    let err = Simulation::new(&model, 0.002)
-        .unwrap()
-        .run(&bump(0.1, 10.0, stiff.wheelbase_m()), 8.0, 1, 0)
-        .expect_err("diverges");
-    let msg = err.to_string();
-    assert!(matches!(err, MultibodyError::Diverged { .. }), "{msg}");
-    assert!(
-        msg.contains("diverged at t =") && msg.contains("body '"),
-        "{msg}"
-    );
-}

@@ -31,6 +31,8 @@ pub struct Linearised {
     pub fastest_rate_1_s: f64,
     /// The body that moves most in that fastest mode.
     pub fastest_body: String,
+    /// The force element that holds most of that mode's elastic and damping energy.
+    pub fastest_element: String,
     /// Eigenvalues of the linear system (upper half plane and real), 1/s.
     pub eigenvalues: Vec<Complex<f64>>,
     /// Mass matrix in body coordinates (6 per dynamic body).
@@ -224,6 +226,26 @@ impl Linearised {
         let body_k = (0..nd)
             .max_by(|x, y| energy(*x).total_cmp(&energy(*y)))
             .unwrap_or(0);
+        // The element that holds most of the fastest mode's elastic and damping energy
+        // (k |d|^2 + |lambda| c |d|^2 over its deflection d in the mode).
+        let element_energy = |e: &ElementModel| -> f64 {
+            if let Some(t) = &e.torsion {
+                let g = c(&(rotation_rows(dynamic, e.child) - rotation_rows(dynamic, e.parent)));
+                let d = (g * &body_shape)[0].norm_sqr();
+                return (t.stiffness_n_m_rad + lam.norm() * t.damping_n_m_s_rad) * d;
+            }
+            let g = c(&(point_rows(bodies, dynamic, e.child, &e.child_point)
+                - point_rows(bodies, dynamic, e.parent, &e.child_point)));
+            let d = g * &body_shape;
+            (0..3)
+                .map(|i| (e.stiffness[i] + lam.norm() * e.damping[i]) * d[i].norm_sqr())
+                .sum()
+        };
+        let fastest_element = elements
+            .iter()
+            .max_by(|a, b| element_energy(a).total_cmp(&element_energy(b)))
+            .map(|e| e.name.clone())
+            .unwrap_or_default();
         Some(Linearised {
             basis,
             mass,
@@ -232,6 +254,7 @@ impl Linearised {
             static_body_coordinates,
             fastest_rate_1_s: lam.norm(),
             fastest_body: bodies[dynamic[body_k]].name.clone(),
+            fastest_element,
             eigenvalues,
             body_mass: mfull,
             plate_stiffness,

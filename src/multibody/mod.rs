@@ -15,10 +15,12 @@
 //! (rapier's sets), as MuJoCo keeps its model apart from its data. Nothing rapier-specific
 //! leaves this module.
 
+mod energy;
 mod linearised;
 mod model;
 mod simulation;
 
+pub use energy::{DivergenceMonitor, EnergyAccount};
 pub use linearised::Linearised;
 pub use model::MultibodyModel;
 pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Simulation};
@@ -111,7 +113,7 @@ pub enum MultibodyError {
     NoEquilibrium,
     /// The step is too large for the stiffest mode.
     #[error(
-        "time step {step_s} s is too large for the multibody model: its fastest mode ({rate_1_s:.0} 1/s, mostly '{body}') needs time_step_s <= {limit_s:.5} s"
+        "time step {step_s} s is too large for the multibody model: its fastest mode ({rate_1_s:.0} 1/s, mostly body '{body}' on element '{element}') needs time_step_s <= {limit_s:.5} s"
     )]
     StepTooLarge {
         /// The step asked for, s.
@@ -122,6 +124,35 @@ pub enum MultibodyError {
         rate_1_s: f64,
         /// The body that moves most in that mode.
         body: String,
+        /// The element that holds most of that mode's energy.
+        element: String,
+    },
+    /// A bump stop is too stiff for the step: even its initial rate makes the explicit
+    /// integrator unstable once the stop is reached.
+    #[error(
+        "element '{element}': its bump stop (stop_k = {stop_k_n_m} N/m) is too stiff for time step {step_s} s: with the bodies it connects it needs time_step_s <= {limit_s:.5} s (or a softer stop_k)"
+    )]
+    StopTooStiff {
+        /// The element.
+        element: String,
+        /// The stop's initial rate, N/m.
+        stop_k_n_m: f64,
+        /// The step asked for, s.
+        step_s: f64,
+        /// The largest step at which the stop is stable, s.
+        limit_s: f64,
+    },
+    /// The excitation gives a plate a motion that is not finite.
+    #[error(
+        "the excitation moves plate '{plate}' by {value} at t = {time_s:.4} s: not a finite number"
+    )]
+    BadExcitation {
+        /// The plate.
+        plate: String,
+        /// When, s.
+        time_s: f64,
+        /// The value.
+        value: f64,
     },
     /// The simulation diverged.
     #[error("multibody simulation diverged at t = {time_s:.4} s: {what} (body '{body}')")]

@@ -60,6 +60,16 @@ impl StopLaw {
         let energy = self.stiffness_n_m * (0.5 * e * e + e * e * e / (3.0 * self.progression_m));
         (f * d.signum(), energy)
     }
+
+    /// Tangent rate of the stop at extension `d`, N/m (zero inside the travel).
+    pub fn rate_n_m(&self, d: f64) -> f64 {
+        let e = d.abs() - self.travel_m;
+        if e <= 0.0 {
+            0.0
+        } else {
+            self.stiffness_n_m * (1.0 + 2.0 * e / self.progression_m)
+        }
+    }
 }
 
 /// Torsion law about the parent's x axis.
@@ -311,6 +321,37 @@ impl MultibodyModel {
             effects,
             stable_step_s: 1.0 / lin.fastest_rate_1_s,
             linearised: lin,
+        })
+    }
+
+    /// The reduced mass of the two bodies an element connects, kg (a body the rig moves
+    /// counts as infinitely heavy).
+    pub(crate) fn reduced_mass_kg(&self, e: &ElementModel) -> f64 {
+        let inverse = |i: usize| {
+            let b = &self.bodies[i];
+            if b.role.is_dynamic() {
+                1.0 / b.mass_kg
+            } else {
+                0.0
+            }
+        };
+        1.0 / (inverse(e.parent) + inverse(e.child)).max(1e-300)
+    }
+
+    /// The first element whose bump stop, at its initial rate, is unstable with the
+    /// explicit integrator at step `dt_s` (`dt omega < 2`, with omega from the element's
+    /// rate and stop rate on the reduced mass of its bodies).
+    pub(crate) fn stiffest_stop(&self, dt_s: f64) -> Option<MultibodyError> {
+        self.elements.iter().find_map(|e| {
+            let stop = e.stop.as_ref()?;
+            let omega = ((e.stiffness[2] + stop.stiffness_n_m) / self.reduced_mass_kg(e)).sqrt();
+            let limit = 2.0 / omega;
+            (dt_s >= limit).then(|| MultibodyError::StopTooStiff {
+                element: e.name.clone(),
+                stop_k_n_m: stop.stiffness_n_m,
+                step_s: dt_s,
+                limit_s: limit,
+            })
         })
     }
 

@@ -8,6 +8,7 @@ use nalgebra::{UnitQuaternion, Vector3 as NVector3};
 use rapier3d_f64::prelude::*;
 
 use super::MultibodyError;
+use super::energy::{DivergenceMonitor, EnergyAccount};
 use super::model::{ElementModel, Mount, MultibodyModel};
 use crate::excitation::{Excitation, PlateMotion};
 use crate::series::{Series, names};
@@ -20,12 +21,6 @@ fn vec(n: &NVector3<f64>) -> Vector {
 fn rot(u: &UnitQuaternion<f64>) -> Rotation {
     Rotation::from_xyzw(u.i, u.j, u.k, u.w)
 }
-
-/// A run whose vibration energy exceeds this many times the work the rig has put in
-/// (plus the margin) is growing by itself: it diverges.
-const ENERGY_GROWTH_FACTOR: f64 = 3.0;
-/// See [`ENERGY_GROWTH_FACTOR`], J.
-const ENERGY_GROWTH_MARGIN_J: f64 = 50.0;
 
 /// A body that moves farther than this from its design position has left the rig, m.
 const MAX_DISPLACEMENT_M: f64 = 2.0;
@@ -106,8 +101,15 @@ struct ElementNow {
     compression_n: f64,
     /// Whether a tyre touches its plate.
     contact: bool,
-    /// Elastic energy of the deflection (without the preload's), J.
+    /// Elastic energy of the deflection from the static state (without the preload's
+    /// part), J.
+    elastic_j: f64,
+    /// Stored energy with the preload's part, `-P . d + d^T K d / 2 + V_stop`, J.
     stored_j: f64,
+    /// Power its damper dissipates, W.
+    dissipation_w: f64,
+    /// Power the plate puts in through it (tyres), W.
+    plate_power_w: f64,
 }
 
 /// A simulation of a model: the state that changes as it runs.
@@ -131,8 +133,14 @@ pub struct Simulation<'m> {
     elements_now: Vec<ElementNow>,
     dt_s: f64,
     steps: u64,
-    /// Work done on the truck by the plates, J.
+    /// Work done on the truck by the plates, J (trapezoidal rule over the steps).
     input_work_j: f64,
+    /// Energy dissipated by the dampers, J (trapezoidal rule).
+    dissipated_j: f64,
+    /// Energy released or taken up at once by tyres leaving or landing on their plates, J.
+    jump_dissipated_j: f64,
+    /// Plate power and dissipation at the last step, W.
+    last_power_w: (f64, f64),
 }
 
 impl std::fmt::Debug for Simulation<'_> {
@@ -159,7 +167,11 @@ impl<'m> Simulation<'m> {
                 limit_s: model.stable_step_s,
                 rate_1_s: model.linearised.fastest_rate_1_s,
                 body: model.linearised.fastest_body.clone(),
+                element: model.linearised.fastest_element.clone(),
             });
+        }
+        if let Some(stop) = model.stiffest_stop(dt_s) {
+            return Err(stop);
         }
         let mut world = PhysicsWorld {
             gravity: Vector::new(0.0, 0.0, -model.gravity_m_s2),
@@ -334,6 +346,9 @@ impl<'m> Simulation<'m> {
             dt_s,
             steps: 0,
             input_work_j: 0.0,
+            dissipated_j: 0.0,
+            jump_dissipated_j: 0.0,
+            last_power_w: (0.0, 0.0),
         })
     }
 
@@ -379,7 +394,8 @@ impl<'m> Simulation<'m> {
         }
     }
 
-    /// Computes every element's force and sums the forces and torques on each body.
+    /// Computes every element's force and sums the forces and torques on each body; keeps
+    /// each element's stored energy, dissipation and plate power for the energy balance.
     fn apply_elements(&mut self) {
         for f in self.force.iter_mut().chain(self.torque.iter_mut()) {
             *f = Vector::ZERO;
@@ -412,11 +428,15 @@ impl<'m> Simulation<'m> {
                     axis * (t.preload_n_m - t.stiffness_n_m_rad * phi - t.damping_n_m_s_rad * rate);
                 self.torque[e.child] += torque;
                 self.torque[e.parent] -= torque;
+                let elastic = 0.5 * t.stiffness_n_m_rad * phi * phi;
                 self.elements_now[k] = ElementNow {
                     extension_m: phi,
                     compression_n: torque.x,
                     contact: true,
-                    stored_j: 0.5 * t.stiffness_n_m_rad * phi * phi,
+                    elastic_j: elastic,
+                    stored_j: elastic - t.preload_n_m * phi,
+                    dissipation_w: t.damping_n_m_s_rad * rate * rate,
+                    plate_power_w: 0.0,
                 };
                 continue;
             }
@@ -429,14 +449,10 @@ impl<'m> Simulation<'m> {
                 let v_p = p.linvel + p.angvel.cross(x_c - p.com);
                 (delta, rp_inv * (v_c - v_p), p.matrix, x_c, x_c)
             } else {
-                let disp = |b: &BodyNow, i: usize, arm: Vector| {
-                    let th = (b.rotation * self.rotation0[i].inverse()).to_scaled_axis();
-                    (b.origin - self.origin0[i]) + th.cross(arm)
-                };
                 let r0_inv = g.parent_rotation0.inverse();
                 let delta = r0_inv
-                    * (disp(&c, e.child, g.child_arm_origin)
-                        - disp(&p, e.parent, g.parent_arm_origin));
+                    * (self.small_angle_displacement(e.child, g.child_arm_origin)
+                        - self.small_angle_displacement(e.parent, g.parent_arm_origin));
                 let v_c = c.linvel + c.angvel.cross(g.child_arm_com);
                 let v_p = p.linvel + p.angvel.cross(g.parent_arm_com);
                 (
@@ -447,24 +463,49 @@ impl<'m> Simulation<'m> {
                     p.com + g.parent_arm_com,
                 )
             };
+            let kd = Vector::from(e.stiffness);
+            let cd = Vector::from(e.damping);
             // The elastic and damping part, in the parent's axes.
-            let mut f = Vector::new(
-                -e.stiffness[0] * delta.x - e.damping[0] * rate.x,
-                -e.stiffness[1] * delta.y - e.damping[1] * rate.y,
-                -e.stiffness[2] * delta.z - e.damping[2] * rate.z,
-            );
+            let elastic_force = -kd * delta;
+            let mut f = elastic_force - cd * rate;
             let extension = e.extension_sign * delta.z;
-            let mut stored = 0.5
-                * (e.stiffness[0] * delta.x * delta.x
-                    + e.stiffness[1] * delta.y * delta.y
-                    + e.stiffness[2] * delta.z * delta.z);
+            let mut elastic = 0.5 * (kd * delta).dot(delta);
+            let mut stop_force = 0.0;
             if let Some(stop) = &e.stop {
                 let (fs, es) = stop.force_and_energy(extension);
-                f.z -= e.extension_sign * fs;
-                stored += es;
+                stop_force = -e.extension_sign * fs;
+                f.z += stop_force;
+                elastic += es;
             }
             let preload = vec(&e.preload_n);
+            // The deflection the preload works through: the element's own with the
+            // preload's geometry, else the small-angle motion of the design points.
+            let preload_delta = if self.model.effects.preload_geometry || !large {
+                delta
+            } else {
+                g.parent_rotation0.inverse()
+                    * (self.small_angle_displacement(e.child, g.child_arm_origin)
+                        - self.small_angle_displacement(e.parent, g.parent_arm_origin))
+            };
             let contact = !(e.one_sided && (f.z + preload.z) * e.extension_sign <= 0.0);
+            // Stored energy on the plate (every element but a lifted tyre) and off it: a
+            // lifted tyre keeps only its vertical spring with the preload, taken to zero
+            // force at its free length (its horizontal deflections are released).
+            let on_plate = elastic - preload.dot(preload_delta);
+            let lift = (preload.z + elastic_force.z + stop_force) * e.extension_sign;
+            let off_plate = || {
+                let kz = e.stiffness[2];
+                if lift > 0.0 {
+                    -preload.z * delta.z + 0.5 * kz * delta.z * delta.z
+                } else if kz > 0.0 {
+                    -0.5 * preload.z * preload.z / kz
+                } else {
+                    0.0
+                }
+            };
+            let mut stored = on_plate;
+            let mut dissipation = (cd * rate).dot(rate);
+            let mut plate_power = 0.0;
             if contact {
                 // The preload: with its geometry, along the parent's rotated axes where the
                 // attachment is (with the elastic force); without, along the design axes
@@ -485,18 +526,36 @@ impl<'m> Simulation<'m> {
                 self.force[e.child] += total;
                 self.force[e.parent] -= total;
                 if e.role == ElementRole::Tyre {
-                    self.input_work_j += total.dot(p.linvel) * self.dt_s;
+                    plate_power = total.dot(p.linvel);
                 }
             } else {
+                // The damper dissipated what the elastic force could not hold when it
+                // pulled the tyre off its plate.
+                stored = off_plate();
+                elastic = 0.0;
+                dissipation = lift.max(0.0) * e.extension_sign * rate.z;
                 f = Vector::ZERO;
-                stored = 0.0;
+            }
+            // A tyre landing on or leaving its plate changes its stored energy at once
+            // (it takes up or releases its horizontal deflection): the change is counted
+            // as dissipated, so that the balance holds across the event.
+            if e.one_sided && self.steps > 0 && self.elements_now[k].contact != contact {
+                let (before, after) = if contact {
+                    (off_plate(), on_plate)
+                } else {
+                    (on_plate, off_plate())
+                };
+                self.jump_dissipated_j += before - after;
             }
             let total_z = if contact { f.z + preload.z } else { 0.0 };
             self.elements_now[k] = ElementNow {
                 extension_m: extension,
                 compression_n: total_z * e.extension_sign,
                 contact,
+                elastic_j: elastic,
                 stored_j: stored,
+                dissipation_w: dissipation,
+                plate_power_w: plate_power,
             };
         }
         for &i in &self.model.dynamic {
@@ -508,6 +567,14 @@ impl<'m> Simulation<'m> {
         }
     }
 
+    /// Displacement of a point of body `i` (its arm from the link origin at the design
+    /// pose) by small-angle kinematics about the design pose, m.
+    fn small_angle_displacement(&self, i: usize, arm_origin: Vector) -> Vector {
+        let b = &self.now[i];
+        let th = (b.rotation * self.rotation0[i].inverse()).to_scaled_axis();
+        (b.origin - self.origin0[i]) + th.cross(arm_origin)
+    }
+
     /// Advances one step, with the plates' motion at its start. The plates are
     /// kinematic bodies of the rig; nothing in rapier touches them (the tyres are our
     /// forces, fed the plates' analytic motion), so rapier is not told where they are
@@ -515,6 +582,15 @@ impl<'m> Simulation<'m> {
     fn step(&mut self, plates: &[PlateMotion; 4]) {
         self.read_state(plates);
         self.apply_elements();
+        let (plate, dissipation) = self.elements_now.iter().fold((0.0, 0.0), |(p, d), e| {
+            (p + e.plate_power_w, d + e.dissipation_w)
+        });
+        if self.steps > 0 {
+            let (p0, d0) = self.last_power_w;
+            self.input_work_j += 0.5 * self.dt_s * (p0 + plate);
+            self.dissipated_j += 0.5 * self.dt_s * (d0 + dissipation);
+        }
+        self.last_power_w = (plate, dissipation);
         for &i in &self.model.dynamic {
             let rb = &self.world.bodies[self.handles[i]];
             self.older_velocity[i] = self.previous_velocity[i];
@@ -524,19 +600,27 @@ impl<'m> Simulation<'m> {
         self.steps += 1;
     }
 
-    /// Vibration energy of the truck: kinetic energy and the elastic energy of every
-    /// element's deflection from its static state, J. Gravity and the preloads balance
-    /// at the design pose, so for a passive truck started at rest this stays within the
-    /// work the plates have put in (up to second-order terms).
-    fn vibration_energy_j(&self, velocity: &[(Vector, Vector)]) -> f64 {
-        let mut e = 0.0;
+    /// The energy account at the start of the last step, with `velocity` the bodies'
+    /// velocities at that instant.
+    fn energy(&self, velocity: &[(Vector, Vector)]) -> EnergyAccount {
+        let g = self.model.gravity_m_s2;
+        let (mut kinetic, mut gravity) = (0.0, 0.0);
         for &i in &self.model.dynamic {
             let b = &self.model.bodies[i];
             let (v, w) = velocity[i];
             let wl = self.now[i].rotation.inverse() * w;
-            e += 0.5 * b.mass_kg * v.length_squared() + 0.5 * wl.dot(self.inertia_local[i] * wl);
+            kinetic +=
+                0.5 * b.mass_kg * v.length_squared() + 0.5 * wl.dot(self.inertia_local[i] * wl);
+            gravity += b.mass_kg * g * (self.now[i].com.z - self.com0[i].z);
         }
-        e + self.elements_now.iter().map(|n| n.stored_j).sum::<f64>()
+        EnergyAccount {
+            kinetic_j: kinetic,
+            gravity_j: gravity,
+            stored_j: self.elements_now.iter().map(|n| n.stored_j).sum(),
+            elastic_j: self.elements_now.iter().map(|n| n.elastic_j).sum(),
+            input_work_j: self.input_work_j,
+            dissipated_j: self.dissipated_j + self.jump_dissipated_j,
+        }
     }
 
     /// Runs the model from rest for `duration_s` on the excitation, recording every
@@ -557,11 +641,12 @@ impl<'m> Simulation<'m> {
         let mut frames = Vec::new();
         let mut vel = vec![(Vector::ZERO, Vector::ZERO); model.bodies.len()];
         let mut acc = vec![(Vector::ZERO, Vector::ZERO); model.bodies.len()];
-        let mut max_work = 0.0f64;
+        let mut monitor = DivergenceMonitor::default();
         let mut plates = excitation.plates_at(0.0);
         for n in 0..=steps {
             let t = n as f64 * dt;
             let next = excitation.plates_at(t + dt);
+            check_plates(&next, t + dt)?;
             if animation_every > 0 && n % animation_every == 0 {
                 frames.push(Frame {
                     time_s: t,
@@ -591,18 +676,15 @@ impl<'m> Simulation<'m> {
                     }
                 }
                 self.check(t, &vel)?;
-                let energy = self.vibration_energy_j(&vel);
-                max_work = max_work.max(self.input_work_j.abs());
-                if energy > ENERGY_GROWTH_FACTOR * max_work + ENERGY_GROWTH_MARGIN_J {
+                let energy = self.energy(&vel);
+                if let Some(what) = monitor.check(&energy) {
                     return Err(MultibodyError::Diverged {
                         time_s: t,
                         body: self.most_energetic(&vel),
-                        what: format!(
-                            "its vibration energy grew to {energy:.0} J against {max_work:.0} J of work from the rig (is the step too large, or a bump stop too stiff?)"
-                        ),
+                        what: what + &self.diagnose(),
                     });
                 }
-                rec.record(&self, t, &vel, &acc, &plates, energy, self.input_work_j);
+                rec.record(&self, t, &vel, &acc, &plates, &energy);
             }
             plates = next;
         }
@@ -628,6 +710,34 @@ impl<'m> Simulation<'m> {
             steps: self.steps,
             frames,
         })
+    }
+
+    /// Why a run diverged, as far as the elements tell: the stops that are engaged with a
+    /// rate too stiff for the step.
+    fn diagnose(&self) -> String {
+        let mut causes = Vec::new();
+        for (k, e) in self.model.elements.iter().enumerate() {
+            let Some(stop) = &e.stop else { continue };
+            let rate = stop.rate_n_m(self.elements_now[k].extension_m);
+            if rate <= 0.0 {
+                continue;
+            }
+            let m = self.model.reduced_mass_kg(e);
+            let limit = 2.0 / ((e.stiffness[2] + rate) / m).sqrt();
+            if self.dt_s > 0.5 * limit {
+                causes.push(format!(
+                    "element '{}' is {:.1} mm into its bump stop, whose rate there ({rate:.3e} N/m) needs time_step_s <= {:.5} s",
+                    e.name,
+                    1e3 * (self.elements_now[k].extension_m.abs() - stop.travel_m),
+                    0.5 * limit
+                ));
+            }
+        }
+        if causes.is_empty() {
+            String::new()
+        } else {
+            format!("; {}", causes.join("; "))
+        }
     }
 
     /// The body with the most kinetic energy (where a divergence shows first).
@@ -703,6 +813,23 @@ impl<'m> Simulation<'m> {
         }
         Ok(())
     }
+}
+
+/// Refuses a plate motion that is not finite (an excitation that produced NaN).
+fn check_plates(plates: &[PlateMotion; 4], t: f64) -> Result<(), MultibodyError> {
+    for p in Plate::ALL {
+        let m = plates[p.index()];
+        for value in [m.displacement_m, m.velocity_m_s] {
+            if !value.is_finite() {
+                return Err(MultibodyError::BadExcitation {
+                    plate: p.as_str().to_string(),
+                    time_s: t,
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Collects the output channels.
@@ -799,6 +926,8 @@ impl Recorder {
         }
         names.push("energy.vibration_j".into());
         names.push("energy.input_j".into());
+        names.push("energy.dissipated_j".into());
+        names.push("energy.residual_j".into());
         let count = names.len();
         Recorder {
             names,
@@ -823,8 +952,7 @@ impl Recorder {
         vel: &[(Vector, Vector)],
         acc: &[(Vector, Vector)],
         plates: &[PlateMotion; 4],
-        energy: f64,
-        work: f64,
+        energy: &EnergyAccount,
     ) {
         self.time_s.push(t);
         let mut out = std::mem::take(&mut self.row);
@@ -932,8 +1060,10 @@ impl Recorder {
         for p in plates {
             out.push(p.displacement_m);
         }
-        out.push(energy);
-        out.push(work);
+        out.push(energy.vibration_j());
+        out.push(energy.input_work_j);
+        out.push(energy.dissipated_j);
+        out.push(energy.residual_j());
         debug_assert_eq!(out.len(), self.names.len());
         for (col, v) in self.values.iter_mut().zip(&out) {
             col.push(*v);
