@@ -6,7 +6,7 @@ mod common;
 use truckride::dsp::{rms, spectrum_ratio};
 use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
 use truckride::linear::{FrfOutput, HalfTruck, HalfTruckDof, Quantity, RoadInput};
-use truckride::multibody::{MultibodyError, MultibodyModel, NonlinearEffects, Simulation};
+use truckride::multibody::{MultibodyModel, NonlinearEffects, Simulation};
 use truckride::run::{RunOutput, run_scene};
 use truckride::scene::{ModelKind, Scene};
 use truckride::series::{Series, names};
