@@ -67,6 +67,7 @@ fn bench(c: &mut Criterion) {
     let options = truckride::recording::RecordingOptions {
         path: dir.join("bench.rrd"),
         animation_rate_hz: 100.0,
+        recording_id: "truckride-bench".into(),
     };
     // As `truckride run` does it: each model recorded as soon as it has run.
     let recorded_run = || {
@@ -94,8 +95,8 @@ fn bench(c: &mut Criterion) {
     let stats = recorded_run();
     eprintln!(
         "recording of the 20 s bump run: {} bytes ({:.2} MiB)",
-        stats.bytes,
-        stats.bytes as f64 / 1048576.0
+        stats.bytes.len(),
+        stats.bytes.len() as f64 / 1048576.0
     );
     group.finish();
 }

@@ -1,18 +1,30 @@
 //! `truckride`: the command-line shell over the library. Parses arguments, calls the
-//! library, prints; every error exits with code 2 and a message that names the problem.
+//! library, prints; every error exits with code 2 and a message that names the problem,
+//! after removing any temporary output file. Standard output closed early (`| head`)
+//! ends the program quietly, by SIGPIPE, as Unix tools end.
 
 mod cli;
 
+use std::io::Write;
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
+    // A failure to install the handler only loses the clean-up on a signal.
+    let _ = truckride::output::install_signal_cleanup();
+    let args = cli::Cli::parse_args();
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            truckride::output::remove_live_temporaries();
+            let broken_pipe = e
+                .downcast_ref::<cli::StdoutError>()
+                .is_some_and(|s| s.0.kind() == std::io::ErrorKind::BrokenPipe);
+            if broken_pipe {
+                let _ =
+                    signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
+                return ExitCode::from(141);
+            }
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             ExitCode::from(2)
         }
     }

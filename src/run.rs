@@ -55,6 +55,8 @@ pub struct RunOutput {
     pub plates: crate::excitation::PlateSamples,
     /// Each model's result.
     pub models: Vec<ModelRun>,
+    /// Input that is legal but implausible: the truck's, the scene's, the run's.
+    pub warnings: Vec<String>,
 }
 
 /// Runs `scene` through `models`.
@@ -117,6 +119,7 @@ pub fn run_scene_with(
         truck,
         plates,
         models: out,
+        warnings: Vec::new(),
     })
 }
 
@@ -281,6 +284,7 @@ impl RunOutput {
             duration_s: self.scene.duration_s,
             output_rate_hz: self.scene.output_rate_hz,
             models,
+            warnings: self.warnings.clone(),
         }
     }
 }

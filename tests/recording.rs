@@ -45,18 +45,18 @@ fn recording_holds_the_truck_and_both_models_series() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bump-small-symmetric.rrd");
-    let stats = recording::write(
+    let stats = recording::record(
         &out,
         &summary,
         &RecordingOptions {
             path: path.clone(),
             animation_rate_hz: 100.0,
+            recording_id: "truckride-test".into(),
         },
     )
     .unwrap();
-    assert!(stats.bytes > 0 && stats.bytes == std::fs::metadata(&path).unwrap().len());
-    // Nothing else is left in the folder (the file was written beside and renamed).
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    assert!(!stats.bytes.is_empty());
+    std::fs::write(&path, &stats.bytes).unwrap();
 
     let (rows, activated) = decode(&path);
     assert!(activated, "the blueprint's activation closes the stream");

@@ -431,6 +431,17 @@ fn svg_texts(path: &Path) -> Vec<String> {
         .collect()
 }
 
+/// Writes rendered charts where they belong and returns their paths.
+fn written(charts: Vec<truckride::plot::ChartFile>) -> Vec<std::path::PathBuf> {
+    charts
+        .into_iter()
+        .map(|c| {
+            std::fs::write(&c.path, &c.bytes).unwrap();
+            c.path
+        })
+        .collect()
+}
+
 fn check_pair(
     files: &[std::path::PathBuf],
     stem: &str,
@@ -459,7 +470,7 @@ fn charts_are_valid_png_and_svg_with_the_expected_series() {
         &[1, 12],
     )
     .unwrap();
-    let files = scenarios::plot(&rows, &dir).unwrap();
+    let files = written(scenarios::plot(&rows, &dir).unwrap());
     assert_eq!(files.len(), 4);
     let (_, svg) = check_pair(&files, "scenarios-seat-rms");
     let text = std::fs::read_to_string(&svg).unwrap();
@@ -482,7 +493,7 @@ fn charts_are_valid_png_and_svg_with_the_expected_series() {
         ),
     )
     .unwrap();
-    let files = sweep::plot(&r, &scene, &description(), &dir).unwrap();
+    let files = written(sweep::plot(&r, &scene, &description(), &dir).unwrap());
     assert_eq!(files.len(), 12);
     let (_, svg) = check_pair(&files, "sweep-a_w-over-damping");
     let labels = svg_texts(&svg);

@@ -101,16 +101,27 @@ pub fn run(a: ComfortArgs) -> Result<()> {
     if a.json {
         return print_json(&report);
     }
-    println!(
+    outln!(
         "{}: {} samples at {:.1} Hz ({:.1} s)",
-        report.file, report.samples, report.sample_rate_hz, report.duration_s
+        report.file,
+        report.samples,
+        report.sample_rate_hz,
+        report.duration_s
     );
-    println!(
+    outln!(
         "  {:<14} {:>4} {:>9} {:>9} {:>10} {:>9} {:>7} {:>6} {:>6}  comfort (Annex C)",
-        "channel", "W", "rms m/s2", "a_w m/s2", "VDV m/s1.75", "MTVV", "crest", "MTVV/", "VDV/",
+        "channel",
+        "W",
+        "rms m/s2",
+        "a_w m/s2",
+        "VDV m/s1.75",
+        "MTVV",
+        "crest",
+        "MTVV/",
+        "VDV/",
     );
     for (name, r) in &report.axes {
-        println!(
+        outln!(
             "  {:<14} {:>4} {:>9.4} {:>9.4} {:>10.4} {:>9.4} {:>7.2} {:>6.2} {:>6.2}  {}{}",
             name,
             r.weighting.as_str(),
@@ -130,18 +141,21 @@ pub fn run(a: ComfortArgs) -> Result<()> {
         );
     }
     if let (Some(av), Some(c)) = (report.a_v_m_s2, &report.a_v_comfort) {
-        println!(
+        outln!(
             "  vibration total value a_v = {av:.4} m/s^2: {}",
             describe(c)
         );
     }
     if let Some(h) = report.health_highest_axis_m_s2 {
-        println!("  health: highest k a_w = {h:.4} m/s^2");
+        outln!("  health: highest k a_w = {h:.4} m/s^2");
     }
     if let Some(s) = &report.seat {
-        println!(
+        outln!(
             "  SEAT {} on {}: {:.3} (floor a_w {:.4} m/s^2)",
-            s.seat_column, s.floor_column, s.seat, s.floor_a_w_m_s2
+            s.seat_column,
+            s.floor_column,
+            s.seat,
+            s.floor_a_w_m_s2
         );
     }
     Ok(())

@@ -51,9 +51,12 @@ pub fn run(a: CompareArgs) -> Result<()> {
         length_m: a.length_m,
         attribute: !a.no_attribution,
     };
-    a.out.check()?;
+    let mut set = truckride::output::OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    a.out.declare(&mut set)?;
     let result = compare::run(&scene, &description, &spec)?;
     a.out.finish(
+        set,
         serde_json::to_value(&result)?,
         || compare::csv(&result),
         |d| compare::plot(&result, d),

@@ -94,7 +94,7 @@ fn parse_output(text: &str, model: &HalfTruck) -> Result<(FrfOutput, &'static st
 }
 
 pub fn run(a: FrfArgs) -> Result<()> {
-    let truck = a.truck.build()?;
+    let (truck, description) = a.truck.build_with_description()?;
     let model = HalfTruck::from_truck(&truck)?;
     let (output, unit) = parse_output(&a.output, &model)?;
     if !(a.fmin.is_finite() && a.fmax.is_finite() && a.fmin >= 0.0 && a.fmax > a.fmin) {
@@ -122,7 +122,9 @@ pub fn run(a: FrfArgs) -> Result<()> {
         QuantityArg::Velocity => Quantity::Velocity,
         QuantityArg::Acceleration => Quantity::Acceleration,
     };
-    a.out.check()?;
+    let mut set = truckride::output::OutputSet::new();
+    super::register_inputs(&mut set, &description, None);
+    a.out.declare(&mut set)?;
     let f = frequency_grid(a.fmin, a.fmax, a.points, matches!(a.spacing, Spacing::Log));
     let h = model.frequency_response(input, output, quantity, &f)?;
     let magnitude: Vec<f64> = h.iter().map(|z| z.norm()).collect();
@@ -132,13 +134,14 @@ pub fn run(a: FrfArgs) -> Result<()> {
         Quantity::Velocity => format!("{unit}/s per m"),
         Quantity::Acceleration => format!("{unit}/s^2 per m"),
     };
-    a.out.write_csv(|| {
+    a.out.stage_csv(&mut set, || {
         truckride::output::columns_csv(&[
             ("frequency_hz", &f),
             ("magnitude", &magnitude),
             ("phase_deg", &phase_deg),
         ])
     })?;
+    set.commit()?;
     if a.out.json {
         return print_json(&json!({
             "input": format!("{:?}", a.input).to_lowercase(),
@@ -156,7 +159,7 @@ pub fn run(a: FrfArgs) -> Result<()> {
             (0, 0.0),
             |acc, (i, m)| if *m > acc.1 { (i, *m) } else { acc },
         );
-    println!(
+    outln!(
         "FRF {} {} per unit road displacement ({unit}), input {:?}{}",
         a.output,
         format!("{:?}", a.quantity).to_lowercase(),
@@ -165,13 +168,15 @@ pub fn run(a: FrfArgs) -> Result<()> {
             .map(|v| format!(" at {v} km/h"))
             .unwrap_or_default()
     );
-    println!("  peak {:.4} at {:.3} Hz", pk, f[ipk]);
+    outln!("  peak {:.4} at {:.3} Hz", pk, f[ipk]);
     let stride = (f.len() / 20).max(1);
-    println!("  {:>10} {:>12} {:>10}", "f Hz", "magnitude", "phase deg");
+    outln!("  {:>10} {:>12} {:>10}", "f Hz", "magnitude", "phase deg");
     for i in (0..f.len()).step_by(stride) {
-        println!(
+        outln!(
             "  {:>10.3} {:>12.5} {:>10.1}",
-            f[i], magnitude[i], phase_deg[i]
+            f[i],
+            magnitude[i],
+            phase_deg[i]
         );
     }
     Ok(())

@@ -1,5 +1,13 @@
 //! Command-line interface: one module per command, shared options here.
 
+/// `println!` to standard output that returns the error (a closed pipe, a full disk)
+/// instead of panicking; for functions that return `anyhow::Result`.
+macro_rules! outln {
+    ($($t:tt)*) => {
+        $crate::cli::emit(&format!("{}\n", format_args!($($t)*)))?
+    };
+}
+
 mod comfort;
 mod compare;
 mod frf;
@@ -12,8 +20,73 @@ mod sweep;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
+use truckride::output::OutputSet;
 use truckride::vehicle::{DEFAULT_PRESET, Description, Override, Truck, Variant};
+
+/// Standard output could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write to standard output: {0}")]
+pub struct StdoutError(pub std::io::Error);
+
+/// Writes `text` to standard output.
+pub fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| StdoutError(e).into())
+}
+
+/// Prints warnings on standard error, one per line.
+pub fn warn(warnings: &[String]) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    for w in warnings {
+        let _ = writeln!(err, "warning: {w}");
+    }
+}
+
+/// Prints a note on standard error.
+pub fn note(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "note: {text}");
+}
+
+impl Cli {
+    /// Parses the command line; every option that takes a value also takes a negative
+    /// number (`--heights-m -0.1` is a value, not a flag).
+    pub fn parse_args() -> Self {
+        let command = Cli::command().mut_subcommands(|sub| {
+            sub.mut_args(|a| {
+                if a.get_num_args().is_some_and(|n| n.takes_values()) || a.is_positional() {
+                    a.allow_negative_numbers(true)
+                } else {
+                    a
+                }
+            })
+        });
+        let matches = command.get_matches();
+        Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    }
+}
+
+/// Registers every file a command reads (the truck description's files, and the scene's
+/// when there is one), so that no output replaces one of them.
+pub fn register_inputs(
+    set: &mut OutputSet,
+    description: &Description,
+    scene: Option<&truckride::scene::Scene>,
+) {
+    for (p, what) in description.files() {
+        set.input(p, *what);
+    }
+    if let Some(s) = scene {
+        for (p, what) in s.files() {
+            set.input(&p, what);
+        }
+    }
+}
 
 /// Ride comfort of heavy trucks on a virtual four-post shaker rig.
 #[derive(Debug, Parser)]
@@ -91,13 +164,19 @@ impl TruckArgs {
 
     /// The truck for commands without a scene.
     pub fn build(&self) -> Result<Truck> {
+        Ok(self.build_with_description()?.0)
+    }
+
+    /// The truck for commands without a scene, with the description it comes from.
+    pub fn build_with_description(&self) -> Result<(Truck, Description)> {
         let description = self.description(None)?;
         let variant = Variant {
             preset: self.preset.clone().unwrap_or_else(|| DEFAULT_PRESET.into()),
             scenario: self.scenario,
             overrides: self.overrides()?,
         };
-        Ok(description.truck(&variant)?)
+        let truck = description.truck(&variant)?;
+        Ok((truck, description))
     }
 }
 
@@ -113,18 +192,23 @@ pub struct OutputArgs {
 }
 
 impl OutputArgs {
-    /// Refuses an unwritable CSV path before any work is done.
-    pub fn check(&self) -> Result<()> {
+    /// Declares the CSV before any work (refused when it is an input, or unwritable).
+    pub fn declare(&self, set: &mut OutputSet) -> Result<()> {
         if let Some(p) = &self.csv {
-            truckride::output::check_writable(p)?;
+            set.declare(p, "--csv")?;
         }
         Ok(())
     }
 
-    pub fn write_csv(&self, bytes: impl FnOnce() -> Result<Vec<u8>, csv::Error>) -> Result<()> {
+    /// Stages the CSV.
+    pub fn stage_csv(
+        &self,
+        set: &mut OutputSet,
+        bytes: impl FnOnce() -> Result<Vec<u8>, csv::Error>,
+    ) -> Result<()> {
         if let Some(p) = &self.csv {
             let b = bytes().context("formatting CSV")?;
-            truckride::output::write_atomic(p, &b)?;
+            set.stage(p, &b)?;
         }
         Ok(())
     }
@@ -141,36 +225,44 @@ pub struct StudyOutputArgs {
 }
 
 impl StudyOutputArgs {
-    /// Refuses unwritable outputs before the study runs (making nothing).
-    pub fn check(&self) -> Result<()> {
-        self.out.check()?;
+    /// Declares the outputs before the study runs (making nothing).
+    pub fn declare(&self, set: &mut OutputSet) -> Result<()> {
+        self.out.declare(set)?;
         if let Some(d) = &self.plot {
-            truckride::output::check_folder_writable(d)?;
+            set.declare_folder(d, "--plot")?;
         }
         Ok(())
     }
 
-    /// Writes the CSV and the charts, then prints `json` (with the charts' paths under
-    /// `plots`) or `text` and the charts' paths.
+    /// Stages the CSV and the charts, commits them, then prints `json` (with the charts'
+    /// paths under `plots`) or `text` and the charts' paths.
     pub fn finish(
         &self,
+        mut set: OutputSet,
         mut json: serde_json::Value,
         csv: impl FnOnce() -> Result<Vec<u8>, csv::Error>,
-        charts: impl FnOnce(&std::path::Path) -> Result<Vec<PathBuf>, truckride::study::StudyError>,
+        charts: impl FnOnce(
+            &std::path::Path,
+        )
+            -> Result<Vec<truckride::plot::ChartFile>, truckride::study::StudyError>,
         text: impl FnOnce() -> String,
     ) -> Result<()> {
-        self.out.write_csv(csv)?;
-        let plots = match &self.plot {
-            Some(d) => charts(d)?,
-            None => Vec::new(),
-        };
+        self.out.stage_csv(&mut set, csv)?;
+        let mut plots = Vec::new();
+        if let Some(d) = &self.plot {
+            for c in charts(d)? {
+                set.stage(&c.path, &c.bytes)?;
+                plots.push(c.path);
+            }
+        }
+        set.commit()?;
         if self.out.json {
             json["plots"] = serde_json::json!(plots);
             print_json(&json)
         } else {
-            print!("{}", text());
+            emit(&text())?;
             for p in plots {
-                println!("chart {}", p.display());
+                outln!("chart {}", p.display());
             }
             Ok(())
         }
@@ -178,8 +270,7 @@ impl StudyOutputArgs {
 }
 
 pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
-    Ok(())
+    emit(&format!("{}\n", serde_json::to_string_pretty(value)?))
 }
 
 pub fn run(cli: Cli) -> Result<()> {

@@ -47,7 +47,7 @@ pub fn run(a: ModesArgs) -> Result<()> {
             "modes": list,
         }));
     }
-    println!(
+    outln!(
         "Modes of the 7-DOF half truck (preset {}{})",
         truck.variant.preset,
         truck
@@ -56,7 +56,7 @@ pub fn run(a: ModesArgs) -> Result<()> {
             .map(|n| format!(", scenario {n}"))
             .unwrap_or_default()
     );
-    println!(
+    outln!(
         "  {:>3} {:>10} {:>12} {:>8}   shape (largest = 1): {}",
         "#",
         "damped Hz",
@@ -72,7 +72,7 @@ pub fn run(a: ModesArgs) -> Result<()> {
         } else {
             ""
         };
-        println!(
+        outln!(
             "  {:>3} {:>10.4} {:>12.4} {:>8.4}   {}{mark}",
             i + 1,
             m.damped_hz,
@@ -86,8 +86,8 @@ pub fn run(a: ModesArgs) -> Result<()> {
         );
     }
     match seat_hz {
-        Some(hz) => println!("seat damped natural frequency: {hz:.4} Hz"),
-        None => println!(
+        Some(hz) => outln!("seat damped natural frequency: {hz:.4} Hz"),
+        None => outln!(
             "no lightly damped seat mode (damping ratio below {} with at least {} of the kinetic energy in the seat)",
             truckride::linear::SEAT_MODE_MAX_DAMPING_RATIO,
             truckride::linear::SEAT_MODE_MIN_ENERGY_FRACTION

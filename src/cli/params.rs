@@ -28,33 +28,39 @@ pub fn run(a: ParamsArgs) -> Result<()> {
             "wheelbase_m": model.wheelbase_m,
         }));
     }
-    println!(
+    outln!(
         "7-DOF half truck derived from {} (preset {})",
         truck.truck_file.display(),
         truck.variant.preset
     );
-    println!(
+    outln!(
         "  m1 front axle   {:>10.1} kg      I3 chassis pitch {:>8.1} kg m^2",
-        p.m1_kg, p.i3_kg_m2
+        p.m1_kg,
+        p.i3_kg_m2
     );
-    println!(
+    outln!(
         "  m2 rear axle    {:>10.1} kg      I4 cabin pitch   {:>8.1} kg m^2",
-        p.m2_kg, p.i4_kg_m2
+        p.m2_kg,
+        p.i4_kg_m2
     );
-    println!("  m3 chassis      {:>10.1} kg", p.m3_kg);
-    println!("  m4 cabin        {:>10.1} kg", p.m4_kg);
-    println!("  m5 seat+driver  {:>10.1} kg", p.m5_kg);
+    outln!("  m3 chassis      {:>10.1} kg", p.m3_kg);
+    outln!("  m4 cabin        {:>10.1} kg", p.m4_kg);
+    outln!("  m5 seat+driver  {:>10.1} kg", p.m5_kg);
     for (i, g) in THESIS_GROUPS.iter().enumerate() {
-        println!(
+        outln!(
             "  k{n} {g:<18} {:>10.0} N/m    c{n} {:>8.0} N s/m",
             p.k_n_m[i],
             p.c_n_s_m[i],
             n = i + 1
         );
     }
-    println!(
+    outln!(
         "  L1 {:.3} m  L2 {:.3} m  L3 {:.3} m  L4 {:.3} m  wheelbase {:.3} m",
-        p.l1_m, p.l2_m, p.l3_m, p.l4_m, model.wheelbase_m
+        p.l1_m,
+        p.l2_m,
+        p.l3_m,
+        p.l4_m,
+        model.wheelbase_m
     );
     Ok(())
 }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use truckride::output;
+use truckride::output::{self, OutputSet};
 use truckride::recording::{self, RecordingOptions};
 use truckride::run::run_scene_with;
 use truckride::scene::ModelKind;
@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// Rerun recording to write [default: the scene's, else out/<scene>.rrd].
     #[arg(long, value_name = "PATH")]
     rrd: Option<PathBuf>,
+    /// Rerun recording id [default: derived from the run's inputs, so that identical runs
+    /// record identically; the viewer merges recordings that share an id].
+    #[arg(long, value_name = "ID")]
+    recording_id: Option<String>,
     /// Also open the recording in the rerun viewer (needs `rerun` on PATH).
     #[arg(long)]
     spawn: bool,
@@ -45,17 +49,37 @@ pub fn run(a: RunArgs) -> Result<()> {
         Some(ModelArg::Multibody) => vec![ModelKind::Multibody],
         Some(ModelArg::Both) => vec![ModelKind::Linear, ModelKind::Multibody],
     };
-    // Every output path is checked before the run starts.
-    let csv_path = a.out.csv.clone().or(scene.outputs.csv.clone());
+    // Every output is declared, and checked against every input and each other, before
+    // the run starts.
+    let mut set = OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    let csv_path = match (&a.out.csv, &scene.outputs.csv) {
+        (Some(p), _) => Some((p.clone(), "--csv")),
+        (None, Some(p)) => Some((p.clone(), "the scene's [outputs] csv")),
+        _ => None,
+    };
     let json_path = scene.outputs.json.clone();
-    let rrd_path = a.rrd.clone().unwrap_or_else(|| scene.rrd_path());
-    for p in csv_path.iter().chain(json_path.iter()).chain([&rrd_path]) {
-        output::check_writable(p)?;
+    let (rrd_path, rrd_what) = match (&a.rrd, &scene.outputs.rrd) {
+        (Some(p), _) => (p.clone(), "--rrd"),
+        (None, Some(p)) => (p.clone(), "the scene's [outputs] rrd"),
+        _ => (scene.rrd_path(), "the recording (default out/<scene>.rrd)"),
+    };
+    if let Some((p, what)) = &csv_path {
+        set.declare(p, *what)?;
     }
+    if let Some(p) = &json_path {
+        set.declare(p, "the scene's [outputs] json")?;
+    }
+    set.declare(&rrd_path, rrd_what)?;
+    let recording_id = match &a.recording_id {
+        Some(id) => id.clone(),
+        None => default_recording_id(&scene, &description, &models)?,
+    };
     // The recording takes each model as soon as it has run.
     let options = RecordingOptions {
-        path: rrd_path,
+        path: rrd_path.clone(),
         animation_rate_hz: scene.animation_rate_hz(),
+        recording_id,
     };
     let mut session: Option<recording::Session> = None;
     let result = run_scene_with(&scene, &description, &models, |truck, model| {
@@ -68,43 +92,66 @@ pub fn run(a: RunArgs) -> Result<()> {
         Ok(())
     })?;
     let summary = result.summary();
-    if let Some(p) = &csv_path {
+    super::warn(&summary.warnings);
+    if let Some((p, _)) = &csv_path {
         let named: Vec<(&str, &truckride::series::Series)> = result
             .models
             .iter()
             .map(|m| (m.kind.as_str(), &m.series))
             .collect();
-        output::write_atomic(p, &output::series_csv(&named)?)?;
+        set.stage(p, &output::series_csv(&named)?)?;
     }
     if let Some(p) = &json_path {
-        output::write_atomic(p, serde_json::to_string_pretty(&summary)?.as_bytes())?;
+        set.stage(p, serde_json::to_string_pretty(&summary)?.as_bytes())?;
     }
     let recording = match session {
         Some(s) => s.finish(&result, &summary)?,
-        None => recording::write(&result, &summary, &options)?,
+        None => recording::record(&result, &summary, &options)?,
     };
+    set.stage(&rrd_path, &recording.bytes)?;
+    set.commit()?;
     if a.spawn {
-        spawn_viewer(&recording.path);
+        spawn_viewer(&rrd_path);
     }
     if a.out.json {
         let mut v = serde_json::to_value(&summary)?;
         v["recording"] = serde_json::json!({
-            "path": recording.path.display().to_string(),
-            "bytes": recording.bytes,
+            "path": rrd_path.display().to_string(),
+            "recording_id": options.recording_id,
             "frames": recording.frames,
         });
         print_json(&v)
     } else {
-        print!("{}", summary.to_text());
-        println!(
+        super::emit(&summary.to_text())?;
+        outln!(
             "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`",
-            recording.path.display(),
-            recording.bytes as f64 / (1024.0 * 1024.0),
+            rrd_path.display(),
+            recording.bytes.len() as f64 / (1024.0 * 1024.0),
             recording.frames,
-            recording.path.display()
+            rrd_path.display()
         );
         Ok(())
     }
+}
+
+/// The recording id of a run: a hash of everything that decides what it records (the
+/// scene's and the truck files' contents, the variant, the models), so that identical
+/// runs get the same id and different ones different ids.
+fn default_recording_id(
+    scene: &truckride::scene::Scene,
+    description: &truckride::vehicle::Description,
+    models: &[ModelKind],
+) -> Result<String> {
+    let mut parts: Vec<Vec<u8>> = Vec::new();
+    for (p, _) in scene.files() {
+        parts.push(std::fs::read(&p).unwrap_or_default());
+    }
+    for (p, _) in description.files() {
+        parts.push(std::fs::read(p).unwrap_or_default());
+    }
+    parts.push(format!("{:?} {:?}", scene.variant, models).into_bytes());
+    let refs: Vec<&[u8]> = parts.iter().map(|v| v.as_slice()).collect();
+    Ok(recording::recording_id_for(&refs))
 }
 
 /// Opens a recording in the rerun viewer, or says how to get one.
@@ -113,11 +160,11 @@ fn spawn_viewer(path: &std::path::Path) {
         .map(|paths| std::env::split_paths(&paths).any(|d| d.join("rerun").is_file()))
         .unwrap_or(false);
     if !found {
-        eprintln!(
-            "note: `rerun` is not on PATH, so no viewer was opened; install the viewer that matches this build with `pip install {}`, then `rerun {}`",
+        super::note(&format!(
+            "`rerun` is not on PATH, so no viewer was opened; install the viewer that matches this build with `pip install {}`, then `rerun {}`",
             recording::VIEWER_PACKAGE,
             path.display()
-        );
+        ));
         return;
     }
     if let Err(e) = std::process::Command::new("rerun")
@@ -127,6 +174,6 @@ fn spawn_viewer(path: &std::path::Path) {
         .stderr(std::process::Stdio::null())
         .spawn()
     {
-        eprintln!("note: could not start the rerun viewer: {e}");
+        super::note(&format!("could not start the rerun viewer: {e}"));
     }
 }

@@ -51,9 +51,12 @@ pub fn run(a: ScenariosArgs) -> Result<()> {
     }
     let models = parse_models(&a.models)?;
     let (scene, description) = a.truck.scene(a.scene.as_ref())?;
-    a.out.check()?;
+    let mut set = truckride::output::OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    a.out.declare(&mut set)?;
     let result = scenarios::run(&scene, &description, &models, &a.only)?;
     a.out.finish(
+        set,
         serde_json::json!({
             "scene": scene.path.display().to_string(),
             "description": scene.description,

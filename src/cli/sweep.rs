@@ -141,9 +141,12 @@ pub fn run(a: SweepArgs) -> Result<()> {
         constraints: Some(constraints),
         cross_check: !a.no_cross_check,
     };
-    a.out.check()?;
+    let mut set = truckride::output::OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    a.out.declare(&mut set)?;
     let result = sweep::run(&scene, &description, &spec)?;
     a.out.finish(
+        set,
         serde_json::to_value(&result)?,
         || sweep::csv(&result),
         |d| sweep::plot(&result, &scene, &description, d),

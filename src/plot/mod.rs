@@ -1,6 +1,7 @@
 //! Charts for the studies, as PNG and SVG: grouped bars (Figures 5.2 and 6.6), line
 //! families (Figures 4.27, 4.28, 5.3, 6.7) and maps over a design grid with the
-//! constraints drawn. Every chart is written whole (to a temporary file, then renamed).
+//! constraints drawn. Charts are rendered in memory ([`ChartFile`]): the caller stages
+//! them with the command's other outputs (`crate::output::OutputSet`).
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -32,6 +33,28 @@ pub struct PlotError {
     pub path: PathBuf,
     /// What went wrong.
     pub message: String,
+}
+
+/// A rendered chart file, not yet written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartFile {
+    /// Where it goes.
+    pub path: PathBuf,
+    /// Its bytes (PNG or SVG).
+    pub bytes: Vec<u8>,
+}
+
+/// Encodes an RGB buffer of [`SIZE_PX`] as PNG.
+fn encode_png(rgb: &[u8]) -> Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, SIZE_PX.0, SIZE_PX.1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut w = enc.write_header()?;
+        w.write_image_data(rgb)?;
+    }
+    Ok(out)
 }
 
 /// One named series of points.
@@ -77,48 +100,42 @@ type DrawResult = Result<(), Box<dyn std::error::Error>>;
 /// A chart's area and its legend's.
 type Areas<DB> = (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>);
 
-/// Writes `stem.png` and `stem.svg` of a chart drawn by `draw` on either backend.
+/// Renders `stem.png` and `stem.svg` of a chart drawn by `draw` on either backend.
 macro_rules! write_both {
     ($stem:expr, $draw:expr) => {{
         register_font();
         let stem: &Path = $stem;
-        let mut written = Vec::new();
-        let png = stem.with_extension("png");
-        if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| PlotError {
-                path: dir.to_path_buf(),
-                message: e.to_string(),
-            })?;
-        }
-        let svg = stem.with_extension("svg");
+        let png_path = stem.with_extension("png");
+        let svg_path = stem.with_extension("svg");
         let err = |path: &Path, e: &dyn std::fmt::Display| PlotError {
             path: path.to_path_buf(),
             message: e.to_string(),
         };
+        let mut rgb = vec![255u8; (SIZE_PX.0 * SIZE_PX.1 * 3) as usize];
         {
-            // The bitmap encoder picks the format by the extension.
-            let tmp = PathBuf::from(format!("{}.png", crate::output::temp_path(&png).display()));
-            {
-                let root = BitMapBackend::new(&tmp, SIZE_PX).into_drawing_area();
-                let r: DrawResult = $draw(&root);
-                r.map_err(|e| err(&png, &e))?;
-                root.present().map_err(|e| err(&png, &e))?;
-            }
-            std::fs::rename(&tmp, &png).map_err(|e| err(&png, &e))?;
-            written.push(png.clone());
+            let root = BitMapBackend::with_buffer(&mut rgb, SIZE_PX).into_drawing_area();
+            let r: DrawResult = $draw(&root);
+            r.map_err(|e| err(&png_path, &e))?;
+            root.present().map_err(|e| err(&png_path, &e))?;
         }
+        let png = encode_png(&rgb).map_err(|e| err(&png_path, &e))?;
+        let mut text = String::new();
         {
-            let mut text = String::new();
-            {
-                let root = SVGBackend::with_string(&mut text, SIZE_PX).into_drawing_area();
-                let r: DrawResult = $draw(&root);
-                r.map_err(|e| err(&svg, &e))?;
-                root.present().map_err(|e| err(&svg, &e))?;
-            }
-            crate::output::write_atomic(&svg, text.as_bytes()).map_err(|e| err(&svg, &e))?;
-            written.push(svg.clone());
+            let root = SVGBackend::with_string(&mut text, SIZE_PX).into_drawing_area();
+            let r: DrawResult = $draw(&root);
+            r.map_err(|e| err(&svg_path, &e))?;
+            root.present().map_err(|e| err(&svg_path, &e))?;
         }
-        Ok::<Vec<PathBuf>, PlotError>(written)
+        Ok::<Vec<ChartFile>, PlotError>(vec![
+            ChartFile {
+                path: png_path,
+                bytes: png,
+            },
+            ChartFile {
+                path: svg_path,
+                bytes: text.into_bytes(),
+            },
+        ])
     }};
 }
 
@@ -286,7 +303,7 @@ pub fn bars(
     categories: &[String],
     y_label: &str,
     series: &[(String, Vec<f64>)],
-) -> Result<Vec<PathBuf>, PlotError> {
+) -> Result<Vec<ChartFile>, PlotError> {
     let n = categories.len().max(1);
     let k = series.len().max(1);
     let (_, hi) = range(series.iter().flat_map(|s| s.1.iter().copied()), true);
@@ -347,7 +364,7 @@ pub fn lines(
     log_x: bool,
     series: &[Line],
     marks: &[Mark],
-) -> Result<Vec<PathBuf>, PlotError> {
+) -> Result<Vec<ChartFile>, PlotError> {
     let xs = || {
         series
             .iter()
@@ -448,7 +465,7 @@ pub fn map(
     values: &[Vec<f64>],
     boundaries: &[Boundary],
     marks: &[Mark],
-) -> Result<Vec<PathBuf>, PlotError> {
+) -> Result<Vec<ChartFile>, PlotError> {
     let (vlo, vhi) = range(values.iter().flatten().copied(), false);
     let edges = |v: &[f64]| -> Vec<f64> {
         let n = v.len();

@@ -3,8 +3,14 @@
 //! the file (`rerun FILE.rrd`) shows the comparison without any manual layout.
 //!
 //! Everything is on one `sim_time` timeline; series and poses are sent as columns
-//! (`send_columns`), geometry once as static data. The file is written beside its final
-//! name and renamed when complete.
+//! (`send_columns`), geometry once as static data. The recording is built in memory and
+//! handed back as bytes, so that the caller writes it with the run's other outputs
+//! (`crate::output::OutputSet`): a run that fails, or is interrupted, leaves no recording.
+//!
+//! Two runs of the same inputs record the same data. What differs between their `.rrd`
+//! files is rerun's bookkeeping: the chunk and row ids (time-based unique ids) and the
+//! compression of the chunks. The recording id is [`RecordingOptions::recording_id`]
+//! (by default derived from the run's inputs), and no wall-clock `log_time` is logged.
 
 use std::path::{Path, PathBuf};
 
@@ -32,19 +38,33 @@ pub const VIEWER_PACKAGE: &str = "rerun-sdk==0.36.3";
 /// Where and how to record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordingOptions {
-    /// The `.rrd` file.
+    /// The `.rrd` file it is meant for (named in messages).
     pub path: PathBuf,
     /// Rate of the body poses, Hz (independent of the physics step).
     pub animation_rate_hz: f64,
+    /// Rerun's recording id: the viewer merges recordings that share one. Derive it from
+    /// the run's inputs ([`recording_id_for`]) so that identical runs record identically.
+    pub recording_id: String,
 }
 
-/// What a written recording holds.
+/// A recording id from a description of the run's inputs (their contents and the
+/// options): `truckride-` and 16 hex digits of a stable 64-bit FNV-1a hash.
+pub fn recording_id_for(inputs: &[&[u8]]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in inputs {
+        for b in part.iter().chain(&[0xff]) {
+            h ^= u64::from(*b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    format!("truckride-{h:016x}")
+}
+
+/// A finished recording, not yet written.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RecordingStats {
-    /// The file.
-    pub path: PathBuf,
-    /// Its size, bytes.
-    pub bytes: u64,
+pub struct Recording {
+    /// The `.rrd` bytes.
+    pub bytes: Vec<u8>,
     /// Animation frames logged.
     pub frames: usize,
 }
@@ -155,7 +175,7 @@ pub fn linear_frames(truck: &Truck, series: &Series, every: usize) -> Vec<Frame>
 /// dropped before that leaves nothing behind.
 pub struct Session {
     rec: Option<RecordingStream>,
-    tmp: PathBuf,
+    storage: rerun::sink::MemorySinkStorage,
     path: PathBuf,
     animation_rate_hz: f64,
     frames: usize,
@@ -182,18 +202,23 @@ impl Session {
     /// Opens the recording and logs the truck's geometry.
     pub fn start(options: &RecordingOptions, truck: &Truck) -> Result<Self, RecordingError> {
         let path = options.path.clone();
-        let tmp = crate::output::temp_path(&path);
+        let error = |e: &dyn std::fmt::Display| RecordingError::Rerun {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        let (rec, storage) = RecordingStreamBuilder::new("truckride")
+            .recording_id(options.recording_id.clone())
+            .memory()
+            .map_err(|e| error(&e))?;
+        rec.set_log_time_enabled(false);
         let mut session = Session {
             rec: None,
-            tmp: tmp.clone(),
+            storage,
             path,
             animation_rate_hz: options.animation_rate_hz,
             frames: 0,
             models: Vec::new(),
         };
-        let rec = RecordingStreamBuilder::new("truckride")
-            .save(&tmp)
-            .map_err(|e| session.error(&e))?;
         let logged = rec
             .log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())
             .map_err(Into::into)
@@ -247,12 +272,12 @@ impl Session {
     }
 
     /// Logs what needs the whole run (the half truck's animation when the 3D truck did not
-    /// run, the summary, the layout), then completes the file.
+    /// run, the summary, the layout), then completes the recording.
     pub fn finish(
         mut self,
         out: &RunOutput,
         summary: &RunSummary,
-    ) -> Result<RecordingStats, RecordingError> {
+    ) -> Result<Recording, RecordingError> {
         let mut frames = self.frames;
         let logged = (|| -> LogResult<()> {
             if frames == 0
@@ -272,35 +297,18 @@ impl Session {
         logged.map_err(|e| self.error(&e))?;
         let rec = self.rec.take().expect("an open session");
         rec.flush_blocking().map_err(|e| self.error(&e))?;
+        let bytes = self.storage.drain_as_bytes().map_err(|e| self.error(&e))?;
         drop(rec);
-        std::fs::rename(&self.tmp, &self.path).map_err(|source| crate::output::OutputError {
-            path: self.path.clone(),
-            source,
-        })?;
-        let bytes = std::fs::metadata(&self.path).map(|m| m.len()).unwrap_or(0);
-        Ok(RecordingStats {
-            path: self.path.clone(),
-            bytes,
-            frames,
-        })
+        Ok(Recording { bytes, frames })
     }
 }
 
-impl Drop for Session {
-    fn drop(&mut self) {
-        if let Some(rec) = self.rec.take() {
-            drop(rec);
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-    }
-}
-
-/// Writes the recording of a finished run in one go.
-pub fn write(
+/// The recording of a finished run, in one go.
+pub fn record(
     out: &RunOutput,
     summary: &RunSummary,
     options: &RecordingOptions,
-) -> Result<RecordingStats, RecordingError> {
+) -> Result<Recording, RecordingError> {
     let mut session = Session::start(options, &out.truck)?;
     for m in &out.models {
         session.log_model(&out.truck, m)?;

@@ -150,6 +150,8 @@ pub struct RunSummary {
     pub output_rate_hz: f64,
     /// Per model (`linear`, `multibody`).
     pub models: BTreeMap<String, ModelSummary>,
+    /// Input that is legal but implausible (also printed on standard error).
+    pub warnings: Vec<String>,
 }
 
 fn seat(series: &Series) -> SeatSummary {

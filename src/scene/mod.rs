@@ -254,6 +254,22 @@ impl Scene {
         })
     }
 
+    /// Every file the scene reads, with what it is (the scene file, replay files): no
+    /// output may replace one of them.
+    pub fn files(&self) -> Vec<(PathBuf, String)> {
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        let mut out = vec![(self.path.clone(), "the scene file".to_string())];
+        for (i, e) in self.excitation.iter().enumerate() {
+            if let ExcitationSpec::Replay(r) = e {
+                out.push((
+                    dir.join(&r.file),
+                    format!("the replay file of excitation {}", i + 1),
+                ));
+            }
+        }
+        out
+    }
+
     /// The output interval, s.
     pub fn output_step_s(&self) -> f64 {
         1.0 / self.output_rate_hz

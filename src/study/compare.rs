@@ -7,7 +7,7 @@
 //! body rotation).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -317,7 +317,7 @@ pub fn run(
 
 /// Writes the charts into `dir`: the r.m.s. ratio over speed per height, both models'
 /// seat r.m.s. per cell side by side, and (with attribution) each effect's share.
-pub fn plot(result: &CompareResult, dir: &Path) -> Result<Vec<PathBuf>, StudyError> {
+pub fn plot(result: &CompareResult, dir: &Path) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
     let mut files = Vec::new();
     let lines: Vec<Line> = result
         .heights_m

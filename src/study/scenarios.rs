@@ -4,7 +4,7 @@
 //! an engineer also has to watch.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -166,7 +166,7 @@ pub fn run(
 
 /// Writes Figures 5.2 and 6.6 (seat r.m.s. per scenario, both models side by side) and the
 /// same for a_w into `dir`; returns the files.
-pub fn plot(rows: &[ScenarioRow], dir: &Path) -> Result<Vec<PathBuf>, StudyError> {
+pub fn plot(rows: &[ScenarioRow], dir: &Path) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
     let categories: Vec<String> = rows.iter().map(|r| r.scenario.to_string()).collect();
     let models: Vec<String> = rows
         .first()

@@ -12,7 +12,7 @@
 //! road's temporal PSD (halved for the axle mean of independent tracks), and the
 //! optimum is cross-checked by a run in time on a realisation of that road.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -805,7 +805,7 @@ pub fn plot(
     scene: &Scene,
     description: &Description,
     dir: &Path,
-) -> Result<Vec<PathBuf>, StudyError> {
+) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
     let mut files = Vec::new();
     let kn = |k: f64| format!("{:.0} kN/m", k / 1e3);
     let who = match result.model {

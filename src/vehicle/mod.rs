@@ -317,6 +317,8 @@ pub struct Description {
     base: Truck,
     presets: Vec<Preset>,
     scenarios: Vec<Scenario>,
+    /// Every file read, with what it is (`the truck file`, `the URDF`, ...).
+    files: Vec<(PathBuf, &'static str)>,
 }
 
 impl Description {
@@ -369,24 +371,41 @@ impl Description {
             variant: Variant::default(),
         };
         validate::truck(&base)?;
+        let mut files = vec![
+            (truck_file.to_path_buf(), "the truck file"),
+            (base.urdf_file.clone(), "the URDF"),
+        ];
         let presets = match &file.presets {
-            Some(p) => catalogue::read_presets(&dir.join(p))?,
+            Some(p) => {
+                files.push((dir.join(p), "the presets file"));
+                catalogue::read_presets(&dir.join(p))?
+            }
             None => vec![Preset::identity()],
         };
         let scenarios = match &file.scenarios {
-            Some(s) => catalogue::read_scenarios(&dir.join(s))?,
+            Some(s) => {
+                files.push((dir.join(s), "the scenarios file"));
+                catalogue::read_scenarios(&dir.join(s))?
+            }
             None => Vec::new(),
         };
         Ok(Description {
             base,
             presets,
             scenarios,
+            files,
         })
     }
 
     /// The truck as the files describe it, before any preset.
     pub fn base(&self) -> &Truck {
         &self.base
+    }
+
+    /// Every file the description was read from, with what it is: no output may replace
+    /// one of them.
+    pub fn files(&self) -> &[(PathBuf, &'static str)] {
+        &self.files
     }
 
     /// The named presets.
