@@ -33,6 +33,7 @@ pub mod report;
 pub mod run;
 pub mod scene;
 pub mod series;
+pub mod source;
 pub mod study;
 pub mod table;
 pub mod vehicle;

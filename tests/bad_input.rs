@@ -127,12 +127,16 @@ fn bad_urdf_values_name_the_link_and_line() {
     refused(
         &dir,
         &["frf"],
-        &["link 'front_axle'", "positive and finite"],
+        &["truck.urdf:", "link 'front_axle'", "not a finite number"],
     );
 
     let dir = with_models("urdf-malformed");
     edit(&dir.join("models/truck.urdf"), "</robot>", "");
-    refused(&dir, &["frf"], &["truck.urdf", "not a valid URDF"]);
+    refused(
+        &dir,
+        &["frf"],
+        &["truck.urdf:", "ends before its XML is complete"],
+    );
 }
 
 #[test]

@@ -124,6 +124,15 @@ pub(crate) fn read_presets(path: &Path) -> Result<Vec<Preset>, ModelError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
+    let mut seen = std::collections::HashSet::new();
+    for p in &file.preset {
+        if !seen.insert(p.name.as_str()) {
+            return Err(ModelError::Syntax {
+                path: path.to_path_buf(),
+                message: format!("preset '{}' is declared twice", p.name),
+            });
+        }
+    }
     file.preset
         .into_iter()
         .map(|p| {
@@ -143,7 +152,19 @@ pub(crate) fn read_scenarios(path: &Path) -> Result<Vec<Scenario>, ModelError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
+    let mut seen = std::collections::HashSet::new();
     for s in &file.scenario {
+        if !seen.insert(s.number) {
+            return Err(ModelError::Syntax {
+                path: path.to_path_buf(),
+                message: format!(
+                    "scenario {} is declared twice (line {})",
+                    s.number,
+                    super::urdf::line_of(&text, &format!("number = {}", s.number))
+                        .map_or("?".to_string(), |l| l.to_string())
+                ),
+            });
+        }
         for (name, v) in [("k5", s.k5), ("c5", s.c5), ("k6", s.k6), ("c6", s.c6)] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(ModelError::Syntax {

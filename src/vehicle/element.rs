@@ -36,6 +36,33 @@ impl ElementRole {
         }
     }
 
+    /// The fields (of [`ELEMENT_FIELDS`]) an element of this role uses, and those of them
+    /// it must give; any other field is refused, in the truck file and in an override.
+    pub fn fields(self) -> (&'static [&'static str], &'static [&'static str]) {
+        const TRANSLATIONAL: &[&str] = &[
+            "k",
+            "c",
+            "k_lateral",
+            "c_lateral",
+            "k_longitudinal",
+            "c_longitudinal",
+            "travel_m",
+            "stop_k",
+            "stop_progression_m",
+        ];
+        match self {
+            ElementRole::Tyre => (&TRANSLATIONAL[..6], &["k", "c"]),
+            ElementRole::LeafSpring | ElementRole::CabinMount | ElementRole::SeatSuspension => {
+                (TRANSLATIONAL, &["k", "c"])
+            }
+            ElementRole::AntiRollBar => (&["k_roll", "c_roll"], &["k_roll"]),
+            ElementRole::Locator => (
+                &["k_lateral", "c_lateral", "k_longitudinal", "c_longitudinal"],
+                &[],
+            ),
+        }
+    }
+
     /// Whether the element carries vertical load through a translational spring-damper
     /// (everything but the anti-roll bar and the locators).
     pub fn is_vertical_spring(self) -> bool {
@@ -89,6 +116,8 @@ pub struct ForceElement {
     /// Progression of the stop: its rate grows by its initial rate for every this much
     /// compression of the stop, m (`F = k e (1 + e / progression)`).
     pub stop_progression_m: f64,
+    /// The line of the truck file where it is declared, when known.
+    pub line: Option<usize>,
 }
 
 /// The fields of an element that an override may set, with their meaning and unit.
@@ -202,55 +231,99 @@ pub(crate) struct ElementEntry {
     pub child: String,
     pub parent_point: [f64; 3],
     pub child_point: [f64; 3],
-    #[serde(default)]
-    pub k: f64,
-    #[serde(default)]
-    pub c: f64,
-    #[serde(default)]
-    pub k_lateral: f64,
-    #[serde(default)]
-    pub c_lateral: f64,
-    #[serde(default)]
-    pub k_longitudinal: f64,
-    #[serde(default)]
-    pub c_longitudinal: f64,
-    #[serde(default)]
-    pub k_roll: f64,
-    #[serde(default)]
-    pub c_roll: f64,
+    pub k: Option<f64>,
+    pub c: Option<f64>,
+    pub k_lateral: Option<f64>,
+    pub c_lateral: Option<f64>,
+    pub k_longitudinal: Option<f64>,
+    pub c_longitudinal: Option<f64>,
+    pub k_roll: Option<f64>,
+    pub c_roll: Option<f64>,
     pub travel_m: Option<f64>,
-    #[serde(default)]
-    pub stop_k: f64,
-    #[serde(default = "default_progression")]
-    pub stop_progression_m: f64,
+    pub stop_k: Option<f64>,
+    pub stop_progression_m: Option<f64>,
 }
 
-fn default_progression() -> f64 {
-    0.01
-}
+/// Progression of a bump stop when the file gives none, m.
+const DEFAULT_PROGRESSION_M: f64 = 0.01;
 
-impl From<ElementEntry> for ForceElement {
-    fn from(e: ElementEntry) -> Self {
-        ForceElement {
-            group: e.group.unwrap_or_else(|| e.name.clone()),
-            name: e.name,
-            role: e.role,
-            parent: e.parent,
-            child: e.child,
-            parent_point_m: Point3::from(e.parent_point),
-            child_point_m: Point3::from(e.child_point),
-            stiffness_n_m: e.k,
-            damping_n_s_m: e.c,
-            lateral_stiffness_n_m: e.k_lateral,
-            lateral_damping_n_s_m: e.c_lateral,
-            longitudinal_stiffness_n_m: e.k_longitudinal,
-            longitudinal_damping_n_s_m: e.c_longitudinal,
-            roll_stiffness_n_m_rad: e.k_roll,
-            roll_damping_n_m_s_rad: e.c_roll,
-            travel_m: e.travel_m,
-            stop_stiffness_n_m: e.stop_k,
-            stop_progression_m: e.stop_progression_m,
+impl ElementEntry {
+    /// The fields given, by name.
+    fn given(&self) -> [(&'static str, Option<f64>); 11] {
+        [
+            ("k", self.k),
+            ("c", self.c),
+            ("k_lateral", self.k_lateral),
+            ("c_lateral", self.c_lateral),
+            ("k_longitudinal", self.k_longitudinal),
+            ("c_longitudinal", self.c_longitudinal),
+            ("k_roll", self.k_roll),
+            ("c_roll", self.c_roll),
+            ("travel_m", self.travel_m),
+            ("stop_k", self.stop_k),
+            ("stop_progression_m", self.stop_progression_m),
+        ]
+    }
+
+    /// The force element, after checking that the entry gives every field its role needs
+    /// and none it does not use (a deleted `k` line must not read as k = 0).
+    pub(crate) fn into_element(self) -> Result<ForceElement, String> {
+        let (allowed, required) = self.role.fields();
+        for (field, v) in self.given() {
+            if v.is_some() && !allowed.contains(&field) {
+                return Err(format!(
+                    "a {} has no field '{field}'; its fields are: {}",
+                    self.role.as_str(),
+                    allowed.join(", ")
+                ));
+            }
         }
+        for field in required {
+            if self.given().iter().any(|(f, v)| f == field && v.is_none()) {
+                return Err(format!(
+                    "a {} needs '{field}' ({})",
+                    self.role.as_str(),
+                    ELEMENT_FIELDS
+                        .iter()
+                        .find(|(f, _)| f == field)
+                        .map_or("", |(_, d)| d)
+                ));
+            }
+        }
+        if self.role == ElementRole::Locator
+            && self.k_lateral.is_none()
+            && self.k_longitudinal.is_none()
+        {
+            return Err("a locator needs 'k_lateral' or 'k_longitudinal' (N/m)".into());
+        }
+        if self.stop_k.is_some() != self.travel_m.is_some() {
+            return Err(
+                "a bump stop needs both 'travel_m' (where it starts) and 'stop_k' (its rate)"
+                    .into(),
+            );
+        }
+        let v = |x: Option<f64>| x.unwrap_or(0.0);
+        Ok(ForceElement {
+            group: self.group.unwrap_or_else(|| self.name.clone()),
+            name: self.name,
+            role: self.role,
+            parent: self.parent,
+            child: self.child,
+            parent_point_m: Point3::from(self.parent_point),
+            child_point_m: Point3::from(self.child_point),
+            stiffness_n_m: v(self.k),
+            damping_n_s_m: v(self.c),
+            lateral_stiffness_n_m: v(self.k_lateral),
+            lateral_damping_n_s_m: v(self.c_lateral),
+            longitudinal_stiffness_n_m: v(self.k_longitudinal),
+            longitudinal_damping_n_s_m: v(self.c_longitudinal),
+            roll_stiffness_n_m_rad: v(self.k_roll),
+            roll_damping_n_m_s_rad: v(self.c_roll),
+            travel_m: self.travel_m,
+            stop_stiffness_n_m: v(self.stop_k),
+            stop_progression_m: self.stop_progression_m.unwrap_or(DEFAULT_PROGRESSION_M),
+            line: None,
+        })
     }
 }
 

@@ -14,6 +14,21 @@ pub enum ModelError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// A file is not text (with the position of the first bad byte), or too large.
+    #[error(transparent)]
+    Source(#[from] crate::source::SourceError),
+    /// A problem at a line and column of a file.
+    #[error("{}:{line}:{column}: {problem}", path.display())]
+    At {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong, with the element or key.
+        problem: String,
+    },
     /// A file is not valid TOML or URDF, or does not have the expected fields.
     #[error("{}: {message}", path.display())]
     Syntax {
@@ -57,26 +72,35 @@ pub enum ModelError {
         problem: String,
     },
     /// A force element or constraint is inconsistent.
-    #[error("{}: element '{element}': {problem}", path.display())]
+    #[error("{}{}: element '{element}': {problem}", path.display(), line_suffix(*line))]
     BadElement {
         /// The force-element file.
         path: PathBuf,
+        /// The line where the element is declared, when found.
+        line: Option<usize>,
         /// The element (or constraint) name.
         element: String,
         /// What is wrong.
         problem: String,
     },
     /// No preset of that name.
-    #[error("unknown preset '{name}'; the presets are: {known}")]
+    #[error("unknown preset '{name}'; the presets{} are: {known}", in_file(file))]
     UnknownPreset {
+        /// The presets file, if there is one.
+        file: Option<PathBuf>,
         /// The name asked for.
         name: String,
         /// The presets that exist.
         known: String,
     },
     /// No design scenario of that number.
-    #[error("unknown design scenario {number}; Table 4.3 has scenarios {known}")]
+    #[error(
+        "unknown design scenario {number}; Table 4.3{} has scenarios {known}",
+        in_file(file)
+    )]
     UnknownScenario {
+        /// The scenarios file, if there is one.
+        file: Option<PathBuf>,
         /// The number asked for.
         number: i64,
         /// The scenarios that exist.
@@ -93,6 +117,12 @@ pub enum ModelError {
         /// What is wrong, with what is allowed.
         problem: String,
     },
+}
+
+fn in_file(file: &Option<PathBuf>) -> String {
+    file.as_ref()
+        .map(|f| format!(" (in {})", f.display()))
+        .unwrap_or_default()
 }
 
 fn line_suffix(line: Option<usize>) -> String {

@@ -11,6 +11,7 @@ mod element;
 mod error;
 mod overrides;
 mod urdf;
+mod urdf_schema;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -315,10 +316,14 @@ impl Truck {
 #[derive(Debug, Clone)]
 pub struct Description {
     base: Truck,
+    presets_file: Option<PathBuf>,
+    scenarios_file: Option<PathBuf>,
     presets: Vec<Preset>,
     scenarios: Vec<Scenario>,
     /// Every file read, with what it is (`the truck file`, `the URDF`, ...).
     files: Vec<(PathBuf, &'static str)>,
+    /// Legal but implausible input found while reading.
+    warnings: Vec<String>,
 }
 
 impl Description {
@@ -352,13 +357,29 @@ impl Description {
         let urdf_file = dir.join(&file.urdf);
         let model = urdf::read(&urdf_file)?;
         let base = Truck {
-            name: model.robot_name,
+            name: model.robot_name.clone(),
             truck_file: truck_file.to_path_buf(),
             urdf_file,
             gravity_m_s2: file.gravity_m_s2,
-            bodies: model.bodies,
-            joints: model.joints,
-            elements: file.element.into_iter().map(ForceElement::from).collect(),
+            bodies: model.bodies.clone(),
+            joints: model.joints.clone(),
+            elements: file
+                .element
+                .into_iter()
+                .map(|e| {
+                    let name = e.name.clone();
+                    let line = urdf::line_of(text, &format!("name = \"{name}\""));
+                    let mut element =
+                        e.into_element().map_err(|problem| ModelError::BadElement {
+                            path: truck_file.to_path_buf(),
+                            line,
+                            element: name,
+                            problem,
+                        })?;
+                    element.line = line;
+                    Ok::<_, ModelError>(element)
+                })
+                .collect::<Result<_, _>>()?,
             constraints: file
                 .constraint
                 .into_iter()
@@ -375,6 +396,14 @@ impl Description {
             (truck_file.to_path_buf(), "the truck file"),
             (base.urdf_file.clone(), "the URDF"),
         ];
+        files.extend(
+            model
+                .meshes
+                .iter()
+                .map(|m| (m.clone(), "a mesh of the URDF")),
+        );
+        let mut warnings = model.warnings.clone();
+        warnings.extend(validate::warnings(&base));
         let presets = match &file.presets {
             Some(p) => {
                 files.push((dir.join(p), "the presets file"));
@@ -390,10 +419,13 @@ impl Description {
             None => Vec::new(),
         };
         Ok(Description {
+            presets_file: file.presets.as_ref().map(|p| dir.join(p)),
+            scenarios_file: file.scenarios.as_ref().map(|p| dir.join(p)),
             base,
             presets,
             scenarios,
             files,
+            warnings,
         })
     }
 
@@ -406,6 +438,12 @@ impl Description {
     /// one of them.
     pub fn files(&self) -> &[(PathBuf, &'static str)] {
         &self.files
+    }
+
+    /// Legal but implausible input found in the description (URDF elements that are not
+    /// used, a gravity that is not the Earth's, ...).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The named presets.
@@ -424,6 +462,7 @@ impl Description {
             .iter()
             .find(|s| s.number == number)
             .ok_or_else(|| ModelError::UnknownScenario {
+                file: self.scenarios_file.clone(),
                 number: number.into(),
                 known: catalogue::scenario_range(&self.scenarios),
             })
@@ -436,6 +475,7 @@ impl Description {
             .iter()
             .find(|p| p.name == variant.preset)
             .ok_or_else(|| ModelError::UnknownPreset {
+                file: self.presets_file.clone(),
                 name: variant.preset.clone(),
                 known: self
                     .presets
@@ -463,8 +503,5 @@ impl Description {
 }
 
 pub(crate) fn read_text(path: &Path) -> Result<String, ModelError> {
-    std::fs::read_to_string(path).map_err(|source| ModelError::Read {
-        path: path.to_path_buf(),
-        source,
-    })
+    Ok(crate::source::read_text(path)?)
 }

@@ -99,6 +99,18 @@ impl Override {
                     describe(&ELEMENT_FIELDS, &self.field)
                 )));
             }
+            if let Some(e) = truck.elements.iter().find(|e| {
+                (e.name == self.target || e.group == self.target)
+                    && !e.role.fields().0.contains(&self.field.as_str())
+            }) {
+                return Err(self.error(format!(
+                    "element '{}' is a {}, which does not use {}: no model would see this override; its fields are: {}",
+                    e.name,
+                    e.role.as_str(),
+                    describe(&ELEMENT_FIELDS, &self.field),
+                    e.role.fields().0.join(", ")
+                )));
+            }
             for e in truck
                 .elements
                 .iter_mut()

@@ -1,6 +1,8 @@
 //! Reading the URDF: links become [`Body`]s at their design pose in the vehicle frame,
-//! joints become [`Joint`]s. urdf-rs is lax (a link without `<inertial>` reads as zero
-//! mass); every value is checked later by [`super::validate`].
+//! joints become [`Joint`]s. The text is first checked strictly
+//! ([`super::urdf_schema`]: elements, attributes, numbers, names, roots, with line and
+//! column), then read by urdf-rs; mesh files must exist. Values are checked by
+//! [`super::validate`].
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -16,6 +18,10 @@ pub(crate) struct UrdfModel {
     pub robot_name: String,
     pub bodies: Vec<Body>,
     pub joints: Vec<Joint>,
+    /// The mesh files the visuals use, resolved.
+    pub meshes: Vec<std::path::PathBuf>,
+    /// Valid URDF that truckride does not use.
+    pub warnings: Vec<String>,
 }
 
 fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -34,14 +40,12 @@ pub(crate) fn line_of(text: &str, needle: &str) -> Option<usize> {
 }
 
 pub(crate) fn read(path: &Path) -> Result<UrdfModel, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = super::read_text(path)?;
     parse(&text, path)
 }
 
 pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
+    let warnings = super::urdf_schema::check(text, path)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Syntax {
         path: path.to_path_buf(),
         message: format!("not a valid URDF: {e}"),
@@ -215,10 +219,46 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
         })
         .collect::<Result<Vec<_>, _>>()?;
 
+    // Mesh files, relative to the URDF (or `file://` and absolute): they must exist now,
+    // not when a recording is written.
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut meshes = Vec::new();
+    for b in &bodies {
+        for v in &b.visuals {
+            if let Shape::Mesh { filename, .. } = &v.shape {
+                let file = filename.strip_prefix("file://").unwrap_or(filename);
+                if file.starts_with("package://") {
+                    return Err(ModelError::BadLink {
+                        path: path.to_path_buf(),
+                        line: line_of(text, filename),
+                        link: b.name.clone(),
+                        problem: format!(
+                            "mesh '{filename}': package:// paths need a ROS package search path; give the file relative to the URDF"
+                        ),
+                    });
+                }
+                let resolved = dir.join(file);
+                if !resolved.is_file() {
+                    return Err(ModelError::BadLink {
+                        path: path.to_path_buf(),
+                        line: line_of(text, filename),
+                        link: b.name.clone(),
+                        problem: format!(
+                            "mesh file '{filename}' does not exist ({})",
+                            resolved.display()
+                        ),
+                    });
+                }
+                meshes.push(resolved);
+            }
+        }
+    }
     Ok(UrdfModel {
         robot_name: robot.name.clone(),
         bodies,
         joints,
+        meshes,
+        warnings,
     })
 }
 

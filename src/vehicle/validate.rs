@@ -8,14 +8,33 @@ use super::element::ElementRole;
 use super::error::ModelError;
 use super::{Truck, links};
 
+/// The gravity at the Earth's surface lies within this range, m/s^2 (9.764 at the
+/// equator's highest peaks to 9.834 at the poles).
+const EARTH_GRAVITY_M_S2: (f64, f64) = (9.76, 9.84);
+
+/// Legal but implausible values of a truck description.
+pub(crate) fn warnings(t: &Truck) -> Vec<String> {
+    let mut out = Vec::new();
+    let g = t.gravity_m_s2;
+    if g < EARTH_GRAVITY_M_S2.0 || g > EARTH_GRAVITY_M_S2.1 {
+        out.push(format!(
+            "{}: gravity_m_s2 = {g} is not the Earth's ({} to {} m/s^2)",
+            t.truck_file.display(),
+            EARTH_GRAVITY_M_S2.0,
+            EARTH_GRAVITY_M_S2.1
+        ));
+    }
+    out
+}
+
 pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
     let urdf = &t.urdf_file;
     let file = &t.truck_file;
-    if !(t.gravity_m_s2.is_finite() && t.gravity_m_s2 >= 0.0) {
+    if !(t.gravity_m_s2.is_finite() && t.gravity_m_s2 > 0.0) {
         return Err(ModelError::Syntax {
             path: file.clone(),
             message: format!(
-                "gravity_m_s2 = {} must be a finite, non-negative number",
+                "gravity_m_s2 = {}: the truck stands on the rig under gravity; it must be a positive, finite number (9.81 on Earth)",
                 t.gravity_m_s2
             ),
         });
@@ -91,6 +110,7 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
     for e in &t.elements {
         let bad = |problem: String| ModelError::BadElement {
             path: file.clone(),
+            line: e.line,
             element: e.name.clone(),
             problem,
         };
@@ -175,6 +195,7 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             if t.body(link).is_none() {
                 return Err(ModelError::BadElement {
                     path: file.clone(),
+                    line: None,
                     element: format!("constraint on {}", c.link),
                     problem: format!("link '{link}' does not exist in {}", urdf.display()),
                 });
