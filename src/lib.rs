@@ -24,6 +24,7 @@
 pub mod comfort;
 pub mod dsp;
 pub mod excitation;
+pub mod limits;
 pub mod linear;
 pub mod multibody;
 pub mod output;

@@ -8,6 +8,20 @@ mod cli;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// The error and its causes, each said once: a cause whose text the message already holds
+/// (`cannot read X: No such file` over the I/O error itself) is not repeated.
+fn message(e: &anyhow::Error) -> String {
+    let mut msg = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg
+}
+
 fn main() -> ExitCode {
     // A failure to install the handler only loses the clean-up on a signal.
     let _ = truckride::output::install_signal_cleanup();
@@ -24,7 +38,7 @@ fn main() -> ExitCode {
                     signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
                 return ExitCode::from(141);
             }
-            let _ = writeln!(std::io::stderr(), "error: {e:#}");
+            let _ = writeln!(std::io::stderr(), "error: {}", message(&e));
             ExitCode::from(2)
         }
     }

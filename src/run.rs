@@ -29,6 +29,92 @@ pub enum RunError {
     /// The recording failed.
     #[error(transparent)]
     Recording(#[from] crate::recording::RecordingError),
+    /// The truck's own weight would compress an element beyond its length.
+    #[error(
+        "{}: element group '{group}': the truck's weight compresses it by {deflection_m:.3} m, more than its own length of {length_m:.3} m: is its k right (N/m)?",
+        file.display()
+    )]
+    StaticDeflection {
+        /// The truck file.
+        file: std::path::PathBuf,
+        /// The element group.
+        group: String,
+        /// Its static deflection, m.
+        deflection_m: f64,
+        /// The distance between its attachment points, m.
+        length_m: f64,
+    },
+}
+
+/// Checks the truck's static state: an element compressed beyond its own length by the
+/// truck's weight is an error, one that sags more than
+/// [`crate::limits::PLAUSIBLE_STATIC_DEFLECTION_M`] a warning.
+pub fn static_checks(truck: &Truck) -> Result<Vec<String>, RunError> {
+    let Ok(half) = HalfTruck::from_truck(truck) else {
+        return Ok(Vec::new());
+    };
+    let mut warnings = Vec::new();
+    for (i, e) in half.elements.iter().enumerate() {
+        if e.stiffness_n_m <= 0.0 {
+            continue;
+        }
+        let deflection_m = half.static_force_n[i] / e.stiffness_n_m;
+        let length_m = truck
+            .group(&e.name)
+            .map(|m| (m.child_point_m.z - m.parent_point_m.z).abs())
+            .fold(f64::INFINITY, f64::min);
+        if deflection_m >= length_m {
+            return Err(RunError::StaticDeflection {
+                file: truck.truck_file.clone(),
+                group: e.name.clone(),
+                deflection_m,
+                length_m,
+            });
+        }
+        if deflection_m.abs() > crate::limits::PLAUSIBLE_STATIC_DEFLECTION_M {
+            warnings.push(format!(
+                "{}: element group '{}' sags {deflection_m:.3} m under the truck's weight (more than {} m): is its k right?",
+                truck.truck_file.display(),
+                e.name,
+                crate::limits::PLAUSIBLE_STATIC_DEFLECTION_M
+            ));
+        }
+    }
+    Ok(warnings)
+}
+
+/// Warnings on plate motions no rig makes: more displacement than a stroke, more speed
+/// than a servo-hydraulic plate reaches.
+pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {
+    use crate::limits::{PLAUSIBLE_PLATE_DISPLACEMENT_M, PLAUSIBLE_PLATE_VELOCITY_M_S};
+    let mut out = Vec::new();
+    for p in Plate::ALL {
+        let k = p.index();
+        let worst = |values: &[[f64; 4]]| {
+            values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (i, v[k].abs()))
+                .fold((0, 0.0f64), |a, b| if b.1 > a.1 { b } else { a })
+        };
+        let (i, d) = worst(&plates.displacement_m);
+        if d > PLAUSIBLE_PLATE_DISPLACEMENT_M {
+            out.push(format!(
+                "the excitation moves plate {} by {d:.3} m (at t = {:.3} s), more than a rig's stroke (about {PLAUSIBLE_PLATE_DISPLACEMENT_M} m at most): are the values in mm?",
+                p.as_str(),
+                i as f64 * plates.step_s
+            ));
+        }
+        let (i, v) = worst(&plates.velocity_m_s);
+        if v > PLAUSIBLE_PLATE_VELOCITY_M_S {
+            out.push(format!(
+                "the excitation moves plate {} at {v:.2} m/s (at t = {:.3} s), faster than a servo-hydraulic rig's plates go (about {PLAUSIBLE_PLATE_VELOCITY_M_S} m/s)",
+                p.as_str(),
+                i as f64 * plates.step_s
+            ));
+        }
+    }
+    out
 }
 
 /// One model's result.
@@ -77,10 +163,31 @@ pub fn run_scene_with(
     mut on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), RunError>,
 ) -> Result<RunOutput, RunError> {
     let truck = scene.truck(description)?;
+    let mut warnings: Vec<String> = description.warnings().to_vec();
+    warnings.extend(static_checks(&truck)?);
     let step = scene.output_step_s();
     let excitation = scene.excitation(&truck, step)?;
+    warnings.extend(
+        excitation
+            .warnings()
+            .iter()
+            .map(|w| format!("{}: {w}", scene.path.display())),
+    );
     let n = scene.output_samples();
     let plates = excitation.sample(step, n);
+    warnings.extend(
+        plate_warnings(&plates)
+            .into_iter()
+            .map(|w| format!("{}: {w}", scene.path.display())),
+    );
+    if scene.duration_s < crate::limits::MIN_COMFORT_DURATION_S {
+        warnings.push(format!(
+            "{}: duration_s = {} s is too short for a sound ISO 2631-1 judgement (at least {} s)",
+            scene.path.display(),
+            scene.duration_s,
+            crate::limits::MIN_COMFORT_DURATION_S
+        ));
+    }
     let mut out = Vec::new();
     for &kind in models {
         let run = match kind {
@@ -119,7 +226,7 @@ pub fn run_scene_with(
         truck,
         plates,
         models: out,
-        warnings: Vec::new(),
+        warnings,
     })
 }
 

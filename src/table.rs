@@ -62,6 +62,23 @@ impl Table {
             .headers()
             .map_err(|e| error(Some(1), format!("cannot read the header row: {e}")))?
             .clone();
+        for (i, h) in headers.iter().enumerate() {
+            if h.is_empty() {
+                return Err(error(Some(1), format!("column {} has no name", i + 1)));
+            }
+            if let Some(j) = headers.iter().take(i).position(|x| x == h) {
+                return Err(TableError::new(
+                    path,
+                    Some(1),
+                    Some(h),
+                    format!(
+                        "columns {} and {} have the same name: a channel must be named once",
+                        j + 1,
+                        i + 1
+                    ),
+                ));
+            }
+        }
         Ok(Table {
             path: path.to_path_buf(),
             reader,
@@ -91,15 +108,30 @@ impl Table {
         self.error(Some(self.line), self.headers.get(col), problem)
     }
 
-    /// Reads the next row; false at the end of the file.
+    /// Reads the next row; false at the end of the file. Blank lines are skipped; the
+    /// line reported is the file's own.
     pub fn next_row(&mut self) -> Result<bool, TableError> {
         match self.reader.read_record(&mut self.record) {
             Ok(true) => {
-                self.line += 1;
+                self.line = self.record.position().map_or(self.line + 1, |p| p.line());
                 Ok(true)
             }
             Ok(false) => Ok(false),
-            Err(e) => Err(self.error(Some(self.line + 1), None, e.to_string())),
+            Err(e) => {
+                let line = match &e.kind() {
+                    csv::ErrorKind::Utf8 { pos: Some(p), .. }
+                    | csv::ErrorKind::UnequalLengths { pos: Some(p), .. } => p.line(),
+                    _ => self.line + 1,
+                };
+                let problem = match e.kind() {
+                    csv::ErrorKind::Utf8 { .. } => "the row is not UTF-8 text".to_string(),
+                    csv::ErrorKind::UnequalLengths {
+                        expected_len, len, ..
+                    } => format!("the row has {len} fields, the header {expected_len}"),
+                    _ => e.to_string(),
+                };
+                Err(self.error(Some(line), None, problem))
+            }
         }
     }
 

@@ -218,14 +218,22 @@ fn vibration_total_value_and_seat() {
     assert_eq!(seat_transmissibility(0.6, 0.5), 1.2);
 }
 
-/// The meter's memory does not grow with the record.
+/// The meter's memory does not grow with the record: what it holds on the heap (the
+/// running r.m.s. window of tau = 1 s, 1000 samples at 1 kHz, and the filter's sections)
+/// is the same after 2 million samples as before the first. (A test of `size_of_val`
+/// could not fail: a struct's size is fixed when it is compiled.)
 #[test]
-fn meter_state_is_independent_of_the_record_length() {
-    let m = AxisMeter::new(Weighting::Wk, 1000.0).unwrap();
-    let before = std::mem::size_of_val(&m);
-    let mut m2 = m.clone();
+fn meter_memory_is_independent_of_the_record_length() {
+    let mut m = AxisMeter::new(Weighting::Wk, 1000.0).unwrap();
+    let before = m.heap_bytes();
+    let window = 1000 * std::mem::size_of::<f64>();
+    assert!(
+        before >= window && before < window + 1024,
+        "{before} bytes for a 1000-sample window"
+    );
     for i in 0..2_000_000 {
-        m2.push((i as f64 * 0.01).sin());
+        m.push((i as f64 * 0.01).sin());
     }
-    assert_eq!(std::mem::size_of_val(&m2), before);
+    assert_eq!(m.heap_bytes(), before);
+    assert!(m.result().a_w_m_s2 > 0.0);
 }

@@ -98,6 +98,7 @@ pub fn run(a: ComfortArgs) -> Result<()> {
         floor_column: a.floor_column.clone(),
     };
     let report = evaluate_csv(&input)?;
+    super::warn(&report.warnings);
     if a.json {
         return print_json(&report);
     }

@@ -184,6 +184,11 @@ impl WeightingFilter {
         Ok(f)
     }
 
+    /// Bytes held on the heap (its second-order sections).
+    pub fn heap_bytes(&self) -> usize {
+        self.sections.capacity() * std::mem::size_of::<Section>()
+    }
+
     /// The weighting.
     pub fn weighting(&self) -> Weighting {
         self.weighting

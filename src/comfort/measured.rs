@@ -77,6 +77,8 @@ pub struct MeasuredReport {
     pub health_highest_axis_m_s2: Option<f64>,
     /// SEAT, when a floor column was given.
     pub seat: Option<SeatResult>,
+    /// Legal but implausible data (a spike, values in another unit, too short a record).
+    pub warnings: Vec<String>,
 }
 
 /// The axis a channel name suggests: a name that is, or ends in, `x`, `y` or `z`
@@ -170,6 +172,8 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
     let mut t_prev = 0.0;
     let mut dt_ref: Option<f64> = input.rate_hz.map(|r| 1.0 / r);
     let mut samples = 0u64;
+    // Per channel: the largest absolute value and its line.
+    let mut peaks: Vec<(f64, u64)> = vec![(0.0, 0); idx.len()];
     while table.next_row()? {
         if let Some(tc) = time_col {
             let t = table.number(tc)?;
@@ -208,6 +212,11 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
             .iter()
             .map(|&c| table.number(c))
             .collect::<Result<_, _>>()?;
+        for (p, v) in peaks.iter_mut().zip(&row) {
+            if v.abs() > p.0 {
+                *p = (v.abs(), table.line());
+            }
+        }
         if let Some(f) = floor_idx {
             row.push(table.number(f)?);
         }
@@ -264,11 +273,37 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
             seat: seat_transmissibility(results[seat_channel].a_w_m_s2, floor_aw),
         }
     });
+    let mut warnings = Vec::new();
+    let duration_s = samples as f64 / rate;
+    use crate::limits::{MIN_COMFORT_DURATION_S, PLAUSIBLE_ACCELERATION_M_S2};
+    if duration_s < MIN_COMFORT_DURATION_S {
+        warnings.push(format!(
+            "{}: {samples} samples are {duration_s:.3} s of data, too little for a sound ISO 2631-1 judgement (at least {MIN_COMFORT_DURATION_S} s)",
+            path.display()
+        ));
+    }
+    for ((c, (peak, line)), r) in channels.iter().zip(&peaks).zip(&results) {
+        if r.a_rms_m_s2 > PLAUSIBLE_ACCELERATION_M_S2 {
+            warnings.push(format!(
+                "{}: column '{}': its r.m.s. is {:.1} m/s^2, implausible for a vehicle occupant: are the values in mm/s^2 or in g?",
+                path.display(),
+                c.column,
+                r.a_rms_m_s2
+            ));
+        } else if *peak > PLAUSIBLE_ACCELERATION_M_S2 {
+            warnings.push(format!(
+                "{}:{line}: column '{}': {peak:.1} m/s^2 is implausible for a vehicle occupant (over {PLAUSIBLE_ACCELERATION_M_S2} m/s^2): a spike in the data?",
+                path.display(),
+                c.column
+            ));
+        }
+    }
     Ok(MeasuredReport {
+        warnings,
         file: path.display().to_string(),
         sample_rate_hz: rate,
         samples,
-        duration_s: samples as f64 / rate,
+        duration_s,
         a_v_comfort: a_v.map(comfort_bands),
         a_v_m_s2: a_v,
         health_highest_axis_m_s2: several.then(|| {

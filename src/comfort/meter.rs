@@ -122,6 +122,12 @@ impl AxisMeter {
         w
     }
 
+    /// Bytes the meter holds on the heap: the running r.m.s. window (`tau` of samples)
+    /// and the weighting filter's sections. Independent of how much has been pushed.
+    pub fn heap_bytes(&self) -> usize {
+        self.window.capacity() * std::mem::size_of::<f64>() + self.filter.heap_bytes()
+    }
+
     /// Adds many samples.
     pub fn push_slice(&mut self, a_m_s2: &[f64]) {
         for &a in a_m_s2 {

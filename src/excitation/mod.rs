@@ -88,6 +88,8 @@ struct Source {
 pub struct Excitation {
     sources: Vec<Source>,
     shortest_feature_s: Option<(f64, String)>,
+    /// Legal but implausible sources (a speed no truck drives, a replay outside the run).
+    warnings: Vec<String>,
 }
 
 /// Plate motions sampled at a fixed step.
@@ -123,6 +125,8 @@ impl Excitation {
         let mut ex = Excitation::default();
         for (i, s) in specs.iter().enumerate() {
             let (plates, signal, feature) = s.build(i + 1, ctx)?;
+            ex.warnings
+                .extend(spec::check_timing(i + 1, s, &signal, ctx)?);
             ex.push(plates, signal);
             if let Some((t, what)) = feature
                 && ex.shortest_feature_s.as_ref().is_none_or(|(t0, _)| t < *t0)
@@ -188,6 +192,11 @@ impl Excitation {
     pub fn plus(mut self, other: Excitation) -> Self {
         self.sources.extend(other.sources);
         self
+    }
+
+    /// Legal but implausible sources.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The shortest feature of the excitation in time (a bump's duration, a sine's

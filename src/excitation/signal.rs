@@ -74,6 +74,13 @@ fn taper(tau: f64, taper_s: f64, length_s: f64) -> (f64, f64) {
 }
 
 impl TimeSignal {
+    /// When the signal starts, s.
+    pub fn start_s(&self) -> f64 {
+        match self {
+            TimeSignal::Sine { start_s, .. } | TimeSignal::Sweep { start_s, .. } => *start_s,
+        }
+    }
+
     /// The motion at `t_s`.
     pub fn at(&self, t_s: f64) -> PlateMotion {
         match *self {

@@ -248,6 +248,69 @@ pub enum ExcitationSpec {
 
 type Built = (PlateSelection, Signal, Option<(f64, String)>);
 
+/// Refuses a source that starts only after the run has ended, and warns of one that is
+/// implausible: a speed no truck drives, a replay whose times reach well past the run (in
+/// ms?), or whose plates start away from their design height.
+pub(super) fn check_timing(
+    index: usize,
+    spec: &ExcitationSpec,
+    signal: &Signal,
+    ctx: BuildContext<'_>,
+) -> Result<Vec<String>, ExcitationError> {
+    let kind = spec.kind();
+    let mut warnings = Vec::new();
+    let start_s = match signal {
+        Signal::Road {
+            start_s, speed_m_s, ..
+        } => {
+            let kmh = speed_m_s / KMH_TO_M_S;
+            if kmh > crate::limits::PLAUSIBLE_SPEED_KMH {
+                warnings.push(format!(
+                    "excitation {index} ({kind}): speed_kmh = {kmh} is faster than a heavy truck drives (over {} km/h)",
+                    crate::limits::PLAUSIBLE_SPEED_KMH
+                ));
+            }
+            *start_s
+        }
+        Signal::Time(t) => t.start_s(),
+        Signal::Replay(r) => {
+            let (first, last) = (r.time_s[0], r.time_s[r.time_s.len() - 1]);
+            if last > 1.5 * ctx.duration_s && last > ctx.duration_s + 1.0 {
+                warnings.push(format!(
+                    "excitation {index} (replay) {}: its times reach {last} s, but the run ends at {} s: only {:.1} % of it is used (are the times in ms?)",
+                    r.path.display(),
+                    ctx.duration_s,
+                    100.0 * ((ctx.duration_s - first) / (last - first)).clamp(0.0, 1.0)
+                ));
+            }
+            if let Some((k, z)) = r.displacement_m[0]
+                .iter()
+                .enumerate()
+                .find(|(_, z)| z.abs() > 1e-3)
+            {
+                warnings.push(format!(
+                    "excitation {index} (replay) {}: plate {} starts at {z} m, not at its design height: the plates jump there at t = 0",
+                    r.path.display(),
+                    crate::vehicle::Plate::ALL[k].as_str()
+                ));
+            }
+            first
+        }
+    };
+    if start_s >= ctx.duration_s {
+        return Err(ExcitationError::Invalid {
+            index,
+            kind,
+            key: "start_s",
+            problem: format!(
+                "it starts at {start_s} s, when the run of {} s has ended: it would never move the plates",
+                ctx.duration_s
+            ),
+        });
+    }
+    Ok(warnings)
+}
+
 impl ExcitationSpec {
     /// The source's type as written.
     pub fn kind(&self) -> &'static str {
@@ -394,6 +457,16 @@ impl ExcitationSpec {
                 let length = v * ctx.duration_s.max(0.0) + ctx.wheelbase_m + 10.0;
                 // Ten samples per shortest wavelength.
                 let spacing = 0.1 / n_max;
+                let samples = 2.0 * length / spacing;
+                if samples > crate::limits::MAX_ROAD_SAMPLES {
+                    return Err(bad(
+                        "n_max_cycles_per_m",
+                        format!(
+                            "a road of {length:.0} m sampled for {n_max} cycle/m is {samples:.2e} samples, more than a run may generate ({:.0e}); lower n_max_cycles_per_m, the speed or the duration",
+                            crate::limits::MAX_ROAD_SAMPLES
+                        ),
+                    ));
+                }
                 let profile =
                     iso8608::generate(class, length, spacing, n_min, n_max, s.tracks, s.seed);
                 (

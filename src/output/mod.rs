@@ -25,12 +25,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
     /// The file system refused.
-    #[error("cannot write {}: {}", path.display(), describe_io(source))]
+    #[error("cannot write {}: {}", path.display(), describe_io(error))]
     Io {
         /// The path.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (said in the message, so not a separate cause).
+        error: std::io::Error,
     },
     /// The path cannot be an output.
     #[error("{what} {}: {problem}", path.display())]
@@ -48,7 +48,7 @@ impl OutputError {
     pub(crate) fn io(path: &std::path::Path, source: std::io::Error) -> Self {
         OutputError::Io {
             path: path.to_path_buf(),
-            source,
+            error: source,
         }
     }
 }

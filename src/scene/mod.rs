@@ -67,14 +67,9 @@ struct SceneFile {
 /// Errors in a scene: the file, and the key or source.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    /// The scene file cannot be read.
-    #[error("cannot read scene {}: {source}", path.display())]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
+    /// The scene file cannot be read, or is not text.
+    #[error(transparent)]
+    Read(#[from] crate::source::SourceError),
     /// Not valid TOML, a missing field, an unknown key or excitation type.
     #[error("{}: {message}", path.display())]
     Syntax {
@@ -94,12 +89,12 @@ pub enum SceneError {
         problem: String,
     },
     /// The excitation is wrong.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Excitation {
         /// The scene file.
         path: PathBuf,
-        /// What is wrong.
-        source: ExcitationError,
+        /// What is wrong (said in the message).
+        error: ExcitationError,
     },
     /// The truck (preset, scenario, overrides) is wrong.
     #[error(transparent)]
@@ -151,10 +146,7 @@ impl Scene {
 
     /// Reads and checks a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::source::read_text(path)?;
         Self::parse(&text, path)
     }
 
@@ -189,6 +181,51 @@ impl Scene {
                 format!(
                     "{r} must be positive and at most output_rate_hz = {}",
                     f.output_rate_hz
+                ),
+            ));
+        }
+        use crate::limits;
+        if f.duration_s > limits::MAX_DURATION_S {
+            return Err(invalid(
+                "duration_s",
+                format!(
+                    "{} s is longer than a run may be ({} s); split the test into several runs",
+                    f.duration_s,
+                    limits::MAX_DURATION_S
+                ),
+            ));
+        }
+        if f.time_step_s < limits::MIN_TIME_STEP_S {
+            return Err(invalid(
+                "time_step_s",
+                format!(
+                    "{} s is below the smallest step ({} s)",
+                    f.time_step_s,
+                    limits::MIN_TIME_STEP_S
+                ),
+            ));
+        }
+        let samples = f.duration_s * f.output_rate_hz;
+        if samples > limits::MAX_OUTPUT_SAMPLES {
+            return Err(invalid(
+                "output_rate_hz",
+                format!(
+                    "{} Hz for {} s is {samples:.0} output samples, more than a run may keep ({:.0}); lower the rate or shorten the run",
+                    f.output_rate_hz,
+                    f.duration_s,
+                    limits::MAX_OUTPUT_SAMPLES
+                ),
+            ));
+        }
+        let steps = f.duration_s / f.time_step_s;
+        if steps > limits::MAX_PHYSICS_STEPS {
+            return Err(invalid(
+                "time_step_s",
+                format!(
+                    "{} s for {} s is {steps:.0} physics steps, more than a run may take ({:.0})",
+                    f.time_step_s,
+                    f.duration_s,
+                    limits::MAX_PHYSICS_STEPS
                 ),
             ));
         }
@@ -340,9 +377,9 @@ impl Scene {
                 base_dir: dir,
             },
         )
-        .map_err(|source| SceneError::Excitation {
+        .map_err(|error| SceneError::Excitation {
             path: self.path.clone(),
-            source,
+            error,
         })?;
         if let Some((feature_s, what)) = ex.shortest_feature_s()
             && step_s > feature_s / 10.0 * (1.0 + 1e-9)
