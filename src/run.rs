@@ -26,6 +26,15 @@ pub enum RunError {
     /// The multibody model failed.
     #[error(transparent)]
     Multibody(#[from] MultibodyError),
+    /// The multibody run diverged, and the input is implausible in a way that explains
+    /// it.
+    #[error("{error}; the input is implausible: {causes}")]
+    DivergedOnInput {
+        /// The divergence.
+        error: MultibodyError,
+        /// The warnings that name the input.
+        causes: String,
+    },
     /// The recording failed.
     #[error(transparent)]
     Recording(#[from] crate::recording::RecordingError),
@@ -105,7 +114,24 @@ pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {
                 i as f64 * plates.step_s
             ));
         }
-        let (i, v) = worst(&plates.velocity_m_s);
+        // The sampled velocity, or the rate between samples where that is larger (a
+        // replay's step between two rows shows only there).
+        let rates: Vec<[f64; 4]> = plates
+            .velocity_m_s
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let mut r = *v;
+                if i > 0 && plates.step_s > 0.0 {
+                    let dz = plates.displacement_m[i][k] - plates.displacement_m[i - 1][k];
+                    if (dz / plates.step_s).abs() > r[k].abs() {
+                        r[k] = dz / plates.step_s;
+                    }
+                }
+                r
+            })
+            .collect();
+        let (i, v) = worst(&rates);
         if v > PLAUSIBLE_PLATE_VELOCITY_M_S {
             out.push(format!(
                 "the excitation moves plate {} at {v:.2} m/s (at t = {:.3} s), faster than a servo-hydraulic rig's plates go (about {PLAUSIBLE_PLATE_VELOCITY_M_S} m/s)",
@@ -164,7 +190,10 @@ pub fn run_scene_with(
 ) -> Result<RunOutput, RunError> {
     let truck = scene.truck(description)?;
     let mut warnings: Vec<String> = description.warnings().to_vec();
-    warnings.extend(static_checks(&truck)?);
+    // The warnings that could explain a divergence: the truck's sag and the plates'
+    // motion.
+    let mut causes: Vec<String> = static_checks(&truck)?;
+    warnings.extend(causes.iter().cloned());
     let step = scene.output_step_s();
     let excitation = scene.excitation(&truck, step)?;
     warnings.extend(
@@ -175,8 +204,10 @@ pub fn run_scene_with(
     );
     let n = scene.output_samples();
     let plates = excitation.sample(step, n);
+    let plate = plate_warnings(&plates);
+    causes.extend(plate.iter().cloned());
     warnings.extend(
-        plate_warnings(&plates)
+        plate
             .into_iter()
             .map(|w| format!("{}: {w}", scene.path.display())),
     );
@@ -204,12 +235,22 @@ pub fn run_scene_with(
                 let animation_every = (1.0 / (scene.animation_rate_hz() * scene.time_step_s))
                     .round()
                     .max(1.0) as usize;
-                let run = sim.run(
-                    &mb_excitation,
-                    scene.duration_s,
-                    scene.steps_per_output(),
-                    animation_every,
-                )?;
+                let run = sim
+                    .run(
+                        &mb_excitation,
+                        scene.duration_s,
+                        scene.steps_per_output(),
+                        animation_every,
+                    )
+                    .map_err(|error| match error {
+                        MultibodyError::Diverged { .. } if !causes.is_empty() => {
+                            RunError::DivergedOnInput {
+                                error,
+                                causes: causes.join("; "),
+                            }
+                        }
+                        other => other.into(),
+                    })?;
                 ModelRun {
                     kind,
                     series: run.series,

@@ -106,10 +106,16 @@ struct ElementNow {
     elastic_j: f64,
     /// Stored energy with the preload's part, `-P . d + d^T K d / 2 + V_stop`, J.
     stored_j: f64,
-    /// Power its damper dissipates, W.
-    dissipation_w: f64,
-    /// Power the plate puts in through it (tyres), W.
-    plate_power_w: f64,
+    /// Its deflection in its own axes (the parent's), m (twist about x for a torsion
+    /// bar, rad).
+    delta: Vector,
+    /// The non-conservative part of its force, `f_elastic - f`, in the same axes: the
+    /// damping force (and, for a lifted tyre, what its elastic force could not hold), N.
+    dissipative_n: Vector,
+    /// Vertical force on the truck through it from a plate (tyres), N.
+    plate_force_n: f64,
+    /// The plate's displacement (tyres), m.
+    plate_z_m: f64,
 }
 
 /// A simulation of a model: the state that changes as it runs.
@@ -139,8 +145,8 @@ pub struct Simulation<'m> {
     dissipated_j: f64,
     /// Energy released or taken up at once by tyres leaving or landing on their plates, J.
     jump_dissipated_j: f64,
-    /// Plate power and dissipation at the last step, W.
-    last_power_w: (f64, f64),
+    /// Every element at the last step, for the work and dissipation over the step.
+    previous_elements: Vec<ElementNow>,
 }
 
 impl std::fmt::Debug for Simulation<'_> {
@@ -348,7 +354,7 @@ impl<'m> Simulation<'m> {
             input_work_j: 0.0,
             dissipated_j: 0.0,
             jump_dissipated_j: 0.0,
-            last_power_w: (0.0, 0.0),
+            previous_elements: vec![ElementNow::default(); model.elements.len()],
         })
     }
 
@@ -435,8 +441,10 @@ impl<'m> Simulation<'m> {
                     contact: true,
                     elastic_j: elastic,
                     stored_j: elastic - t.preload_n_m * phi,
-                    dissipation_w: t.damping_n_m_s_rad * rate * rate,
-                    plate_power_w: 0.0,
+                    delta: Vector::new(phi, 0.0, 0.0),
+                    dissipative_n: Vector::new(t.damping_n_m_s_rad * rate, 0.0, 0.0),
+                    plate_force_n: 0.0,
+                    plate_z_m: 0.0,
                 };
                 continue;
             }
@@ -504,8 +512,8 @@ impl<'m> Simulation<'m> {
                 }
             };
             let mut stored = on_plate;
-            let mut dissipation = (cd * rate).dot(rate);
-            let mut plate_power = 0.0;
+            let mut dissipative = cd * rate;
+            let mut plate_force = 0.0;
             if contact {
                 // The preload: with its geometry, along the parent's rotated axes where the
                 // attachment is (with the elastic force); without, along the design axes
@@ -526,14 +534,14 @@ impl<'m> Simulation<'m> {
                 self.force[e.child] += total;
                 self.force[e.parent] -= total;
                 if e.role == ElementRole::Tyre {
-                    plate_power = total.dot(p.linvel);
+                    plate_force = total.z;
                 }
             } else {
                 // The damper dissipated what the elastic force could not hold when it
                 // pulled the tyre off its plate.
                 stored = off_plate();
                 elastic = 0.0;
-                dissipation = lift.max(0.0) * e.extension_sign * rate.z;
+                dissipative = Vector::new(0.0, 0.0, lift.max(0.0) * e.extension_sign);
                 f = Vector::ZERO;
             }
             // A tyre landing on or leaving its plate changes its stored energy at once
@@ -554,8 +562,10 @@ impl<'m> Simulation<'m> {
                 contact,
                 elastic_j: elastic,
                 stored_j: stored,
-                dissipation_w: dissipation,
-                plate_power_w: plate_power,
+                delta,
+                dissipative_n: dissipative,
+                plate_force_n: plate_force,
+                plate_z_m: p.origin.z - self.origin0[e.parent].z,
             };
         }
         for &i in &self.model.dynamic {
@@ -582,15 +592,20 @@ impl<'m> Simulation<'m> {
     fn step(&mut self, plates: &[PlateMotion; 4]) {
         self.read_state(plates);
         self.apply_elements();
-        let (plate, dissipation) = self.elements_now.iter().fold((0.0, 0.0), |(p, d), e| {
-            (p + e.plate_power_w, d + e.dissipation_w)
-        });
+        // Work and dissipation over the last step, by the trapezoidal rule in the
+        // displacements (not in time), so that a plate that jumps within one step (a
+        // replay with a step in it) is accounted for as the work of the force through the
+        // jump: `dW = (F0 + F1)/2 dz_plate`, `dD = (f0 + f1)/2 . d(delta)`.
         if self.steps > 0 {
-            let (p0, d0) = self.last_power_w;
-            self.input_work_j += 0.5 * self.dt_s * (p0 + plate);
-            self.dissipated_j += 0.5 * self.dt_s * (d0 + dissipation);
+            for (now, was) in self.elements_now.iter().zip(&self.previous_elements) {
+                self.input_work_j +=
+                    0.5 * (now.plate_force_n + was.plate_force_n) * (now.plate_z_m - was.plate_z_m);
+                self.dissipated_j +=
+                    0.5 * (now.dissipative_n + was.dissipative_n).dot(now.delta - was.delta);
+            }
         }
-        self.last_power_w = (plate, dissipation);
+        self.previous_elements.clone_from(&self.elements_now);
+
         for &i in &self.model.dynamic {
             let rb = &self.world.bodies[self.handles[i]];
             self.older_velocity[i] = self.previous_velocity[i];

@@ -190,6 +190,30 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             ));
         }
     }
+    // A load-carrying group in which no element has a vertical rate carries nothing: the
+    // truck has no static equilibrium.
+    for g in t.groups() {
+        let members: Vec<_> = t.group(g).collect();
+        if members.iter().all(|e| e.role.is_vertical_spring())
+            && members.iter().all(|e| e.stiffness_n_m == 0.0)
+        {
+            let e = members[0];
+            return Err(ModelError::BadElement {
+                path: file.clone(),
+                line: e.line,
+                element: e.name.clone(),
+                problem: format!(
+                    "every element of group '{g}' has k = 0: nothing carries the truck's load through this {} (the truck would have no static equilibrium){}",
+                    e.role.as_str(),
+                    if t.variant.overrides.is_empty() {
+                        ""
+                    } else {
+                        " (after overrides)"
+                    }
+                ),
+            });
+        }
+    }
     for c in &t.constraints {
         for link in [&c.link, &c.relative_to] {
             if t.body(link).is_none() {
