@@ -26,6 +26,16 @@ pub enum RunError {
     /// The multibody model failed.
     #[error(transparent)]
     Multibody(#[from] MultibodyError),
+    /// The scene's physics step does not suit the multibody model.
+    #[error("{}: time_step_s = {step_s}: {error}", scene.display())]
+    Step {
+        /// The scene file.
+        scene: std::path::PathBuf,
+        /// The step, s.
+        step_s: f64,
+        /// Why not.
+        error: MultibodyError,
+    },
     /// The multibody run diverged, and the input is implausible in a way that explains
     /// it.
     #[error("{error}; the input is implausible: {causes}")]
@@ -230,7 +240,12 @@ pub fn run_scene_with(
             },
             ModelKind::Multibody => {
                 let model = MultibodyModel::from_truck(&truck, scene.effects)?;
-                let sim = Simulation::new(&model, scene.time_step_s)?;
+                let sim =
+                    Simulation::new(&model, scene.time_step_s).map_err(|error| RunError::Step {
+                        scene: scene.path.clone(),
+                        step_s: scene.time_step_s,
+                        error,
+                    })?;
                 let mb_excitation = scene.excitation(&truck, scene.time_step_s)?;
                 let animation_every = (1.0 / (scene.animation_rate_hz() * scene.time_step_s))
                     .round()

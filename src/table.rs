@@ -39,6 +39,55 @@ fn location(line: Option<u64>, column: Option<&str>) -> String {
     }
 }
 
+/// Counts the lines of a file up to a byte offset, reading it once, forwards (the csv
+/// reader's own line count skips blank lines).
+#[derive(Debug)]
+struct LineCounter {
+    reader: std::io::BufReader<std::fs::File>,
+    offset: u64,
+    line: u64,
+}
+
+impl LineCounter {
+    /// The 1-based line at byte `offset` (offsets must not decrease).
+    fn line_at(&mut self, offset: u64) -> u64 {
+        use std::io::BufRead;
+        while self.offset < offset {
+            let Ok(buf) = self.reader.fill_buf() else {
+                break;
+            };
+            if buf.is_empty() {
+                break;
+            }
+            let take = ((offset - self.offset) as usize).min(buf.len());
+            self.line += buf[..take].iter().filter(|&&b| b == b'\n').count() as u64;
+            self.reader.consume(take);
+            self.offset += take as u64;
+        }
+        self.line
+    }
+
+    /// The 1-based line of the record whose reading began at byte `offset`: the csv
+    /// reader's position is where it began, before the blank lines it skipped.
+    fn record_line(&mut self, offset: u64) -> u64 {
+        use std::io::BufRead;
+        self.line_at(offset);
+        loop {
+            let Ok(buf) = self.reader.fill_buf() else {
+                break;
+            };
+            match buf.first() {
+                Some(b'\n') => self.line += 1,
+                Some(b'\r') => {}
+                _ => break,
+            }
+            self.reader.consume(1);
+            self.offset += 1;
+        }
+        self.line
+    }
+}
+
 /// An open CSV table: its header, and the row last read.
 #[derive(Debug)]
 pub struct Table {
@@ -48,6 +97,7 @@ pub struct Table {
     record: csv::StringRecord,
     /// Line of the row last read (1: the header).
     line: u64,
+    lines: Option<LineCounter>,
 }
 
 impl Table {
@@ -79,12 +129,18 @@ impl Table {
                 ));
             }
         }
+        let lines = std::fs::File::open(path).ok().map(|f| LineCounter {
+            reader: std::io::BufReader::new(f),
+            offset: 0,
+            line: 1,
+        });
         Ok(Table {
             path: path.to_path_buf(),
             reader,
             headers,
             record: csv::StringRecord::new(),
             line: 1,
+            lines,
         })
     }
 
@@ -113,14 +169,19 @@ impl Table {
     pub fn next_row(&mut self) -> Result<bool, TableError> {
         match self.reader.read_record(&mut self.record) {
             Ok(true) => {
-                self.line = self.record.position().map_or(self.line + 1, |p| p.line());
+                self.line = match (self.record.position(), self.lines.as_mut()) {
+                    (Some(p), Some(counter)) => counter.record_line(p.byte()),
+                    _ => self.line + 1,
+                };
                 Ok(true)
             }
             Ok(false) => Ok(false),
             Err(e) => {
-                let line = match &e.kind() {
-                    csv::ErrorKind::Utf8 { pos: Some(p), .. }
-                    | csv::ErrorKind::UnequalLengths { pos: Some(p), .. } => p.line(),
+                let line = match (&e.kind(), self.lines.as_mut()) {
+                    (csv::ErrorKind::Utf8 { pos: Some(p), .. }, Some(c))
+                    | (csv::ErrorKind::UnequalLengths { pos: Some(p), .. }, Some(c)) => {
+                        c.record_line(p.byte())
+                    }
                     _ => self.line + 1,
                 };
                 let problem = match e.kind() {

@@ -105,3 +105,63 @@ fn recording_holds_the_truck_and_both_models_series() {
         );
     }
 }
+
+/// Chunks of the recording store, in file order.
+fn chunks(path: &std::path::Path) -> Vec<Chunk> {
+    let file = std::fs::File::open(path).unwrap();
+    DecoderApp::decode_eager(std::io::BufReader::new(file))
+        .expect("an rrd file")
+        .filter_map(|m| match m.expect("decodes") {
+            LogMsg::ArrowMsg(store, arrow) if store.kind() == rerun::StoreKind::Recording => {
+                Some(Chunk::from_arrow_msg(&arrow).unwrap())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// Two runs of the same inputs give byte-identical JSON and CSV, and recordings with the
+/// same recording id and the same data in every chunk (only rerun's chunk and row ids,
+/// which are unique by construction, differ); a run of other inputs gets another id.
+#[test]
+fn identical_runs_give_identical_outputs() {
+    let dir = common::scratch("determinism");
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    common::copy_models(&dir.join("models"));
+    let run = |tag: &str, extra: &[&str]| -> (Vec<u8>, Vec<u8>, std::path::PathBuf) {
+        let csv = format!("{tag}.csv");
+        let rrd = format!("{tag}.rrd");
+        let mut args = vec!["run", "--json", "--csv", &csv, "--rrd", &rrd];
+        args.extend(extra);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_truckride"))
+            .args(&args)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let json = String::from_utf8(out.stdout).unwrap();
+        // The paths differ by name only; everything else must be equal.
+        let json = json.replace(&rrd, "RRD").into_bytes();
+        (json, std::fs::read(dir.join(&csv)).unwrap(), dir.join(&rrd))
+    };
+    let (j1, c1, r1) = run("a", &[]);
+    let (j2, c2, r2) = run("b", &[]);
+    assert!(j1 == j2, "the JSON of two identical runs differs");
+    assert!(c1 == c2, "the CSV of two identical runs differs");
+    let (a, b) = (chunks(&r1), chunks(&r2));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        Chunk::ensure_similar(x, y).unwrap_or_else(|e| panic!("{}: {e:#}", x.entity_path()));
+    }
+    let id = |j: &[u8]| -> String {
+        let v: serde_json::Value = serde_json::from_slice(j).unwrap();
+        v["recording"]["recording_id"].as_str().unwrap().to_string()
+    };
+    let (j3, _, _) = run("c", &["--set", "seat.c=1500"]);
+    assert_ne!(id(&j1), id(&j3));
+    assert!(id(&j1).starts_with("truckride-"));
+}

@@ -51,6 +51,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         length_m: a.length_m,
         attribute: !a.no_attribution,
     };
+    super::warn(description.warnings());
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
     a.out.declare(&mut set)?;

@@ -152,6 +152,7 @@ pub fn run(a: FrfArgs) -> Result<()> {
             "frequency_hz": f,
             "magnitude": magnitude,
             "phase_deg": phase_deg,
+            "warnings": description.warnings(),
         }));
     }
     let (ipk, pk) =

@@ -59,7 +59,7 @@ impl Cli {
     pub fn parse_args() -> Self {
         let command = Cli::command().mut_subcommands(|sub| {
             sub.mut_args(|a| {
-                if a.get_num_args().is_some_and(|n| n.takes_values()) || a.is_positional() {
+                if a.get_action().takes_values() || a.is_positional() {
                     a.allow_negative_numbers(true)
                 } else {
                     a
@@ -162,11 +162,6 @@ impl TruckArgs {
         Ok((scene, description))
     }
 
-    /// The truck for commands without a scene.
-    pub fn build(&self) -> Result<Truck> {
-        Ok(self.build_with_description()?.0)
-    }
-
     /// The truck for commands without a scene, with the description it comes from.
     pub fn build_with_description(&self) -> Result<(Truck, Description)> {
         let description = self.description(None)?;
@@ -176,6 +171,7 @@ impl TruckArgs {
             overrides: self.overrides()?,
         };
         let truck = description.truck(&variant)?;
+        warn(description.warnings());
         Ok((truck, description))
     }
 }

@@ -17,7 +17,7 @@ pub struct ModesArgs {
 }
 
 pub fn run(a: ModesArgs) -> Result<()> {
-    let truck = a.truck.build()?;
+    let (truck, description) = a.truck.build_with_description()?;
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
     // A heavily damped cabin suspension has no lightly damped seat mode: say so.
@@ -45,6 +45,7 @@ pub fn run(a: ModesArgs) -> Result<()> {
             "seat_mode": modes.seat,
             "dofs": HalfTruckDof::ALL.iter().map(|d| d.symbol()).collect::<Vec<_>>(),
             "modes": list,
+            "warnings": description.warnings(),
         }));
     }
     outln!(

@@ -17,7 +17,7 @@ pub struct ParamsArgs {
 }
 
 pub fn run(a: ParamsArgs) -> Result<()> {
-    let truck = a.truck.build()?;
+    let (truck, description) = a.truck.build_with_description()?;
     let model = HalfTruck::from_truck(&truck)?;
     let p = model.parameters;
     if a.json {
@@ -26,6 +26,7 @@ pub fn run(a: ParamsArgs) -> Result<()> {
             "scenario": truck.variant.scenario,
             "parameters": p,
             "wheelbase_m": model.wheelbase_m,
+            "warnings": description.warnings(),
         }));
     }
     outln!(

@@ -51,6 +51,7 @@ pub fn run(a: ScenariosArgs) -> Result<()> {
     }
     let models = parse_models(&a.models)?;
     let (scene, description) = a.truck.scene(a.scene.as_ref())?;
+    super::warn(description.warnings());
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
     a.out.declare(&mut set)?;

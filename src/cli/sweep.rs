@@ -141,6 +141,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         constraints: Some(constraints),
         cross_check: !a.no_cross_check,
     };
+    super::warn(description.warnings());
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
     a.out.declare(&mut set)?;

@@ -172,8 +172,10 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
     let mut t_prev = 0.0;
     let mut dt_ref: Option<f64> = input.rate_hz.map(|r| 1.0 / r);
     let mut samples = 0u64;
-    // Per channel: the largest absolute value and its line.
+    // Per channel: the largest absolute value and its line, and how many samples are
+    // beyond what an occupant can feel.
     let mut peaks: Vec<(f64, u64)> = vec![(0.0, 0); idx.len()];
+    let mut implausible: Vec<u64> = vec![0; idx.len()];
     while table.next_row()? {
         if let Some(tc) = time_col {
             let t = table.number(tc)?;
@@ -212,9 +214,12 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
             .iter()
             .map(|&c| table.number(c))
             .collect::<Result<_, _>>()?;
-        for (p, v) in peaks.iter_mut().zip(&row) {
+        for ((p, n), v) in peaks.iter_mut().zip(implausible.iter_mut()).zip(&row) {
             if v.abs() > p.0 {
                 *p = (v.abs(), table.line());
+            }
+            if v.abs() > crate::limits::PLAUSIBLE_ACCELERATION_M_S2 {
+                *n += 1;
             }
         }
         if let Some(f) = floor_idx {
@@ -282,10 +287,11 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
             path.display()
         ));
     }
-    for ((c, (peak, line)), r) in channels.iter().zip(&peaks).zip(&results) {
-        if r.a_rms_m_s2 > PLAUSIBLE_ACCELERATION_M_S2 {
+    for (((c, (peak, line)), r), n) in channels.iter().zip(&peaks).zip(&results).zip(&implausible) {
+        // Many samples beyond it: the unit; a few: spikes.
+        if *n as f64 > 0.01 * samples as f64 {
             warnings.push(format!(
-                "{}: column '{}': its r.m.s. is {:.1} m/s^2, implausible for a vehicle occupant: are the values in mm/s^2 or in g?",
+                "{}: column '{}': {n} of {samples} samples exceed {PLAUSIBLE_ACCELERATION_M_S2} m/s^2 (r.m.s. {:.1} m/s^2), implausible for a vehicle occupant: are the values in mm/s^2?",
                 path.display(),
                 c.column,
                 r.a_rms_m_s2

@@ -43,7 +43,9 @@ pub(crate) fn kind(path: &Path) -> io::Result<FileKind> {
                 FileKind::Other("it is not a regular file")
             })
         }
-        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+        Err(e)
+            if e.kind() == io::ErrorKind::NotFound || e.kind() == io::ErrorKind::NotADirectory =>
+        {
             if std::fs::symlink_metadata(path).is_ok() {
                 Ok(FileKind::Other(
                     "it is a symbolic link to a file that does not exist",

@@ -17,7 +17,9 @@ mod set;
 
 pub use csv::{columns_csv, series_csv};
 pub use files::{FileKind, resolve};
-pub use set::{OutputSet, install_signal_cleanup, remove_live_temporaries};
+pub use set::{
+    OutputSet, PAUSE_BEFORE_COMMIT_ENV, install_signal_cleanup, remove_live_temporaries,
+};
 
 use std::path::PathBuf;
 

@@ -35,12 +35,20 @@ pub fn install_signal_cleanup() -> std::io::Result<()> {
         .name("signal-cleanup".into())
         .spawn(move || {
             if let Some(sig) = signals.forever().next() {
-                remove_live_temporaries();
+                // Hold the registry while exiting: no temporary can be made after the
+                // clean-up (they are created under this lock).
+                let mut files = live();
+                for p in files.drain(..) {
+                    let _ = std::fs::remove_file(p);
+                }
                 std::process::exit(128 + sig);
             }
         })?;
     Ok(())
 }
+
+/// Environment variable for fault tests: seconds to hold staged outputs before committing.
+pub const PAUSE_BEFORE_COMMIT_ENV: &str = "TRUCKRIDE_PAUSE_BEFORE_COMMIT_S";
 
 const TEMP_TAG: &str = ".truckride-";
 const TEMP_SUFFIX: &str = ".partial";
@@ -289,15 +297,19 @@ impl OutputSet {
             .map_err(|e| OutputError::io(path, e))?;
         remove_stale_temporaries(&target);
         let temp = temp_path(&target);
-        live().push(temp.clone());
-        let written = (|| {
-            let mut f = std::fs::OpenOptions::new()
+        // Created while the registry is held, so that a signal's clean-up sees it.
+        let created = {
+            let mut files = live();
+            files.push(temp.clone());
+            std::fs::OpenOptions::new()
                 .write(true)
                 .create_new(true)
-                .open(&temp)?;
+                .open(&temp)
+        };
+        let written = created.and_then(|mut f| {
             f.write_all(bytes)?;
             f.sync_all()
-        })();
+        });
         if let Err(e) = written {
             forget(&temp);
             let _ = std::fs::remove_file(&temp);
@@ -329,6 +341,14 @@ impl OutputSet {
     /// Moves every staged file into place (devices and FIFOs are written now). Returns
     /// the final paths.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        // For fault tests: hold the staged files this many seconds before committing, so
+        // that a test can signal the process while its temporaries exist.
+        if let Some(s) = std::env::var_os(PAUSE_BEFORE_COMMIT_ENV)
+            .and_then(|v| v.to_str().and_then(|v| v.parse::<f64>().ok()))
+            .filter(|s| s.is_finite() && *s > 0.0)
+        {
+            std::thread::sleep(std::time::Duration::from_secs_f64(s.min(60.0)));
+        }
         let mut done = Vec::new();
         for s in std::mem::take(&mut self.staged) {
             match s {

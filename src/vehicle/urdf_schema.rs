@@ -205,11 +205,18 @@ impl Checker<'_> {
                 )
             })
             .unwrap_or_default();
+        // The element itself, by its name when it has one (`joint 'cabin_free'`).
+        let this = match node.attribute("name") {
+            Some(n) if node.tag_name().name() != "robot" => {
+                format!("{} '{n}'", node.tag_name().name())
+            }
+            _ => format!("<{}>{within}", node.tag_name().name()),
+        };
         ModelError::At {
             path: self.path.to_path_buf(),
             line,
             column,
-            problem: format!("<{}>{within}: {problem}", node.tag_name().name()),
+            problem: format!("{this}: {problem}"),
         }
     }
 
@@ -430,6 +437,25 @@ pub(crate) fn check(text: &str, path: &Path) -> Result<Vec<String>, ModelError> 
             let name = n.attribute("name").unwrap_or_default();
             if !seen.insert(name) {
                 return Err(checker.error(n, format!("a second {tag} named '{name}'")));
+            }
+        }
+    }
+    // Every joint's links are declared.
+    let links: HashSet<&str> = named("link").filter_map(|l| l.attribute("name")).collect();
+    for j in named("joint") {
+        for end in j
+            .children()
+            .filter(|c| c.has_tag_name("parent") || c.has_tag_name("child"))
+        {
+            let link = end.attribute("link").unwrap_or_default();
+            if !links.contains(link) {
+                return Err(checker.error(
+                    j,
+                    format!(
+                        "its {} link '{link}' is not declared in the URDF",
+                        end.tag_name().name()
+                    ),
+                ));
             }
         }
     }

@@ -76,6 +76,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
         if !pose_finite {
             return Err(bad("its pose or centre of gravity is not finite".into()));
         }
+        if !(b.mass_kg.is_finite() && b.mass_kg >= 0.0) {
+            return Err(bad(format!(
+                "mass {} kg must be a finite, non-negative number",
+                b.mass_kg
+            )));
+        }
         if !b.role.is_dynamic() {
             continue;
         }

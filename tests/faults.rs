@@ -1,0 +1,194 @@
+//! Faults: a run interrupted by SIGINT or SIGTERM leaves no output and no temporary file;
+//! one killed outright (SIGKILL) leaves a temporary that the next run removes; a full disk
+//! is reported as such, with nothing left behind; standard output closed early or full.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn truckride(dir: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_truckride"));
+    c.current_dir(dir);
+    c
+}
+
+fn setup(name: &str) -> PathBuf {
+    let dir = common::scratch(name);
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    common::copy_models(&dir.join("models"));
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    dir
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// Waits until a temporary output file shows in `dir` (the run has staged its outputs).
+fn wait_for_temporary(child: &mut Child, dir: &Path) {
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(60) {
+        if files(dir).iter().any(|f| f.ends_with(".partial")) {
+            return;
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the run ended ({status}) before staging its outputs");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    panic!("no temporary output appeared in {}", dir.display());
+}
+
+fn signal(child: &Child, sig: &str) {
+    let ok = Command::new("kill")
+        .args([&format!("-{sig}"), &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill -{sig}");
+}
+
+fn staged_run(dir: &Path) -> Child {
+    truckride(dir)
+        .args([
+            "run",
+            "--model",
+            "linear",
+            "--csv",
+            "out/run.csv",
+            "--rrd",
+            "out/run.rrd",
+        ])
+        .env(truckride::output::PAUSE_BEFORE_COMMIT_ENV, "30")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// SIGINT and SIGTERM while the outputs are staged: the process exits as killed by the
+/// signal would (130, 143) and leaves neither the outputs nor their temporaries.
+#[test]
+fn sigint_and_sigterm_leave_no_output_and_no_temporary() {
+    for (sig, code) in [("INT", 130), ("TERM", 143)] {
+        let dir = setup(&format!("signal-{sig}"));
+        let mut child = staged_run(&dir);
+        wait_for_temporary(&mut child, &dir.join("out"));
+        signal(&child, sig);
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(code), "SIG{sig}: {status}");
+        assert_eq!(files(&dir.join("out")), Vec::<String>::new(), "SIG{sig}");
+    }
+}
+
+/// SIGKILL cannot be caught: the temporaries stay, hidden and named as such, and the next
+/// run that writes the same outputs removes them.
+#[test]
+fn a_killed_runs_temporaries_are_removed_by_the_next_run() {
+    let dir = setup("sigkill");
+    let mut child = staged_run(&dir);
+    wait_for_temporary(&mut child, &dir.join("out"));
+    signal(&child, "KILL");
+    child.wait().unwrap();
+    let left = files(&dir.join("out"));
+    assert!(
+        !left.is_empty()
+            && left
+                .iter()
+                .all(|f| f.starts_with('.') && f.ends_with(".partial")),
+        "{left:?}"
+    );
+    let status = truckride(&dir)
+        .args([
+            "run",
+            "--model",
+            "linear",
+            "--csv",
+            "out/run.csv",
+            "--rrd",
+            "out/run.rrd",
+        ])
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_eq!(files(&dir.join("out")), vec!["run.csv", "run.rrd"]);
+}
+
+/// A full disk: a small tmpfs takes the recording; the run fails with "disk is full",
+/// exit code 2, and nothing is left on the tmpfs. Skipped, with the reason, where no
+/// tmpfs can be mounted (not root, or no mount permission).
+#[test]
+fn a_full_disk_is_reported_and_leaves_nothing() {
+    let dir = setup("disk-full");
+    let small = dir.join("small");
+    std::fs::create_dir_all(&small).unwrap();
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=256k", "tmpfs"])
+        .arg(&small)
+        .stderr(Stdio::null())
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false);
+    if !mounted {
+        eprintln!(
+            "SKIPPED a_full_disk_is_reported_and_leaves_nothing: cannot mount a tmpfs here (needs root)"
+        );
+        return;
+    }
+    let out = truckride(&dir)
+        .args(["run", "--rrd", "small/run.rrd", "--csv", "small/run.csv"])
+        .output()
+        .unwrap();
+    let left = files(&small);
+    let _ = Command::new("umount").arg(&small).status();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("disk is full"), "{err}");
+    assert!(err.contains("small/run."), "{err}");
+    assert_eq!(left, Vec::<String>::new());
+}
+
+/// Standard output that is full (`> /dev/full`) is an error with exit code 2; one that is
+/// closed early (`| head`) ends the program quietly, by SIGPIPE as Unix tools end, after
+/// the output files are complete.
+#[test]
+fn full_and_closed_standard_output() {
+    let dir = setup("stdout");
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = truckride(&dir)
+        .args(["modes", "--json"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("standard output"), "{err}");
+
+    let mut child = truckride(&dir)
+        .args(["frf", "--points", "200000", "--csv", "out/frf.csv"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.is_empty(), "a closed pipe is no error message: {err}");
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(out.status.signal(), Some(13), "{:?}", out.status);
+    assert!(dir.join("out/frf.csv").is_file());
+}
