@@ -72,10 +72,7 @@ impl LineCounter {
     fn record_line(&mut self, offset: u64) -> u64 {
         use std::io::BufRead;
         self.line_at(offset);
-        loop {
-            let Ok(buf) = self.reader.fill_buf() else {
-                break;
-            };
+        while let Ok(buf) = self.reader.fill_buf() {
             match buf.first() {
                 Some(b'\n') => self.line += 1,
                 Some(b'\r') => {}

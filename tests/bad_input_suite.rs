@@ -1179,7 +1179,8 @@ fn csv_cases() -> Vec<Case> {
         "out/case.rrd",
     ];
     let c = "replay-csv";
-    let bad: Vec<(&str, String, Vec<&str>)> = vec![
+    let bad: Vec<(&str, String, Vec<&str>)> =
+        vec![
         (
             "not a number",
             good.replacen("0.005,", "0.005x,", 1),
@@ -1224,9 +1225,9 @@ fn csv_cases() -> Vec<Case> {
         (
             "one row",
             format!("{header}0,0,0,0,0\n"),
-            vec!["rig.csv", "two rows"],
+            vec!["rig.csv:2", "at least two rows"],
         ),
-        ("header only", header.into(), vec!["rig.csv", "two rows"]),
+        ("header only", header.into(), vec!["rig.csv:1", "at least two rows"]),
         ("empty", String::new(), vec!["rig.csv"]),
         (
             "a short row",
@@ -1368,7 +1369,7 @@ fn csv_cases() -> Vec<Case> {
             "one row",
             "t,az\n0,1\n".into(),
             vec![],
-            vec!["data.csv", "two rows"],
+            vec!["data.csv:2", "at least two"],
         ),
         ("empty", String::new(), vec![], vec!["data.csv"]),
         (

@@ -230,13 +230,25 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
             (Some((m, floor)), _) => feed(m, floor.as_mut(), &row),
             (None, Some(dt)) => {
                 let rate = 1.0 / dt;
+                // Where the rate came from: the time column's first step, or --rate.
+                let located = |e: ComfortError| match (time_col, &e) {
+                    (Some(tc), ComfortError::SampleRate { .. }) => ComfortError::from(
+                        table.cell_error(tc, format!("its first time step {dt} s: {e}")),
+                    ),
+                    (None, ComfortError::SampleRate { .. }) => {
+                        ComfortError::from(table.error(None, None, format!("--rate {rate}: {e}")))
+                    }
+                    _ => e,
+                };
                 let mut m: Vec<AxisMeter> = channels
                     .iter()
                     .map(|c| AxisMeter::new(c.weighting, rate))
-                    .collect::<Result<_, _>>()?;
+                    .collect::<Result<_, _>>()
+                    .map_err(located)?;
                 let mut floor = floor_idx
                     .map(|_| AxisMeter::new(channels[seat_channel].weighting, rate))
-                    .transpose()?;
+                    .transpose()
+                    .map_err(located)?;
                 for r in pending.drain(..) {
                     feed(&mut m, floor.as_mut(), &r);
                 }
@@ -248,9 +260,11 @@ pub fn evaluate_csv(input: &MeasuredInput) -> Result<MeasuredReport, ComfortErro
     }
     let Some((meters, floor)) = meters else {
         return Err(err(
+            Some(table.line()),
             None,
-            None,
-            "needs at least two rows of data to know the sample rate".into(),
+            format!(
+                "the file ends after {samples} row(s) of data: it needs at least two to know the sample rate"
+            ),
         ));
     };
     let rate = 1.0 / dt_ref.expect("meters exist");

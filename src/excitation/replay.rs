@@ -68,7 +68,14 @@ impl Replay {
         }
         if time_s.len() < 2 {
             return Err(table
-                .error(None, None, "needs at least two rows of data".into())
+                .error(
+                    Some(table.line()),
+                    None,
+                    format!(
+                        "the file ends after {} row(s) of data: a replay needs at least two rows",
+                        time_s.len()
+                    ),
+                )
                 .into());
         }
         Ok(Replay {

@@ -123,6 +123,8 @@ pub struct Scene {
     pub models: Vec<ModelKind>,
     /// The excitation sources.
     pub excitation: Vec<ExcitationSpec>,
+    /// Whether the preset and the scenario came from the command line (not the file).
+    pub variant_from_cli: (bool, bool),
     /// Output files.
     pub outputs: Outputs,
     /// The nonlinear effects of the multibody model (`[multibody]`, all on by default).
@@ -286,6 +288,7 @@ impl Scene {
             output_rate_hz: f.output_rate_hz,
             models,
             excitation: f.excitation,
+            variant_from_cli: (false, false),
             outputs: f.outputs,
             effects: f.multibody,
         })
@@ -352,17 +355,35 @@ impl Scene {
     ) -> Self {
         if let Some(p) = preset {
             self.variant.preset = p;
+            self.variant_from_cli.0 = true;
         }
         if scenario.is_some() {
             self.variant.scenario = scenario;
+            self.variant_from_cli.1 = true;
         }
         self.variant.overrides.extend(extra);
         self
     }
 
-    /// Builds the scene's truck from a description.
+    /// Builds the scene's truck from a description. An unknown preset or scenario is
+    /// reported with where it was asked for: the scene's key, or the command line's.
     pub fn truck(&self, description: &Description) -> Result<Truck, SceneError> {
-        Ok(description.truck(&self.variant)?)
+        description.truck(&self.variant).map_err(|e| {
+            let (key, from_cli) = match &e {
+                ModelError::UnknownPreset { .. } => ("preset", self.variant_from_cli.0),
+                ModelError::UnknownScenario { .. } => ("scenario", self.variant_from_cli.1),
+                _ => return SceneError::Model(e),
+            };
+            if from_cli {
+                SceneError::Model(e)
+            } else {
+                SceneError::Invalid {
+                    path: self.path.clone(),
+                    key: key.to_string(),
+                    problem: e.to_string(),
+                }
+            }
+        })
     }
 
     /// Builds the excitation for a truck, and checks that `step_s` resolves it (at least

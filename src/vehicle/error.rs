@@ -17,6 +17,21 @@ pub enum ModelError {
     /// A file is not text (with the position of the first bad byte), or too large.
     #[error(transparent)]
     Source(#[from] crate::source::SourceError),
+    /// A file that another names (the truck file's `urdf`, `presets`, `scenarios`)
+    /// cannot be read.
+    #[error("{}{}: {key} = \"{value}\": {error}", file.display(), line_suffix(*line))]
+    Referenced {
+        /// The file that names it.
+        file: PathBuf,
+        /// The line of the key.
+        line: Option<usize>,
+        /// The key.
+        key: &'static str,
+        /// The file name as written.
+        value: String,
+        /// What is wrong with the file.
+        error: Box<ModelError>,
+    },
     /// A problem at a line and column of a file.
     #[error("{}:{line}:{column}: {problem}", path.display())]
     At {

@@ -355,7 +355,25 @@ impl Description {
         })?;
         let dir = truck_file.parent().unwrap_or(Path::new("."));
         let urdf_file = dir.join(&file.urdf);
-        let model = urdf::read(&urdf_file)?;
+        // A referenced file that cannot be read is named with the key that names it.
+        let referenced = |key: &'static str, value: &str| {
+            let truck_file = truck_file.to_path_buf();
+            let line = urdf::line_of(text, &format!("{key} = "));
+            let value = value.to_string();
+            move |error: ModelError| match error {
+                ModelError::Source(crate::source::SourceError::Io { .. }) => {
+                    ModelError::Referenced {
+                        file: truck_file,
+                        line,
+                        key,
+                        value,
+                        error: Box::new(error),
+                    }
+                }
+                other => other,
+            }
+        };
+        let model = urdf::read(&urdf_file).map_err(referenced("urdf", &file.urdf))?;
         let base = Truck {
             name: model.robot_name.clone(),
             truck_file: truck_file.to_path_buf(),
@@ -407,14 +425,14 @@ impl Description {
         let presets = match &file.presets {
             Some(p) => {
                 files.push((dir.join(p), "the presets file"));
-                catalogue::read_presets(&dir.join(p))?
+                catalogue::read_presets(&dir.join(p)).map_err(referenced("presets", p))?
             }
             None => vec![Preset::identity()],
         };
         let scenarios = match &file.scenarios {
             Some(s) => {
                 files.push((dir.join(s), "the scenarios file"));
-                catalogue::read_scenarios(&dir.join(s))?
+                catalogue::read_scenarios(&dir.join(s)).map_err(referenced("scenarios", s))?
             }
             None => Vec::new(),
         };
@@ -500,6 +518,12 @@ impl Description {
         truck.variant = variant.clone();
         Ok(truck)
     }
+}
+
+/// Reads a URDF's text as truckride does (strictly, then with urdf-rs), without the rest
+/// of a truck description: the links as bodies. For tools and tests of the reader.
+pub fn parse_urdf(text: &str, path: &Path) -> Result<Vec<Body>, ModelError> {
+    Ok(urdf::parse(text, path)?.bodies)
 }
 
 pub(crate) fn read_text(path: &Path) -> Result<String, ModelError> {
