@@ -50,12 +50,15 @@ fn wait_for_temporary(child: &mut Child, dir: &Path) {
 }
 
 fn signal(child: &Child, sig: &str) {
-    let ok = Command::new("kill")
-        .args([&format!("-{sig}"), &child.id().to_string()])
-        .status()
-        .unwrap()
-        .success();
-    assert!(ok, "kill -{sig}");
+    let number = match sig {
+        "INT" => libc::SIGINT,
+        "TERM" => libc::SIGTERM,
+        "KILL" => libc::SIGKILL,
+        other => panic!("signal {other}"),
+    };
+    // SAFETY: kill(2) on the pid of a child this test started and has not yet waited for.
+    let r = unsafe { libc::kill(child.id() as libc::pid_t, number) };
+    assert_eq!(r, 0, "kill -{sig}");
 }
 
 fn staged_run(dir: &Path) -> Child {
