@@ -281,3 +281,33 @@ fn deterministic_and_converged_in_the_step() {
         "seat r.m.s. {r1} at 2 ms, {r2} at 1 ms"
     );
 }
+
+/// The gyroscopic term of the Euler equations (part of `large_rotations`): on the pothole
+/// under the front-left plate, the cabin roll r.m.s. with it differs from without it by
+/// less than 1 % (it is second order in the rotation rates), but not by zero.
+#[test]
+fn the_gyroscopic_term_is_small_but_present_on_the_one_plate_pothole() {
+    let s = scene("pothole-front-left.toml");
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let ex = s.excitation(&truck, s.time_step_s).unwrap();
+    let model = MultibodyModel::from_truck(&truck, s.effects).unwrap();
+    let roll = |sim: Simulation| {
+        let run = sim.run(&ex, s.duration_s, s.steps_per_output(), 0).unwrap();
+        rms(run.series.get("cabin_roll.angle_rad").unwrap())
+    };
+    let with = roll(Simulation::new(&model, s.time_step_s).unwrap());
+    let without = roll(
+        Simulation::new(&model, s.time_step_s)
+            .unwrap()
+            .without_gyroscopic_term(),
+    );
+    let change = (with / without - 1.0).abs();
+    assert!(
+        change < 0.01 && change > 1e-6,
+        "cabin roll r.m.s. {with} with the term, {without} without: {change:e}"
+    );
+    eprintln!(
+        "gyroscopic term: cabin roll r.m.s. {with:.6e} rad with, {without:.6e} without ({:+.3} %)",
+        100.0 * (with / without - 1.0)
+    );
+}

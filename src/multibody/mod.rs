@@ -16,6 +16,7 @@
 //! leaves this module.
 
 mod energy;
+mod gyroscopic;
 mod linearised;
 mod model;
 mod simulation;

@@ -9,6 +9,7 @@ use rapier3d_f64::prelude::*;
 
 use super::MultibodyError;
 use super::energy::{DivergenceMonitor, EnergyAccount};
+use super::gyroscopic;
 use super::model::{ElementModel, Mount, MultibodyModel};
 use crate::excitation::{Excitation, PlateMotion};
 use crate::series::{Series, names};
@@ -147,6 +148,8 @@ pub struct Simulation<'m> {
     jump_dissipated_j: f64,
     /// Every element at the last step, for the work and dissipation over the step.
     previous_elements: Vec<ElementNow>,
+    /// Whether the Euler equations' gyroscopic term is applied (with large rotations).
+    gyroscopic: bool,
 }
 
 impl std::fmt::Debug for Simulation<'_> {
@@ -216,6 +219,9 @@ impl<'m> Simulation<'m> {
                         inertia,
                     ))
                     .can_sleep(false)
+                    // The gyroscopic term is applied by truckride (`gyroscopic.rs`), when
+                    // large rotations are on: rapier's own lets a tumbling body's angular
+                    // momentum drift.
                     .gyroscopic_forces_enabled(false)
                     .linear_damping(0.0)
                     .angular_damping(0.0);
@@ -355,7 +361,16 @@ impl<'m> Simulation<'m> {
             dissipated_j: 0.0,
             jump_dissipated_j: 0.0,
             previous_elements: vec![ElementNow::default(); model.elements.len()],
+            gyroscopic: model.effects.large_rotations,
         })
+    }
+
+    /// The same simulation without the gyroscopic term of the Euler equations, with large
+    /// rotations still on: to measure what the term does (it is part of `large_rotations`,
+    /// and off with it).
+    pub fn without_gyroscopic_term(mut self) -> Self {
+        self.gyroscopic = false;
+        self
     }
 
     /// Reads the bodies at the start of a step; the plates from the excitation (their
@@ -570,10 +585,24 @@ impl<'m> Simulation<'m> {
         }
         for &i in &self.model.dynamic {
             let rb = &mut self.world.bodies[self.handles[i]];
+            // With large rotations, the Euler equations' gyroscopic term, applied as the
+            // torque that gives rapier's explicit update the right angular velocity (see
+            // `gyroscopic.rs` for why not rapier's own).
+            let torque = if self.gyroscopic {
+                gyroscopic::equivalent_torque(
+                    rb.angvel(),
+                    *rb.rotation(),
+                    &self.inertia_local[i],
+                    self.torque[i],
+                    self.dt_s,
+                )
+            } else {
+                self.torque[i]
+            };
             rb.reset_forces(false);
             rb.reset_torques(false);
             rb.add_force(self.force[i], false);
-            rb.add_torque(self.torque[i], false);
+            rb.add_torque(torque, false);
         }
     }
 
