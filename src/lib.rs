@@ -23,7 +23,9 @@
 
 pub mod comfort;
 pub mod dsp;
+pub mod elements;
 pub mod excitation;
+pub mod kinds;
 pub mod limits;
 pub mod linear;
 pub mod multibody;

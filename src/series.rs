@@ -113,4 +113,18 @@ pub mod names {
     pub fn plate(plate: &str) -> String {
         format!("plate.{plate}.displacement_m")
     }
+
+    /// Whether a tyre touches its plate (1) or not (0).
+    pub fn tyre_contact(element: &str) -> String {
+        format!("tyre.{element}.contact")
+    }
+
+    /// Vibration energy: kinetic and elastic about the static state, J.
+    pub const ENERGY_VIBRATION: &str = "energy.vibration_j";
+    /// Work done by the plates, J.
+    pub const ENERGY_INPUT: &str = "energy.input_j";
+    /// Energy dissipated by the elements, J.
+    pub const ENERGY_DISSIPATED: &str = "energy.dissipated_j";
+    /// Energy the integrator created (the balance's residual), J.
+    pub const ENERGY_RESIDUAL: &str = "energy.residual_j";
 }

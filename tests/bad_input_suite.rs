@@ -559,7 +559,7 @@ fn truck_cases() -> Vec<Case> {
             format!("{name}: {key} not a number"),
             vec![with(&format!("{key} = \"stiff\""))],
             FRF,
-            refused(&["truck.toml", "line"]),
+            refused(&["truck.toml:", &element, "must be a number"]),
         ));
         out.push(case(
             c,
@@ -573,7 +573,7 @@ fn truck_cases() -> Vec<Case> {
             format!("{name}: unknown key"),
             vec![with(&format!("{line}\nstiffness = 1.0"))],
             FRF,
-            refused(&["truck.toml", "line", "stiffness"]),
+            refused(&["truck.toml:", &element, "no parameter 'stiffness'"]),
         ));
         let parent = block
             .lines()
@@ -603,7 +603,7 @@ fn truck_cases() -> Vec<Case> {
                 replace(TRUCK, block, &block.replacen(&r, "role = \"strut\"", 1))
             }],
             FRF,
-            refused(&["truck.toml", "line", "strut"]),
+            refused(&["truck.toml:", &element, "unknown role 'strut'"]),
         ));
     }
     out.push(case(

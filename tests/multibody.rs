@@ -102,7 +102,9 @@ fn sweep_frf_matches_the_analytic_half_truck() {
     }
 }
 
-/// The linearised 3D truck's seat mode is the 7-DOF seat mode within 1 %.
+/// The linearised 3D truck's seat mode is the 7-DOF seat mode within 1 %, both without
+/// the preloads' geometry (which the half truck does not have; with it the cabin's
+/// pendulum term lowers the seat mode, by 2.4 % on scenario 12's soft mounts).
 #[test]
 fn multibody_seat_mode_matches_the_half_truck() {
     for n in [1, 12] {
@@ -113,7 +115,11 @@ fn multibody_seat_mode_matches_the_half_truck() {
             .unwrap()
             .seat_damped_hz()
             .unwrap();
-        let mb = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+        let effects = NonlinearEffects {
+            preload_geometry: false,
+            ..NonlinearEffects::default()
+        };
+        let mb = MultibodyModel::from_truck(&truck, effects).unwrap();
         let hz = mb.linearised.seat_mode_damped_hz(&mb).unwrap();
         assert!(
             (hz / half - 1.0).abs() < 0.01,

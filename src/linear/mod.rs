@@ -15,6 +15,7 @@
 
 mod complex_solve;
 mod frf;
+pub mod modal;
 mod modes;
 mod mount_sweep;
 mod response;
@@ -24,7 +25,8 @@ use nalgebra::{SMatrix, SVector};
 use crate::vehicle::{BodyRole, Plate, Truck};
 
 pub use frf::{FrfOutput, Quantity, RoadInput};
-pub use modes::{Mode, Modes, SEAT_MODE_MAX_DAMPING_RATIO, SEAT_MODE_MIN_ENERGY_FRACTION};
+pub use modal::{SEAT_MODE_MAX_DAMPING_RATIO, SEAT_MODE_MIN_ENERGY_FRACTION};
+pub use modes::{Mode, Modes};
 pub use mount_sweep::{MountSweep, MountSweepResponse};
 pub use response::{Discretisation, LinearResponse, RoadSamples};
 
@@ -36,15 +38,7 @@ pub type DofVector = SVector<f64, N_DOF>;
 pub type DofMatrix = SMatrix<f64, N_DOF, N_DOF>;
 
 /// The element groups of the thesis, in the order of k1..k7 and c1..c7.
-pub const THESIS_GROUPS: [&str; 7] = [
-    "tyre_front",
-    "tyre_rear",
-    "suspension_front",
-    "suspension_rear",
-    "cabin_mount_front",
-    "cabin_mount_rear",
-    "seat",
-];
+pub const THESIS_GROUPS: [&str; 7] = crate::kinds::groups::THESIS;
 
 /// A degree of freedom of the half truck.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -278,7 +272,9 @@ impl HalfTruck {
                 } else {
                     Axle::Rear
                 }),
-                BodyRole::Ground => unreachable!("validation keeps elements off the ground"),
+                BodyRole::Ground | BodyRole::Other => {
+                    unreachable!("validation keeps the truck's elements on its bodies")
+                }
             }
         };
         // Vertical displacement of a point per unit of each coordinate.
@@ -307,15 +303,7 @@ impl HalfTruck {
                 groups.push(g);
             }
         }
-        let roles = [
-            "k1, c1: front tyre",
-            "k2, c2: rear tyre",
-            "k3, c3: front suspension",
-            "k4, c4: rear suspension",
-            "k5, c5: front cabin mount",
-            "k6, c6: rear cabin mount",
-            "k7, c7: seat",
-        ];
+        let roles = crate::kinds::groups::THESIS_ROLES;
         let mut elements = Vec::with_capacity(groups.len());
         for (gi, g) in groups.iter().enumerate() {
             let members: Vec<_> = truck.group(g).collect();
@@ -351,10 +339,15 @@ impl HalfTruck {
             }
             let (b, road, _) = first.expect("non-empty group");
             let n = 2.0; // one side of the symmetric truck
+            // Each element's k and c: its law's tangent at the design geometry.
+            let (k, c) = members
+                .iter()
+                .map(|e| e.vertical_rates())
+                .fold((0.0, 0.0), |(k, c), (ek, ec)| (k + ek, c + ec));
             elements.push(HalfElement {
                 name: g.to_string(),
-                stiffness_n_m: members.iter().map(|e| e.stiffness_n_m).sum::<f64>() / n,
-                damping_n_s_m: members.iter().map(|e| e.damping_n_s_m).sum::<f64>() / n,
+                stiffness_n_m: k / n,
+                damping_n_s_m: c / n,
                 b,
                 road,
                 is_tyre: members
@@ -434,8 +427,8 @@ impl HalfTruck {
             c_n_s_m: std::array::from_fn(c),
             l1_m: front_axle.cg_m.x - chassis.cg_m.x,
             l3_m: chassis.cg_m.x - rear_axle.cg_m.x,
-            l2_m: mean_x(truck, "cabin_mount_front") - cabin.cg_m.x,
-            l4_m: cabin.cg_m.x - mean_x(truck, "cabin_mount_rear"),
+            l2_m: mean_x(truck, crate::kinds::groups::CABIN_MOUNT_FRONT) - cabin.cg_m.x,
+            l4_m: cabin.cg_m.x - mean_x(truck, crate::kinds::groups::CABIN_MOUNT_REAR),
         };
 
         Ok(HalfTruck {
@@ -470,16 +463,9 @@ impl HalfTruck {
         m.damping += bbt * (damping_n_s_m - e.damping_n_s_m);
         e.stiffness_n_m = stiffness_n_m;
         e.damping_n_s_m = damping_n_s_m;
-        match name {
-            "cabin_mount_front" => {
-                m.parameters.k_n_m[4] = stiffness_n_m;
-                m.parameters.c_n_s_m[4] = damping_n_s_m;
-            }
-            "cabin_mount_rear" => {
-                m.parameters.k_n_m[5] = stiffness_n_m;
-                m.parameters.c_n_s_m[5] = damping_n_s_m;
-            }
-            _ => {}
+        if let Some(k) = THESIS_GROUPS.iter().position(|g| *g == name) {
+            m.parameters.k_n_m[k] = stiffness_n_m;
+            m.parameters.c_n_s_m[k] = damping_n_s_m;
         }
         Ok(m)
     }

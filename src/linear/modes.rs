@@ -1,25 +1,13 @@
-//! Modes of the half truck: eigenvalues of the state matrix, mode shapes as null
-//! vectors of the quadratic pencil `lambda^2 M + lambda C + K`, and the seat mode.
+//! Modes of the half truck, by the modal tools it shares with the linearised 3D truck
+//! ([`super::modal`]): eigenvalues of the state matrix, shapes as null vectors of the
+//! quadratic pencil, and the one seat-mode rule.
 
-use nalgebra::{Complex, SMatrix, SVector};
+use nalgebra::{Complex, DMatrix, SMatrix, SVector};
 
-use super::complex_solve::{pencil, solve};
-use super::{DofMatrix, HalfTruck, HalfTruckDof, LinearError, N_DOF};
+use super::modal::{self, SeatModeFacts};
+use super::{HalfTruck, HalfTruckDof, LinearError, N_DOF};
 
 type C64 = Complex<f64>;
-type CVector = SVector<C64, N_DOF>;
-
-/// The seat mode is the lightly damped mode (damping ratio below this) in which the seat
-/// holds the largest share of the modal kinetic energy. The bound leaves out the nearly
-/// critically damped seat-on-cabin mode of scenario 3 (zeta ~ 1, 0.13 Hz), which also
-/// moves mostly the seat.
-pub const SEAT_MODE_MAX_DAMPING_RATIO: f64 = 0.5;
-
-/// ... and in which the seat holds at least this share of the kinetic energy (the seat
-/// modes of Table 4.4 hold 0.22 to 0.25, the chassis and axle modes below 0.02). A heavily
-/// damped cabin suspension has no such mode: its seat then has no damped natural
-/// frequency to speak of, rather than the chassis mode's.
-pub const SEAT_MODE_MIN_ENERGY_FRACTION: f64 = 0.05;
 
 /// One mode of the half truck.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,125 +44,60 @@ impl Modes {
     }
 }
 
+fn dynamic(m: &SMatrix<f64, N_DOF, N_DOF>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(N_DOF, N_DOF, m.as_slice())
+}
+
 impl HalfTruck {
-    /// The state matrix `A = [[0, I], [-M^-1 K, -M^-1 C]]`.
+    /// The state matrix `A = [[0, I], [-M^-1 K, -M^-1 C]]` (by the shared builder).
     pub fn state_matrix(&self) -> SMatrix<f64, 14, 14> {
-        let minv = inverse_diagonal(&self.mass);
-        let mut a = SMatrix::<f64, 14, 14>::zeros();
-        a.fixed_view_mut::<N_DOF, N_DOF>(0, N_DOF)
-            .copy_from(&DofMatrix::identity());
-        a.fixed_view_mut::<N_DOF, N_DOF>(N_DOF, 0)
-            .copy_from(&(-minv * self.stiffness));
-        a.fixed_view_mut::<N_DOF, N_DOF>(N_DOF, N_DOF)
-            .copy_from(&(-minv * self.damping));
-        a
+        let a = modal::state_matrix(
+            &dynamic(&self.mass),
+            &dynamic(&self.damping),
+            &dynamic(&self.stiffness),
+        )
+        .expect("the half truck's mass matrix is diagonal and positive");
+        SMatrix::<f64, 14, 14>::from_column_slice(a.as_slice())
     }
 
-    /// Modes: eigenvalues of the state matrix, refined and paired with their shapes.
+    /// Modes, refined, with the seat mode marked.
     pub fn modes(&self) -> Result<Modes, LinearError> {
-        let eig = self.state_matrix().complex_eigenvalues();
-        let mut modes = Vec::with_capacity(N_DOF + 2);
-        for lam in eig.iter() {
-            let scale = lam.norm().max(1e-12);
-            let is_real = lam.im.abs() <= 1e-7 * scale;
-            if !is_real && lam.im < 0.0 {
-                continue; // the conjugate of a mode kept already
-            }
-            let lam = if is_real { C64::new(lam.re, 0.0) } else { *lam };
-            let (lam, shape) = self.refine(lam, is_real)?;
-            modes.push(self.describe(lam, shape, is_real));
-        }
-        modes.sort_by(|a, b| a.undamped_hz.total_cmp(&b.undamped_hz));
-        let seat = modes
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| {
-                !m.overdamped
-                    && m.damping_ratio < SEAT_MODE_MAX_DAMPING_RATIO
-                    && m.seat_energy_fraction >= SEAT_MODE_MIN_ENERGY_FRACTION
-            })
-            .max_by(|a, b| {
-                a.1.seat_energy_fraction
-                    .total_cmp(&b.1.seat_energy_fraction)
-            })
-            .map(|(i, _)| i);
-        Ok(Modes { modes, seat })
-    }
-
-    /// Inverse iteration for the null vector of the pencil, then a Rayleigh-quotient
-    /// refinement of the eigenvalue (the pencil is symmetric, so the left and right
-    /// vectors coincide and `phi^T (lambda^2 M + lambda C + K) phi = 0` is a quadratic in
-    /// lambda).
-    fn refine(&self, mut lam: C64, is_real: bool) -> Result<(C64, CVector), LinearError> {
-        let mut phi = [C64::new(1.0, 0.0); N_DOF];
-        let quad = |m: &DofMatrix, phi: &[C64; N_DOF]| -> C64 {
-            let mut acc = C64::new(0.0, 0.0);
-            for i in 0..N_DOF {
-                let mut row = C64::new(0.0, 0.0);
-                for j in 0..N_DOF {
-                    row += phi[j] * m[(i, j)];
-                }
-                acc += phi[i] * row;
-            }
-            acc
-        };
-        for _ in 0..2 {
-            let shift = lam * (1.0 + 1e-10);
-            let d = pencil(&self.mass, &self.damping, &self.stiffness, shift);
-            phi = solve(d, phi)
-                .ok_or_else(|| LinearError::BadArgument("mode shape solve failed".into()))?;
-            let n = phi.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-            for z in &mut phi {
-                *z /= n;
-            }
-            let (a, b, c) = (
-                quad(&self.mass, &phi),
-                quad(&self.damping, &phi),
-                quad(&self.stiffness, &phi),
-            );
-            let disc = (b * b - a * c * 4.0).sqrt();
-            let r1 = (-b + disc) / (a * 2.0);
-            let r2 = (-b - disc) / (a * 2.0);
-            let next = if (r1 - lam).norm() <= (r2 - lam).norm() {
-                r1
-            } else {
-                r2
-            };
-            if next.re.is_finite() && next.im.is_finite() {
-                lam = next;
-            }
-            if is_real {
-                lam.im = 0.0;
-            }
-        }
-        Ok((lam, CVector::from(phi)))
-    }
-
-    fn describe(&self, lam: C64, mut shape: CVector, overdamped: bool) -> Mode {
-        let (imax, _) = shape
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))
-            .expect("7 components");
-        let pivot = shape[imax];
-        shape /= pivot;
-        let energy: f64 = (0..N_DOF)
-            .map(|i| self.mass[(i, i)] * shape[i].norm_sqr())
-            .sum();
+        let (m, c, k) = (
+            dynamic(&self.mass),
+            dynamic(&self.damping),
+            dynamic(&self.stiffness),
+        );
+        let pairs = modal::modes(&m, &c, &k)
+            .ok_or_else(|| LinearError::BadArgument("the mass matrix is singular".into()))?;
         let seat = HalfTruckDof::Seat.index();
-        let w = lam.norm();
-        Mode {
-            eigenvalue: lam,
-            damped_hz: lam.im.abs() / std::f64::consts::TAU,
-            undamped_hz: w / std::f64::consts::TAU,
-            damping_ratio: -lam.re / w,
-            shape,
-            overdamped,
-            seat_energy_fraction: self.mass[(seat, seat)] * shape[seat].norm_sqr() / energy,
-        }
+        let modes: Vec<Mode> = pairs
+            .into_iter()
+            .map(|p| {
+                let shape = SVector::<C64, N_DOF>::from_iterator(p.shape.iter().copied());
+                let energy: f64 = (0..N_DOF)
+                    .map(|i| self.mass[(i, i)] * shape[i].norm_sqr())
+                    .sum();
+                Mode {
+                    eigenvalue: p.eigenvalue,
+                    damped_hz: p.damped_hz(),
+                    undamped_hz: p.undamped_hz(),
+                    damping_ratio: p.damping_ratio(),
+                    seat_energy_fraction: self.mass[(seat, seat)] * shape[seat].norm_sqr() / energy,
+                    shape,
+                    overdamped: p.overdamped,
+                }
+            })
+            .collect();
+        let seat = modal::seat_mode(modes.iter().map(|m| SeatModeFacts {
+            damping_ratio: m.damping_ratio,
+            overdamped: m.overdamped,
+            seat_energy_fraction: m.seat_energy_fraction,
+            seats_in_phase: true,
+        }));
+        Ok(Modes { modes, seat })
     }
 }
 
-pub(crate) fn inverse_diagonal(m: &DofMatrix) -> DofMatrix {
-    DofMatrix::from_diagonal(&m.diagonal().map(|v| 1.0 / v))
+pub(crate) fn inverse_diagonal(m: &SMatrix<f64, N_DOF, N_DOF>) -> SMatrix<f64, N_DOF, N_DOF> {
+    SMatrix::from_diagonal(&m.diagonal().map(|v| 1.0 / v))
 }

@@ -49,10 +49,10 @@ impl MountSweep {
         frequencies_hz: &[f64],
     ) -> Result<Self, LinearError> {
         let front = model
-            .element_index("cabin_mount_front")
+            .element_index(crate::kinds::groups::CABIN_MOUNT_FRONT)
             .ok_or_else(|| LinearError::BadArgument("no cabin_mount_front element".into()))?;
         let rear = model
-            .element_index("cabin_mount_rear")
+            .element_index(crate::kinds::groups::CABIN_MOUNT_REAR)
             .ok_or_else(|| LinearError::BadArgument("no cabin_mount_rear element".into()))?;
         if let Some(f) = frequencies_hz
             .iter()

@@ -1,54 +1,43 @@
-//! The 3D truck linearised about its design pose: reduced coordinates that respect the
-//! guides (an axle heaves and rolls under the chassis, a seat slides in the cabin), the
-//! mass, stiffness and damping matrices in them, the static deflection under gravity
-//! (which gives every element its preload), and the fastest rate of the linear system
-//! (which bounds the stable time step).
+//! The 3D truck linearised about its static equilibrium (the design pose), with every term
+//! the simulation has there: the elements' tangents from their laws, and the geometric
+//! stiffness of the preloads (which turn with the bodies when `preload_geometry` is on) and
+//! of gravity on bodies guided on others. Its state-space form gives modes, frequency
+//! responses from any plate to any sensor, and an exact time response.
 //!
-//! Each body moves by `u` (at its CG) and a small rotation `theta`; a point `P` of it by
-//! `u + theta x (P - cg)`. An element's deflection is the motion of its child point on
-//! the child less that of the same point on the parent, in vehicle axes.
+//! Reduced coordinates respect the guides (an axle heaves and rolls under the chassis, a
+//! seat slides in the cabin). Each dynamic body moves by `u` (at its CG) and a small
+//! rotation `theta`; a point `P` of it by `u + theta x (P - cg)`. The mass, material
+//! stiffness and damping are assembled from the elements' deflections in these
+//! coordinates: `K = sum G^T K_t G`, `C = sum G^T C_t G`. The geometric stiffness is the
+//! second derivative, at the equilibrium, of the potential of the preloads and of gravity,
+//! `V = sum (-P . d_e(q)) + sum m g z_cg(q)`, evaluated on exact poses with the
+//! simulation's own kinematics (`kinematics.rs`), by central differences.
 
 use nalgebra::{Complex, DMatrix, DVector, Matrix3, Vector3};
+use rapier3d_f64::prelude::{Rotation, Vector};
 
-use super::model::{BodyModel, ElementModel, Mount};
+use super::NonlinearEffects;
+use super::kinematics::{self, BodyNow, Design, ElementGeometry, vec};
+use super::parts::{BodyModel, ElementModel, Mount};
+use crate::elements::Motion;
+use crate::linear::modal::{self, ModalPair, SeatModeFacts};
+use crate::vehicle::BodyRole;
 
-/// The linearised 3D truck.
-#[derive(Debug, Clone)]
-pub struct Linearised {
-    /// Map from reduced coordinates to body coordinates (`[u, theta]` of each dynamic
-    /// body, 6 per body, in model order).
-    pub basis: DMatrix<f64>,
-    /// Mass matrix in reduced coordinates.
-    pub mass: DMatrix<f64>,
-    /// Stiffness matrix in reduced coordinates.
-    pub stiffness: DMatrix<f64>,
-    /// Damping matrix in reduced coordinates.
-    pub damping: DMatrix<f64>,
-    /// Body coordinates of the static deflection under gravity, were the elements free at
-    /// the design geometry.
-    pub static_body_coordinates: DVector<f64>,
-    /// Largest |lambda| of the linear system's eigenvalues, 1/s.
-    pub fastest_rate_1_s: f64,
-    /// The body that moves most in that fastest mode.
-    pub fastest_body: String,
-    /// The force element that holds most of that mode's elastic and damping energy.
-    pub fastest_element: String,
-    /// Eigenvalues of the linear system (upper half plane and real), 1/s.
-    pub eigenvalues: Vec<Complex<f64>>,
-    /// Mass matrix in body coordinates (6 per dynamic body).
-    body_mass: DMatrix<f64>,
-    /// Generalised force per unit upward displacement of every plate at once, body
-    /// coordinates: `F = f_k + j w f_c`.
-    plate_stiffness: DVector<f64>,
-    plate_damping: DVector<f64>,
-}
+type C64 = Complex<f64>;
+
+/// Step of the central differences of the geometric stiffness, m and rad.
+const HESSIAN_STEP: f64 = 1e-4;
 
 fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
 }
 
+fn complex(m: &DMatrix<f64>) -> DMatrix<C64> {
+    m.map(|v| C64::new(v, 0.0))
+}
+
 /// Rows (3 x n) giving the displacement of `point` fixed on body `b`, in body
-/// coordinates.
+/// coordinates (zero for a body that does not move under forces).
 pub(crate) fn point_rows(
     bodies: &[BodyModel],
     dynamic: &[usize],
@@ -66,7 +55,8 @@ pub(crate) fn point_rows(
     g
 }
 
-fn rotation_rows(dynamic: &[usize], b: usize) -> DMatrix<f64> {
+/// Rows (3 x n) giving the rotation of body `b`.
+pub(crate) fn rotation_rows(dynamic: &[usize], b: usize) -> DMatrix<f64> {
     let n = 6 * dynamic.len();
     let mut g = DMatrix::zeros(3, n);
     if let Some(k) = dynamic.iter().position(|&d| d == b) {
@@ -76,83 +66,284 @@ fn rotation_rows(dynamic: &[usize], b: usize) -> DMatrix<f64> {
     g
 }
 
-impl Linearised {
-    /// Linearises a model; `None` when the stiffness in reduced coordinates is singular.
-    pub(crate) fn new(
-        bodies: &[BodyModel],
-        dynamic: &[usize],
-        elements: &[ElementModel],
-        gravity_m_s2: f64,
-    ) -> Option<Self> {
-        let nd = dynamic.len();
-        let nfull = 6 * nd;
-        // Reduced coordinates, body by body in model order (parents come first).
-        let mut columns: Vec<DVector<f64>> = Vec::new();
-        let column = |k: usize, local: [f64; 6]| {
-            let mut c = DVector::zeros(nfull);
-            c.rows_mut(6 * k, 6).copy_from_slice(&local);
-            c
-        };
-        for (k, &b) in dynamic.iter().enumerate() {
-            let body = &bodies[b];
-            match &body.mount {
-                Mount::Free { locked_roll } => {
-                    for i in 0..6 {
-                        if *locked_roll && i == 3 {
-                            continue;
-                        }
-                        let mut l = [0.0; 6];
-                        l[i] = 1.0;
-                        columns.push(column(k, l));
+/// An element's deflection in its parent's axes per body coordinate (3 x 6 n rows), and
+/// per unit rise of each plate (3 x 4).
+pub(crate) fn element_rows(
+    bodies: &[BodyModel],
+    dynamic: &[usize],
+    e: &ElementModel,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut plates = DMatrix::zeros(3, 4);
+    let g = match e.motion {
+        Motion::Torsion => {
+            let mut g = DMatrix::zeros(3, 6 * dynamic.len());
+            let row =
+                rotation_rows(dynamic, e.child).row(0) - rotation_rows(dynamic, e.parent).row(0);
+            g.row_mut(0).copy_from(&row);
+            g
+        }
+        Motion::Translation => {
+            let r0 = bodies[e.parent].rotation.inverse().to_rotation_matrix();
+            let world = point_rows(bodies, dynamic, e.child, &e.child_point)
+                - point_rows(bodies, dynamic, e.parent, &e.child_point);
+            if let BodyRole::Plate(p) = bodies[e.parent].role {
+                // The plate's unit rise moves the parent point up.
+                let up = r0 * Vector3::z();
+                plates.column_mut(p.index()).copy_from(&(-up));
+            }
+            DMatrix::from_fn(3, world.ncols(), |i, j| {
+                (0..3).map(|k| r0[(i, k)] * world[(k, j)]).sum()
+            })
+        }
+    };
+    (g, plates)
+}
+
+/// A linear output: `y = a . q + b . q' + c . q'' + d . u + e . u'` in reduced coordinates
+/// `q` and plate displacements `u` (four, in plate order).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct OutputRow {
+    pub q: DVector<f64>,
+    pub dq: DVector<f64>,
+    pub ddq: DVector<f64>,
+    pub u: [f64; 4],
+    pub du: [f64; 4],
+    /// A constant (a tyre's static load), in the output's unit.
+    pub offset: f64,
+}
+
+impl OutputRow {
+    pub fn zeros(n: usize) -> Self {
+        OutputRow {
+            q: DVector::zeros(n),
+            dq: DVector::zeros(n),
+            ddq: DVector::zeros(n),
+            u: [0.0; 4],
+            du: [0.0; 4],
+            offset: 0.0,
+        }
+    }
+}
+
+/// The linearised 3D truck.
+#[derive(Debug, Clone)]
+pub struct Linearised {
+    /// Map from reduced coordinates to body coordinates (`[u, theta]` of each dynamic
+    /// body, 6 per body, in model order).
+    pub basis: DMatrix<f64>,
+    /// Mass matrix in reduced coordinates.
+    pub mass: DMatrix<f64>,
+    /// Stiffness matrix in reduced coordinates: material plus geometric.
+    pub stiffness: DMatrix<f64>,
+    /// The elements' tangent stiffness alone.
+    pub material_stiffness: DMatrix<f64>,
+    /// The geometric stiffness of the preloads and gravity.
+    pub geometric_stiffness: DMatrix<f64>,
+    /// Damping matrix in reduced coordinates.
+    pub damping: DMatrix<f64>,
+    /// Generalised force per unit rise of each plate (columns in plate order): `F = P_k u`.
+    pub plate_stiffness: DMatrix<f64>,
+    /// ... and per unit plate velocity: `F = P_c u'`.
+    pub plate_damping: DMatrix<f64>,
+    /// Largest |lambda| of the linear system's eigenvalues, 1/s.
+    pub fastest_rate_1_s: f64,
+    /// The body that moves most in that fastest mode.
+    pub fastest_body: String,
+    /// The force element that holds most of that mode's elastic and damping energy.
+    pub fastest_element: String,
+    /// Eigenvalues of the linear system (upper half plane and real), 1/s.
+    pub eigenvalues: Vec<Complex<f64>>,
+    /// Mass matrix in body coordinates (6 per dynamic body).
+    pub(crate) body_mass: DMatrix<f64>,
+    pub(crate) dynamic: Vec<usize>,
+}
+
+/// Reduced coordinates of the bodies: the basis from reduced to body coordinates.
+pub(crate) fn reduced_basis(bodies: &[BodyModel], dynamic: &[usize]) -> DMatrix<f64> {
+    let nfull = 6 * dynamic.len();
+    let mut columns: Vec<DVector<f64>> = Vec::new();
+    let column = |k: usize, local: [f64; 6]| {
+        let mut c = DVector::zeros(nfull);
+        c.rows_mut(6 * k, 6).copy_from_slice(&local);
+        c
+    };
+    for (k, &b) in dynamic.iter().enumerate() {
+        let body = &bodies[b];
+        match &body.mount {
+            Mount::Free { locked_roll } => {
+                for i in 0..6 {
+                    if *locked_roll && i == 3 {
+                        continue;
                     }
+                    let mut l = [0.0; 6];
+                    l[i] = 1.0;
+                    columns.push(column(k, l));
                 }
-                Mount::Guided {
-                    parent,
-                    free_translations,
-                    free_rotations,
-                    joint_point,
-                } => {
-                    let pk = dynamic
-                        .iter()
-                        .position(|d| d == parent)
-                        .expect("a guide's parent is dynamic and comes first");
-                    // The body follows its parent's rigid motion...
-                    let r = body.cg - bodies[*parent].cg;
-                    let mut follow = DMatrix::<f64>::zeros(6, 6);
-                    follow
-                        .view_mut((0, 0), (3, 3))
-                        .copy_from(&Matrix3::identity());
-                    follow.view_mut((0, 3), (3, 3)).copy_from(&(-skew(&r)));
-                    follow
-                        .view_mut((3, 3), (3, 3))
-                        .copy_from(&Matrix3::identity());
-                    for c in columns.iter_mut() {
-                        let parent_part = c.rows(6 * pk, 6).clone_owned();
-                        let add = &follow * parent_part;
-                        let mut mine = c.rows_mut(6 * k, 6);
-                        mine += add;
-                    }
-                    // ...plus its free motions about the joint point.
-                    for axis in free_translations {
-                        let mut l = [0.0; 6];
-                        l[..3].copy_from_slice(axis.as_slice());
-                        columns.push(column(k, l));
-                    }
-                    for axis in free_rotations {
-                        let lin = axis.cross(&(body.cg - joint_point));
-                        let mut l = [0.0; 6];
-                        l[..3].copy_from_slice(lin.as_slice());
-                        l[3..].copy_from_slice(axis.as_slice());
-                        columns.push(column(k, l));
-                    }
+            }
+            Mount::Guided {
+                parent,
+                free_translations,
+                free_rotations,
+                joint_point,
+            } => {
+                let pk = dynamic
+                    .iter()
+                    .position(|d| d == parent)
+                    .expect("a guide's parent is dynamic and comes first");
+                // The body follows its parent's rigid motion...
+                let r = body.cg - bodies[*parent].cg;
+                let mut follow = DMatrix::<f64>::zeros(6, 6);
+                follow
+                    .view_mut((0, 0), (3, 3))
+                    .copy_from(&Matrix3::identity());
+                follow.view_mut((0, 3), (3, 3)).copy_from(&(-skew(&r)));
+                follow
+                    .view_mut((3, 3), (3, 3))
+                    .copy_from(&Matrix3::identity());
+                for c in columns.iter_mut() {
+                    let parent_part = c.rows(6 * pk, 6).clone_owned();
+                    let add = &follow * parent_part;
+                    let mut mine = c.rows_mut(6 * k, 6);
+                    mine += add;
+                }
+                // ...plus its free motions about the joint point.
+                for axis in free_translations {
+                    let mut l = [0.0; 6];
+                    l[..3].copy_from_slice(axis.as_slice());
+                    columns.push(column(k, l));
+                }
+                for axis in free_rotations {
+                    let lin = axis.cross(&(body.cg - joint_point));
+                    let mut l = [0.0; 6];
+                    l[..3].copy_from_slice(lin.as_slice());
+                    l[3..].copy_from_slice(axis.as_slice());
+                    columns.push(column(k, l));
                 }
             }
         }
-        let nr = columns.len();
-        let basis = DMatrix::from_columns(&columns);
+    }
+    DMatrix::from_columns(&columns)
+}
 
+/// The bodies' states at reduced coordinates `q` (exact poses, at rest): a free body moves
+/// its CG by `u` and turns by the rotation vector `theta`; a guided body moves with its
+/// parent's exact pose, then along its parent's (rotated) free axes and about them through
+/// its joint point, as rapier's joints hold it.
+pub(crate) fn states_at(bodies: &[BodyModel], dynamic: &[usize], q: &DVector<f64>) -> Vec<BodyNow> {
+    let designs: Vec<Design> = bodies.iter().map(Design::of).collect();
+    let mut states: Vec<BodyNow> = designs.iter().map(BodyNow::at_design).collect();
+    let mut at = 0;
+    for &b in dynamic {
+        let body = &bodies[b];
+        let d = designs[b];
+        let com_local = d.rotation.inverse() * (d.com - d.origin);
+        match &body.mount {
+            Mount::Free { locked_roll } => {
+                let mut c = [0.0; 6];
+                for (i, ci) in c.iter_mut().enumerate() {
+                    if *locked_roll && i == 3 {
+                        continue;
+                    }
+                    *ci = q[at];
+                    at += 1;
+                }
+                let rotation =
+                    Rotation::from_scaled_axis(Vector::new(c[3], c[4], c[5])) * d.rotation;
+                let com = d.com + Vector::new(c[0], c[1], c[2]);
+                let origin = com - rotation * com_local;
+                states[b] = BodyNow::at_pose(origin, rotation, com_local);
+            }
+            Mount::Guided {
+                parent,
+                free_translations,
+                free_rotations,
+                joint_point,
+            } => {
+                let p = states[*parent];
+                let pd = designs[*parent];
+                let to_local = |v: &Vector3<f64>| pd.rotation.inverse() * vec(v);
+                let mut slide = Vector::ZERO;
+                for a in free_translations {
+                    slide += q[at] * to_local(a);
+                    at += 1;
+                }
+                let mut turn = Vector::ZERO;
+                for a in free_rotations {
+                    turn += q[at] * to_local(a);
+                    at += 1;
+                }
+                let joint_local = pd.rotation.inverse() * (vec(joint_point) - pd.origin);
+                let joint = p.origin + p.matrix * (joint_local + slide);
+                let relative0 = pd.rotation.inverse() * d.rotation;
+                let rotation = p.rotation * Rotation::from_scaled_axis(turn) * relative0;
+                // The joint point is the link origin at design.
+                states[b] = BodyNow::at_pose(joint, rotation, com_local);
+            }
+        }
+    }
+    states
+}
+
+/// The potential of the preloads and of gravity at reduced coordinates `q`, J: what the
+/// geometric stiffness is the second derivative of.
+fn geometric_potential(
+    bodies: &[BodyModel],
+    dynamic: &[usize],
+    elements: &[ElementModel],
+    geometry: &[ElementGeometry],
+    gravity_m_s2: f64,
+    effects: &NonlinearEffects,
+    q: &DVector<f64>,
+) -> f64 {
+    let states = states_at(bodies, dynamic, q);
+    let designs: Vec<Design> = bodies.iter().map(Design::of).collect();
+    let mut v = 0.0;
+    for (e, g) in elements.iter().zip(geometry) {
+        let (p, c) = (&states[e.parent], &states[e.child]);
+        let (pd, cd) = (&designs[e.parent], &designs[e.child]);
+        match e.motion {
+            Motion::Translation => {
+                // The deflection the preload works through: exact in the parent's rotated
+                // axes when it follows the geometry, else the design points' small-angle
+                // motion in the design axes (as the simulation applies it).
+                let d = if effects.preload_geometry {
+                    kinematics::translation(g, p, c, pd, cd, true).delta
+                } else {
+                    g.parent_rotation0.inverse() * kinematics::small_angle_relative(g, p, c, pd, cd)
+                };
+                v -= vec(&e.preload_parent_axes()).dot(d);
+            }
+            Motion::Torsion => {
+                let (phi, _, _) = kinematics::torsion(g, p, c, pd, cd, effects.preload_geometry);
+                v -= e.preload.x * phi;
+            }
+        }
+    }
+    for &b in dynamic {
+        v += bodies[b].mass_kg * gravity_m_s2 * (states[b].com.z - designs[b].com.z);
+    }
+    v
+}
+
+impl Linearised {
+    /// The material part: mass, tangent stiffness and damping of the elements (with their
+    /// preloads), the plate inputs, in reduced coordinates.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn material(
+        bodies: &[BodyModel],
+        dynamic: &[usize],
+        elements: &[ElementModel],
+        basis: &DMatrix<f64>,
+    ) -> (
+        DMatrix<f64>,
+        DMatrix<f64>,
+        DMatrix<f64>,
+        DMatrix<f64>,
+        DMatrix<f64>,
+        DMatrix<f64>,
+    ) {
+        let nfull = 6 * dynamic.len();
         let mut mfull = DMatrix::<f64>::zeros(nfull, nfull);
-        let mut fgrav = DVector::<f64>::zeros(nfull);
         for (k, &b) in dynamic.iter().enumerate() {
             let body = &bodies[b];
             for i in 0..3 {
@@ -161,203 +352,370 @@ impl Linearised {
             mfull
                 .view_mut((6 * k + 3, 6 * k + 3), (3, 3))
                 .copy_from(&body.inertia_world);
-            fgrav[6 * k + 2] = -body.mass_kg * gravity_m_s2;
         }
         let mut kfull = DMatrix::<f64>::zeros(nfull, nfull);
         let mut cfull = DMatrix::<f64>::zeros(nfull, nfull);
-        let mut plate_stiffness = DVector::<f64>::zeros(nfull);
-        let mut plate_damping = DVector::<f64>::zeros(nfull);
+        let mut pk = DMatrix::<f64>::zeros(nfull, 4);
+        let mut pc = DMatrix::<f64>::zeros(nfull, 4);
         for e in elements {
-            if let Some(t) = &e.torsion {
-                let g = rotation_rows(dynamic, e.child).row(0)
-                    - rotation_rows(dynamic, e.parent).row(0);
-                kfull += g.transpose() * &g * t.stiffness_n_m_rad;
-                cfull += g.transpose() * &g * t.damping_n_m_s_rad;
-                continue;
-            }
-            let g = point_rows(bodies, dynamic, e.child, &e.child_point)
-                - point_rows(bodies, dynamic, e.parent, &e.child_point);
-            let kd = DMatrix::from_diagonal(&DVector::from_row_slice(&e.stiffness));
-            let cd = DMatrix::from_diagonal(&DVector::from_row_slice(&e.damping));
+            let t = e.law.tangent(&e.preload);
+            // Element axes to the parent's: z flipped when the child is below.
+            let s = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, e.extension_sign));
+            let (kt, ct) = match e.motion {
+                Motion::Translation => (s * t.stiffness * s, s * t.damping * s),
+                Motion::Torsion => (t.stiffness, t.damping),
+            };
+            let kd = DMatrix::from_fn(3, 3, |i, j| kt[(i, j)]);
+            let cd = DMatrix::from_fn(3, 3, |i, j| ct[(i, j)]);
+            let (g, plates) = element_rows(bodies, dynamic, e);
             kfull += g.transpose() * &kd * &g;
             cfull += g.transpose() * &cd * &g;
-            if matches!(bodies[e.parent].role, crate::vehicle::BodyRole::Plate(_)) {
-                // The parent is a plate: its unit rise shortens the element by e_z.
-                let ez = DVector::from_row_slice(&[0.0, 0.0, 1.0]);
-                plate_stiffness += g.transpose() * &kd * &ez;
-                plate_damping += g.transpose() * &cd * &ez;
-            }
+            // d = G q + S u: the element force -(K d + C d') gives -G^T K S u.
+            pk -= g.transpose() * &kd * &plates;
+            pc -= g.transpose() * &cd * &plates;
         }
         let bt = basis.transpose();
-        let mass = &bt * &mfull * &basis;
-        let stiffness = &bt * &kfull * &basis;
-        let damping = &bt * &cfull * &basis;
-        let q = stiffness.clone().lu().solve(&(&bt * &fgrav))?;
-        if !q.iter().all(|v| v.is_finite()) {
-            return None;
-        }
-        let static_body_coordinates = &basis * q;
+        (
+            &bt * &mfull * basis,
+            &bt * &kfull * basis,
+            &bt * &cfull * basis,
+            &bt * &pk,
+            &bt * &pc,
+            mfull,
+        )
+    }
 
-        // Fastest rate: eigenvalues of [[0, I], [-M^-1 K, -M^-1 C]].
-        let minv = mass.clone().try_inverse()?;
-        let mut a = DMatrix::<f64>::zeros(2 * nr, 2 * nr);
-        a.view_mut((0, nr), (nr, nr))
-            .copy_from(&DMatrix::identity(nr, nr));
-        a.view_mut((nr, 0), (nr, nr))
-            .copy_from(&(-&minv * &stiffness));
-        a.view_mut((nr, nr), (nr, nr))
-            .copy_from(&(-&minv * &damping));
+    /// Linearises a model whose elements carry their preloads. `None` when the mass
+    /// matrix is singular.
+    pub(crate) fn new(
+        bodies: &[BodyModel],
+        dynamic: &[usize],
+        elements: &[ElementModel],
+        gravity_m_s2: f64,
+        effects: &NonlinearEffects,
+    ) -> Option<Self> {
+        let basis = reduced_basis(bodies, dynamic);
+        let nr = basis.ncols();
+        let (mass, material_stiffness, damping, plate_stiffness, plate_damping, body_mass) =
+            Self::material(bodies, dynamic, elements, &basis);
+        let geometry: Vec<ElementGeometry> = elements
+            .iter()
+            .map(|e| ElementGeometry::of(e, bodies))
+            .collect();
+        let potential = |q: &DVector<f64>| {
+            geometric_potential(
+                bodies,
+                dynamic,
+                elements,
+                &geometry,
+                gravity_m_s2,
+                effects,
+                q,
+            )
+        };
+        let h = HESSIAN_STEP;
+        let mut geometric_stiffness = DMatrix::<f64>::zeros(nr, nr);
+        let unit = |i: usize, s: f64| {
+            let mut v = DVector::zeros(nr);
+            v[i] = s;
+            v
+        };
+        let v0 = potential(&DVector::zeros(nr));
+        for i in 0..nr {
+            let (p, m) = (potential(&unit(i, h)), potential(&unit(i, -h)));
+            geometric_stiffness[(i, i)] = (p - 2.0 * v0 + m) / (h * h);
+            for j in 0..i {
+                let e = |si: f64, sj: f64| {
+                    let mut v = unit(i, si);
+                    v[j] = sj;
+                    potential(&v)
+                };
+                let hij = (e(h, h) - e(h, -h) - e(-h, h) + e(-h, -h)) / (4.0 * h * h);
+                geometric_stiffness[(i, j)] = hij;
+                geometric_stiffness[(j, i)] = hij;
+            }
+        }
+        let stiffness = &material_stiffness + &geometric_stiffness;
+        let a = modal::state_matrix(&mass, &damping, &stiffness)?;
         let eig = a.complex_eigenvalues();
         let eigenvalues: Vec<Complex<f64>> = eig.iter().copied().filter(|l| l.im >= 0.0).collect();
         let lam = eig
             .iter()
             .copied()
             .max_by(|x, y| x.norm().total_cmp(&y.norm()))
-            .unwrap_or(Complex::new(0.0, 0.0));
-        // The body that holds most of that mode's kinetic energy: its shape is the null
-        // vector of lambda^2 M + lambda C + K.
-        let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        let body_shape = c(&basis) * pencil_null_vector(&mass, &damping, &stiffness, lam);
+            .unwrap_or(C64::new(0.0, 0.0));
+        let mut lin = Linearised {
+            basis,
+            mass,
+            stiffness,
+            material_stiffness,
+            geometric_stiffness,
+            damping,
+            plate_stiffness,
+            plate_damping,
+            fastest_rate_1_s: lam.norm(),
+            fastest_body: String::new(),
+            fastest_element: String::new(),
+            eigenvalues,
+            body_mass,
+            dynamic: dynamic.to_vec(),
+        };
+        // The body and the element that hold most of the fastest mode's energy.
+        let (_, shape) = modal::refine(&lin.mass, &lin.damping, &lin.stiffness, lam, lam.im == 0.0);
+        let body_shape = complex(&lin.basis) * shape;
         let energy = |k: usize| {
             let part = body_shape.rows(6 * k, 6).clone_owned();
-            let mb = c(&mfull.view((6 * k, 6 * k), (6, 6)).clone_owned());
+            let mb = complex(&lin.body_mass.view((6 * k, 6 * k), (6, 6)).clone_owned());
             (part.adjoint() * mb * part)[(0, 0)].re
         };
-        let body_k = (0..nd)
+        let body_k = (0..dynamic.len())
             .max_by(|x, y| energy(*x).total_cmp(&energy(*y)))
             .unwrap_or(0);
-        // The element that holds most of the fastest mode's elastic and damping energy
-        // (k |d|^2 + |lambda| c |d|^2 over its deflection d in the mode).
+        lin.fastest_body = bodies[dynamic[body_k]].name.clone();
         let element_energy = |e: &ElementModel| -> f64 {
-            if let Some(t) = &e.torsion {
-                let g = c(&(rotation_rows(dynamic, e.child) - rotation_rows(dynamic, e.parent)));
-                let d = (g * &body_shape)[0].norm_sqr();
-                return (t.stiffness_n_m_rad + lam.norm() * t.damping_n_m_s_rad) * d;
-            }
-            let g = c(&(point_rows(bodies, dynamic, e.child, &e.child_point)
-                - point_rows(bodies, dynamic, e.parent, &e.child_point)));
-            let d = g * &body_shape;
+            let t = e.law.tangent(&e.preload);
+            let (g, _) = element_rows(bodies, dynamic, e);
+            let d = complex(&g) * &body_shape;
             (0..3)
-                .map(|i| (e.stiffness[i] + lam.norm() * e.damping[i]) * d[i].norm_sqr())
+                .map(|i| (t.stiffness[(i, i)] + lam.norm() * t.damping[(i, i)]) * d[i].norm_sqr())
                 .sum()
         };
-        let fastest_element = elements
+        lin.fastest_element = elements
             .iter()
             .max_by(|a, b| element_energy(a).total_cmp(&element_energy(b)))
             .map(|e| e.name.clone())
             .unwrap_or_default();
-        Some(Linearised {
-            basis,
-            mass,
-            stiffness,
-            damping,
-            static_body_coordinates,
-            fastest_rate_1_s: lam.norm(),
-            fastest_body: bodies[dynamic[body_k]].name.clone(),
-            fastest_element,
-            eigenvalues,
-            body_mass: mfull,
-            plate_stiffness,
-            plate_damping,
-        })
+        Some(lin)
     }
 
-    /// The mode shape (body coordinates) of an eigenvalue: the null vector of
-    /// `lambda^2 M + lambda C + K` in reduced coordinates, mapped to the bodies.
-    pub fn mode_shape(&self, lambda: Complex<f64>) -> nalgebra::DVector<Complex<f64>> {
-        let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        c(&self.basis) * pencil_null_vector(&self.mass, &self.damping, &self.stiffness, lambda)
+    /// Number of reduced coordinates.
+    pub fn coordinates(&self) -> usize {
+        self.basis.ncols()
     }
 
-    /// The seat mode of the 3D truck, defined as for the half truck: among the lightly
-    /// damped modes (zeta below [`crate::linear::SEAT_MODE_MAX_DAMPING_RATIO`]) in which
-    /// the two seats bounce in phase (the symmetric motions the half truck has), the one
-    /// in which the driver's seat holds the largest share of the kinetic energy; its
-    /// damped natural frequency, Hz.
-    pub fn seat_mode_damped_hz(&self, model: &super::MultibodyModel) -> Option<f64> {
-        let find = |role| {
-            model
-                .dynamic
-                .iter()
-                .position(|&b| model.bodies[b].role == role)
-        };
-        let seat = find(crate::vehicle::BodyRole::DriverSeat)?;
-        let other = find(crate::vehicle::BodyRole::CodriverSeat)?;
-        let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        let mass = c(&self.body_mass);
-        self.eigenvalues
-            .iter()
-            .filter(|l| {
-                l.im > 1e-9 * l.norm()
-                    && -l.re / l.norm() < crate::linear::SEAT_MODE_MAX_DAMPING_RATIO
-            })
-            .filter_map(|l| {
-                let phi = self.mode_shape(*l);
-                let (zd, zc) = (phi[6 * seat + 2], phi[6 * other + 2]);
-                if (zd + zc).norm() < (zd - zc).norm() {
-                    return None;
-                }
-                let total = (phi.adjoint() * &mass * &phi)[(0, 0)].re;
-                let part = phi.rows(6 * seat, 6).clone_owned();
-                let m_seat = mass.view((6 * seat, 6 * seat), (6, 6)).clone_owned();
-                let own = (part.adjoint() * m_seat * part)[(0, 0)].re;
-                Some((l.im / std::f64::consts::TAU, own / total))
-            })
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(hz, _)| hz)
+    /// The state matrix `A` of `x = [q, q']` and input matrix `B` of `w = [u, u']`
+    /// (plate displacements and velocities): `x' = A x + B w`.
+    pub fn state_space(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.coordinates();
+        let a = modal::state_matrix(&self.mass, &self.damping, &self.stiffness)
+            .expect("a linearised model has an invertible mass matrix");
+        let minv = self.mass.clone().try_inverse().expect("invertible");
+        let mut b = DMatrix::<f64>::zeros(2 * n, 8);
+        b.view_mut((n, 0), (n, 4))
+            .copy_from(&(&minv * &self.plate_stiffness));
+        b.view_mut((n, 4), (n, 4))
+            .copy_from(&(&minv * &self.plate_damping));
+        (a, b)
     }
 
-    /// Complex response of every body coordinate to a unit harmonic rise of all four
-    /// plates at once (in phase) at `frequency_hz`.
-    pub fn response_to_plates(&self, frequency_hz: f64) -> nalgebra::DVector<Complex<f64>> {
+    /// The mode shape (body coordinates) of an eigenvalue.
+    pub fn mode_shape(&self, lambda: C64) -> DVector<C64> {
+        let (_, shape) = modal::refine(
+            &self.mass,
+            &self.damping,
+            &self.stiffness,
+            lambda,
+            lambda.im == 0.0,
+        );
+        complex(&self.basis) * shape
+    }
+
+    /// Complex reduced coordinates for harmonic plate amplitudes `u` at `frequency_hz`:
+    /// `(K - w^2 M + j w C) Q = (P_k + j w P_c) U`.
+    pub fn harmonic_response(&self, frequency_hz: f64, u: &[C64; 4]) -> Option<DVector<C64>> {
         let w = std::f64::consts::TAU * frequency_hz;
-        let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-        let dynamic = c(&self.stiffness) - c(&self.mass) * Complex::new(w * w, 0.0)
-            + c(&self.damping) * Complex::new(0.0, w);
-        let bt = self.basis.transpose();
-        let cv = |v: &DVector<f64>| v.map(|x| Complex::new(x, 0.0));
-        let f = cv(&(&bt * &self.plate_stiffness))
-            + cv(&(&bt * &self.plate_damping)) * Complex::new(0.0, w);
-        let q = dynamic
-            .lu()
-            .solve(&f)
-            .unwrap_or_else(|| f.map(|_| Complex::new(f64::NAN, 0.0)));
-        c(&self.basis) * q
+        let dynamic = modal::pencil(&self.mass, &self.damping, &self.stiffness, C64::new(0.0, w));
+        let uv = DVector::from_column_slice(u);
+        let f = complex(&self.plate_stiffness) * &uv
+            + complex(&self.plate_damping) * &uv * C64::new(0.0, w);
+        dynamic.lu().solve(&f)
     }
 
-    /// Displacement of a point fixed on body `b` in the static deflection, m.
-    pub(crate) fn static_point(
+    /// An output's complex amplitude for reduced amplitudes `q` and plate amplitudes `u`
+    /// at angular frequency `w`.
+    pub(crate) fn output(row: &OutputRow, q: &DVector<C64>, u: &[C64; 4], w: f64) -> C64 {
+        let jw = C64::new(0.0, w);
+        let c = |v: &DVector<f64>| -> C64 { v.iter().zip(q.iter()).map(|(a, b)| b * *a).sum() };
+        c(&row.q)
+            + c(&row.dq) * jw
+            + c(&row.ddq) * (jw * jw)
+            + (0..4)
+                .map(|i| u[i] * (row.u[i] + jw * row.du[i]))
+                .sum::<C64>()
+    }
+
+    /// Modes of the linearised truck with their names and the seat mode.
+    pub(crate) fn modes(&self, bodies: &[BodyModel]) -> Option<LinearisedModes> {
+        let pairs = modal::modes(&self.mass, &self.damping, &self.stiffness)?;
+        let seats: Vec<usize> = self
+            .dynamic
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| {
+                matches!(
+                    bodies[**b].role,
+                    BodyRole::DriverSeat | BodyRole::CodriverSeat
+                )
+            })
+            .map(|(k, _)| k)
+            .collect();
+        let modes: Vec<LinearisedMode> = pairs
+            .into_iter()
+            .map(|p| {
+                let body = complex(&self.basis) * &p.shape;
+                self.describe(bodies, p, body, &seats)
+            })
+            .collect();
+        let seat = modal::seat_mode(modes.iter().map(|m| m.seat_facts));
+        Some(LinearisedModes { modes, seat })
+    }
+
+    fn describe(
         &self,
         bodies: &[BodyModel],
-        dynamic: &[usize],
-        b: usize,
-        point: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        let v = point_rows(bodies, dynamic, b, point) * &self.static_body_coordinates;
-        Vector3::new(v[0], v[1], v[2])
+        pair: ModalPair,
+        body_shape: DVector<C64>,
+        seats: &[usize],
+    ) -> LinearisedMode {
+        // Kinetic energy per body and motion (x, y, z, roll, pitch, yaw), vehicle axes.
+        let mut parts = Vec::new();
+        let mut total = 0.0;
+        for (k, &b) in self.dynamic.iter().enumerate() {
+            for i in 0..6 {
+                let m = self.body_mass[(6 * k + i, 6 * k + i)];
+                let e = m * body_shape[6 * k + i].norm_sqr();
+                total += e;
+                parts.push((k, b, i, e));
+            }
+        }
+        let seat_energy: f64 = parts
+            .iter()
+            .filter(|(k, _, _, _)| seats.contains(k))
+            .map(|p| p.3)
+            .sum();
+        let seats_in_phase = match seats {
+            [a, b, ..] => {
+                let (za, zb) = (body_shape[6 * a + 2], body_shape[6 * b + 2]);
+                (za + zb).norm() >= (za - zb).norm()
+            }
+            _ => true,
+        };
+        let (k, b, i, _) = parts
+            .iter()
+            .copied()
+            .max_by(|x, y| x.3.total_cmp(&y.3))
+            .unwrap_or((0, 0, 2, 0.0));
+        let name = mode_name(
+            bodies,
+            b,
+            i,
+            seats.contains(&k) && seats.len() > 1,
+            seats_in_phase,
+        );
+        LinearisedMode {
+            damped_hz: pair.damped_hz(),
+            undamped_hz: pair.undamped_hz(),
+            damping_ratio: pair.damping_ratio(),
+            overdamped: pair.overdamped,
+            name,
+            seat_facts: SeatModeFacts {
+                damping_ratio: pair.damping_ratio(),
+                overdamped: pair.overdamped,
+                seat_energy_fraction: if total > 0.0 {
+                    seat_energy / total
+                } else {
+                    0.0
+                },
+                seats_in_phase,
+            },
+            eigenvalue: pair.eigenvalue,
+            body_shape,
+        }
     }
 
-    /// Rotation of body `b` in the static deflection, rad.
-    pub(crate) fn static_rotation(&self, dynamic: &[usize], b: usize) -> Vector3<f64> {
-        let v = rotation_rows(dynamic, b) * &self.static_body_coordinates;
-        Vector3::new(v[0], v[1], v[2])
+    /// The seat mode's damped natural frequency, Hz (the rule the half truck uses).
+    pub fn seat_mode_damped_hz(&self, model: &super::MultibodyModel) -> Option<f64> {
+        let m = self.modes(&model.bodies)?;
+        m.seat.map(|i| m.modes[i].damped_hz)
     }
 }
 
-/// The null vector of `lambda^2 M + lambda C + K` (reduced coordinates): the right
-/// singular vector of its smallest singular value.
-fn pencil_null_vector(
-    mass: &DMatrix<f64>,
-    damping: &DMatrix<f64>,
-    stiffness: &DMatrix<f64>,
-    lambda: Complex<f64>,
-) -> nalgebra::DVector<Complex<f64>> {
-    let c = |m: &DMatrix<f64>| m.map(|v| Complex::new(v, 0.0));
-    let pencil = c(mass) * (lambda * lambda) + c(damping) * lambda + c(stiffness);
-    let svd = pencil.svd(false, true);
-    let smallest = svd.singular_values.imin();
-    svd.v_t
-        .as_ref()
-        .map(|vt| vt.row(smallest).adjoint())
-        .unwrap_or_else(|| nalgebra::DVector::from_element(mass.nrows(), Complex::new(1.0, 0.0)))
+/// A mode's name from its dominant motion: the body and the motion that hold most of its
+/// kinetic energy ("cabin pitch", "front axle tramp", "seats heave in phase").
+fn mode_name(
+    bodies: &[BodyModel],
+    b: usize,
+    motion: usize,
+    seat_pair: bool,
+    in_phase: bool,
+) -> String {
+    let role = bodies[b].role;
+    let label = match role {
+        BodyRole::Chassis => "chassis".to_string(),
+        BodyRole::Cabin => "cabin".to_string(),
+        BodyRole::FrontAxle => "front axle".to_string(),
+        BodyRole::RearAxle => "rear axle".to_string(),
+        BodyRole::DriverSeat => "driver seat".to_string(),
+        BodyRole::CodriverSeat => "co-driver seat".to_string(),
+        _ => bodies[b].name.replace('_', " "),
+    };
+    let axle = matches!(role, BodyRole::FrontAxle | BodyRole::RearAxle);
+    let seat = matches!(role, BodyRole::DriverSeat | BodyRole::CodriverSeat);
+    let word = match (motion, axle, seat) {
+        (0, _, _) => "fore-aft",
+        (1, _, _) => "lateral",
+        (2, true, _) => "hop",
+        (2, _, true) => "heave",
+        (2, _, _) => "bounce",
+        (3, true, _) => "tramp",
+        (3, _, _) => "roll",
+        (4, true, _) => "wind-up",
+        (4, _, _) => "pitch",
+        _ => "yaw",
+    };
+    if seat_pair && motion == 2 {
+        format!(
+            "seats heave {}",
+            if in_phase { "in phase" } else { "in antiphase" }
+        )
+    } else {
+        format!("{label} {word}")
+    }
+}
+
+/// One mode of the linearised 3D truck.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearisedMode {
+    /// Damped natural frequency, Hz.
+    pub damped_hz: f64,
+    /// Undamped natural frequency, Hz.
+    pub undamped_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+    /// Whether the eigenvalue is real.
+    pub overdamped: bool,
+    /// A name from its dominant motion.
+    pub name: String,
+    /// What the seat-mode rule reads.
+    pub seat_facts: SeatModeFacts,
+    /// Eigenvalue, 1/s.
+    pub eigenvalue: C64,
+    /// Shape in body coordinates (6 per dynamic body: x, y, z, roll, pitch, yaw).
+    pub body_shape: DVector<C64>,
+}
+
+/// The modes of the linearised 3D truck.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearisedModes {
+    /// Lowest undamped frequency first.
+    pub modes: Vec<LinearisedMode>,
+    /// The seat mode.
+    pub seat: Option<usize>,
+}
+
+impl LinearisedModes {
+    /// The seat damped natural frequency, Hz.
+    pub fn seat_damped_hz(&self) -> Option<f64> {
+        self.seat.map(|i| self.modes[i].damped_hz)
+    }
 }

@@ -16,14 +16,24 @@
 //! leaves this module.
 
 mod energy;
+mod forces;
 mod gyroscopic;
+mod kinematics;
 mod linearised;
+mod mechanism;
 mod model;
+mod parts;
+mod response;
+mod sensors;
 mod simulation;
+mod world;
 
 pub use energy::{DivergenceMonitor, EnergyAccount};
-pub use linearised::Linearised;
+pub use linearised::{Linearised, LinearisedMode, LinearisedModes};
+pub use mechanism::{GuideSpec, Mechanism, MechanismBody, MechanismElement};
 pub use model::MultibodyModel;
+pub use response::{FrfInput, LinearisedRun};
+pub use sensors::{Angle, Quantity, Sensor};
 pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Simulation};
 
 /// The effects of the 3D truck that the 7-DOF model lacks, each switchable (all on by
@@ -32,8 +42,9 @@ pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Simulation};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NonlinearEffects {
-    /// Exact kinematics of rotated bodies for the elastic and damping forces (off:
-    /// deflections and lever arms by small-angle kinematics about the design pose). A
+    /// Exact kinematics of rotated bodies for the elastic and damping forces and the
+    /// sensors, and the gyroscopic term of the Euler equations (off: deflections and lever
+    /// arms by small-angle kinematics about the design pose, no gyroscopic term). A
     /// second-order effect: it vanishes at small amplitude.
     pub large_rotations: bool,
     /// The static preloads follow the geometry: each acts along its parent's rotated axes
@@ -41,8 +52,8 @@ pub struct NonlinearEffects {
     /// (the cabin 0.85 m above its mounts) has the pendulum stiffness -W h, and a tilted
     /// spring's load turns with it. A first-order effect of the real geometry, present at
     /// any amplitude (off: preloads vertical at their design lever arms, as in the half
-    /// truck). It acts through the rotated geometry, so it needs `large_rotations`: with
-    /// small-angle kinematics the preloads stay at their design axes and lever arms.
+    /// truck). With small-angle kinematics it acts to first order (its geometric
+    /// stiffness), as in the linearised truck.
     pub preload_geometry: bool,
     /// Tyres push but cannot pull: a wheel can leave its plate (off: a bilateral spring).
     pub tyre_lift_off: bool,
@@ -154,6 +165,17 @@ pub enum MultibodyError {
         time_s: f64,
         /// The value.
         value: f64,
+    },
+    /// The static equilibrium is unstable: a weight carried above too soft a support
+    /// topples (a negative stiffness from the preloads' geometry).
+    #[error(
+        "multibody model: the truck's static equilibrium is unstable (a mode grows at {rate_1_s:.3} 1/s, mostly body '{body}'): a weight above too soft a support topples; stiffen its mounts or lower it"
+    )]
+    Unstable {
+        /// The body that moves most in the unstable mode.
+        body: String,
+        /// Its growth rate, 1/s.
+        rate_1_s: f64,
     },
     /// The simulation diverged.
     #[error("multibody simulation diverged at t = {time_s:.4} s: {what} (body '{body}')")]

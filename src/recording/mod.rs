@@ -126,7 +126,7 @@ pub fn linear_frames(truck: &Truck, series: &Series, every: usize) -> Vec<Frame>
             BodyRole::RearAxle => (get(names::REAR_AXLE_DISPLACEMENT), None),
             BodyRole::DriverSeat | BodyRole::CodriverSeat => (get(names::SEAT_DISPLACEMENT), None),
             BodyRole::Plate(p) => (get(&names::plate(p.as_str())), None),
-            BodyRole::Ground => (None, None),
+            BodyRole::Ground | BodyRole::Other => (None, None),
         }
     };
     // Pitch turns a body about its own CG; the seats ride on the cabin's pitch.
@@ -626,7 +626,7 @@ fn log_limits(rec: &RecordingStream, truck: &Truck, series: Option<&Series>) -> 
     let mut labels = Vec::new();
     let mut values = Vec::new();
     for g in truck.groups() {
-        let Some(travel) = truck.group(g).filter_map(|e| e.travel_m).reduce(f64::min) else {
+        let Some(travel) = truck.group(g).filter_map(|e| e.travel_m()).reduce(f64::min) else {
             continue;
         };
         for v in [travel, -travel] {

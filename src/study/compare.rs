@@ -211,7 +211,7 @@ pub fn run(
     // Travel to the bump stop per group.
     let mut travel = BTreeMap::new();
     for e in &truck.elements {
-        if let Some(t) = e.travel_m {
+        if let Some(t) = e.travel_m() {
             let v: &mut f64 = travel.entry(e.group.clone()).or_insert(f64::INFINITY);
             *v = v.min(t);
         }

@@ -200,7 +200,7 @@ impl Constraints {
     pub fn for_truck(truck: &crate::vehicle::Truck) -> Self {
         let travel = CABIN_MOUNTS
             .iter()
-            .flat_map(|g| truck.group(g).filter_map(|e| e.travel_m))
+            .flat_map(|g| truck.group(g).filter_map(|e| e.travel_m()))
             .fold(f64::INFINITY, f64::min);
         Constraints {
             max_travel_m: if travel.is_finite() {

@@ -22,6 +22,8 @@ pub enum BodyRole {
     DriverSeat,
     /// The co-driver's seat (with its occupant).
     CodriverSeat,
+    /// Any other body that moves under forces (in a model built for a test or a study).
+    Other,
 }
 
 impl BodyRole {

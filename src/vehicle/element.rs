@@ -1,15 +1,20 @@
-//! Force elements (spring-dampers, tyres, anti-roll bars) and guides, as written in the
-//! truck's TOML file.
+//! Force elements (tyres, springs and dampers, mounts, anti-roll bars, locators) and
+//! guides, as written in the truck's TOML file. Each element names its role (what it is
+//! in the truck) and its force law (`crate::elements`), whose parameters it gives beside
+//! its own keys.
 
 use nalgebra::Point3;
 use serde::Deserialize;
 
-/// What a force element is in the truck; it decides the force law a model applies.
+use crate::elements::Law;
+
+/// What a force element is in the truck: it decides which laws fit it, which parameters
+/// it must give, and which links it may connect.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ElementRole {
-    /// Tyre: plate to axle, vertical rate and damping; it can only push (one-sided in
-    /// the 3D model), lateral and longitudinal rates hold the truck on the rig.
+    /// Tyre: plate to axle; it can only push (one-sided in the 3D model), lateral and
+    /// longitudinal rates hold the truck on the rig.
     Tyre,
     /// Leaf spring with its damper: axle to chassis.
     LeafSpring,
@@ -24,6 +29,16 @@ pub enum ElementRole {
 }
 
 impl ElementRole {
+    /// Every role.
+    pub const ALL: [ElementRole; 6] = [
+        ElementRole::Tyre,
+        ElementRole::LeafSpring,
+        ElementRole::CabinMount,
+        ElementRole::SeatSuspension,
+        ElementRole::AntiRollBar,
+        ElementRole::Locator,
+    ];
+
     /// The role as written in the file.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -36,30 +51,30 @@ impl ElementRole {
         }
     }
 
-    /// The fields (of [`ELEMENT_FIELDS`]) an element of this role uses, and those of them
-    /// it must give; any other field is refused, in the truck file and in an override.
-    pub fn fields(self) -> (&'static [&'static str], &'static [&'static str]) {
-        const TRANSLATIONAL: &[&str] = &[
-            "k",
-            "c",
-            "k_lateral",
-            "c_lateral",
-            "k_longitudinal",
-            "c_longitudinal",
-            "travel_m",
-            "stop_k",
-            "stop_progression_m",
-        ];
+    /// The role of a name as written in the file.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.as_str() == name)
+    }
+
+    /// The force laws an element of this role may have.
+    pub fn laws(self) -> &'static [&'static str] {
         match self {
-            ElementRole::Tyre => (&TRANSLATIONAL[..6], &["k", "c"]),
-            ElementRole::LeafSpring | ElementRole::CabinMount | ElementRole::SeatSuspension => {
-                (TRANSLATIONAL, &["k", "c"])
-            }
-            ElementRole::AntiRollBar => (&["k_roll", "c_roll"], &["k_roll"]),
-            ElementRole::Locator => (
-                &["k_lateral", "c_lateral", "k_longitudinal", "c_longitudinal"],
-                &[],
-            ),
+            ElementRole::Tyre => &["tyre"],
+            ElementRole::AntiRollBar => &["torsion_bar"],
+            _ => &["spring_damper"],
+        }
+    }
+
+    /// The law parameters an element of this role must give (it carries load through
+    /// them, so a missing one is an error, not a zero).
+    pub fn required_parameters(self) -> &'static [&'static str] {
+        match self {
+            ElementRole::Tyre
+            | ElementRole::LeafSpring
+            | ElementRole::CabinMount
+            | ElementRole::SeatSuspension => &["k", "c"],
+            ElementRole::AntiRollBar => &["k_roll"],
+            ElementRole::Locator => &[],
         }
     }
 
@@ -70,12 +85,9 @@ impl ElementRole {
     }
 }
 
-/// A force element between two links, at the design geometry.
-///
-/// The vertical spring-damper acts along the parent's z axis between `parent_point_m`
-/// and `child_point_m`. Its deflection is the change of the vertical distance between
-/// the upper and the lower point (extension positive); its force is
-/// `-(k d + c d')`, positive when it pushes the bodies apart (compression).
+/// A force element between two links, at the design geometry: its two attachment points
+/// and its force law (`crate::elements`), which acts in the element's axes (the parent's,
+/// with z along the extension between the upper and the lower point).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceElement {
     /// Unique name, e.g. `cabin_mount_front_left`.
@@ -92,83 +104,22 @@ pub struct ForceElement {
     pub parent_point_m: Point3<f64>,
     /// Attachment on the child, vehicle frame at the design pose, m.
     pub child_point_m: Point3<f64>,
-    /// Vertical rate k, N/m.
-    pub stiffness_n_m: f64,
-    /// Vertical damping c, N s/m.
-    pub damping_n_s_m: f64,
-    /// Rate along the vehicle's y axis, N/m (3D model).
-    pub lateral_stiffness_n_m: f64,
-    /// Damping along y, N s/m (3D model).
-    pub lateral_damping_n_s_m: f64,
-    /// Rate along the vehicle's x axis, N/m (3D model).
-    pub longitudinal_stiffness_n_m: f64,
-    /// Damping along x, N s/m (3D model).
-    pub longitudinal_damping_n_s_m: f64,
-    /// Torsional rate about x, N m/rad (anti-roll bar).
-    pub roll_stiffness_n_m_rad: f64,
-    /// Torsional damping about x, N m s/rad (anti-roll bar).
-    pub roll_damping_n_m_s_rad: f64,
-    /// Travel from the design position to the bump stop, each way, m (the rattle space);
-    /// `None`: no stop.
-    pub travel_m: Option<f64>,
-    /// Initial rate of the bump stop, N/m.
-    pub stop_stiffness_n_m: f64,
-    /// Progression of the stop: its rate grows by its initial rate for every this much
-    /// compression of the stop, m (`F = k e (1 + e / progression)`).
-    pub stop_progression_m: f64,
+    /// Its force law with its parameters.
+    pub law: Law,
     /// The line of the truck file where it is declared, when known.
     pub line: Option<usize>,
 }
 
-/// The fields of an element that an override may set, with their meaning and unit.
-pub const ELEMENT_FIELDS: [(&str, &str); 11] = [
-    ("k", "vertical rate, N/m"),
-    ("c", "vertical damping, N s/m"),
-    ("k_lateral", "lateral rate, N/m"),
-    ("c_lateral", "lateral damping, N s/m"),
-    ("k_longitudinal", "longitudinal rate, N/m"),
-    ("c_longitudinal", "longitudinal damping, N s/m"),
-    ("k_roll", "torsional rate, N m/rad"),
-    ("c_roll", "torsional damping, N m s/rad"),
-    ("travel_m", "travel to the bump stop each way, m"),
-    ("stop_k", "bump-stop rate, N/m"),
-    ("stop_progression_m", "bump-stop progression, m"),
-];
-
 impl ForceElement {
-    /// The value behind an override field name (see [`ELEMENT_FIELDS`]).
-    pub fn field_mut(&mut self, field: &str) -> Option<&mut f64> {
-        Some(match field {
-            "k" => &mut self.stiffness_n_m,
-            "c" => &mut self.damping_n_s_m,
-            "k_lateral" => &mut self.lateral_stiffness_n_m,
-            "c_lateral" => &mut self.lateral_damping_n_s_m,
-            "k_longitudinal" => &mut self.longitudinal_stiffness_n_m,
-            "c_longitudinal" => &mut self.longitudinal_damping_n_s_m,
-            "k_roll" => &mut self.roll_stiffness_n_m_rad,
-            "c_roll" => &mut self.roll_damping_n_m_s_rad,
-            "travel_m" => self.travel_m.get_or_insert(f64::INFINITY),
-            "stop_k" => &mut self.stop_stiffness_n_m,
-            "stop_progression_m" => &mut self.stop_progression_m,
-            _ => return None,
-        })
+    /// The vertical (extension) rate and damping of its law at the design geometry,
+    /// without preload: the half truck's k and c for a linear law, N/m and N s/m.
+    pub fn vertical_rates(&self) -> (f64, f64) {
+        self.law.vertical_tangent(0.0)
     }
 
-    /// All rates and dampings with their field names, for validation.
-    pub fn coefficients(&self) -> [(&'static str, f64); 11] {
-        [
-            ("k", self.stiffness_n_m),
-            ("c", self.damping_n_s_m),
-            ("k_lateral", self.lateral_stiffness_n_m),
-            ("c_lateral", self.lateral_damping_n_s_m),
-            ("k_longitudinal", self.longitudinal_stiffness_n_m),
-            ("c_longitudinal", self.longitudinal_damping_n_s_m),
-            ("k_roll", self.roll_stiffness_n_m_rad),
-            ("c_roll", self.roll_damping_n_m_s_rad),
-            ("travel_m", self.travel_m.unwrap_or(0.0)),
-            ("stop_k", self.stop_stiffness_n_m),
-            ("stop_progression_m", self.stop_progression_m),
-        ]
+    /// Travel to the bump stop each way, m, if it has a stop.
+    pub fn travel_m(&self) -> Option<f64> {
+        self.law.travel_m()
     }
 
     /// The upper and the lower attachment point (by design height).
@@ -220,111 +171,107 @@ pub struct Constraint {
     pub free: Vec<Dof>,
 }
 
-/// One `[[element]]` entry of the truck file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct ElementEntry {
-    pub name: String,
-    pub group: Option<String>,
-    pub role: ElementRole,
-    pub parent: String,
-    pub child: String,
-    pub parent_point: [f64; 3],
-    pub child_point: [f64; 3],
-    pub k: Option<f64>,
-    pub c: Option<f64>,
-    pub k_lateral: Option<f64>,
-    pub c_lateral: Option<f64>,
-    pub k_longitudinal: Option<f64>,
-    pub c_longitudinal: Option<f64>,
-    pub k_roll: Option<f64>,
-    pub c_roll: Option<f64>,
-    pub travel_m: Option<f64>,
-    pub stop_k: Option<f64>,
-    pub stop_progression_m: Option<f64>,
-}
+/// The keys of an `[[element]]` that are the element's, not its law's.
+const ELEMENT_KEYS: [&str; 8] = [
+    "name",
+    "group",
+    "role",
+    "law",
+    "parent",
+    "child",
+    "parent_point",
+    "child_point",
+];
 
-/// Progression of a bump stop when the file gives none, m.
-const DEFAULT_PROGRESSION_M: f64 = 0.01;
-
-impl ElementEntry {
-    /// The fields given, by name.
-    fn given(&self) -> [(&'static str, Option<f64>); 11] {
-        [
-            ("k", self.k),
-            ("c", self.c),
-            ("k_lateral", self.k_lateral),
-            ("c_lateral", self.c_lateral),
-            ("k_longitudinal", self.k_longitudinal),
-            ("c_longitudinal", self.c_longitudinal),
-            ("k_roll", self.k_roll),
-            ("c_roll", self.c_roll),
-            ("travel_m", self.travel_m),
-            ("stop_k", self.stop_k),
-            ("stop_progression_m", self.stop_progression_m),
-        ]
+/// Reads one `[[element]]` of the truck file: its own keys, and the rest as its law's
+/// parameters. The role decides which laws fit and which parameters must be given (a
+/// deleted `k` line must not read as k = 0). An error comes with the element's name.
+pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String, String)> {
+    let name = match table.get("name") {
+        Some(toml::Value::String(s)) => s.clone(),
+        _ => return Err(("?".into(), "an element needs 'name' (a string)".into())),
+    };
+    let bad = |problem: String| (name.clone(), problem);
+    let text = |key: &str| -> Result<Option<String>, (String, String)> {
+        match table.get(key) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+            Some(other) => Err(bad(format!("{key} = {other} must be a string"))),
+        }
+    };
+    let required = |key: &str| -> Result<String, (String, String)> {
+        text(key)?.ok_or_else(|| bad(format!("it needs '{key}'")))
+    };
+    let point = |key: &str| -> Result<Point3<f64>, (String, String)> {
+        let v = table
+            .get(key)
+            .ok_or_else(|| bad(format!("it needs '{key}' ([x, y, z], m)")))?;
+        let a = v
+            .as_array()
+            .filter(|a| a.len() == 3)
+            .ok_or_else(|| bad(format!("{key} = {v} must be [x, y, z] in m")))?;
+        let mut p = [0.0; 3];
+        for (k, x) in a.iter().enumerate() {
+            p[k] = match x {
+                toml::Value::Float(f) => *f,
+                toml::Value::Integer(i) => *i as f64,
+                other => return Err(bad(format!("{key}: {other} is not a number"))),
+            };
+        }
+        Ok(Point3::from(p))
+    };
+    let role_text = required("role")?;
+    let role = ElementRole::parse(&role_text).ok_or_else(|| {
+        bad(format!(
+            "unknown role '{role_text}'; the roles are: {}",
+            ElementRole::ALL.map(|r| r.as_str()).join(", ")
+        ))
+    })?;
+    let law_name = required("law")?;
+    if !role.laws().contains(&law_name.as_str()) {
+        return Err(bad(format!(
+            "a {} cannot have the law '{law_name}'; its laws are: {}",
+            role.as_str(),
+            role.laws().join(", ")
+        )));
     }
-
-    /// The force element, after checking that the entry gives every field its role needs
-    /// and none it does not use (a deleted `k` line must not read as k = 0).
-    pub(crate) fn into_element(self) -> Result<ForceElement, String> {
-        let (allowed, required) = self.role.fields();
-        for (field, v) in self.given() {
-            if v.is_some() && !allowed.contains(&field) {
-                return Err(format!(
-                    "a {} has no field '{field}'; its fields are: {}",
-                    self.role.as_str(),
-                    allowed.join(", ")
-                ));
-            }
+    let params: toml::Table = table
+        .iter()
+        .filter(|(k, _)| !ELEMENT_KEYS.contains(&k.as_str()))
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    for key in role.required_parameters() {
+        if !params.contains_key(*key) {
+            return Err(bad(format!("a {} needs '{key}'", role.as_str())));
         }
-        for field in required {
-            if self.given().iter().any(|(f, v)| f == field && v.is_none()) {
-                return Err(format!(
-                    "a {} needs '{field}' ({})",
-                    self.role.as_str(),
-                    ELEMENT_FIELDS
-                        .iter()
-                        .find(|(f, _)| f == field)
-                        .map_or("", |(_, d)| d)
-                ));
-            }
+    }
+    if role == ElementRole::Locator {
+        if !(params.contains_key("k_lateral") || params.contains_key("k_longitudinal")) {
+            return Err(bad(
+                "a locator needs 'k_lateral' or 'k_longitudinal' (N/m)".into()
+            ));
         }
-        if self.role == ElementRole::Locator
-            && self.k_lateral.is_none()
-            && self.k_longitudinal.is_none()
+        if let Some(k) = ["k", "c", "travel_m", "stop_k"]
+            .iter()
+            .find(|k| params.contains_key(**k))
         {
-            return Err("a locator needs 'k_lateral' or 'k_longitudinal' (N/m)".into());
+            return Err(bad(format!(
+                "a locator has horizontal rates only; '{k}' has no place in it (make it another role)"
+            )));
         }
-        if self.stop_k.is_some() != self.travel_m.is_some() {
-            return Err(
-                "a bump stop needs both 'travel_m' (where it starts) and 'stop_k' (its rate)"
-                    .into(),
-            );
-        }
-        let v = |x: Option<f64>| x.unwrap_or(0.0);
-        Ok(ForceElement {
-            group: self.group.unwrap_or_else(|| self.name.clone()),
-            name: self.name,
-            role: self.role,
-            parent: self.parent,
-            child: self.child,
-            parent_point_m: Point3::from(self.parent_point),
-            child_point_m: Point3::from(self.child_point),
-            stiffness_n_m: v(self.k),
-            damping_n_s_m: v(self.c),
-            lateral_stiffness_n_m: v(self.k_lateral),
-            lateral_damping_n_s_m: v(self.c_lateral),
-            longitudinal_stiffness_n_m: v(self.k_longitudinal),
-            longitudinal_damping_n_s_m: v(self.c_longitudinal),
-            roll_stiffness_n_m_rad: v(self.k_roll),
-            roll_damping_n_m_s_rad: v(self.c_roll),
-            travel_m: self.travel_m,
-            stop_stiffness_n_m: v(self.stop_k),
-            stop_progression_m: self.stop_progression_m.unwrap_or(DEFAULT_PROGRESSION_M),
-            line: None,
-        })
     }
+    let law = Law::parse(&law_name, &params).map_err(bad)?;
+    Ok(ForceElement {
+        group: text("group")?.unwrap_or_else(|| name.clone()),
+        role,
+        parent: required("parent")?,
+        child: required("child")?,
+        parent_point_m: point("parent_point")?,
+        child_point_m: point("child_point")?,
+        law,
+        line: None,
+        name,
+    })
 }
 
 /// One `[[constraint]]` entry of the truck file.
@@ -345,7 +292,7 @@ pub(crate) struct TruckFile {
     pub presets: Option<String>,
     pub scenarios: Option<String>,
     #[serde(default)]
-    pub element: Vec<ElementEntry>,
+    pub element: Vec<toml::Table>,
     #[serde(default)]
     pub constraint: Vec<ConstraintEntry>,
 }

@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 pub use body::{Body, BodyRole, Joint, JointKind, Shape, Visual};
 pub(crate) use catalogue::overrides_from_table;
 pub use catalogue::{Preset, Scenario};
-pub use element::{Constraint, Dof, ELEMENT_FIELDS, ElementRole, ForceElement};
+pub use element::{Constraint, Dof, ElementRole, ForceElement};
 pub use error::ModelError;
 pub use overrides::{LINK_FIELDS, Override};
 
@@ -383,19 +383,20 @@ impl Description {
             joints: model.joints.clone(),
             elements: file
                 .element
-                .into_iter()
+                .iter()
+                .map(|table| {
+                    element::read_element(table).map_err(|(name, problem)| ModelError::BadElement {
+                        path: truck_file.to_path_buf(),
+                        line: urdf::line_of(text, &format!("name = \"{name}\"")),
+                        element: name,
+                        problem,
+                    })
+                })
                 .map(|e| {
-                    let name = e.name.clone();
-                    let line = urdf::line_of(text, &format!("name = \"{name}\""));
-                    let mut element =
-                        e.into_element().map_err(|problem| ModelError::BadElement {
-                            path: truck_file.to_path_buf(),
-                            line,
-                            element: name,
-                            problem,
-                        })?;
-                    element.line = line;
-                    Ok::<_, ModelError>(element)
+                    e.map(|mut e| {
+                        e.line = urdf::line_of(text, &format!("name = \"{}\"", e.name));
+                        e
+                    })
                 })
                 .collect::<Result<_, _>>()?,
             constraints: file

@@ -3,7 +3,6 @@
 //! preset, a design scenario).
 
 use super::Truck;
-use super::element::ELEMENT_FIELDS;
 use super::error::ModelError;
 
 /// The fields of a link that an override may set, with their meaning and unit.
@@ -19,7 +18,7 @@ pub const LINK_FIELDS: [(&str, &str); 4] = [
 pub struct Override {
     /// Element name, group name or link name.
     pub target: String,
-    /// Field name (see [`ELEMENT_FIELDS`] and [`LINK_FIELDS`]).
+    /// Field name: a parameter of the element's law, or one of [`LINK_FIELDS`].
     pub field: String,
     /// The new value, in the field's unit.
     pub value: f64,
@@ -86,39 +85,34 @@ impl Override {
             .iter()
             .any(|e| e.name == self.target || e.group == self.target);
         if is_element {
-            if !ELEMENT_FIELDS.iter().any(|(f, _)| *f == self.field) {
-                return Err(self.error(format!(
-                    "an element has no field '{}'; the fields are: {}",
-                    self.field,
-                    list(&ELEMENT_FIELDS)
-                )));
-            }
-            if self.value < 0.0 {
-                return Err(self.error(format!(
-                    "{} must not be negative",
-                    describe(&ELEMENT_FIELDS, &self.field)
-                )));
-            }
-            if let Some(e) = truck.elements.iter().find(|e| {
-                (e.name == self.target || e.group == self.target)
-                    && !e.role.fields().0.contains(&self.field.as_str())
-            }) {
-                return Err(self.error(format!(
-                    "element '{}' is a {}, which does not use {}: no model would see this override; its fields are: {}",
-                    e.name,
-                    e.role.as_str(),
-                    describe(&ELEMENT_FIELDS, &self.field),
-                    e.role.fields().0.join(", ")
-                )));
-            }
             for e in truck
                 .elements
                 .iter_mut()
                 .filter(|e| e.name == self.target || e.group == self.target)
             {
-                if let Some(v) = e.field_mut(&self.field) {
-                    *v = self.value;
+                let fields = e.law.fields();
+                let used = fields.iter().any(|f| f.name == self.field)
+                    && !(e.role == super::ElementRole::Locator
+                        && ["k", "c", "travel_m", "stop_k", "stop_progression_m"]
+                            .contains(&self.field.as_str()));
+                if !used {
+                    return Err(self.error(format!(
+                        "element '{}' (a {} with the law '{}') has no field '{}': it does not use {}, so no model would see this override; its fields are: {}",
+                        e.name,
+                        e.role.as_str(),
+                        e.law.name(),
+                        self.field,
+                        self.field,
+                        fields
+                            .iter()
+                            .map(|f| format!("{} ({})", f.name, f.meaning))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
                 }
+                e.law
+                    .set(&self.field, self.value)
+                    .map_err(|p| self.error(p))?;
             }
             return Ok(());
         }

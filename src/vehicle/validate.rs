@@ -137,26 +137,6 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
         if !(e.parent_point_m.iter().chain(e.child_point_m.iter())).all(|v| v.is_finite()) {
             return Err(bad("an attachment point is not finite".into()));
         }
-        if e.stop_progression_m <= 0.0 {
-            return Err(bad(format!(
-                "stop_progression_m = {} must be positive",
-                e.stop_progression_m
-            )));
-        }
-        for (field, v) in e.coefficients() {
-            if !v.is_finite() {
-                return Err(bad(format!("{field} = {v} is not finite")));
-            }
-            if v < 0.0 {
-                return Err(bad(format!("{field} = {v} must not be negative")));
-            }
-        }
-        if e.role == ElementRole::Locator && (e.stiffness_n_m != 0.0 || e.damping_n_s_m != 0.0) {
-            return Err(bad(
-                "a locator has horizontal rates only; set k and c to 0 or make it another role"
-                    .into(),
-            ));
-        }
         let role_of = |l: &str| t.body(l).map(|b| b.role);
         if e.role == ElementRole::Tyre {
             let plate = [&e.parent, &e.child]
@@ -201,7 +181,7 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
     for g in t.groups() {
         let members: Vec<_> = t.group(g).collect();
         if members.iter().all(|e| e.role.is_vertical_spring())
-            && members.iter().all(|e| e.stiffness_n_m == 0.0)
+            && members.iter().all(|e| e.vertical_rates().0 == 0.0)
         {
             let e = members[0];
             return Err(ModelError::BadElement {

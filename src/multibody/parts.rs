@@ -1,0 +1,90 @@
+//! The parts of a multibody model, resolved from a [`super::Mechanism`]: bodies with their
+//! mounts by index, elements with their laws, preloads and geometry. Read by the model,
+//! its linearisation and the simulation alike (a leaf: it imports none of them).
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use crate::elements::{Law, LawOptions, Motion};
+use crate::vehicle::{BodyRole, ElementRole};
+
+/// How a body is held.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Mount {
+    /// Free in space (six DOFs; roll locked when roll-pitch coupling is off).
+    Free { locked_roll: bool },
+    /// Guided on a parent body: free only along these axes and about these axes through
+    /// `joint_point` (vehicle axes at design).
+    Guided {
+        parent: usize,
+        free_translations: Vec<Vector3<f64>>,
+        free_rotations: Vec<Vector3<f64>>,
+        joint_point: Vector3<f64>,
+    },
+}
+
+/// A body of the model at the design pose.
+#[derive(Debug, Clone)]
+pub(crate) struct BodyModel {
+    pub name: String,
+    pub role: BodyRole,
+    pub mass_kg: f64,
+    /// Inertia about the CG in vehicle axes, kg m^2.
+    pub inertia_world: Matrix3<f64>,
+    /// CG, vehicle frame, m.
+    pub cg: Vector3<f64>,
+    /// Link frame origin, vehicle frame, m.
+    pub origin: Vector3<f64>,
+    /// Link frame orientation.
+    pub rotation: UnitQuaternion<f64>,
+    pub mount: Mount,
+}
+
+/// A force element of the model.
+#[derive(Debug, Clone)]
+pub(crate) struct ElementModel {
+    pub name: String,
+    pub group: String,
+    pub role: ElementRole,
+    pub parent: usize,
+    pub child: usize,
+    /// Design points, vehicle frame, m.
+    pub parent_point: Vector3<f64>,
+    pub child_point: Vector3<f64>,
+    pub law: Law,
+    /// The law's nonlinearities kept (the model's effects).
+    pub options: LawOptions,
+    pub motion: Motion,
+    /// Force (torque about x, for a torsion law) on the child at the design geometry in
+    /// the element's axes (x, y, extension), N: it holds the truck's weight.
+    pub preload: Vector3<f64>,
+    /// +1 when the child point is above the parent point (extension = +delta_z of the
+    /// parent's axes), -1 below.
+    pub extension_sign: f64,
+}
+
+impl ElementModel {
+    /// The element's axes from the parent's: z flipped when the child is below.
+    pub fn to_element(&self, v: Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(v.x, v.y, self.extension_sign * v.z)
+    }
+
+    /// The parent's axes from the element's.
+    pub fn to_parent(&self, v: Vector3<f64>) -> Vector3<f64> {
+        self.to_element(v)
+    }
+
+    /// The preload in the parent's axes, N.
+    pub fn preload_parent_axes(&self) -> Vector3<f64> {
+        self.to_parent(self.preload)
+    }
+
+    /// The static force along the extension (compression positive), N.
+    pub fn static_force_n(&self) -> f64 {
+        self.preload.z
+    }
+
+    /// Whether the parent is a plate (the rig works through this element).
+    pub fn on_plate(&self, bodies: &[BodyModel]) -> bool {
+        matches!(bodies[self.parent].role, BodyRole::Plate(_))
+    }
+}

@@ -1,0 +1,151 @@
+//! Rapier's world for a model: a dynamic body for every body that moves under forces
+//! (mass and inertia as user mass properties, no colliders), a kinematic body for every
+//! plate, and an impulse joint for every guide. The ground stays out of rapier's world
+//! (nothing in rapier touches it).
+
+use rapier3d_f64::prelude::*;
+
+use super::MultibodyError;
+use super::kinematics::{rot, vec};
+use super::model::MultibodyModel;
+use super::parts::Mount;
+use crate::vehicle::BodyRole;
+
+/// Rapier's world with one handle per model body (invalid for the ground), the bodies'
+/// inertias in their link frames and their CGs in their link frames.
+pub(crate) struct World {
+    pub physics: PhysicsWorld,
+    pub handles: Vec<RigidBodyHandle>,
+    pub inertia_local: Vec<Matrix>,
+    pub com_local: Vec<Vector>,
+}
+
+pub(crate) fn build(model: &MultibodyModel, dt_s: f64) -> Result<World, MultibodyError> {
+    let mut physics = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -model.gravity_m_s2),
+        ..PhysicsWorld::default()
+    };
+    physics.integration_parameters.dt = dt_s;
+    // One substep: symplectic Euler (several would inject energy with user forces).
+    physics.integration_parameters.num_solver_iterations = 1;
+    // No colliders, so no continuous collision detection: rapier then skips its CCD
+    // bookkeeping for every body.
+    physics.integration_parameters.max_ccd_substeps = 0;
+
+    let mut handles = Vec::with_capacity(model.bodies.len());
+    let mut inertia_local = Vec::with_capacity(model.bodies.len());
+    let mut com_local = Vec::with_capacity(model.bodies.len());
+    for b in &model.bodies {
+        let r0 = b.rotation;
+        let local_com = r0.inverse() * (b.cg - b.origin);
+        let m = r0.inverse().to_rotation_matrix().matrix()
+            * b.inertia_world
+            * r0.to_rotation_matrix().matrix();
+        let inertia = Matrix::from_cols(
+            Vector::new(m[(0, 0)], m[(1, 0)], m[(2, 0)]),
+            Vector::new(m[(0, 1)], m[(1, 1)], m[(2, 1)]),
+            Vector::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
+        );
+        inertia_local.push(inertia);
+        com_local.push(vec(&local_com));
+        let pose = Pose::from_parts(vec(&b.origin), rot(&r0));
+        let builder = if b.role.is_dynamic() {
+            let mut rb = RigidBodyBuilder::dynamic()
+                .pose(pose)
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    vec(&local_com),
+                    b.mass_kg,
+                    inertia,
+                ))
+                .can_sleep(false)
+                // The gyroscopic term is applied by truckride (`gyroscopic.rs`), when
+                // large rotations are on: rapier's own lets a tumbling body's angular
+                // momentum drift.
+                .gyroscopic_forces_enabled(false)
+                .linear_damping(0.0)
+                .angular_damping(0.0);
+            if let Mount::Free { locked_roll: true } = b.mount {
+                rb = rb.enabled_rotations(false, true, true);
+            }
+            rb
+        } else if b.role == BodyRole::Ground {
+            handles.push(RigidBodyHandle::invalid());
+            continue;
+        } else {
+            RigidBodyBuilder::kinematic_position_based().pose(pose)
+        };
+        handles.push(physics.bodies.insert(builder.build()));
+    }
+    for &i in &model.dynamic {
+        let b = &model.bodies[i];
+        let Mount::Guided {
+            parent,
+            free_translations,
+            free_rotations,
+            joint_point,
+        } = &b.mount
+        else {
+            continue;
+        };
+        let p = &model.bodies[*parent];
+        let anchor1 = vec(&(p.rotation.inverse() * (joint_point - p.origin)));
+        let anchor2 = vec(&(b.rotation.inverse() * (joint_point - b.origin)));
+        let to_parent = |a: &nalgebra::Vector3<f64>| vec(&(p.rotation.inverse() * a));
+        let joint: GenericJoint = match (free_translations.as_slice(), free_rotations.as_slice()) {
+            ([axis], []) => PrismaticJointBuilder::new(to_parent(axis))
+                .local_anchor1(anchor1)
+                .local_anchor2(anchor2)
+                .build()
+                .into(),
+            ([], [axis]) => RevoluteJointBuilder::new(to_parent(axis))
+                .local_anchor1(anchor1)
+                .local_anchor2(anchor2)
+                .build()
+                .into(),
+            (lin, ang) => {
+                // Free axes along the parent's own axes.
+                let mut locked = JointAxesMask::LOCKED_FIXED_AXES;
+                let principal = |a: &nalgebra::Vector3<f64>| -> Result<usize, MultibodyError> {
+                    let l = p.rotation.inverse() * a;
+                    (0..3)
+                        .find(|&k| (l[k].abs() - 1.0).abs() < 1e-9)
+                        .ok_or_else(|| MultibodyError::Build {
+                            problem: format!(
+                                "the guide of '{}' frees an axis that is not one of '{}''s own axes",
+                                b.name, p.name
+                            ),
+                        })
+                };
+                let lin_masks = [
+                    JointAxesMask::LIN_X,
+                    JointAxesMask::LIN_Y,
+                    JointAxesMask::LIN_Z,
+                ];
+                let ang_masks = [
+                    JointAxesMask::ANG_X,
+                    JointAxesMask::ANG_Y,
+                    JointAxesMask::ANG_Z,
+                ];
+                for a in lin {
+                    locked.remove(lin_masks[principal(a)?]);
+                }
+                for a in ang {
+                    locked.remove(ang_masks[principal(a)?]);
+                }
+                GenericJointBuilder::new(locked)
+                    .local_anchor1(anchor1)
+                    .local_anchor2(anchor2)
+                    .build()
+            }
+        };
+        physics
+            .impulse_joints
+            .insert(handles[*parent], handles[i], joint, true);
+    }
+    Ok(World {
+        physics,
+        handles,
+        inertia_local,
+        com_local,
+    })
+}
