@@ -238,6 +238,15 @@ pub fn run_scene_with(
                 lift_off: None,
                 frames: Vec::new(),
             },
+            ModelKind::Linearised => {
+                let model = MultibodyModel::from_truck(&truck, scene.effects)?;
+                ModelRun {
+                    kind,
+                    series: model.simulate_linearised(&plates)?.series,
+                    lift_off: None,
+                    frames: Vec::new(),
+                }
+            }
             ModelKind::Multibody => {
                 let model = MultibodyModel::from_truck(&truck, scene.effects)?;
                 let sim =
@@ -380,7 +389,7 @@ impl RunOutput {
                         effects: Vec::new(),
                         not_modelled: LINEAR_NOT_MODELLED.to_vec(),
                     },
-                    ModelKind::Multibody => {
+                    ModelKind::Linearised | ModelKind::Multibody => {
                         let members =
                             |g: &str| truck.group(g).map(|e| e.name.clone()).collect::<Vec<_>>();
                         let mut elements: Vec<(String, Vec<String>)> = truck
@@ -410,7 +419,11 @@ impl RunOutput {
                                 })
                                 .map(|e| (e.name.clone(), vec![e.name.clone()])),
                         );
-                        let effects = self.scene.effects;
+                        let effects = if m.kind == ModelKind::Linearised {
+                            self.scene.effects.linear_part()
+                        } else {
+                            self.scene.effects
+                        };
                         let all = crate::multibody::NonlinearEffects::default();
                         let not_modelled = all
                             .active()

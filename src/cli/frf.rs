@@ -6,14 +6,18 @@ use serde_json::json;
 use truckride::dsp::frequency_grid;
 use truckride::excitation::KMH_TO_M_S;
 use truckride::linear::{FrfOutput, HalfTruck, HalfTruckDof, Quantity, RoadInput};
+use truckride::multibody::{self, FrfInput, MultibodyModel, NonlinearEffects};
+use truckride::series::names;
+use truckride::vehicle::Plate;
 
 use super::{OutputArgs, TruckArgs, print_json};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
-enum InputArg {
-    Front,
-    Rear,
-    Both,
+enum ModelArg {
+    /// The 7-DOF half truck.
+    Linear,
+    /// The 3D truck, linearised about its static equilibrium.
+    Multibody,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -38,13 +42,18 @@ pub struct FrfArgs {
     truck: TruckArgs,
     #[command(flatten)]
     out: OutputArgs,
+    /// Which model: the 7-DOF half truck, or the linearised 3D truck.
+    #[arg(long, value_enum, default_value = "linear")]
+    model: ModelArg,
     /// Road input: front axle, rear axle, or both (in phase, or delayed by the
-    /// wheelbase at --speed-kmh).
-    #[arg(long, value_enum, default_value = "both")]
-    input: InputArg,
+    /// wheelbase at --speed-kmh); for the 3D truck also plates, comma-separated
+    /// (front_left,rear_right).
+    #[arg(long, default_value = "both")]
+    input: String,
     /// Output: seat, cabin, chassis, front_axle, rear_axle, cabin_pitch,
     /// chassis_pitch, or an element group's deflection (GROUP or GROUP.deflection) or
-    /// force (GROUP.force, e.g. tyre_front.force).
+    /// force (GROUP.force, e.g. tyre_front.force); for the 3D truck also any of its
+    /// channels (cabin_roll.angle_rad, driver_seat.acceleration_z_m_s2, ...).
     #[arg(long, default_value = "seat")]
     output: String,
     /// Displacement, velocity or acceleration of the output.
@@ -93,10 +102,8 @@ fn parse_output(text: &str, model: &HalfTruck) -> Result<(FrfOutput, &'static st
     }
 }
 
-pub fn run(a: FrfArgs) -> Result<()> {
-    let (truck, description) = a.truck.build_with_description()?;
-    let model = HalfTruck::from_truck(&truck)?;
-    let (output, unit) = parse_output(&a.output, &model)?;
+/// The frequencies asked for, checked.
+fn frequencies(a: &FrfArgs) -> Result<Vec<f64>> {
     if !(a.fmin.is_finite() && a.fmax.is_finite() && a.fmin >= 0.0 && a.fmax > a.fmin) {
         bail!(
             "--fmin {} and --fmax {}: need 0 <= fmin < fmax, both finite",
@@ -110,23 +117,137 @@ pub fn run(a: FrfArgs) -> Result<()> {
     if !(2..=MAX_POINTS).contains(&a.points) {
         bail!("--points {}: between 2 and {MAX_POINTS}", a.points);
     }
-    let input = match (a.input, a.speed_kmh) {
-        (InputArg::Front, None) => RoadInput::Front,
-        (InputArg::Rear, None) => RoadInput::Rear,
-        (InputArg::Both, None) => RoadInput::Both { delay_s: 0.0 },
-        (InputArg::Both, Some(v)) => RoadInput::at_speed(model.wheelbase_m, v * KMH_TO_M_S)?,
-        (_, Some(_)) => bail!("--speed-kmh applies to --input both"),
-    };
+    Ok(frequency_grid(
+        a.fmin,
+        a.fmax,
+        a.points,
+        matches!(a.spacing, Spacing::Log),
+    ))
+}
+
+/// The 3D truck's input: the plates that move.
+fn plates_of(text: &str) -> Result<[bool; 4]> {
+    let mut mask = [false; 4];
+    match text {
+        "front" => mask = [true, true, false, false],
+        "rear" => mask = [false, false, true, true],
+        "both" => mask = [true; 4],
+        list => {
+            for name in list.split(',') {
+                let p = Plate::ALL
+                    .iter()
+                    .position(|p| p.as_str() == name.trim())
+                    .ok_or_else(|| {
+                        anyhow::anyhow!(
+                            "--input '{name}': not front, rear, both or a plate ({})",
+                            Plate::ALL.map(|p| p.as_str()).join(", ")
+                        )
+                    })?;
+                mask[p] = true;
+            }
+        }
+    }
+    Ok(mask)
+}
+
+/// The 3D channel of an output name: the half truck's names, or a channel itself.
+fn channel_of(text: &str, truck: &truckride::vehicle::Truck) -> String {
+    if let Some(d) = HalfTruckDof::ALL.iter().find(|d| d.name() == text) {
+        return names::dof(d.name(), d.is_rotation())[0].clone();
+    }
+    let (group, what) = text.split_once('.').unwrap_or((text, "deflection"));
+    if let Some(e) = truck.group(group).next() {
+        return match what {
+            "force" => names::force(&e.name),
+            _ => names::deflection(&e.name),
+        };
+    }
+    text.to_string()
+}
+
+/// The unit of a channel from its name.
+fn unit_of(channel: &str) -> &'static str {
+    [
+        ("_rad_s2", "rad/s^2"),
+        ("_rad_s", "rad/s"),
+        ("_rad", "rad"),
+        ("_m_s2", "m/s^2"),
+        ("_m_s", "m/s"),
+        ("_m", "m"),
+        ("_n_m", "N m"),
+        ("_n", "N"),
+    ]
+    .iter()
+    .find(|(s, _)| channel.ends_with(s))
+    .map(|(_, u)| *u)
+    .unwrap_or("1")
+}
+
+pub fn run(a: FrfArgs) -> Result<()> {
+    let (truck, description) = a.truck.build_with_description()?;
+    let f = frequencies(&a)?;
     let quantity = match a.quantity {
         QuantityArg::Displacement => Quantity::Displacement,
         QuantityArg::Velocity => Quantity::Velocity,
         QuantityArg::Acceleration => Quantity::Acceleration,
     };
+    let (h, unit, output) = match a.model {
+        ModelArg::Linear => {
+            let model = HalfTruck::from_truck(&truck)?;
+            let (output, unit) = parse_output(&a.output, &model)?;
+            let input = match (a.input.as_str(), a.speed_kmh) {
+                ("front", None) => RoadInput::Front,
+                ("rear", None) => RoadInput::Rear,
+                ("both", None) => RoadInput::Both { delay_s: 0.0 },
+                ("both", Some(v)) => RoadInput::at_speed(model.wheelbase_m, v * KMH_TO_M_S)?,
+                ("front" | "rear", Some(_)) => bail!("--speed-kmh applies to --input both"),
+                (other, _) => bail!(
+                    "--input '{other}': the half truck's inputs are its axles: front, rear or both (the 3D truck's, with --model multibody, also each plate)"
+                ),
+            };
+            let h = model.frequency_response(input, output, quantity, &f)?;
+            (h, unit.to_string(), a.output.clone())
+        }
+        ModelArg::Multibody => {
+            let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default())?;
+            let plates = plates_of(&a.input)?;
+            let rear_delay_s = match a.speed_kmh {
+                None => 0.0,
+                Some(v) if v.is_finite() && v > 0.0 => truck.wheelbase_m() / (v * KMH_TO_M_S),
+                Some(v) => bail!("--speed-kmh {v}: must be positive"),
+            };
+            let channel = channel_of(&a.output, &truck);
+            let mq = match quantity {
+                Quantity::Displacement => multibody::Quantity::Displacement,
+                Quantity::Velocity => multibody::Quantity::Velocity,
+                Quantity::Acceleration => multibody::Quantity::Acceleration,
+            };
+            if mq != multibody::Quantity::Displacement
+                && !(channel.ends_with(".displacement_m")
+                    || channel.ends_with(".angle_rad")
+                    || channel.ends_with(".deflection_m")
+                    || channel.ends_with(".twist_rad"))
+            {
+                bail!(
+                    "--quantity {:?} needs a displacement or angle output, not '{channel}'",
+                    a.quantity
+                );
+            }
+            let h = model.frequency_response(
+                FrfInput {
+                    plates,
+                    rear_delay_s,
+                },
+                &channel,
+                mq,
+                &f,
+            )?;
+            (h, unit_of(&channel).to_string(), channel)
+        }
+    };
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, &description, None);
     a.out.declare(&mut set)?;
-    let f = frequency_grid(a.fmin, a.fmax, a.points, matches!(a.spacing, Spacing::Log));
-    let h = model.frequency_response(input, output, quantity, &f)?;
     let magnitude: Vec<f64> = h.iter().map(|z| z.norm()).collect();
     let phase_deg: Vec<f64> = h.iter().map(|z| z.arg().to_degrees()).collect();
     let unit = match quantity {
@@ -144,8 +265,9 @@ pub fn run(a: FrfArgs) -> Result<()> {
     set.commit()?;
     if a.out.json {
         return print_json(&json!({
-            "input": format!("{:?}", a.input).to_lowercase(),
-            "output": a.output,
+            "model": format!("{:?}", a.model).to_lowercase(),
+            "input": a.input,
+            "output": output,
             "quantity": format!("{:?}", a.quantity).to_lowercase(),
             "unit": unit,
             "speed_kmh": a.speed_kmh,
@@ -161,8 +283,8 @@ pub fn run(a: FrfArgs) -> Result<()> {
             |acc, (i, m)| if *m > acc.1 { (i, *m) } else { acc },
         );
     outln!(
-        "FRF {} {} per unit road displacement ({unit}), input {:?}{}",
-        a.output,
+        "FRF {} {} per unit road displacement ({unit}), input {}{}",
+        output,
         format!("{:?}", a.quantity).to_lowercase(),
         a.input,
         a.speed_kmh

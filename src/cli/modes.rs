@@ -7,10 +7,22 @@ use truckride::linear::{HalfTruck, HalfTruckDof};
 
 use super::{TruckArgs, print_json};
 
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum ModelArg {
+    /// The 7-DOF half truck.
+    Linear,
+    /// The 3D truck, linearised about its static equilibrium (every effect that is linear
+    /// there on, preload geometry included).
+    Multibody,
+}
+
 #[derive(Debug, Args)]
 pub struct ModesArgs {
     #[command(flatten)]
     truck: TruckArgs,
+    /// Which model.
+    #[arg(long, value_enum, default_value = "linear")]
+    model: ModelArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -18,6 +30,9 @@ pub struct ModesArgs {
 
 pub fn run(a: ModesArgs) -> Result<()> {
     let (truck, description) = a.truck.build_with_description()?;
+    if let ModelArg::Multibody = a.model {
+        return multibody(&truck, &description, a.json);
+    }
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
     // A heavily damped cabin suspension has no lightly damped seat mode: say so.
@@ -93,6 +108,81 @@ pub fn run(a: ModesArgs) -> Result<()> {
             truckride::linear::SEAT_MODE_MAX_DAMPING_RATIO,
             truckride::linear::SEAT_MODE_MIN_ENERGY_FRACTION
         ),
+    }
+    Ok(())
+}
+
+/// The modes of the linearised 3D truck: every mode with a name from its dominant motion.
+fn multibody(
+    truck: &truckride::vehicle::Truck,
+    description: &truckride::vehicle::Description,
+    json: bool,
+) -> Result<()> {
+    use truckride::multibody::{MultibodyModel, NonlinearEffects};
+    let model = MultibodyModel::from_truck(truck, NonlinearEffects::default())?;
+    let modes = model
+        .modes()
+        .ok_or_else(|| anyhow::anyhow!("the linearised 3D truck has a singular mass matrix"))?;
+    if json {
+        let list: Vec<_> = modes
+            .modes
+            .iter()
+            .map(|m| {
+                json!({
+                    "name": m.name,
+                    "damped_hz": m.damped_hz,
+                    "undamped_hz": m.undamped_hz,
+                    "damping_ratio": m.damping_ratio,
+                    "overdamped": m.overdamped,
+                    "seat_energy_fraction": m.seat_facts.seat_energy_fraction,
+                })
+            })
+            .collect();
+        return print_json(&json!({
+            "model": "multibody",
+            "preset": truck.variant.preset,
+            "scenario": truck.variant.scenario,
+            "seat_damped_hz": modes.seat_damped_hz(),
+            "seat_mode": modes.seat,
+            "modes": list,
+            "warnings": description.warnings(),
+        }));
+    }
+    outln!(
+        "Modes of the linearised 3D truck (preset {}{})",
+        truck.variant.preset,
+        truck
+            .variant
+            .scenario
+            .map(|n| format!(", scenario {n}"))
+            .unwrap_or_default()
+    );
+    outln!(
+        "  {:>3} {:>10} {:>12} {:>8}   {}",
+        "#",
+        "damped Hz",
+        "undamped Hz",
+        "zeta",
+        "dominant motion"
+    );
+    for (i, m) in modes.modes.iter().enumerate() {
+        let mark = if Some(i) == modes.seat {
+            "  <- seat mode"
+        } else {
+            ""
+        };
+        outln!(
+            "  {:>3} {:>10.4} {:>12.4} {:>8.4}   {}{mark}",
+            i + 1,
+            m.damped_hz,
+            m.undamped_hz,
+            m.damping_ratio,
+            m.name
+        );
+    }
+    match modes.seat_damped_hz() {
+        Some(hz) => outln!("seat damped natural frequency: {hz:.4} Hz"),
+        None => outln!("no lightly damped seat mode"),
     }
     Ok(())
 }

@@ -13,9 +13,16 @@ use super::{OutputArgs, TruckArgs, print_json};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum ModelArg {
+    /// The 7-DOF half truck.
     Linear,
+    /// The 3D truck linearised about its static equilibrium, exact in time.
+    Linearised,
+    /// The 3D multibody truck.
     Multibody,
+    /// The half truck and the 3D truck.
     Both,
+    /// All three.
+    All,
 }
 
 #[derive(Debug, Args)]
@@ -32,6 +39,11 @@ pub struct RunArgs {
     /// record identically; the viewer merges recordings that share an id].
     #[arg(long, value_name = "ID")]
     recording_id: Option<String>,
+    /// Also split the difference between the half truck's and the 3D truck's seat r.m.s.
+    /// into structure (the linearised 3D truck against the half truck), each nonlinear
+    /// effect and their interaction (JSON `explain`; runs the models it needs).
+    #[arg(long)]
+    explain: bool,
     /// Also open the recording in the rerun viewer (needs `rerun` on PATH).
     #[arg(long)]
     spawn: bool,
@@ -46,8 +58,10 @@ pub fn run(a: RunArgs) -> Result<()> {
     let models = match a.model {
         None => scene.models.clone(),
         Some(ModelArg::Linear) => vec![ModelKind::Linear],
+        Some(ModelArg::Linearised) => vec![ModelKind::Linearised],
         Some(ModelArg::Multibody) => vec![ModelKind::Multibody],
         Some(ModelArg::Both) => vec![ModelKind::Linear, ModelKind::Multibody],
+        Some(ModelArg::All) => ModelKind::ALL.to_vec(),
     };
     // Every output is declared, and checked against every input and each other, before
     // the run starts.
@@ -93,6 +107,11 @@ pub fn run(a: RunArgs) -> Result<()> {
     })?;
     let summary = result.summary();
     super::warn(&summary.warnings);
+    let explain = if a.explain {
+        Some(truckride::study::explain::explain(&scene, &description)?)
+    } else {
+        None
+    };
     if let Some((p, _)) = &csv_path {
         let named: Vec<(&str, &truckride::series::Series)> = result
             .models
@@ -120,9 +139,29 @@ pub fn run(a: RunArgs) -> Result<()> {
             "recording_id": options.recording_id,
             "frames": recording.frames,
         });
+        if let Some(e) = &explain {
+            v["explain"] = serde_json::to_value(e)?;
+        }
         print_json(&v)
     } else {
         super::emit(&summary.to_text())?;
+        if let Some(e) = explain.as_ref().filter(|e| e.total_percent.is_nan()) {
+            outln!(
+                "\nwhy the models differ: the half truck does not respond to this input (seat r.m.s. {:.3e} m/s^2), so the difference has no share of it",
+                e.seat_rms_m_s2["linear"]
+            );
+        } else if let Some(e) = &explain {
+            outln!(
+                "\nwhy the 3D truck's seat r.m.s. differs from the half truck's, % of the half truck's: total {:+.2} = structure {:+.2}{} + interaction {:+.2}",
+                e.total_percent,
+                e.structure_percent,
+                e.effects
+                    .iter()
+                    .map(|(n, v)| format!(" + {} {v:+.2}", n.trim_end_matches("_percent")))
+                    .collect::<String>(),
+                e.interaction_percent
+            );
+        }
         outln!(
             "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`",
             rrd_path.display(),

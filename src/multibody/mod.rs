@@ -93,6 +93,35 @@ impl NonlinearEffects {
         }
     }
 
+    /// The effects that are nonlinear at the equilibrium: what the linearised truck leaves
+    /// out (the others, preload geometry, roll and the seats' offsets, are in it).
+    pub const NONLINEAR: [&'static str; 3] = ["large_rotations", "tyre_lift_off", "bump_stops"];
+
+    /// These effects with the nonlinear ones off: what the linearised truck has.
+    pub fn linear_part(&self) -> Self {
+        NonlinearEffects {
+            large_rotations: false,
+            tyre_lift_off: false,
+            bump_stops: false,
+            ..*self
+        }
+    }
+
+    /// The same effects with one switched off (by its name, as in [`Self::active`]).
+    pub fn without(&self, name: &str) -> Self {
+        let mut e = *self;
+        match name {
+            "large_rotations" => e.large_rotations = false,
+            "preload_geometry" => e.preload_geometry = false,
+            "tyre_lift_off" => e.tyre_lift_off = false,
+            "bump_stops" => e.bump_stops = false,
+            "roll_pitch_coupling" => e.roll_pitch_coupling = false,
+            "seat_lateral_offset" => e.seat_lateral_offset = false,
+            _ => {}
+        }
+        e
+    }
+
     /// The names of the effects switched on.
     pub fn active(&self) -> Vec<&'static str> {
         [

@@ -31,7 +31,7 @@ use crate::vehicle::{BodyRole, ElementRole, Plate, Shape, Truck};
 /// The timeline every row is logged on, s.
 pub const TIMELINE: &str = "sim_time";
 /// Default rate of the animation of the bodies, Hz.
-pub const DEFAULT_ANIMATION_RATE_HZ: f64 = 100.0;
+pub const DEFAULT_ANIMATION_RATE_HZ: f64 = crate::kinds::DEFAULT_ANIMATION_RATE_HZ;
 /// The viewer that matches the pinned SDK (the Python package that carries it).
 pub const VIEWER_PACKAGE: &str = "rerun-sdk==0.36.3";
 
@@ -90,11 +90,13 @@ const LINE_FRAME_STRIDE: usize = 4;
 
 const LINEAR_RGBA: [u8; 4] = [31, 119, 180, 255];
 const MULTIBODY_RGBA: [u8; 4] = [255, 127, 14, 255];
+const LINEARISED_RGBA: [u8; 4] = [44, 160, 44, 255];
 const LIMIT_RGBA: [u8; 4] = [200, 40, 40, 255];
 
 fn model_rgba(kind: ModelKind) -> [u8; 4] {
     match kind {
         ModelKind::Linear => LINEAR_RGBA,
+        ModelKind::Linearised => LINEARISED_RGBA,
         ModelKind::Multibody => MULTIBODY_RGBA,
     }
 }
@@ -549,7 +551,7 @@ fn log_series(
             continue;
         }
         let is_tyre = truck.group(g).all(|e| e.role == ElementRole::Tyre);
-        let channels: Vec<String> = if kind == ModelKind::Multibody {
+        let channels: Vec<String> = if kind != ModelKind::Linear {
             truck.group(g).map(|e| e.name.clone()).collect()
         } else {
             vec![g.to_string()]

@@ -10,25 +10,7 @@ use crate::excitation::{BuildContext, Excitation, ExcitationError, ExcitationSpe
 use crate::multibody::NonlinearEffects;
 use crate::vehicle::{self, Description, ModelError, Override, Truck, Variant};
 
-/// The models a scene can run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ModelKind {
-    /// The linear 7-DOF half truck.
-    Linear,
-    /// The 3D multibody truck.
-    Multibody,
-}
-
-impl ModelKind {
-    /// Name as used in files and JSON keys.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ModelKind::Linear => "linear",
-            ModelKind::Multibody => "multibody",
-        }
-    }
-}
+pub use crate::kinds::ModelKind;
 
 /// Output files a scene asks for (paths relative to the current directory).
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]

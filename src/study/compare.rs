@@ -31,23 +31,15 @@ pub const ACTING_THRESHOLD_PERCENT: f64 = 1.0;
 /// Time after the rear axle has crossed the bump that the run goes on, s.
 pub const SETTLE_S: f64 = 5.0;
 
-/// Turns one effect off.
-type SwitchOff = fn(&mut NonlinearEffects);
-
-/// The effects, each with the switch that turns it off.
-const EFFECTS: [(&str, SwitchOff); 6] = [
-    ("large_rotations", |e| e.large_rotations = false),
-    ("preload_geometry", |e| e.preload_geometry = false),
-    ("tyre_lift_off", |e| e.tyre_lift_off = false),
-    ("bump_stops", |e| e.bump_stops = false),
-    ("roll_pitch_coupling", |e| e.roll_pitch_coupling = false),
-    ("seat_lateral_offset", |e| e.seat_lateral_offset = false),
+/// The effects, each switched off in turn.
+const EFFECTS: [&str; 6] = [
+    "large_rotations",
+    "preload_geometry",
+    "tyre_lift_off",
+    "bump_stops",
+    "roll_pitch_coupling",
+    "seat_lateral_offset",
 ];
-
-/// The preloads follow the rotated geometry only with exact kinematics, so switching
-/// `large_rotations` off also removes `preload_geometry`'s pendulum term: the share of
-/// large rotations is measured with `preload_geometry` off on both sides.
-const LARGE_ROTATIONS_BASE: &str = "preload_geometry";
 
 /// A comparison to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,9 +97,11 @@ pub struct CompareCell {
     /// What happened in the multibody run.
     pub events: Events,
     /// Per effect: how much higher the seat r.m.s. is with it than without it, %
-    /// (empty without attribution). For `large_rotations`, both sides have
-    /// `preload_geometry` off, which cannot act without exact kinematics.
+    /// (empty without attribution).
     pub effects: BTreeMap<String, f64>,
+    /// The difference split into structure, each nonlinear effect and their interaction
+    /// (with attribution).
+    pub explain: Option<crate::study::explain::Explain>,
     /// The effects that act: an event shows them, or they change the seat r.m.s. by at
     /// least [`ACTING_THRESHOLD_PERCENT`].
     pub acting: Vec<String>,
@@ -242,6 +236,7 @@ pub fn run(
                 .ok_or_else(|| StudyError::Argument("the multibody model gave no result".into()))?;
             let ev = events(mb, mb_run, &travel);
             let mut effects = BTreeMap::new();
+            let mut explain = None;
             if spec.attribute {
                 let seat_rms = |effects: NonlinearEffects| -> Result<f64, StudyError> {
                     let mut s = scene.clone();
@@ -250,22 +245,23 @@ pub fn run(
                     Ok(o.summary().models["multibody"].seat.rms_m_s2)
                 };
                 let mut without = BTreeMap::new();
-                for (name, off) in EFFECTS {
-                    let mut e = scene.effects;
-                    off(&mut e);
-                    without.insert(name, seat_rms(e)?);
+                for name in EFFECTS {
+                    let rms = seat_rms(scene.effects.without(name))?;
+                    without.insert(name, rms);
+                    effects.insert(name.to_string(), change_percent(mb.seat.rms_m_s2, rms));
                 }
-                for (name, _) in EFFECTS {
-                    let change = if name == "large_rotations" {
-                        let mut e = scene.effects;
-                        e.large_rotations = false;
-                        e.preload_geometry = false;
-                        change_percent(without[LARGE_ROTATIONS_BASE], seat_rms(e)?)
-                    } else {
-                        change_percent(mb.seat.rms_m_s2, without[name])
-                    };
-                    effects.insert(name.to_string(), change);
-                }
+                let linearised = run_scene(&scene, description, &[ModelKind::Linearised])?;
+                let l3 = linearised.summary().models["linearised"].seat.rms_m_s2;
+                let nonlinear: Vec<(&str, f64)> = NonlinearEffects::NONLINEAR
+                    .iter()
+                    .map(|n| (*n, without[n]))
+                    .collect();
+                explain = Some(crate::study::explain::decompose(
+                    lin.seat.rms_m_s2,
+                    l3,
+                    mb.seat.rms_m_s2,
+                    &nonlinear,
+                ));
             }
             let mut acting: Vec<String> = effects
                 .iter()
@@ -301,6 +297,7 @@ pub fn run(
                 multibody_a_w_m_s2: mb.seat.iso.as_ref().map(|i| i.a_w_m_s2),
                 events: ev,
                 effects,
+                explain,
                 acting,
                 dominant,
             })
@@ -375,7 +372,7 @@ pub fn plot(result: &CompareResult, dir: &Path) -> Result<Vec<crate::plot::Chart
     if result.cells.iter().any(|c| !c.effects.is_empty()) {
         let series: Vec<(String, Vec<f64>)> = EFFECTS
             .iter()
-            .map(|(name, _)| {
+            .map(|name| {
                 (
                     name.to_string(),
                     result
@@ -416,7 +413,7 @@ pub fn csv(result: &CompareResult) -> Result<Vec<u8>, csv::Error> {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    header.extend(EFFECTS.iter().map(|(n, _)| format!("{n}_change_percent")));
+    header.extend(EFFECTS.iter().map(|n| format!("{n}_change_percent")));
     header.extend(["acting".to_string(), "dominant".to_string()]);
     w.write_record(&header)?;
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
@@ -433,7 +430,7 @@ pub fn csv(result: &CompareResult) -> Result<Vec<u8>, csv::Error> {
             c.events.bump_stop.join(" "),
             c.events.max_rotation_rad.to_string(),
         ];
-        rec.extend(EFFECTS.iter().map(|(n, _)| opt(c.effects.get(*n).copied())));
+        rec.extend(EFFECTS.iter().map(|n| opt(c.effects.get(*n).copied())));
         rec.push(c.acting.join(" "));
         rec.push(c.dominant.clone().unwrap_or_default());
         w.write_record(&rec)?;

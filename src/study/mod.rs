@@ -2,9 +2,11 @@
 //! scenarios through both models ([`scenarios`]), grids over the cabin-mount rate and
 //! damping with constraints and an optimum ([`sweep`]), and the linear model against the
 //! multibody one across bump heights and speeds, saying which nonlinear effect makes them
-//! part ([`compare`]). Designs run in parallel (rayon).
+//! part ([`compare`]), with the difference split into structure and each nonlinear
+//! effect ([`explain`]). Designs run in parallel (rayon).
 
 pub mod compare;
+pub mod explain;
 pub mod scenarios;
 pub mod sweep;
 
