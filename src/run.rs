@@ -48,6 +48,9 @@ pub enum RunError {
     /// The recording failed.
     #[error(transparent)]
     Recording(#[from] crate::recording::RecordingError),
+    /// A model's series lacks a channel its summary needs.
+    #[error(transparent)]
+    MissingChannel(#[from] crate::series::MissingChannel),
     /// The truck's own weight would compress an element beyond its length.
     #[error(
         "{}: element group '{group}': the truck's weight compresses it by {deflection_m:.3} m, more than its own length of {length_m:.3} m: is its k right (N/m)?",
@@ -179,6 +182,7 @@ pub struct RunOutput {
     pub models: Vec<ModelRun>,
     /// Input that is legal but implausible: the truck's, the scene's, the run's.
     pub warnings: Vec<String>,
+    summary: RunSummary,
 }
 
 /// Runs `scene` through `models`.
@@ -286,12 +290,14 @@ pub fn run_scene_with(
         on_model(&truck, &run)?;
         out.push(run);
     }
+    let summary = summarise(scene, &truck, &out, &warnings)?;
     Ok(RunOutput {
         scene: scene.clone(),
         truck,
         plates,
         models: out,
         warnings,
+        summary,
     })
 }
 
@@ -359,109 +365,129 @@ pub const LINEAR_NOT_MODELLED: [&str; 5] = [
     "large rotations",
 ];
 
-impl RunOutput {
-    /// The summary of every model.
-    pub fn summary(&self) -> RunSummary {
-        let truck = &self.truck;
-        let is_tyre = |g: &str| {
-            truck
-                .group(g)
-                .all(|e| e.role == crate::vehicle::ElementRole::Tyre)
-        };
-        let models: BTreeMap<String, _> = self
-            .models
-            .iter()
-            .map(|m| {
-                let facts = match m.kind {
-                    ModelKind::Linear => report::ModelFacts {
-                        elements: truck
-                            .groups()
-                            .iter()
-                            .map(|g| (g.to_string(), vec![g.to_string()]))
-                            .collect(),
-                        tyres: truck
-                            .groups()
-                            .into_iter()
-                            .filter(|g| is_tyre(g))
-                            .map(|g| (g.to_string(), vec![g.to_string()]))
-                            .collect(),
-                        lift_off: None,
-                        effects: Vec::new(),
-                        not_modelled: LINEAR_NOT_MODELLED.to_vec(),
-                    },
-                    ModelKind::Linearised | ModelKind::Multibody => {
-                        let members =
-                            |g: &str| truck.group(g).map(|e| e.name.clone()).collect::<Vec<_>>();
-                        let mut elements: Vec<(String, Vec<String>)> = truck
-                            .groups()
-                            .iter()
-                            .map(|g| (g.to_string(), members(g)))
-                            .collect();
-                        elements.extend(
-                            truck
-                                .elements
-                                .iter()
-                                .filter(|e| e.group != e.name)
-                                .map(|e| (e.name.clone(), vec![e.name.clone()])),
-                        );
-                        let mut tyres: Vec<(String, Vec<String>)> = truck
-                            .groups()
-                            .into_iter()
-                            .filter(|g| is_tyre(g))
-                            .map(|g| (g.to_string(), members(g)))
-                            .collect();
-                        tyres.extend(
-                            truck
-                                .elements
-                                .iter()
-                                .filter(|e| {
-                                    e.role == crate::vehicle::ElementRole::Tyre && e.group != e.name
-                                })
-                                .map(|e| (e.name.clone(), vec![e.name.clone()])),
-                        );
-                        let effects = if m.kind == ModelKind::Linearised {
-                            self.scene.effects.linear_part()
-                        } else {
-                            self.scene.effects
-                        };
-                        let all = crate::multibody::NonlinearEffects::default();
-                        let not_modelled = all
-                            .active()
-                            .into_iter()
-                            .filter(|e| !effects.active().contains(e))
-                            .collect();
-                        report::ModelFacts {
-                            elements,
-                            tyres,
-                            lift_off: m.lift_off.clone(),
-                            effects: effects.active(),
-                            not_modelled,
-                        }
-                    }
-                };
-                (
-                    m.kind.as_str().to_string(),
-                    report::summarise(&m.series, facts),
-                )
-            })
-            .collect();
-        RunSummary {
-            scene: self.scene.path.display().to_string(),
-            description: self.scene.description.clone(),
-            preset: self.scene.variant.preset.clone(),
-            scenario: self.scene.variant.scenario,
-            overrides: self
-                .scene
-                .variant
-                .overrides
+/// What the summary needs to know of a model besides its series.
+fn model_facts(truck: &Truck, scene: &Scene, m: &ModelRun) -> report::ModelFacts {
+    let is_tyre = |g: &str| {
+        truck
+            .group(g)
+            .all(|e| e.role == crate::vehicle::ElementRole::Tyre)
+    };
+    let pitch = vec!["cabin_pitch".to_string(), "chassis_pitch".to_string()];
+    match m.kind {
+        ModelKind::Linear => report::ModelFacts {
+            model: m.kind.as_str().into(),
+            angles: pitch,
+            elements: truck
+                .groups()
                 .iter()
-                .map(|o| o.text())
+                .filter(|g| truck.group(g).all(|e| e.role.is_vertical_spring()))
+                .map(|g| (g.to_string(), vec![g.to_string()]))
                 .collect(),
-            duration_s: self.scene.duration_s,
-            output_rate_hz: self.scene.output_rate_hz,
-            models,
-            warnings: self.warnings.clone(),
+            tyres: truck
+                .groups()
+                .into_iter()
+                .filter(|g| is_tyre(g))
+                .map(|g| (g.to_string(), vec![g.to_string()]))
+                .collect(),
+            lift_off: None,
+            effects: Vec::new(),
+            not_modelled: LINEAR_NOT_MODELLED.to_vec(),
+        },
+        ModelKind::Linearised | ModelKind::Multibody => {
+            let translational = |e: &&crate::vehicle::ForceElement| {
+                e.law.motion() == crate::elements::Motion::Translation
+            };
+            let members = |g: &str| {
+                truck
+                    .group(g)
+                    .filter(translational)
+                    .map(|e| e.name.clone())
+                    .collect::<Vec<_>>()
+            };
+            let mut elements: Vec<(String, Vec<String>)> = truck
+                .groups()
+                .iter()
+                .map(|g| (g.to_string(), members(g)))
+                .filter(|(_, m)| !m.is_empty())
+                .collect();
+            elements.extend(
+                truck
+                    .elements
+                    .iter()
+                    .filter(|e| e.group != e.name && translational(e))
+                    .map(|e| (e.name.clone(), vec![e.name.clone()])),
+            );
+            let mut tyres: Vec<(String, Vec<String>)> = truck
+                .groups()
+                .into_iter()
+                .filter(|g| is_tyre(g))
+                .map(|g| (g.to_string(), members(g)))
+                .collect();
+            tyres.extend(
+                truck
+                    .elements
+                    .iter()
+                    .filter(|e| e.role == crate::vehicle::ElementRole::Tyre && e.group != e.name)
+                    .map(|e| (e.name.clone(), vec![e.name.clone()])),
+            );
+            let effects = if m.kind == ModelKind::Linearised {
+                scene.effects.linear_part()
+            } else {
+                scene.effects
+            };
+            let all = crate::multibody::NonlinearEffects::default();
+            let not_modelled = all
+                .active()
+                .into_iter()
+                .filter(|e| !effects.active().contains(e))
+                .collect();
+            let mut angles = pitch;
+            angles.extend(["cabin_roll".to_string(), "chassis_roll".to_string()]);
+            report::ModelFacts {
+                model: m.kind.as_str().into(),
+                angles,
+                elements,
+                tyres,
+                lift_off: m.lift_off.clone(),
+                effects: effects.active(),
+                not_modelled,
+            }
         }
+    }
+}
+
+/// The summary of a run's models.
+fn summarise(
+    scene: &Scene,
+    truck: &Truck,
+    models: &[ModelRun],
+    warnings: &[String],
+) -> Result<RunSummary, RunError> {
+    let mut summaries = BTreeMap::new();
+    for m in models {
+        let facts = model_facts(truck, scene, m);
+        summaries.insert(
+            m.kind.as_str().to_string(),
+            report::summarise(&m.series, facts)?,
+        );
+    }
+    Ok(RunSummary {
+        scene: scene.path.display().to_string(),
+        description: scene.description.clone(),
+        preset: scene.variant.preset.clone(),
+        scenario: scene.variant.scenario,
+        overrides: scene.variant.overrides.iter().map(|o| o.text()).collect(),
+        duration_s: scene.duration_s,
+        output_rate_hz: scene.output_rate_hz,
+        models: summaries,
+        warnings: warnings.to_vec(),
+    })
+}
+
+impl RunOutput {
+    /// The summary of every model (made, with its channels checked, when the run ended).
+    pub fn summary(&self) -> RunSummary {
+        self.summary.clone()
     }
 }
 

@@ -24,7 +24,25 @@ pub struct Series {
     pub static_force_n: BTreeMap<String, f64>,
 }
 
+/// A channel a consumer needs is not in a series.
+#[derive(Debug, thiserror::Error)]
+#[error("the {model} model's series has no channel '{channel}'")]
+pub struct MissingChannel {
+    /// The model.
+    pub model: String,
+    /// The channel.
+    pub channel: String,
+}
+
 impl Series {
+    /// A channel's values by name, or the error that names it.
+    pub fn channel(&self, model: &str, name: &str) -> Result<&[f64], MissingChannel> {
+        self.get(name).ok_or_else(|| MissingChannel {
+            model: model.to_string(),
+            channel: name.to_string(),
+        })
+    }
+
     /// A channel's values by name.
     pub fn get(&self, name: &str) -> Option<&[f64]> {
         self.channels

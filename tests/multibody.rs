@@ -120,7 +120,7 @@ fn multibody_seat_mode_matches_the_half_truck() {
             ..NonlinearEffects::default()
         };
         let mb = MultibodyModel::from_truck(&truck, effects).unwrap();
-        let hz = mb.linearised.seat_mode_damped_hz(&mb).unwrap();
+        let hz = mb.seat_mode_damped_hz().unwrap();
         assert!(
             (hz / half - 1.0).abs() < 0.01,
             "scenario {n}: 3D {hz:.4} Hz, 7-DOF {half:.4} Hz"

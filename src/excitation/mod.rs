@@ -17,7 +17,7 @@ pub use iso8608::{
 pub use replay::Replay;
 pub use road::{RandomProfile, RoadProfile};
 pub use signal::{SweepLaw, TimeSignal};
-pub use spec::{BumpSpec, ExcitationSpec, Iso8608Spec, PlateSelection};
+pub use spec::{BumpSpec, ExcitationSpec, Iso8608Spec, PlateSelection, ReplaySpec};
 
 use crate::vehicle::Plate;
 

@@ -40,6 +40,9 @@ pub struct EnergyAccount {
     pub input_work_j: f64,
     /// Energy dissipated by the dampers (and released by a tyre leaving its plate).
     pub dissipated_j: f64,
+    /// Total mechanical energy at the start, J (zero for a truck started at rest in its
+    /// design pose).
+    pub initial_j: f64,
 }
 
 impl EnergyAccount {
@@ -48,10 +51,9 @@ impl EnergyAccount {
         self.kinetic_j + self.gravity_j + self.stored_j
     }
 
-    /// The energy the integrator created: `H - H(0) - W + D` (the truck starts at rest in
-    /// its design pose, where `H = 0`).
+    /// The energy the integrator created: `H - H(0) - W + D`.
     pub fn residual_j(&self) -> f64 {
-        self.total_j() - self.input_work_j + self.dissipated_j
+        self.total_j() - self.initial_j - self.input_work_j + self.dissipated_j
     }
 
     /// Vibration energy: kinetic and elastic, about the static state.
@@ -71,6 +73,7 @@ impl DivergenceMonitor {
     pub fn check(&mut self, e: &EnergyAccount) -> Option<String> {
         let flow = e
             .vibration_j()
+            .max(e.initial_j.abs())
             .max(e.input_work_j.abs())
             .max(e.dissipated_j.abs());
         self.scale_j = self.scale_j.max(flow);

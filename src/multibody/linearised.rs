@@ -186,25 +186,23 @@ pub(crate) fn reduced_basis(bodies: &[BodyModel], dynamic: &[usize]) -> DMatrix<
                 free_rotations,
                 joint_point,
             } => {
-                let pk = dynamic
-                    .iter()
-                    .position(|d| d == parent)
-                    .expect("a guide's parent is dynamic and comes first");
-                // The body follows its parent's rigid motion...
-                let r = body.cg - bodies[*parent].cg;
-                let mut follow = DMatrix::<f64>::zeros(6, 6);
-                follow
-                    .view_mut((0, 0), (3, 3))
-                    .copy_from(&Matrix3::identity());
-                follow.view_mut((0, 3), (3, 3)).copy_from(&(-skew(&r)));
-                follow
-                    .view_mut((3, 3), (3, 3))
-                    .copy_from(&Matrix3::identity());
-                for c in columns.iter_mut() {
-                    let parent_part = c.rows(6 * pk, 6).clone_owned();
-                    let add = &follow * parent_part;
-                    let mut mine = c.rows_mut(6 * k, 6);
-                    mine += add;
+                // The body follows its parent's rigid motion (none for the ground)...
+                if let Some(pk) = dynamic.iter().position(|d| d == parent) {
+                    let r = body.cg - bodies[*parent].cg;
+                    let mut follow = DMatrix::<f64>::zeros(6, 6);
+                    follow
+                        .view_mut((0, 0), (3, 3))
+                        .copy_from(&Matrix3::identity());
+                    follow.view_mut((0, 3), (3, 3)).copy_from(&(-skew(&r)));
+                    follow
+                        .view_mut((3, 3), (3, 3))
+                        .copy_from(&Matrix3::identity());
+                    for c in columns.iter_mut() {
+                        let parent_part = c.rows(6 * pk, 6).clone_owned();
+                        let add = &follow * parent_part;
+                        let mut mine = c.rows_mut(6 * k, 6);
+                        mine += add;
+                    }
                 }
                 // ...plus its free motions about the joint point.
                 for axis in free_translations {
@@ -631,12 +629,6 @@ impl Linearised {
             eigenvalue: pair.eigenvalue,
             body_shape,
         }
-    }
-
-    /// The seat mode's damped natural frequency, Hz (the rule the half truck uses).
-    pub fn seat_mode_damped_hz(&self, model: &super::MultibodyModel) -> Option<f64> {
-        let m = self.modes(&model.bodies)?;
-        m.seat.map(|i| m.modes[i].damped_hz)
     }
 }
 

@@ -33,12 +33,21 @@ pub struct MultibodyModel {
     /// a factor 2 of margin on the fastest rate of the linearised system).
     pub stable_step_s: f64,
     pub(crate) sensors: Vec<Sensor>,
+    /// How far a body may move (m) and turn (rad) from its design pose before the run is
+    /// stopped as having left the rig: a truck's model sets 2 m and 0.6 rad; a mechanism
+    /// of a study has none.
+    pub excursion_limits: Option<(f64, f64)>,
 }
+
+/// A truck on the rig that moves 2 m or turns 0.6 rad from its design pose has left it.
+pub const TRUCK_EXCURSION_LIMITS: (f64, f64) = (2.0, 0.6);
 
 impl MultibodyModel {
     /// Builds the model of a truck with some nonlinear effects on.
     pub fn from_truck(truck: &Truck, effects: NonlinearEffects) -> Result<Self, MultibodyError> {
-        Self::new(&Mechanism::from_truck(truck, effects)?, effects)
+        let mut model = Self::new(&Mechanism::from_truck(truck, effects)?, effects)?;
+        model.excursion_limits = Some(TRUCK_EXCURSION_LIMITS);
+        Ok(model)
     }
 
     /// Builds the model of a mechanism.
@@ -59,9 +68,10 @@ impl MultibodyModel {
                 },
                 Some(g) => {
                     let parent = index(&g.parent)?;
-                    if !mechanism.bodies[parent].role.is_dynamic() {
+                    let role = mechanism.bodies[parent].role;
+                    if !role.is_dynamic() && role != crate::vehicle::BodyRole::Ground {
                         return Err(build(format!(
-                            "link '{}' is guided on '{}', which does not move under forces",
+                            "link '{}' is guided on '{}', which the rig moves: a body may be guided on another body or on the ground",
                             b.name, g.parent
                         )));
                     }
@@ -97,7 +107,9 @@ impl MultibodyModel {
                 }
                 let ready = match &bodies[i].mount {
                     Mount::Free { .. } => true,
-                    Mount::Guided { parent, .. } => dynamic.contains(parent),
+                    Mount::Guided { parent, .. } => {
+                        dynamic.contains(parent) || !bodies[*parent].role.is_dynamic()
+                    }
                 };
                 if ready {
                     dynamic.push(i);
@@ -181,6 +193,7 @@ impl MultibodyModel {
             gravity_m_s2: mechanism.gravity_m_s2,
             effects,
             sensors,
+            excursion_limits: None,
         })
     }
 
@@ -207,6 +220,12 @@ impl MultibodyModel {
     /// The modes of the linearised truck, named, with the seat mode.
     pub fn modes(&self) -> Option<LinearisedModes> {
         self.linearised.modes(&self.bodies)
+    }
+
+    /// The seat mode's damped natural frequency of the linearised truck, Hz (the rule the
+    /// half truck uses).
+    pub fn seat_mode_damped_hz(&self) -> Option<f64> {
+        self.modes()?.seat_damped_hz()
     }
 
     /// The sensors: the channels a run records, each with its definition.
@@ -268,6 +287,10 @@ fn static_preloads(
         gravity[6 * k + 2] = -bodies[b].mass_kg * gravity_m_s2;
     }
     let load = basis.transpose() * &gravity;
+    // Without a load (no gravity) nothing is preloaded.
+    if load.amax() == 0.0 {
+        return Ok(());
+    }
     for _ in 0..STATIC_ITERATIONS {
         let (_, k, _, _, _, _) = Linearised::material(bodies, dynamic, elements, &basis);
         let q = k

@@ -68,6 +68,8 @@ pub(crate) enum SensorKind {
         point: Vector,
         axis: usize,
     },
+    /// Angular velocity of a body about one of its own axes, rad/s.
+    AngularVelocity { body: usize, axis: usize },
     /// An element's extension from its design length, m.
     Deflection { element: usize },
     /// An element's dynamic force along its extension (compression positive), N.
@@ -205,6 +207,9 @@ impl Sensor {
                 let (_, _, a, to_body) = Self::point(r, *body, *point);
                 (to_body * a)[*axis]
             }
+            SensorKind::AngularVelocity { body, axis } => {
+                (r.now[*body].matrix.transpose() * r.velocity[*body].1)[*axis]
+            }
             SensorKind::Deflection { element } | SensorKind::Twist { element } => {
                 r.elements[*element].extension_m
             }
@@ -319,6 +324,12 @@ impl Sensor {
                     }
                 }
             }
+            SensorKind::AngularVelocity { body, axis } => {
+                let rows = rotation_rows(dynamic, *body);
+                let r0 = bodies[*body].rotation.inverse().to_rotation_matrix();
+                let local = r0.matrix() * rows.fixed_rows::<3>(0);
+                row.dq = reduce(local.row(*axis).clone_owned());
+            }
             SensorKind::Plate { plate } => row.u[plate.index()] = 1.0,
             SensorKind::Contact { .. } | SensorKind::Energy(_) => return None,
         }
@@ -384,12 +395,19 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
             angle(&mut out, &format!("{name}_roll"), b, Angle::Roll);
         }
     }
-    // Any other body: its own vertical motion at the CG, roll and pitch.
+    // Any other body: its own vertical motion at the CG, roll and pitch, and its angular
+    // velocity in its own axes.
     for (i, b) in bodies.iter().enumerate() {
         if b.role == BodyRole::Other {
             vertical(&mut out, &b.name, i, com_local(i), false);
             angle(&mut out, &format!("{}_pitch", b.name), i, Angle::Pitch);
             angle(&mut out, &format!("{}_roll", b.name), i, Angle::Roll);
+            for (axis, a) in ["x", "y", "z"].iter().enumerate() {
+                out.push(Sensor::new(
+                    format!("{}.angular_velocity_{a}_rad_s", b.name),
+                    SensorKind::AngularVelocity { body: i, axis },
+                ));
+            }
         }
     }
     // Accelerometers, in the body's own axes: seat cushions, the cabin floor under each

@@ -18,11 +18,6 @@ use crate::excitation::{Excitation, PlateMotion};
 use crate::series::Series;
 use crate::vehicle::{BodyRole, ElementRole, Plate};
 
-/// A body that moves farther than this from its design position has left the rig, m.
-const MAX_DISPLACEMENT_M: f64 = 2.0;
-/// ... or turns more than about 0.6 rad (sin(0.3) of a quaternion's half angle).
-const MAX_HALF_SIN_TURN: f64 = 0.2955;
-
 /// Whether and when a tyre first left its plate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LiftOff {
@@ -88,6 +83,8 @@ pub struct Simulation<'m> {
     dissipated_j: f64,
     /// Whether the Euler equations' gyroscopic term is applied (with large rotations).
     gyroscopic: bool,
+    /// Kinetic energy given by initial velocities, J.
+    initial_energy_j: f64,
 }
 
 impl std::fmt::Debug for Simulation<'_> {
@@ -150,6 +147,7 @@ impl<'m> Simulation<'m> {
             input_work_j: 0.0,
             dissipated_j: 0.0,
             gyroscopic: model.effects.large_rotations,
+            initial_energy_j: 0.0,
         })
     }
 
@@ -159,6 +157,35 @@ impl<'m> Simulation<'m> {
     pub fn without_gyroscopic_term(mut self) -> Self {
         self.gyroscopic = false;
         self
+    }
+
+    /// Starts a body with a velocity (world axes: m/s, and rad/s about its CG) instead of
+    /// at rest: for free-vibration and rigid-body studies.
+    pub fn set_velocity(
+        &mut self,
+        body: &str,
+        linear_m_s: [f64; 3],
+        angular_rad_s: [f64; 3],
+    ) -> Result<(), MultibodyError> {
+        let i = self
+            .model
+            .bodies
+            .iter()
+            .position(|b| b.name == body && b.role.is_dynamic())
+            .ok_or_else(|| {
+                MultibodyError::BadArgument(format!("no body '{body}' that moves under forces"))
+            })?;
+        let (v, w) = (Vector::from(linear_m_s), Vector::from(angular_rad_s));
+        let rb = &mut self.world.physics.bodies[self.world.handles[i]];
+        rb.set_linvel(v, true);
+        rb.set_angvel(w, true);
+        self.previous_velocity[i] = (v, w);
+        self.older_velocity[i] = (v, w);
+        let b = &self.model.bodies[i];
+        let wl = self.now[i].rotation.inverse() * w;
+        self.initial_energy_j +=
+            0.5 * b.mass_kg * v.length_squared() + 0.5 * wl.dot(self.world.inertia_local[i] * wl);
+        Ok(())
     }
 
     /// Reads the bodies at the start of a step; the plates from the excitation (their
@@ -286,6 +313,7 @@ impl<'m> Simulation<'m> {
             elastic_j: self.elements_now.iter().map(|n| n.elastic_j).sum(),
             input_work_j: self.input_work_j,
             dissipated_j: self.dissipated_j,
+            initial_j: self.initial_energy_j,
         }
     }
 
@@ -487,11 +515,14 @@ impl<'m> Simulation<'m> {
                     what: "its state is not finite".into(),
                 });
             }
+            let Some((max_m, max_rad)) = self.model.excursion_limits else {
+                continue;
+            };
             let moved = (b.origin - d.origin).length();
             // sin(angle / 2) is the norm of the quaternion's vector part.
             let r = b.rotation * d.rotation.inverse();
             let half_sin = (r.x * r.x + r.y * r.y + r.z * r.z).sqrt();
-            if moved > MAX_DISPLACEMENT_M || half_sin > MAX_HALF_SIN_TURN {
+            if moved > max_m || half_sin > (0.5 * max_rad).sin() {
                 let turned = 2.0 * half_sin.min(1.0).asin();
                 return Err(MultibodyError::Diverged {
                     time_s: t,

@@ -76,6 +76,19 @@ pub(crate) fn build(model: &MultibodyModel, dt_s: f64) -> Result<World, Multibod
         };
         handles.push(physics.bodies.insert(builder.build()));
     }
+    // A fixed body for the ground when a body is guided on it.
+    for &i in &model.dynamic {
+        if let Mount::Guided { parent, .. } = &model.bodies[i].mount
+            && model.bodies[*parent].role == BodyRole::Ground
+            && handles[*parent] == RigidBodyHandle::invalid()
+        {
+            let g = &model.bodies[*parent];
+            let pose = Pose::from_parts(vec(&g.origin), rot(&g.rotation));
+            handles[*parent] = physics
+                .bodies
+                .insert(RigidBodyBuilder::fixed().pose(pose).build());
+        }
+    }
     for &i in &model.dynamic {
         let b = &model.bodies[i];
         let Mount::Guided {

@@ -21,10 +21,10 @@ use rerun::blueprint::{
 use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
 
 use crate::comfort::{self, Weighting};
+use crate::kinds::ModelKind;
 use crate::multibody::{BodyPose, Frame};
 use crate::report::RunSummary;
 use crate::run::RunOutput;
-use crate::scene::ModelKind;
 use crate::series::{Series, names};
 use crate::vehicle::{BodyRole, ElementRole, Plate, Shape, Truck};
 

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::comfort::{self, ComfortBand, Weighting};
 use crate::dsp::{peak_abs, rms};
-use crate::series::{Series, names};
+use crate::series::{MissingChannel, Series, names};
 
 /// Vertical acceleration statistics of a body, with its pitch and roll.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -118,6 +118,11 @@ pub struct ModelSummary {
 /// What a summary needs to know of the model besides its series.
 #[derive(Debug, Clone, Default)]
 pub struct ModelFacts {
+    /// The model's name (for messages).
+    pub model: String,
+    /// The angles it has (`cabin_pitch`, `cabin_roll`, ...): their channels must be in
+    /// its series; the others are reported as not modelled (null).
+    pub angles: Vec<String>,
     /// Element summaries to make: a name and the element channels it covers (a group
     /// covers its instances; the summary is the worst of them).
     pub elements: Vec<(String, Vec<String>)>,
@@ -154,8 +159,8 @@ pub struct RunSummary {
     pub warnings: Vec<String>,
 }
 
-fn seat(series: &Series) -> SeatSummary {
-    let x = series.get(names::SEAT_ACCELERATION).unwrap_or(&[]);
+fn seat(series: &Series, model: &str) -> Result<SeatSummary, MissingChannel> {
+    let x = series.channel(model, names::SEAT_ACCELERATION)?;
     let step = series.step_s();
     let (iso, iso_note) = match comfort::evaluate(x, Weighting::Wk, 1.0 / step) {
         Ok(r) => (
@@ -172,41 +177,51 @@ fn seat(series: &Series) -> SeatSummary {
         Err(e) => (None, Some(e.to_string())),
     };
     let rms_m_s2 = rms(x);
-    SeatSummary {
+    Ok(SeatSummary {
         rms_m_s2,
         a_rms_m_s2: rms_m_s2,
         peak_m_s2: peak_abs(x),
         iso,
         iso_note,
-    }
+    })
 }
 
-fn acceleration(series: &Series, body: &str) -> AccelerationSummary {
-    let x = series
-        .get(&format!("{body}.acceleration_m_s2"))
-        .unwrap_or(&[]);
-    let angle = |axis: &str| series.get(&format!("{body}_{axis}.angle_rad")).map(rms);
-    AccelerationSummary {
+fn acceleration(
+    series: &Series,
+    body: &str,
+    facts: &ModelFacts,
+) -> Result<AccelerationSummary, MissingChannel> {
+    let x = series.channel(&facts.model, &format!("{body}.acceleration_m_s2"))?;
+    // An angle the model has must be in its series; one it lacks is null.
+    let angle = |axis: &str| -> Result<Option<f64>, MissingChannel> {
+        let name = format!("{body}_{axis}");
+        if facts.angles.iter().any(|a| *a == name) {
+            Ok(Some(rms(
+                series.channel(&facts.model, &format!("{name}.angle_rad"))?
+            )))
+        } else {
+            Ok(None)
+        }
+    };
+    Ok(AccelerationSummary {
         rms_m_s2: rms(x),
         peak_m_s2: peak_abs(x),
-        pitch_rms_rad: angle("pitch"),
-        roll_rms_rad: angle("roll"),
-    }
+        pitch_rms_rad: angle("pitch")?,
+        roll_rms_rad: angle("roll")?,
+    })
 }
 
 /// Summarises one model's series.
-pub fn summarise(series: &Series, facts: ModelFacts) -> ModelSummary {
+pub fn summarise(series: &Series, facts: ModelFacts) -> Result<ModelSummary, MissingChannel> {
     let mut elements = BTreeMap::new();
     for (name, members) in &facts.elements {
         let (mut max_ext, mut max_comp, mut max_force, mut stat, mut n) =
             (0.0f64, 0.0f64, 0.0f64, 0.0, 0);
         for m in members {
-            let Some(d) = series.get(&names::deflection(m)) else {
-                continue;
-            };
+            let d = series.channel(&facts.model, &names::deflection(m))?;
             max_ext = d.iter().fold(max_ext, |a, v| a.max(*v));
             max_comp = d.iter().fold(max_comp, |a, v| a.max(-*v));
-            max_force = max_force.max(peak_abs(series.get(&names::force(m)).unwrap_or(&[])));
+            max_force = max_force.max(peak_abs(series.channel(&facts.model, &names::force(m))?));
             stat += series.static_force_n.get(m).copied().unwrap_or(0.0);
             n += 1;
         }
@@ -228,9 +243,7 @@ pub fn summarise(series: &Series, facts: ModelFacts) -> ModelSummary {
     for (name, members) in &facts.tyres {
         let mut worst: Option<TyreSummary> = None;
         for m in members {
-            let Some(load) = series.get(&names::tyre_load(m)) else {
-                continue;
-            };
+            let load = series.channel(&facts.model, &names::tyre_load(m))?;
             let static_load = series.static_force_n.get(m).copied().unwrap_or(0.0);
             let dynamic: Vec<f64> = load.iter().map(|l| l - static_load).collect();
             let first = load.iter().position(|l| *l < 0.0);
@@ -266,16 +279,16 @@ pub fn summarise(series: &Series, facts: ModelFacts) -> ModelSummary {
             tyres.insert(name.clone(), w);
         }
     }
-    ModelSummary {
-        seat: seat(series),
-        cabin: acceleration(series, "cabin"),
-        chassis: acceleration(series, "chassis"),
+    Ok(ModelSummary {
+        seat: seat(series, &facts.model)?,
+        cabin: acceleration(series, "cabin", &facts)?,
+        chassis: acceleration(series, "chassis", &facts)?,
         elements,
         tyres,
         lift_off: facts.lift_off,
         effects: facts.effects,
         not_modelled: facts.not_modelled,
-    }
+    })
 }
 
 impl RunSummary {

@@ -313,7 +313,7 @@ impl Scene {
     pub fn animation_rate_hz(&self) -> f64 {
         self.outputs
             .animation_rate_hz
-            .unwrap_or(crate::recording::DEFAULT_ANIMATION_RATE_HZ)
+            .unwrap_or(crate::kinds::DEFAULT_ANIMATION_RATE_HZ)
             .min(self.output_rate_hz)
     }
 

@@ -78,7 +78,7 @@ fn model_row(m: &ModelSummary) -> ScenarioModelRow {
         vdv_m_s1_75: m.seat.iso.as_ref().map(|i| i.vdv_m_s1_75),
         mtvv_m_s2: m.seat.iso.as_ref().map(|i| i.mtvv_m_s2),
         max_cabin_mount_travel_m: travel(&super::sweep::CABIN_MOUNTS),
-        max_seat_travel_m: travel(&["seat"]),
+        max_seat_travel_m: travel(&[crate::kinds::groups::SEAT]),
         tyre_load_variation: m
             .tyres
             .values()

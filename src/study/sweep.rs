@@ -31,7 +31,10 @@ use crate::scene::{ModelKind, Scene};
 use crate::vehicle::{Description, Override};
 
 /// The element groups a sweep sets: the front and the rear cabin mounts.
-pub const CABIN_MOUNTS: [&str; 2] = ["cabin_mount_front", "cabin_mount_rear"];
+pub const CABIN_MOUNTS: [&str; 2] = [
+    crate::kinds::groups::CABIN_MOUNT_FRONT,
+    crate::kinds::groups::CABIN_MOUNT_REAR,
+];
 /// Rattle space when the mounts do not state their travel, m.
 pub const DEFAULT_RATTLE_SPACE_M: f64 = 0.04;
 

@@ -7,6 +7,7 @@ use serde::Deserialize;
 use super::error::ModelError;
 use super::overrides::Override;
 use super::read_text;
+use crate::kinds::groups::{CABIN_MOUNT_FRONT, CABIN_MOUNT_REAR};
 
 /// A named parameter set: overrides applied to the truck file as written.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,10 +58,10 @@ impl Scenario {
     pub fn overrides(&self) -> Vec<Override> {
         let origin = format!("design scenario {}", self.number);
         [
-            ("cabin_mount_front", "k", self.k5),
-            ("cabin_mount_front", "c", self.c5),
-            ("cabin_mount_rear", "k", self.k6),
-            ("cabin_mount_rear", "c", self.c6),
+            (CABIN_MOUNT_FRONT, "k", self.k5),
+            (CABIN_MOUNT_FRONT, "c", self.c5),
+            (CABIN_MOUNT_REAR, "k", self.k6),
+            (CABIN_MOUNT_REAR, "c", self.c6),
         ]
         .into_iter()
         .map(|(target, field, value)| Override {

@@ -1,0 +1,414 @@
+//! Each force law on a tiny model built here (one mass on one element, not the shipped
+//! truck), against hand values: the static load and deflection, the natural frequency and
+//! damping (linearised, and from a simulated free vibration), the stored energy and the
+//! energy balance; and each law's tangent against a finite difference of its force. Also a
+//! free rigid body tumbling about its intermediate axis (the gyroscopic term).
+
+use std::f64::consts::TAU;
+
+use nalgebra::{Matrix3, Vector3};
+use truckride::elements::{
+    Law, LawInput, LawOptions, ProgressiveStop, SpringDamper, TorsionBar, Tyre,
+};
+use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
+use truckride::multibody::{
+    GuideSpec, Mechanism, MechanismBody, MechanismElement, MultibodyModel, MultibodyRun,
+    NonlinearEffects, Simulation,
+};
+use truckride::vehicle::{BodyRole, ElementRole, Plate};
+
+const G: f64 = 9.81;
+const M: f64 = 100.0;
+const K: f64 = 10_000.0;
+
+/// A mass on one element from a plate below it, sliding vertically on the ground (its CG
+/// 0.5 m above the plate).
+fn one_mass(law: Law, role: ElementRole, gravity: f64) -> Mechanism {
+    let mut mass = MechanismBody::free(
+        "mass",
+        BodyRole::Other,
+        M,
+        Matrix3::identity() * 2.0,
+        Vector3::new(0.0, 0.0, 0.5),
+    );
+    mass.guide = Some(GuideSpec {
+        parent: "world".into(),
+        free_translations: vec![Vector3::z()],
+        free_rotations: vec![],
+    });
+    Mechanism {
+        bodies: vec![
+            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
+            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
+            mass,
+        ],
+        elements: vec![MechanismElement {
+            name: "spring".into(),
+            group: "spring".into(),
+            role,
+            parent: "plate".into(),
+            child: "mass".into(),
+            parent_point_m: Vector3::zeros(),
+            child_point_m: Vector3::new(0.0, 0.0, 0.5),
+            law,
+        }],
+        gravity_m_s2: gravity,
+    }
+}
+
+fn run(model: &MultibodyModel, ex: &Excitation, seconds: f64, dt: f64) -> MultibodyRun {
+    Simulation::new(model, dt)
+        .unwrap()
+        .run(ex, seconds, 1, 0)
+        .unwrap()
+}
+
+/// The damped frequency of a free decay from the zero crossings after `after_s`, Hz.
+fn decay_frequency(t: &[f64], x: &[f64], after_s: f64) -> f64 {
+    let start = t.iter().position(|v| *v > after_s).unwrap();
+    let mut crossings = Vec::new();
+    for i in start + 1..x.len() {
+        if x[i - 1] < 0.0 && x[i] >= 0.0 {
+            // Linear interpolation between the samples.
+            crossings.push(t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1]) / (x[i] - x[i - 1]));
+        }
+    }
+    assert!(crossings.len() >= 3, "{} crossings", crossings.len());
+    (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0])
+}
+
+fn a_bump() -> Excitation {
+    Excitation::road(
+        RoadProfile::Bump {
+            height_m: 0.005,
+            length_m: 0.5,
+        },
+        10.0 * KMH_TO_M_S,
+        0.2,
+        4.0,
+        PlateSelection(vec![Plate::FrontLeft]),
+    )
+}
+
+/// The energy balance closes: work of the plate = dissipated + change of stored (springs,
+/// gravity, kinetic), within `share` of the energy that flowed.
+fn balance_closes(r: &MultibodyRun, share: f64) {
+    let col = |n: &str| r.series.get(n).unwrap();
+    let flow = col("energy.vibration_j")
+        .iter()
+        .chain(col("energy.input_j"))
+        .chain(col("energy.dissipated_j"))
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let residual = col("energy.residual_j")
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(flow > 0.0);
+    assert!(
+        residual <= share * flow,
+        "residual {residual} J of {flow} J"
+    );
+}
+
+/// The tangent of a law at the design geometry against central differences of its force.
+fn tangent_matches_finite_differences(law: &Law, preload: Vector3<f64>, axes: &[usize]) {
+    let t = law.tangent(&preload);
+    let opts = LawOptions::default();
+    for &i in axes {
+        let h = 1e-6;
+        let at = |d: f64, v: f64| {
+            let mut x = LawInput::default();
+            x.deflection[i] = d;
+            x.rate[i] = v;
+            law.evaluate(&x, &preload, &opts, &mut []).force[i]
+        };
+        let k = -(at(h, 0.0) - at(-h, 0.0)) / (2.0 * h);
+        let c = -(at(0.0, h) - at(0.0, -h)) / (2.0 * h);
+        assert!(
+            (k - t.stiffness[(i, i)]).abs() <= 1e-6 * t.stiffness[(i, i)].abs().max(1.0),
+            "{}: axis {i}: stiffness {k} against {}",
+            law.name(),
+            t.stiffness[(i, i)]
+        );
+        assert!(
+            (c - t.damping[(i, i)]).abs() <= 1e-6 * t.damping[(i, i)].abs().max(1.0),
+            "{}: axis {i}: damping {c} against {}",
+            law.name(),
+            t.damping[(i, i)]
+        );
+    }
+}
+
+/// Spring-damper: the static load is the weight and the deflection m g / k; the natural
+/// frequency sqrt(k/m) / 2 pi and damping ratio c / (2 sqrt(k m)), linearised and from a
+/// simulated free decay; the stored energy -P d + k d^2 / 2; the balance closes.
+#[test]
+fn spring_damper_one_mass() {
+    let c = 100.0;
+    let law = Law::new(SpringDamper::vertical(K, c));
+    tangent_matches_finite_differences(&law, Vector3::new(0.0, 0.0, M * G), &[2]);
+    let model = MultibodyModel::new(
+        &one_mass(law.clone(), ElementRole::SeatSuspension, G),
+        NonlinearEffects::default(),
+    )
+    .unwrap();
+    let (_, _, p) = model.static_force_n()[0].clone();
+    assert!((p / (M * G) - 1.0).abs() < 1e-9, "static load {p} N");
+    let (k, _) = law.vertical_tangent(p);
+    assert!(
+        (p / k - M * G / K).abs() < 1e-12,
+        "static deflection {} m",
+        p / k
+    );
+    let modes = model.modes().unwrap();
+    let wn = (K / M).sqrt();
+    let zeta = c / (2.0 * (K * M).sqrt());
+    assert_eq!(modes.modes.len(), 1);
+    assert!((modes.modes[0].undamped_hz / (wn / TAU) - 1.0).abs() < 1e-9);
+    assert!((modes.modes[0].damping_ratio / zeta - 1.0).abs() < 1e-9);
+    let r = run(&model, &a_bump(), 6.0, 0.001);
+    let x = r.series.get("mass.displacement_m").unwrap();
+    let f = decay_frequency(&r.series.time_s, x, 0.6);
+    let fd = wn * (1.0 - zeta * zeta).sqrt() / TAU;
+    assert!(
+        (f / fd - 1.0).abs() < 0.005,
+        "decay at {f} Hz, hand {fd} Hz"
+    );
+    let mut x = LawInput::default();
+    x.deflection.z = 0.01;
+    let pre = Vector3::new(0.0, 0.0, p);
+    let v = law
+        .evaluate(&x, &pre, &LawOptions::default(), &mut [])
+        .stored_energy_j;
+    assert!(
+        (v - (-p * 0.01 + 0.5 * K * 1e-4)).abs() < 1e-9,
+        "stored {v} J"
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// Tyre: on its plate it is the spring-damper; when the plate drops 0.2 m within a step,
+/// it leaves the plate at once and the mass falls freely until it lands again after
+/// sqrt(2 (D - m g / k) / g); the balance closes through the lift-off.
+#[test]
+fn tyre_one_mass_lifts_off_and_lands() {
+    let law = Law::new(Tyre {
+        stiffness_n_m: [0.0, 0.0, K],
+        damping_n_s_m: [0.0, 0.0, 20.0],
+    });
+    tangent_matches_finite_differences(&law, Vector3::new(0.0, 0.0, M * G), &[2]);
+    let model = MultibodyModel::new(
+        &one_mass(law, ElementRole::Tyre, G),
+        NonlinearEffects::default(),
+    )
+    .unwrap();
+    let (_, _, p) = model.static_force_n()[0].clone();
+    assert!((p / (M * G) - 1.0).abs() < 1e-9);
+    assert!(
+        (model.modes().unwrap().modes[0].undamped_hz / ((K / M).sqrt() / TAU) - 1.0).abs() < 1e-9
+    );
+    // The plate drops 0.2 m between t = 1.000 and 1.001 s.
+    let dir = std::env::temp_dir().join(format!("truckride-laws-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("drop.csv"),
+        "t,front_left,front_right,rear_left,rear_right\n0,0,0,0,0\n1.0,0,0,0,0\n1.001,-0.2,0,0,0\n5,-0.2,0,0,0\n",
+    )
+    .unwrap();
+    let ex = Excitation::build(
+        &[truckride::excitation::ExcitationSpec::Replay(
+            truckride::excitation::ReplaySpec {
+                file: "drop.csv".into(),
+            },
+        )],
+        truckride::excitation::BuildContext {
+            wheelbase_m: 4.0,
+            duration_s: 3.0,
+            base_dir: &dir,
+        },
+    )
+    .unwrap();
+    let dt = 0.0005;
+    let r = run(&model, &ex, 2.5, dt);
+    let contact = r.series.get("tyre.spring.contact").unwrap();
+    let t = &r.series.time_s;
+    let lost = t[contact.iter().position(|c| *c == 0.0).unwrap()];
+    let landed = t[contact
+        .iter()
+        .enumerate()
+        .position(|(i, c)| t[i] > lost && *c == 1.0)
+        .unwrap()];
+    assert!((lost - 1.0).abs() <= 2.0 * dt, "left the plate at {lost} s");
+    let fall = (2.0 * (0.2 - M * G / K) / G).sqrt();
+    assert!(
+        (landed - lost - fall).abs() <= 3.0 * dt,
+        "landed after {} s, hand {fall} s",
+        landed - lost
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// Torsion bar: a body of roll inertia I on a torsion bar about x: no static torque, the
+/// natural frequency sqrt(k/I) / 2 pi (linearised, and a simulated free decay started with
+/// a roll rate), the energy I w^2 / 2 kept.
+#[test]
+fn torsion_bar_one_body() {
+    let (kt, inertia) = (6000.0, 15.0);
+    let law = Law::new(TorsionBar {
+        stiffness_n_m_rad: kt,
+        damping_n_m_s_rad: 0.0,
+    });
+    tangent_matches_finite_differences(&law, Vector3::zeros(), &[0]);
+    let mut body = MechanismBody::free(
+        "body",
+        BodyRole::Other,
+        50.0,
+        Matrix3::from_diagonal(&Vector3::new(inertia, 20.0, 20.0)),
+        Vector3::new(0.0, 0.0, 1.0),
+    );
+    body.guide = Some(GuideSpec {
+        parent: "world".into(),
+        free_translations: vec![],
+        free_rotations: vec![Vector3::x()],
+    });
+    let mech = Mechanism {
+        bodies: vec![
+            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
+            body,
+        ],
+        elements: vec![MechanismElement {
+            name: "bar".into(),
+            group: "bar".into(),
+            role: ElementRole::AntiRollBar,
+            parent: "world".into(),
+            child: "body".into(),
+            parent_point_m: Vector3::new(0.0, 0.0, 1.0),
+            child_point_m: Vector3::new(0.0, 0.0, 1.0),
+            law,
+        }],
+        gravity_m_s2: G,
+    };
+    let model = MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap();
+    let hand = (kt / inertia).sqrt() / TAU;
+    let modes = model.modes().unwrap();
+    assert!(
+        (modes.modes[0].undamped_hz / hand - 1.0).abs() < 1e-9,
+        "{:?}",
+        modes.modes[0]
+    );
+    let mut sim = Simulation::new(&model, 0.001).unwrap();
+    sim.set_velocity("body", [0.0; 3], [0.2, 0.0, 0.0]).unwrap();
+    let r = sim.run(&Excitation::none(), 5.0, 1, 0).unwrap();
+    let roll = r.series.get("body_roll.angle_rad").unwrap();
+    let f = decay_frequency(&r.series.time_s, roll, 0.1);
+    assert!((f / hand - 1.0).abs() < 0.002, "{f} Hz against {hand} Hz");
+    let twist = r.series.get("element.bar.twist_rad").unwrap();
+    let peak = twist.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Energy kept: the peak twist stores the initial kinetic energy.
+    let e0 = 0.5 * inertia * 0.04;
+    assert!(
+        (0.5 * kt * peak * peak / e0 - 1.0).abs() < 0.01,
+        "peak twist {peak} rad"
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// Progressive stop: a mass on a spring with stops at +-10 mm, started at 1 m/s, swings
+/// past its travel: its largest deflection x solves k x^2 / 2 + V_stop(x) = m v^2 / 2
+/// (solved here by bisection), within 1 %; the balance closes.
+#[test]
+fn progressive_stop_one_mass() {
+    let stop = ProgressiveStop {
+        travel_m: 0.01,
+        stiffness_n_m: 1e5,
+        progression_m: 0.01,
+    };
+    let mut spring = SpringDamper::vertical(K, 0.0);
+    spring.stop = stop;
+    let law = Law::new(spring);
+    tangent_matches_finite_differences(&law, Vector3::new(0.0, 0.0, M * G), &[2]);
+    let model = MultibodyModel::new(
+        &one_mass(law, ElementRole::SeatSuspension, G),
+        NonlinearEffects::default(),
+    )
+    .unwrap();
+    let v0 = 1.0;
+    let mut sim = Simulation::new(&model, 0.0005).unwrap();
+    sim.set_velocity("mass", [0.0, 0.0, v0], [0.0; 3]).unwrap();
+    let r = sim.run(&Excitation::none(), 0.5, 1, 0).unwrap();
+    let d = r.series.get("element.spring.deflection_m").unwrap();
+    let peak = d.iter().fold(0.0f64, |m, v| m.max(*v));
+    let energy = |x: f64| 0.5 * K * x * x + stop.energy_j(x);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if energy(mid) < 0.5 * M * v0 * v0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    assert!(
+        lo > stop.travel_m,
+        "the hand value {lo} m stays inside the travel"
+    );
+    assert!((peak / lo - 1.0).abs() < 0.01, "peak {peak} m, hand {lo} m");
+    balance_closes(&r, 0.01);
+}
+
+/// A free rigid body with three different principal inertias (1, 2, 3 kg m^2), no forces,
+/// 10 s at the truck's step: spun about its intermediate axis it tumbles, and its kinetic
+/// energy and world angular momentum stay within 0.1 %; spun about its largest axis it
+/// stays there.
+#[test]
+fn a_free_body_tumbles_about_its_intermediate_axis() {
+    let inertia = Vector3::new(1.0, 2.0, 3.0);
+    let mech = Mechanism {
+        bodies: vec![
+            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
+            MechanismBody::free(
+                "body",
+                BodyRole::Other,
+                10.0,
+                Matrix3::from_diagonal(&inertia),
+                Vector3::new(0.0, 0.0, 1.0),
+            ),
+        ],
+        elements: vec![],
+        gravity_m_s2: 0.0,
+    };
+    let model = MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap();
+    for (w0, tumbles) in [([0.01, 6.0, 0.01], true), ([0.01, 0.01, 6.0], false)] {
+        let mut sim = Simulation::new(&model, 0.002).unwrap();
+        sim.set_velocity("body", [0.0; 3], w0).unwrap();
+        let r = sim.run(&Excitation::none(), 10.0, 1, 1).unwrap();
+        let col = |a: &str| {
+            r.series
+                .get(&format!("body.angular_velocity_{a}_rad_s"))
+                .unwrap()
+        };
+        let (wx, wy, wz) = (col("x"), col("y"), col("z"));
+        let body = r.frames[0].poses.len() - 1;
+        let first = Vector3::from(w0).normalize();
+        let (mut e0, mut l0) = (None, None);
+        let (mut de, mut dl, mut off) = (0.0f64, 0.0f64, 0.0f64);
+        for i in 1..r.series.time_s.len() {
+            let w = Vector3::new(wx[i], wy[i], wz[i]);
+            let q = r.frames[i].poses[body].rotation_xyzw;
+            let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                q[3], q[0], q[1], q[2],
+            ));
+            let e = 0.5 * w.dot(&inertia.component_mul(&w));
+            let l = rot * inertia.component_mul(&w);
+            let (e0, l0) = (*e0.get_or_insert(e), *l0.get_or_insert(l));
+            de = de.max((e / e0 - 1.0).abs());
+            dl = dl.max((l - l0).norm() / l0.norm());
+            off = off.max(1.0 - w.normalize().dot(&first).abs());
+        }
+        assert!(de < 1e-3 && dl < 1e-3, "energy {de:e}, momentum {dl:e}");
+        if tumbles {
+            assert!(off > 0.5, "it did not tumble: {off}");
+        } else {
+            assert!(off < 1e-3, "it left its largest axis: {off}");
+        }
+    }
+}

@@ -1,0 +1,275 @@
+//! The linearised 3D truck is the simulated one: at small amplitude, with every effect
+//! that is linear at the equilibrium on (the preloads' geometry included), its seat FRF
+//! matches the FRF estimated from a simulated sweep within 2 % to 15 Hz, its resonances
+//! are at the sweep's peaks within 1 %, its exact time response follows the simulation;
+//! the energy balance closes over a bump and a twist; the decomposition of the models'
+//! difference adds up.
+
+mod common;
+
+use truckride::dsp::{rms, spectrum_ratio};
+use truckride::excitation::{Excitation, PlateSelection, SweepLaw, TimeSignal};
+use truckride::multibody::{FrfInput, MultibodyModel, NonlinearEffects, Quantity, Simulation};
+use truckride::run::run_scene;
+use truckride::scene::{ModelKind, Scene};
+use truckride::series::names;
+use truckride::vehicle::Plate;
+
+fn scene(name: &str) -> Scene {
+    Scene::load(&common::root().join("scenes").join(name)).unwrap()
+}
+
+/// Every effect on; at 2 mm none of the nonlinear ones acts.
+fn model() -> (truckride::vehicle::Truck, MultibodyModel) {
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+    (truck, model)
+}
+
+fn sweep(plates: Vec<Plate>) -> Excitation {
+    Excitation::signal(
+        TimeSignal::Sweep {
+            amplitude_m: 0.002,
+            start_hz: 0.3,
+            end_hz: 20.0,
+            law: SweepLaw::Logarithmic,
+            start_s: 1.0,
+            sweep_s: 60.0,
+            taper_s: 2.0,
+        },
+        PlateSelection(plates),
+    )
+}
+
+/// The simulated FRF of a channel to the plate motion of `reference`, from a sweep.
+fn simulated_frf(
+    model: &MultibodyModel,
+    ex: &Excitation,
+    reference: &str,
+    output: &str,
+) -> (Vec<f64>, Vec<f64>) {
+    let run = Simulation::new(model, 0.002)
+        .unwrap()
+        .run(ex, 62.0, 1, 0)
+        .unwrap();
+    let road = run.series.get(reference).unwrap();
+    let out = run.series.get(output).unwrap();
+    let (f, h) = spectrum_ratio(road, out, 0.002);
+    (f, h.iter().map(|z| z.norm()).collect())
+}
+
+/// Local maxima of |H| over `(lo, hi)` Hz that stand out of their neighbourhood (5 % above
+/// the lowest value within a factor 1.3 of frequency either side).
+fn peaks(f: &[f64], h: &[f64], lo: f64, hi: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for i in 1..f.len() - 1 {
+        if f[i] < lo || f[i] > hi || !(h[i] >= h[i - 1] && h[i] >= h[i + 1]) {
+            continue;
+        }
+        let around: Vec<f64> = (0..f.len())
+            .filter(|&j| f[j] > f[i] / 1.3 && f[j] < f[i] * 1.3)
+            .map(|j| h[j])
+            .collect();
+        let max = around.iter().fold(0.0f64, |m, v| m.max(*v));
+        let min = around.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+        if h[i] >= max && h[i] > 1.05 * min {
+            out.push(f[i]);
+        }
+    }
+    out
+}
+
+/// The linearised truck's seat FRF (preload geometry included) against the FRF estimated
+/// from the simulated 2 mm sweep on all four plates: within 2 % from 0.5 to 15 Hz.
+#[test]
+fn the_linearised_seat_frf_is_the_simulated_one() {
+    let (_, model) = model();
+    let ex = sweep(Plate::ALL.to_vec());
+    let (f, h) = simulated_frf(
+        &model,
+        &ex,
+        &names::plate("front_left"),
+        names::SEAT_DISPLACEMENT,
+    );
+    let picked: Vec<(f64, f64)> = f
+        .iter()
+        .zip(&h)
+        .filter(|(f, _)| **f >= 0.5 && **f <= 15.0)
+        .map(|(f, h)| (*f, *h))
+        .collect();
+    let freqs: Vec<f64> = picked.iter().map(|p| p.0).collect();
+    let lin = model
+        .frequency_response(
+            FrfInput {
+                plates: [true; 4],
+                rear_delay_s: 0.0,
+            },
+            names::SEAT_DISPLACEMENT,
+            Quantity::Displacement,
+            &freqs,
+        )
+        .unwrap();
+    let worst = picked
+        .iter()
+        .zip(&lin)
+        .map(|((f, m), l)| (*f, (m / l.norm() - 1.0).abs()))
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    assert!(
+        worst.1 < 0.02,
+        "|H| off by {:.2} % at {:.2} Hz",
+        worst.1 * 100.0,
+        worst.0
+    );
+}
+
+/// The resonances of the linearised truck are at the peaks of simulated sweeps within
+/// 1 %: of the seat and the front axle under the symmetric sweep, and of the cabin's roll
+/// under a sweep of one side's plates. Each peak is near one of its named modes.
+#[test]
+fn the_linearised_resonances_are_at_the_simulated_peaks() {
+    let (_, model) = model();
+    let modes = model.modes().unwrap();
+    let cases = [
+        (Plate::ALL.to_vec(), [true; 4], names::SEAT_DISPLACEMENT),
+        (
+            Plate::ALL.to_vec(),
+            [true; 4],
+            names::FRONT_AXLE_DISPLACEMENT,
+        ),
+        (
+            vec![Plate::FrontLeft, Plate::RearLeft],
+            [true, false, true, false],
+            "cabin_roll.angle_rad",
+        ),
+    ];
+    let mut checked = 0;
+    for (plates, mask, output) in cases {
+        let ex = sweep(plates);
+        let (f, h) = simulated_frf(&model, &ex, &names::plate("front_left"), output);
+        let band: Vec<usize> = (0..f.len())
+            .filter(|&i| f[i] > 0.4 && f[i] < 16.0)
+            .collect();
+        let fb: Vec<f64> = band.iter().map(|&i| f[i]).collect();
+        let hb: Vec<f64> = band.iter().map(|&i| h[i]).collect();
+        let lin: Vec<f64> = model
+            .frequency_response(
+                FrfInput {
+                    plates: mask,
+                    rear_delay_s: 0.0,
+                },
+                output,
+                Quantity::Displacement,
+                &fb,
+            )
+            .unwrap()
+            .iter()
+            .map(|z| z.norm())
+            .collect();
+        let sim_peaks = peaks(&fb, &hb, 0.5, 15.0);
+        let lin_peaks = peaks(&fb, &lin, 0.5, 15.0);
+        assert!(!sim_peaks.is_empty(), "{output}: no peak");
+        for p in &sim_peaks {
+            let nearest = lin_peaks
+                .iter()
+                .copied()
+                .min_by(|a, b| (a / p - 1.0).abs().total_cmp(&(b / p - 1.0).abs()))
+                .unwrap_or(f64::NAN);
+            assert!(
+                (nearest / p - 1.0).abs() < 0.01,
+                "{output}: simulated peak at {p:.3} Hz, linearised at {nearest:.3} Hz"
+            );
+            let mode = modes
+                .modes
+                .iter()
+                .filter(|m| !m.overdamped)
+                .min_by(|a, b| {
+                    (a.damped_hz / p - 1.0)
+                        .abs()
+                        .total_cmp(&(b.damped_hz / p - 1.0).abs())
+                })
+                .unwrap();
+            assert!(
+                (mode.damped_hz / p - 1.0).abs() < 0.15,
+                "{output}: peak at {p:.3} Hz, nearest mode {} at {:.3} Hz",
+                mode.name,
+                mode.damped_hz
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 4, "{checked} peaks");
+}
+
+/// The linearised truck's exact time response follows the simulation on the small bump
+/// with the preloads' geometry on: seat r.m.s. within 0.5 %, histories within 2 % r.m.s.
+#[test]
+fn the_linearised_time_response_follows_the_simulation() {
+    let mut s = scene("bump-small-symmetric.toml");
+    s.effects = NonlinearEffects::default();
+    let d = common::description();
+    let out = run_scene(&s, &d, &[ModelKind::Linearised, ModelKind::Multibody]).unwrap();
+    let seat = |k: usize| out.models[k].series.get(names::SEAT_ACCELERATION).unwrap();
+    let (a, b) = (seat(0), seat(1));
+    assert!(
+        (rms(a) / rms(b) - 1.0).abs() < 0.005,
+        "{} against {}",
+        rms(a),
+        rms(b)
+    );
+    let diff: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    assert!(rms(&diff) / rms(b) < 0.02, "{}", rms(&diff) / rms(b));
+    // The same channels, but for what is not linear (contact, energy).
+    let lin = &out.models[0].series;
+    for c in &out.models[1].series.channels {
+        let linear = !(c.name.ends_with(".contact") || c.name.starts_with("energy."));
+        assert_eq!(lin.get(&c.name).is_some(), linear, "{}", c.name);
+    }
+}
+
+/// Energy balance under input: the work done by the plates equals the energy the dampers
+/// dissipated plus the change of stored energy (springs, gravity, kinetic), within 1 %,
+/// over the thesis bump (with lift-off and stops) and the twist.
+#[test]
+fn the_energy_balance_closes_over_a_bump_and_a_twist() {
+    let d = common::description();
+    for name in ["bump-10kmh.toml", "twist.toml"] {
+        let out = run_scene(&scene(name), &d, &[ModelKind::Multibody]).unwrap();
+        let s = &out.models[0].series;
+        let last = |n: &str| *s.get(n).unwrap().last().unwrap();
+        let work = last("energy.input_j");
+        let residual = s
+            .get("energy.residual_j")
+            .unwrap()
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(work > 10.0, "{name}: {work} J of work");
+        assert!(
+            residual < 0.01 * work,
+            "{name}: work {work:.1} J, dissipated {:.1} J, off by {residual:.2} J",
+            last("energy.dissipated_j")
+        );
+    }
+}
+
+/// The decomposition adds up (structure + effects + interaction = total), and on the small
+/// symmetric bump both the structure and each effect are below 1 %.
+#[test]
+fn the_decomposition_adds_up_and_is_small_on_the_small_bump() {
+    let d = common::description();
+    for name in ["bump-small-symmetric.toml", "bump-10kmh.toml"] {
+        let e = truckride::study::explain::explain(&scene(name), &d).unwrap();
+        let sum = e.structure_percent + e.effects.values().sum::<f64>() + e.interaction_percent;
+        assert!((sum - e.total_percent).abs() < 1e-9, "{name}: {e:?}");
+        assert_eq!(e.effects.len(), 3, "{name}: {e:?}");
+        if name == "bump-small-symmetric.toml" {
+            assert!(e.structure_percent.abs() < 1.0, "{e:?}");
+            for (n, v) in &e.effects {
+                assert!(v.abs() < 1.0, "{n}: {v}");
+            }
+        } else {
+            // The thesis bump: the tyres leave their plates and the mounts reach their
+            // stops; the total is far from small.
+            assert!(e.total_percent > 10.0, "{e:?}");
+        }
+    }
+}
