@@ -195,7 +195,7 @@ fn acceleration(
     // An angle the model has must be in its series; one it lacks is null.
     let angle = |axis: &str| -> Result<Option<f64>, MissingChannel> {
         let name = format!("{body}_{axis}");
-        if facts.angles.iter().any(|a| *a == name) {
+        if facts.angles.contains(&name) {
             Ok(Some(rms(
                 series.channel(&facts.model, &format!("{name}.angle_rad"))?
             )))
