@@ -231,10 +231,12 @@
     <limit lower="-0.10" upper="0.10" effort="10000" velocity="5"/>
   </joint>
 
-  <!-- The four shaker plates, one under each tyre, driven vertically by the rig. Their
-       mass is the actuator's business: the rig imposes their motion. -->
+  <!-- The four shaker plates, one under each tyre, each on its servo-hydraulic actuator
+       (models/rig.toml). A plate's mass is the actuator's moving mass: platen, wheel pan,
+       load cell, rod and piston (150 kg). Its joint's limit is the actuator's: stroke
+       +-0.125 m, velocity 2.0 m/s, force (effort) 130 kN; see models/rig.toml for why. -->
   <link name="plate_front_left">
-    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <inertial><mass value="150"/><inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="12"/></inertial>
     <visual name="plate">
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <geometry><box size="0.80 0.60 0.10"/></geometry>
@@ -246,11 +248,11 @@
     <parent link="world"/>
     <child link="plate_front_left"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+    <limit lower="-0.125" upper="0.125" effort="130000" velocity="2.0"/>
   </joint>
 
   <link name="plate_front_right">
-    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <inertial><mass value="150"/><inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="12"/></inertial>
     <visual name="plate">
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <geometry><box size="0.80 0.60 0.10"/></geometry>
@@ -262,11 +264,11 @@
     <parent link="world"/>
     <child link="plate_front_right"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+    <limit lower="-0.125" upper="0.125" effort="130000" velocity="2.0"/>
   </joint>
 
   <link name="plate_rear_left">
-    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <inertial><mass value="150"/><inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="12"/></inertial>
     <visual name="plate">
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <geometry><box size="0.90 0.80 0.10"/></geometry>
@@ -278,11 +280,11 @@
     <parent link="world"/>
     <child link="plate_rear_left"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+    <limit lower="-0.125" upper="0.125" effort="130000" velocity="2.0"/>
   </joint>
 
   <link name="plate_rear_right">
-    <inertial><mass value="50"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="4"/></inertial>
+    <inertial><mass value="150"/><inertia ixx="6" ixy="0" ixz="0" iyy="6" iyz="0" izz="12"/></inertial>
     <visual name="plate">
       <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <geometry><box size="0.90 0.80 0.10"/></geometry>
@@ -294,6 +296,6 @@
     <parent link="world"/>
     <child link="plate_rear_right"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.25" upper="0.25" effort="200000" velocity="2"/>
+    <limit lower="-0.125" upper="0.125" effort="130000" velocity="2.0"/>
   </joint>
 </robot>

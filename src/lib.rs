@@ -33,6 +33,7 @@ pub mod output;
 pub mod plot;
 pub mod recording;
 pub mod report;
+pub mod rig;
 pub mod run;
 pub mod scene;
 pub mod series;

@@ -13,6 +13,9 @@ pub const MAX_PHYSICS_STEPS: f64 = 6.0e7;
 pub const MIN_TIME_STEP_S: f64 = 1.0e-6;
 /// Most samples of a generated random road (both tracks).
 pub const MAX_ROAD_SAMPLES: f64 = 1.0e8;
+/// Most samples of one enveloped track (16 bytes each, and a height field of as many
+/// columns while it is made).
+pub const MAX_ENVELOPE_SAMPLES: f64 = 2.0e7;
 
 /// A static deflection beyond this is implausible for any element of a truck, m (a soft
 /// air-sprung seat or cab sags less than 0.15 m).

@@ -7,6 +7,7 @@ use crate::excitation::Excitation;
 use crate::linear::{HalfTruck, HalfTruckDof, LinearError, LinearResponse, RoadSamples};
 use crate::multibody::{LiftOff, MultibodyError, MultibodyModel, Simulation};
 use crate::report::{self, RunSummary};
+use crate::rig::{OnLimit, Rig, RigMode};
 use crate::scene::{ModelKind, Scene, SceneError};
 use crate::series::{Series, names};
 use crate::vehicle::{Description, ModelError, Plate, Truck};
@@ -48,6 +49,18 @@ pub enum RunError {
     /// The recording failed.
     #[error(transparent)]
     Recording(#[from] crate::recording::RecordingError),
+    /// The command exceeds a limit of the rig, with `on_limit = "abort"`.
+    #[error(
+        "{}: the command exceeds the rig's limits (on_limit = \"abort\"): {}",
+        scene.display(),
+        exceeded.join("; ")
+    )]
+    RigLimits {
+        /// The scene file.
+        scene: std::path::PathBuf,
+        /// Each limit, described.
+        exceeded: Vec<String>,
+    },
     /// A model's series lacks a channel its summary needs.
     #[error(transparent)]
     MissingChannel(#[from] crate::series::MissingChannel),
@@ -105,49 +118,22 @@ pub fn static_checks(truck: &Truck) -> Result<Vec<String>, RunError> {
     Ok(warnings)
 }
 
-/// Warnings on plate motions no rig makes: more displacement than a stroke, more speed
-/// than a servo-hydraulic plate reaches.
+/// Warnings on plate motions that look like a unit mistake: a displacement more than any
+/// rig's stroke (the rig's own limits are checked by [`crate::rig::check_command`]).
 pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {
-    use crate::limits::{PLAUSIBLE_PLATE_DISPLACEMENT_M, PLAUSIBLE_PLATE_VELOCITY_M_S};
+    use crate::limits::PLAUSIBLE_PLATE_DISPLACEMENT_M;
     let mut out = Vec::new();
     for p in Plate::ALL {
         let k = p.index();
-        let worst = |values: &[[f64; 4]]| {
-            values
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (i, v[k].abs()))
-                .fold((0, 0.0f64), |a, b| if b.1 > a.1 { b } else { a })
-        };
-        let (i, d) = worst(&plates.displacement_m);
+        let (i, d) = plates
+            .displacement_m
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (i, v[k].abs()))
+            .fold((0, 0.0f64), |a, b| if b.1 > a.1 { b } else { a });
         if d > PLAUSIBLE_PLATE_DISPLACEMENT_M {
             out.push(format!(
                 "the excitation moves plate {} by {d:.3} m (at t = {:.3} s), more than a rig's stroke (about {PLAUSIBLE_PLATE_DISPLACEMENT_M} m at most): are the values in mm?",
-                p.as_str(),
-                i as f64 * plates.step_s
-            ));
-        }
-        // The sampled velocity, or the rate between samples where that is larger (a
-        // replay's step between two rows shows only there).
-        let rates: Vec<[f64; 4]> = plates
-            .velocity_m_s
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let mut r = *v;
-                if i > 0 && plates.step_s > 0.0 {
-                    let dz = plates.displacement_m[i][k] - plates.displacement_m[i - 1][k];
-                    if (dz / plates.step_s).abs() > r[k].abs() {
-                        r[k] = dz / plates.step_s;
-                    }
-                }
-                r
-            })
-            .collect();
-        let (i, v) = worst(&rates);
-        if v > PLAUSIBLE_PLATE_VELOCITY_M_S {
-            out.push(format!(
-                "the excitation moves plate {} at {v:.2} m/s (at t = {:.3} s), faster than a servo-hydraulic rig's plates go (about {PLAUSIBLE_PLATE_VELOCITY_M_S} m/s)",
                 p.as_str(),
                 i as f64 * plates.step_s
             ));
@@ -167,6 +153,11 @@ pub struct ModelRun {
     pub lift_off: Option<BTreeMap<String, LiftOff>>,
     /// Body poses at the animation rate (multibody only).
     pub frames: Vec<crate::multibody::Frame>,
+    /// What the rig did (multibody only).
+    pub rig: Option<crate::multibody::RigRun>,
+    /// Whether the plate motion that drove it was the rig's achieved one (the half truck
+    /// and the linearised truck behind a servo rig), not the command.
+    pub driven_by_achieved: bool,
 }
 
 /// The result of running a scene.
@@ -182,6 +173,12 @@ pub struct RunOutput {
     pub models: Vec<ModelRun>,
     /// Input that is legal but implausible: the truck's, the scene's, the run's.
     pub warnings: Vec<String>,
+    /// The rig the multibody model ran on.
+    pub rig: Rig,
+    /// The limits the command exceeds (checked before the run).
+    pub command_limits: Vec<crate::rig::LimitExceeded>,
+    /// How the road sources' plate inputs were made (`point`, `disc`, ...).
+    pub tyre_envelope: &'static str,
     summary: RunSummary,
 }
 
@@ -203,6 +200,7 @@ pub fn run_scene_with(
     mut on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), RunError>,
 ) -> Result<RunOutput, RunError> {
     let truck = scene.truck(description)?;
+    let rig = scene.rig(&truck, description)?;
     let mut warnings: Vec<String> = description.warnings().to_vec();
     // The warnings that could explain a divergence: the truck's sag and the plates'
     // motion.
@@ -225,6 +223,27 @@ pub fn run_scene_with(
             .into_iter()
             .map(|w| format!("{}: {w}", scene.path.display())),
     );
+    // The command against the rig's limits, at the rig's (the physics) step.
+    let command_limits = crate::rig::check_command(
+        &rig.limits(),
+        &excitation,
+        scene.time_step_s,
+        scene.duration_s,
+    );
+    if !command_limits.is_empty() {
+        let described: Vec<String> = command_limits.iter().map(|e| e.describe()).collect();
+        if rig.on_limit == OnLimit::Abort {
+            return Err(RunError::RigLimits {
+                scene: scene.path.clone(),
+                exceeded: described,
+            });
+        }
+        for d in described {
+            let w = format!("{}: rig: {d}", scene.path.display());
+            causes.push(w.clone());
+            warnings.push(w);
+        }
+    }
     if scene.duration_s < crate::limits::MIN_COMFORT_DURATION_S {
         warnings.push(format!(
             "{}: duration_s = {} s is too short for a sound ISO 2631-1 judgement (at least {} s)",
@@ -233,32 +252,53 @@ pub fn run_scene_with(
             crate::limits::MIN_COMFORT_DURATION_S
         ));
     }
+    // Behind a servo rig, the half truck and the linearised truck are driven with the
+    // plate motion the rig achieved in the 3D run: the 3D run goes first.
+    let servo = rig.mode == RigMode::Servo;
+    let mut order: Vec<ModelKind> = models.to_vec();
+    if servo {
+        order.sort_by_key(|k| *k != ModelKind::Multibody);
+        if !order.contains(&ModelKind::Multibody) {
+            order.insert(0, ModelKind::Multibody);
+        }
+    }
+    let mut achieved: Option<crate::excitation::PlateSamples> = None;
     let mut out = Vec::new();
-    for &kind in models {
+    for &kind in &order {
+        let input = if servo {
+            achieved.as_ref().unwrap_or(&plates)
+        } else {
+            &plates
+        };
         let run = match kind {
             ModelKind::Linear => ModelRun {
                 kind,
-                series: linear_series(&truck, &plates)?.2,
+                series: linear_series(&truck, input)?.2,
                 lift_off: None,
                 frames: Vec::new(),
+                rig: None,
+                driven_by_achieved: servo,
             },
             ModelKind::Linearised => {
                 let model = MultibodyModel::from_truck(&truck, scene.effects)?;
                 ModelRun {
                     kind,
-                    series: model.simulate_linearised(&plates)?.series,
+                    series: model.simulate_linearised(input)?.series,
                     lift_off: None,
                     frames: Vec::new(),
+                    rig: None,
+                    driven_by_achieved: servo,
                 }
             }
             ModelKind::Multibody => {
                 let model = MultibodyModel::from_truck(&truck, scene.effects)?;
-                let sim =
-                    Simulation::new(&model, scene.time_step_s).map_err(|error| RunError::Step {
+                let sim = Simulation::on_rig(&model, &rig, scene.time_step_s).map_err(|error| {
+                    RunError::Step {
                         scene: scene.path.clone(),
                         step_s: scene.time_step_s,
                         error,
-                    })?;
+                    }
+                })?;
                 let mb_excitation = scene.excitation(&truck, scene.time_step_s)?;
                 let animation_every = (1.0 / (scene.animation_rate_hz() * scene.time_step_s))
                     .round()
@@ -279,24 +319,46 @@ pub fn run_scene_with(
                         }
                         other => other.into(),
                     })?;
+                for e in &run.rig.limits_exceeded {
+                    warnings.push(format!("{}: rig: {}", scene.path.display(), e.describe()));
+                }
+                achieved = Some(run.rig.achieved.clone());
                 ModelRun {
                     kind,
                     series: run.series,
                     lift_off: Some(run.lift_off),
                     frames: run.frames,
+                    rig: Some(run.rig),
+                    driven_by_achieved: false,
                 }
             }
         };
-        on_model(&truck, &run)?;
-        out.push(run);
+        if models.contains(&kind) {
+            on_model(&truck, &run)?;
+            out.push(run);
+        }
     }
-    let summary = summarise(scene, &truck, &out, &warnings)?;
+    // In the order asked for.
+    out.sort_by_key(|r| models.iter().position(|k| *k == r.kind));
+    let tyre_envelope = excitation.tyre_envelope();
+    let summary = summarise(
+        scene,
+        &truck,
+        &rig,
+        &command_limits,
+        tyre_envelope,
+        &out,
+        &warnings,
+    )?;
     Ok(RunOutput {
         scene: scene.clone(),
         truck,
         plates,
         models: out,
         warnings,
+        rig,
+        command_limits,
+        tyre_envelope,
         summary,
     })
 }
@@ -366,7 +428,18 @@ pub const LINEAR_NOT_MODELLED: [&str; 5] = [
 ];
 
 /// What the summary needs to know of a model besides its series.
-fn model_facts(truck: &Truck, scene: &Scene, m: &ModelRun) -> report::ModelFacts {
+fn model_facts(
+    truck: &Truck,
+    scene: &Scene,
+    rig: &Rig,
+    command_limits: &[crate::rig::LimitExceeded],
+    m: &ModelRun,
+) -> report::ModelFacts {
+    let input = if m.driven_by_achieved {
+        "achieved"
+    } else {
+        "command"
+    };
     let is_tyre = |g: &str| {
         truck
             .group(g)
@@ -392,6 +465,8 @@ fn model_facts(truck: &Truck, scene: &Scene, m: &ModelRun) -> report::ModelFacts
             lift_off: None,
             effects: Vec::new(),
             not_modelled: LINEAR_NOT_MODELLED.to_vec(),
+            input,
+            rig: None,
         },
         ModelKind::Linearised | ModelKind::Multibody => {
             let translational = |e: &&crate::vehicle::ForceElement| {
@@ -443,6 +518,29 @@ fn model_facts(truck: &Truck, scene: &Scene, m: &ModelRun) -> report::ModelFacts
                 .collect();
             let mut angles = pitch;
             angles.extend(["cabin_roll".to_string(), "chassis_roll".to_string()]);
+            let rig = m.rig.as_ref().map(|r| crate::rig::RigSummary {
+                mode: rig.mode,
+                plates: Plate::ALL
+                    .iter()
+                    .map(|p| {
+                        let [d, v, a, f] = r.peaks[p.index()];
+                        (
+                            p.as_str().to_string(),
+                            crate::rig::PlatePeaks {
+                                max_displacement_m: d,
+                                max_velocity_m_s: v,
+                                max_acceleration_m_s2: a,
+                                max_force_n: f,
+                            },
+                        )
+                    })
+                    .collect(),
+                limits_exceeded: command_limits
+                    .iter()
+                    .chain(&r.limits_exceeded)
+                    .cloned()
+                    .collect(),
+            });
             report::ModelFacts {
                 model: m.kind.as_str().into(),
                 angles,
@@ -451,6 +549,8 @@ fn model_facts(truck: &Truck, scene: &Scene, m: &ModelRun) -> report::ModelFacts
                 lift_off: m.lift_off.clone(),
                 effects: effects.active(),
                 not_modelled,
+                input,
+                rig,
             }
         }
     }
@@ -460,12 +560,15 @@ fn model_facts(truck: &Truck, scene: &Scene, m: &ModelRun) -> report::ModelFacts
 fn summarise(
     scene: &Scene,
     truck: &Truck,
+    rig: &Rig,
+    command_limits: &[crate::rig::LimitExceeded],
+    tyre_envelope: &str,
     models: &[ModelRun],
     warnings: &[String],
 ) -> Result<RunSummary, RunError> {
     let mut summaries = BTreeMap::new();
     for m in models {
-        let facts = model_facts(truck, scene, m);
+        let facts = model_facts(truck, scene, rig, command_limits, m);
         summaries.insert(
             m.kind.as_str().to_string(),
             report::summarise(&m.series, facts)?,
@@ -479,6 +582,8 @@ fn summarise(
         overrides: scene.variant.overrides.iter().map(|o| o.text()).collect(),
         duration_s: scene.duration_s,
         output_rate_hz: scene.output_rate_hz,
+        tyre_envelope: tyre_envelope.to_string(),
+        rig_mode: rig.mode.as_str().to_string(),
         models: summaries,
         warnings: warnings.to_vec(),
     })

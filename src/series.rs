@@ -132,6 +132,36 @@ pub mod names {
         format!("plate.{plate}.displacement_m")
     }
 
+    /// Velocity of a plate, m/s.
+    pub fn plate_velocity(plate: &str) -> String {
+        format!("plate.{plate}.velocity_m_s")
+    }
+
+    /// Acceleration of a plate, m/s^2.
+    pub fn plate_acceleration(plate: &str) -> String {
+        format!("plate.{plate}.acceleration_m_s2")
+    }
+
+    /// A plate's load cell (inertia compensated): the wheel's load on it, N.
+    pub fn plate_force(plate: &str) -> String {
+        format!("plate.{plate}.force_n")
+    }
+
+    /// A plate actuator's force, N.
+    pub fn plate_actuator_force(plate: &str) -> String {
+        format!("plate.{plate}.actuator_force_n")
+    }
+
+    /// A plate's command, m.
+    pub fn plate_command(plate: &str) -> String {
+        format!("plate.{plate}.command_m")
+    }
+
+    /// A plate's tracking error, command less displacement, m.
+    pub fn plate_tracking_error(plate: &str) -> String {
+        format!("plate.{plate}.tracking_error_m")
+    }
+
     /// Whether a tyre touches its plate (1) or not (0).
     pub fn tyre_contact(element: &str) -> String {
         format!("tyre.{element}.contact")

@@ -144,10 +144,10 @@ fn urdf_cases() -> Vec<Case> {
         ("cabin", "1000"),
         ("driver_seat", "100"),
         ("codriver_seat", "100"),
-        ("plate_front_left", "50"),
-        ("plate_front_right", "50"),
-        ("plate_rear_left", "50"),
-        ("plate_rear_right", "50"),
+        ("plate_front_left", "150"),
+        ("plate_front_right", "150"),
+        ("plate_rear_left", "150"),
+        ("plate_rear_right", "150"),
     ];
     for (i, (link, mass)) in links.iter().enumerate() {
         // The nth `<mass value="M"/>` with this value that belongs to this link.
@@ -1289,7 +1289,11 @@ fn csv_cases() -> Vec<Case> {
             "{header}0,0,0,0,0\n1,0,0,0,0\n1.002,0.1,0.1,0.1,0.1\n9,0.1,0.1,0.1,0.1\n"
         )),
         &warn_run,
-        warned(&["50.00 m/s", "faster than a servo-hydraulic rig"]),
+        warned(&[
+            "plate front_left",
+            "a velocity of 50.00 m/s",
+            "beyond the actuator's 2.000 m/s",
+        ]),
     ));
     out.push(case(
         c,

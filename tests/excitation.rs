@@ -40,11 +40,7 @@ fn specs(toml_text: &str) -> Vec<ExcitationSpec> {
 fn build(toml_text: &str, duration_s: f64) -> Result<Excitation, ExcitationError> {
     Excitation::build(
         &specs(toml_text),
-        BuildContext {
-            wheelbase_m: WHEELBASE_M,
-            duration_s,
-            base_dir: Path::new("."),
-        },
+        BuildContext::new(WHEELBASE_M, duration_s, Path::new(".")),
     )
 }
 
@@ -361,11 +357,7 @@ fn replay_interpolates_and_refuses_time_that_does_not_increase() {
     .unwrap();
     let ex = Excitation::build(
         &specs("[[excitation]]\ntype = \"replay\"\nfile = \"good.csv\""),
-        BuildContext {
-            wheelbase_m: WHEELBASE_M,
-            duration_s: 2.0,
-            base_dir: &dir,
-        },
+        BuildContext::new(WHEELBASE_M, 2.0, &dir),
     )
     .unwrap();
     let m = ex.plates_at(0.5);
@@ -380,11 +372,7 @@ fn replay_interpolates_and_refuses_time_that_does_not_increase() {
     .unwrap();
     let err = Excitation::build(
         &specs("[[excitation]]\ntype = \"replay\"\nfile = \"bad.csv\""),
-        BuildContext {
-            wheelbase_m: WHEELBASE_M,
-            duration_s: 2.0,
-            base_dir: &dir,
-        },
+        BuildContext::new(WHEELBASE_M, 2.0, &dir),
     )
     .unwrap_err()
     .to_string();

@@ -220,11 +220,7 @@ fn tyre_one_mass_lifts_off_and_lands() {
                 file: "drop.csv".into(),
             },
         )],
-        truckride::excitation::BuildContext {
-            wheelbase_m: 4.0,
-            duration_s: 3.0,
-            base_dir: &dir,
-        },
+        truckride::excitation::BuildContext::new(4.0, 3.0, &dir),
     )
     .unwrap();
     let dt = 0.0005;

@@ -218,10 +218,12 @@ fn the_linearised_time_response_follows_the_simulation() {
     );
     let diff: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     assert!(rms(&diff) / rms(b) < 0.02, "{}", rms(&diff) / rms(b));
-    // The same channels, but for what is not linear (contact, energy).
+    // The same channels, but for what is not linear (contact, energy) and the rig's own
+    // (what the plates and actuators did: the linearised truck is driven by the plates).
     let lin = &out.models[0].series;
     for c in &out.models[1].series.channels {
-        let linear = !(c.name.ends_with(".contact") || c.name.starts_with("energy."));
+        let rig = c.name.starts_with("plate.") && !c.name.ends_with(".displacement_m");
+        let linear = !(c.name.ends_with(".contact") || c.name.starts_with("energy.") || rig);
         assert_eq!(lin.get(&c.name).is_some(), linear, "{}", c.name);
     }
 }

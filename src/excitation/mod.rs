@@ -3,6 +3,7 @@
 //! signal source (like a rig driver) and knows nothing of the truck but its wheelbase,
 //! which delays a road event from the front plates to the rear ones.
 
+mod envelope;
 mod iso8608;
 mod replay;
 mod road;
@@ -10,14 +11,16 @@ mod signal;
 mod spec;
 
 use std::path::Path;
+use std::sync::Arc;
 
+pub use envelope::{DiscContact, EnvelopedTrack, RoadSurface, TyreEnvelope, TyreGeometry};
 pub use iso8608::{
     RoadClass, TrackCoherence, gd_n0_m3, generate as generate_random_road, reference_psd_m3,
 };
 pub use replay::Replay;
 pub use road::{RandomProfile, RoadProfile};
-pub use signal::{SweepLaw, TimeSignal};
-pub use spec::{BumpSpec, ExcitationSpec, Iso8608Spec, PlateSelection, ReplaySpec};
+pub use signal::{SweepLaw, TimeSignal, multisine_components};
+pub use spec::{BumpSpec, ExcitationSpec, Iso8608Spec, MultisineSpec, PlateSelection, ReplaySpec};
 
 use crate::vehicle::Plate;
 
@@ -64,12 +67,14 @@ pub enum ExcitationError {
 #[derive(Debug, Clone)]
 enum Signal {
     /// A road profile driven over at a speed: the front plates meet distance 0 at
-    /// `start_s`, the rear plates one wheelbase later.
+    /// `start_s`, the rear plates one wheelbase later. With a disc envelope, each plate
+    /// follows its tyre's enveloped track instead of the road under the contact point.
     Road {
         profile: RoadProfile,
         speed_m_s: f64,
         start_s: f64,
         wheelbase_m: f64,
+        envelope: Option<[Option<Arc<EnvelopedTrack>>; 4]>,
     },
     /// A rig signal in time, the same on every selected plate.
     Time(TimeSignal),
@@ -90,6 +95,8 @@ pub struct Excitation {
     shortest_feature_s: Option<(f64, String)>,
     /// Legal but implausible sources (a speed no truck drives, a replay outside the run).
     warnings: Vec<String>,
+    /// How each road source's plate input was made.
+    envelopes: Vec<TyreEnvelope>,
 }
 
 /// Plate motions sampled at a fixed step.
@@ -112,6 +119,23 @@ pub struct BuildContext<'a> {
     pub duration_s: f64,
     /// Folder that relative file names (replay CSV) are taken from.
     pub base_dir: &'a Path,
+    /// The tyre on each plate, in [`Plate::ALL`] order (for a disc envelope).
+    pub tyres: [TyreGeometry; 4],
+    /// The envelope of road sources that do not name their own.
+    pub tyre_envelope: TyreEnvelope,
+}
+
+impl<'a> BuildContext<'a> {
+    /// A context with the thesis truck's tyres and point contact.
+    pub fn new(wheelbase_m: f64, duration_s: f64, base_dir: &'a Path) -> Self {
+        BuildContext {
+            wheelbase_m,
+            duration_s,
+            base_dir,
+            tyres: [TyreGeometry::default(); 4],
+            tyre_envelope: TyreEnvelope::Point,
+        }
+    }
 }
 
 impl Excitation {
@@ -124,9 +148,33 @@ impl Excitation {
     pub fn build(specs: &[ExcitationSpec], ctx: BuildContext<'_>) -> Result<Self, ExcitationError> {
         let mut ex = Excitation::default();
         for (i, s) in specs.iter().enumerate() {
-            let (plates, signal, feature) = s.build(i + 1, ctx)?;
+            let (plates, mut signal, feature) = s.build(i + 1, ctx)?;
             ex.warnings
                 .extend(spec::check_timing(i + 1, s, &signal, ctx)?);
+            if let Signal::Road {
+                profile,
+                speed_m_s,
+                start_s,
+                wheelbase_m,
+                envelope,
+            } = &mut signal
+            {
+                let kind = s.tyre_envelope().unwrap_or(ctx.tyre_envelope);
+                ex.envelopes.push(kind);
+                if kind != TyreEnvelope::Point {
+                    *envelope = Some(envelope_plates(
+                        i + 1,
+                        s.kind(),
+                        kind,
+                        profile,
+                        *speed_m_s,
+                        *start_s,
+                        *wheelbase_m,
+                        plates.mask(),
+                        ctx,
+                    )?);
+                }
+            }
             ex.push(plates, signal);
             if let Some((t, what)) = feature
                 && ex.shortest_feature_s.as_ref().is_none_or(|(t0, _)| t < *t0)
@@ -176,8 +224,10 @@ impl Excitation {
                 speed_m_s,
                 start_s,
                 wheelbase_m,
+                envelope: None,
             },
         );
+        ex.envelopes.push(TyreEnvelope::Point);
         ex
     }
 
@@ -191,7 +241,18 @@ impl Excitation {
     /// Adds the sources of another excitation.
     pub fn plus(mut self, other: Excitation) -> Self {
         self.sources.extend(other.sources);
+        self.envelopes.extend(other.envelopes);
         self
+    }
+
+    /// How the road sources' plate inputs are made: `point` or `disc` when all agree
+    /// (`point` without a road source), `mixed` otherwise.
+    pub fn tyre_envelope(&self) -> &'static str {
+        match self.envelopes.first() {
+            None => TyreEnvelope::Point.as_str(),
+            Some(first) if self.envelopes.iter().all(|e| e == first) => first.as_str(),
+            Some(_) => "mixed",
+        }
     }
 
     /// Legal but implausible sources.
@@ -217,6 +278,7 @@ impl Excitation {
                     speed_m_s,
                     start_s,
                     wheelbase_m,
+                    envelope,
                 } => {
                     for p in Plate::ALL {
                         if !src.plates[p.index()] {
@@ -224,7 +286,12 @@ impl Excitation {
                         }
                         let behind = if p.is_front() { 0.0 } else { *wheelbase_m };
                         let s = speed_m_s * (t_s - start_s) - behind;
-                        let (z, slope) = profile.height(s, p.is_left());
+                        let (z, slope) = match envelope {
+                            Some(tracks) => tracks[p.index()]
+                                .as_ref()
+                                .map_or((0.0, 0.0), |t| t.height(s)),
+                            None => profile.height(s, p.is_left()),
+                        };
                         out[p.index()] += PlateMotion {
                             displacement_m: z,
                             velocity_m_s: slope * speed_m_s,
@@ -267,4 +334,108 @@ impl Excitation {
             velocity_m_s: v,
         }
     }
+}
+
+/// The enveloped tracks of a road source for the plates it drives: each plate's distances
+/// over the run, only where the road is not flat (within a radius of an event), computed
+/// once per track and tyre and shared by the plates that run on it.
+#[allow(clippy::too_many_arguments)]
+fn envelope_plates(
+    index: usize,
+    kind: &'static str,
+    envelope: TyreEnvelope,
+    profile: &RoadProfile,
+    speed_m_s: f64,
+    start_s: f64,
+    wheelbase_m: f64,
+    plates: [bool; 4],
+    ctx: BuildContext<'_>,
+) -> Result<[Option<Arc<EnvelopedTrack>>; 4], ExcitationError> {
+    let spacing = profile.surface_spacing_m();
+    let mut out: [Option<Arc<EnvelopedTrack>>; 4] = Default::default();
+    // The plates that run on one track with one tyre, and the distances they cover.
+    struct Group {
+        key: (bool, TyreGeometry),
+        from: f64,
+        to: f64,
+        plates: Vec<usize>,
+    }
+    let mut groups: Vec<Group> = Vec::new();
+    for p in Plate::ALL {
+        if !plates[p.index()] {
+            continue;
+        }
+        let tyre = ctx.tyres[p.index()];
+        if !(tyre.radius_m.is_finite() && tyre.radius_m > 0.0 && tyre.width_m > 0.0) {
+            return Err(ExcitationError::Invalid {
+                index,
+                kind,
+                key: "tyre_envelope",
+                problem: format!(
+                    "the tyre on plate {} has no radius and width for a disc (radius {} m, width {} m)",
+                    p.as_str(),
+                    tyre.radius_m,
+                    tyre.width_m
+                ),
+            });
+        }
+        let behind = if p.is_front() { 0.0 } else { wheelbase_m };
+        // One step of margin each side for the plates read half a step ahead.
+        let mut from = -speed_m_s * start_s - behind - spacing;
+        let mut to = speed_m_s * (ctx.duration_s - start_s) - behind + spacing + speed_m_s;
+        if let Some((a, b)) = profile.support_m() {
+            let reach = tyre.radius_m + 0.5 * tyre.contact_length_m;
+            from = from.max(a - reach);
+            to = to.min(b + reach);
+        }
+        if from >= to {
+            continue;
+        }
+        let left = profile.tracks_identical() || p.is_left();
+        let key = (left, tyre);
+        match groups.iter_mut().find(|g| g.key == key) {
+            Some(g) => {
+                g.from = g.from.min(from);
+                g.to = g.to.max(to);
+                g.plates.push(p.index());
+            }
+            None => groups.push(Group {
+                key,
+                from,
+                to,
+                plates: vec![p.index()],
+            }),
+        }
+    }
+    for Group {
+        key: (left, tyre),
+        from,
+        to,
+        plates: members,
+    } in groups
+    {
+        let samples = (to - from) / spacing;
+        if samples > crate::limits::MAX_ENVELOPE_SAMPLES {
+            return Err(ExcitationError::Invalid {
+                index,
+                kind,
+                key: "tyre_envelope",
+                problem: format!(
+                    "enveloping {:.0} m of road every {spacing:.4} m is {samples:.2e} samples, more than a run may keep ({:.0e}); shorten the run or use tyre_envelope = \"point\"",
+                    to - from,
+                    crate::limits::MAX_ENVELOPE_SAMPLES
+                ),
+            });
+        }
+        let make = if envelope == TyreEnvelope::Flexible {
+            EnvelopedTrack::flexible
+        } else {
+            EnvelopedTrack::of_profile
+        };
+        let track = Arc::new(make(profile, left, tyre, from, to, spacing));
+        for k in members {
+            out[k] = Some(track.clone());
+        }
+    }
+    Ok(out)
 }

@@ -40,6 +40,38 @@ pub enum RoadProfile {
 }
 
 impl RoadProfile {
+    /// Where along the road the profile is not flat, m: `Some((from, to))` for an event
+    /// (a bump, a pothole, a cleat), `None` for a road that goes on (a sine, a random
+    /// road).
+    pub fn support_m(&self) -> Option<(f64, f64)> {
+        match *self {
+            RoadProfile::Bump { length_m, .. } | RoadProfile::Cleat { length_m, .. } => {
+                Some((0.0, length_m))
+            }
+            RoadProfile::Sine { .. } | RoadProfile::Random(_) => None,
+        }
+    }
+
+    /// Whether the left and right tracks are the same road.
+    pub fn tracks_identical(&self) -> bool {
+        match self {
+            RoadProfile::Random(r) => r.right.is_none(),
+            _ => true,
+        }
+    }
+
+    /// The spacing at which a road surface represents the profile for a tyre envelope,
+    /// m: a fine fraction of its shortest feature (a polyline through samples `h` apart
+    /// lies within `kappa h^2 / 8` of a curve of curvature `kappa`).
+    pub fn surface_spacing_m(&self) -> f64 {
+        match self {
+            RoadProfile::Bump { length_m, .. } => length_m / 400.0,
+            RoadProfile::Cleat { ramp_m, .. } => ramp_m / 100.0,
+            RoadProfile::Sine { wavelength_m, .. } => wavelength_m / 200.0,
+            RoadProfile::Random(r) => 0.5 * r.spacing_m,
+        }
+    }
+
     /// Height (m) and slope dz/ds at distance `s_m` (m) on the left or right track.
     pub fn height(&self, s_m: f64, left: bool) -> (f64, f64) {
         match *self {
@@ -149,11 +181,15 @@ fn hermite(track: &[(f64, f64)], h: f64, s: f64) -> (f64, f64) {
     let n = track.len();
     let x = s / h;
     let i0 = x.floor();
-    let t = x - i0;
     let i = (i0 as usize) % n;
-    let j = (i + 1) % n;
-    let (p0, m0) = (track[i].0, track[i].1 * h);
-    let (p1, m1) = (track[j].0, track[j].1 * h);
+    hermite_segment(track[i], track[(i + 1) % n], h, x - i0)
+}
+
+/// Cubic Hermite interpolation between two samples `(z, dz/ds)` a distance `h` apart, at
+/// the fraction `t` of the way: height and slope.
+pub(super) fn hermite_segment(a: (f64, f64), b: (f64, f64), h: f64, t: f64) -> (f64, f64) {
+    let (p0, m0) = (a.0, a.1 * h);
+    let (p1, m1) = (b.0, b.1 * h);
     let t2 = t * t;
     let t3 = t2 * t;
     let z = (2.0 * t3 - 3.0 * t2 + 1.0) * p0

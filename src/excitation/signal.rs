@@ -1,8 +1,9 @@
-//! Rig signals in time: a sine with phase (eq. 10 in time) and a swept sine, each with an
-//! optional half-cosine taper of the amplitude so that the plates start (and a sweep
-//! ends) without a jump.
+//! Rig signals in time: a sine with phase (eq. 10 in time), a swept sine, and a periodic
+//! multisine (the "periodic random" of rig labs), each with an optional half-cosine taper
+//! of the amplitude so that the plates start (and a sweep ends) without a jump.
 
 use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
 
 use super::PlateMotion;
 
@@ -49,6 +50,48 @@ pub enum TimeSignal {
         /// Taper at both ends, s.
         taper_s: f64,
     },
+    /// A periodic multisine: `sum a sin(2 pi f_k (t - t0) + phi_k)` over lines `f_k` that
+    /// are whole multiples of `1 / period`, so that every period after the taper is the
+    /// same and its spectrum is exactly on the lines (no leakage in a frequency response
+    /// taken over whole periods).
+    Multisine {
+        /// Components: amplitude (m), frequency (Hz), phase (rad).
+        components: Arc<Vec<(f64, f64, f64)>>,
+        /// Start t0, s.
+        start_s: f64,
+        /// Taper at the start, s.
+        taper_s: f64,
+    },
+}
+
+/// The components of a multisine of r.m.s. `rms_m` (m) on every line `k / period_s` from
+/// `start_hz` to `end_hz`: equal amplitudes, phases random from `seed`, or Schroeder's
+/// (`-pi k (k - 1) / K`, for a low crest factor) without one.
+pub fn multisine_components(
+    rms_m: f64,
+    start_hz: f64,
+    end_hz: f64,
+    period_s: f64,
+    seed: Option<u64>,
+) -> Vec<(f64, f64, f64)> {
+    use rand::{RngExt, SeedableRng};
+    let first = (start_hz * period_s).ceil().max(1.0) as usize;
+    let last = (end_hz * period_s).floor() as usize;
+    let lines: Vec<usize> = (first..=last).collect();
+    let count = lines.len().max(1) as f64;
+    let a = rms_m * (2.0 / count).sqrt();
+    let mut rng = seed.map(rand_chacha::ChaCha8Rng::seed_from_u64);
+    lines
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let phase = match rng.as_mut() {
+                Some(r) => TAU * r.random::<f64>(),
+                None => -PI * (i * (i + 1)) as f64 / count,
+            };
+            (a, k as f64 / period_s, phase)
+        })
+        .collect()
 }
 
 /// Half-cosine taper of length `taper_s` at both ends of `[0, length_s]`, with its
@@ -77,7 +120,9 @@ impl TimeSignal {
     /// When the signal starts, s.
     pub fn start_s(&self) -> f64 {
         match self {
-            TimeSignal::Sine { start_s, .. } | TimeSignal::Sweep { start_s, .. } => *start_s,
+            TimeSignal::Sine { start_s, .. }
+            | TimeSignal::Sweep { start_s, .. }
+            | TimeSignal::Multisine { start_s, .. } => *start_s,
         }
     }
 
@@ -123,6 +168,27 @@ impl TimeSignal {
                     velocity_m_s: amplitude_m * (dw * phase.sin() + w * TAU * freq * phase.cos()),
                 }
             }
+            TimeSignal::Multisine {
+                ref components,
+                start_s,
+                taper_s,
+            } => {
+                let tau = t_s - start_s;
+                if tau < 0.0 {
+                    return PlateMotion::default();
+                }
+                let (w, dw) = taper(tau, taper_s, f64::INFINITY);
+                let (mut z, mut v) = (0.0, 0.0);
+                for &(a, f, phi) in components.iter() {
+                    let arg = TAU * f * tau + phi;
+                    z += a * arg.sin();
+                    v += a * TAU * f * arg.cos();
+                }
+                PlateMotion {
+                    displacement_m: w * z,
+                    velocity_m_s: w * v + dw * z,
+                }
+            }
         }
     }
 
@@ -133,6 +199,9 @@ impl TimeSignal {
             TimeSignal::Sweep {
                 start_hz, end_hz, ..
             } => start_hz.max(end_hz),
+            TimeSignal::Multisine { ref components, .. } => {
+                components.iter().map(|c| c.1).fold(0.0, f64::max)
+            }
         }
     }
 }

@@ -75,6 +75,10 @@ pub struct BumpSpec {
     /// When the front plates meet the bump, s.
     #[serde(default)]
     pub start_s: f64,
+    /// How the plate input is made from the road: `point` or `disc` (default: the
+    /// scene's `tyre_envelope`).
+    #[serde(default)]
+    pub tyre_envelope: Option<super::TyreEnvelope>,
     /// Plates that see it (the rear ones a wheelbase later).
     #[serde(default)]
     pub plates: PlateSelection,
@@ -93,6 +97,10 @@ pub struct PotholeSpec {
     /// When the front plates meet it, s.
     #[serde(default)]
     pub start_s: f64,
+    /// How the plate input is made from the road: `point` or `disc` (default: the
+    /// scene's `tyre_envelope`).
+    #[serde(default)]
+    pub tyre_envelope: Option<super::TyreEnvelope>,
     /// Plates that see it.
     #[serde(default)]
     pub plates: PlateSelection,
@@ -114,6 +122,10 @@ pub struct CleatSpec {
     /// When the front plates meet it, s.
     #[serde(default)]
     pub start_s: f64,
+    /// How the plate input is made from the road: `point` or `disc` (default: the
+    /// scene's `tyre_envelope`).
+    #[serde(default)]
+    pub tyre_envelope: Option<super::TyreEnvelope>,
     /// Plates that see it.
     #[serde(default)]
     pub plates: PlateSelection,
@@ -135,6 +147,10 @@ pub struct RoadSineSpec {
     /// When the front plates reach the start of the waves, s.
     #[serde(default)]
     pub start_s: f64,
+    /// How the plate input is made from the road: `point` or `disc` (default: the
+    /// scene's `tyre_envelope`).
+    #[serde(default)]
+    pub tyre_envelope: Option<super::TyreEnvelope>,
     /// Plates that see it.
     #[serde(default)]
     pub plates: PlateSelection,
@@ -163,6 +179,10 @@ pub struct Iso8608Spec {
     /// When the front plates reach the start of the road, s.
     #[serde(default)]
     pub start_s: f64,
+    /// How the plate input is made from the road: `point` or `disc` (default: the
+    /// scene's `tyre_envelope`).
+    #[serde(default)]
+    pub tyre_envelope: Option<super::TyreEnvelope>,
     /// Plates that see it.
     #[serde(default)]
     pub plates: PlateSelection,
@@ -216,6 +236,31 @@ pub struct SweepSpec {
     pub plates: PlateSelection,
 }
 
+/// A periodic multisine on the plates (periodic random): equal amplitudes on every
+/// `1 / period_s` from `start_hz` to `end_hz`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MultisineSpec {
+    /// R.m.s. of the sum, m.
+    pub amplitude_m: f64,
+    /// Lowest line, Hz.
+    pub start_hz: f64,
+    /// Highest line, Hz.
+    pub end_hz: f64,
+    /// Period, s: the lines' spacing is its inverse.
+    pub period_s: f64,
+    /// Random phases from this seed (default: Schroeder's phases).
+    pub seed: Option<u64>,
+    /// Start, s.
+    #[serde(default)]
+    pub start_s: f64,
+    /// Amplitude taper at the start, s (default: one period).
+    pub taper_s: Option<f64>,
+    /// Plates driven.
+    #[serde(default)]
+    pub plates: PlateSelection,
+}
+
 /// Replay of plate motions from a CSV file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -242,6 +287,8 @@ pub enum ExcitationSpec {
     Sine(SineSpec),
     /// Swept sine on the plates.
     Sweep(SweepSpec),
+    /// Periodic multisine on the plates.
+    Multisine(MultisineSpec),
     /// Replay from CSV.
     Replay(ReplaySpec),
 }
@@ -312,6 +359,18 @@ pub(super) fn check_timing(
 }
 
 impl ExcitationSpec {
+    /// The envelope a road source asks for itself.
+    pub fn tyre_envelope(&self) -> Option<super::TyreEnvelope> {
+        match self {
+            ExcitationSpec::Bump(s) => s.tyre_envelope,
+            ExcitationSpec::Pothole(s) => s.tyre_envelope,
+            ExcitationSpec::Cleat(s) => s.tyre_envelope,
+            ExcitationSpec::RoadSine(s) => s.tyre_envelope,
+            ExcitationSpec::Iso8608(s) => s.tyre_envelope,
+            _ => None,
+        }
+    }
+
     /// The source's type as written.
     pub fn kind(&self) -> &'static str {
         match self {
@@ -322,6 +381,7 @@ impl ExcitationSpec {
             ExcitationSpec::Iso8608(_) => "iso8608",
             ExcitationSpec::Sine(_) => "sine",
             ExcitationSpec::Sweep(_) => "sweep",
+            ExcitationSpec::Multisine(_) => "multisine",
             ExcitationSpec::Replay(_) => "replay",
         }
     }
@@ -377,6 +437,7 @@ impl ExcitationSpec {
                 speed_m_s: positive("speed_kmh", speed_kmh)? * KMH_TO_M_S,
                 start_s: non_negative("start_s", start_s)?,
                 wheelbase_m: ctx.wheelbase_m,
+                envelope: None,
             })
         };
         Ok(match self {
@@ -531,6 +592,37 @@ impl ExcitationSpec {
                     plates_ok(&s.plates)?,
                     Signal::Time(sig),
                     Some((1.0 / fmax, "the sweep's shortest period".into())),
+                )
+            }
+            ExcitationSpec::Multisine(s) => {
+                let period = positive("period_s", s.period_s)?;
+                let start_hz = positive("start_hz", s.start_hz)?;
+                let end_hz = positive("end_hz", s.end_hz)?;
+                if end_hz < start_hz || (end_hz * period).floor() < (start_hz * period).ceil() {
+                    return Err(bad(
+                        "end_hz",
+                        format!(
+                            "no line k / {period} s between {start_hz} and {end_hz} Hz: widen the band or lengthen the period"
+                        ),
+                    ));
+                }
+                let components = super::signal::multisine_components(
+                    non_negative("amplitude_m", s.amplitude_m)?,
+                    start_hz,
+                    end_hz,
+                    period,
+                    s.seed,
+                );
+                let sig = TimeSignal::Multisine {
+                    components: Arc::new(components),
+                    start_s: non_negative("start_s", s.start_s)?,
+                    taper_s: non_negative("taper_s", s.taper_s.unwrap_or(period))?,
+                };
+                let fmax = sig.max_frequency_hz();
+                (
+                    plates_ok(&s.plates)?,
+                    Signal::Time(sig),
+                    Some((1.0 / fmax, "the multisine's shortest period".into())),
                 )
             }
             ExcitationSpec::Replay(s) => {

@@ -34,7 +34,7 @@ pub use mechanism::{GuideSpec, Mechanism, MechanismBody, MechanismElement};
 pub use model::MultibodyModel;
 pub use response::{FrfInput, LinearisedRun};
 pub use sensors::{Angle, Quantity, Sensor};
-pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Simulation};
+pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, RigRun, Simulation};
 
 /// The effects of the 3D truck that the 7-DOF model lacks, each switchable (all on by
 /// default). With all off (or at small amplitude with `preload_geometry` off) and
@@ -219,4 +219,19 @@ pub enum MultibodyError {
     /// A run parameter is out of range.
     #[error("multibody simulation: {0}")]
     BadArgument(String),
+    /// The servo's position loop is too fast for the step.
+    #[error(
+        "time step {step_s} s is too large for the servo rig: its position loop (position_gain_1_s = {gain_1_s}) is sampled every step and needs time_step_s <= {limit_s:.5} s"
+    )]
+    ServoStepTooLarge {
+        /// The step asked for, s.
+        step_s: f64,
+        /// The largest step for the loop, s.
+        limit_s: f64,
+        /// The loop's gain, 1/s.
+        gain_1_s: f64,
+    },
+    /// A rig limit was exceeded with `on_limit = "abort"`.
+    #[error("rig limit exceeded, run stopped (on_limit = \"abort\"): {0}")]
+    RigLimit(String),
 }

@@ -48,6 +48,23 @@ pub struct LinearisedRun {
 }
 
 impl MultibodyModel {
+    /// The tyre elements standing on a plate (their force on it is the load the rig's
+    /// actuator carries), by name; empty when the model has no such plate.
+    pub fn tyres_on_plate(&self, plate: Plate) -> Vec<String> {
+        let Some(i) = self
+            .bodies
+            .iter()
+            .position(|b| b.role == crate::vehicle::BodyRole::Plate(plate))
+        else {
+            return Vec::new();
+        };
+        self.elements
+            .iter()
+            .filter(|e| e.parent == i && e.role == crate::vehicle::ElementRole::Tyre)
+            .map(|e| e.name.clone())
+            .collect()
+    }
+
     /// The sensor of a channel name.
     pub fn sensor(&self, name: &str) -> Option<&Sensor> {
         self.sensors.iter().find(|s| s.name == name)

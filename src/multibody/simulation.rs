@@ -15,7 +15,8 @@ use super::model::MultibodyModel;
 use super::sensors::{Reading, Sensor};
 use super::world::{self, World};
 use crate::excitation::{Excitation, PlateMotion};
-use crate::series::Series;
+use crate::rig::{LimitMonitor, LimitSource, Rig, RigMode, ServoState};
+use crate::series::{Series, names};
 use crate::vehicle::{BodyRole, ElementRole, Plate};
 
 /// Whether and when a tyre first left its plate.
@@ -38,6 +39,20 @@ pub struct MultibodyRun {
     pub steps: u64,
     /// Poses of every body at the animation rate.
     pub frames: Vec<Frame>,
+    /// What the rig did.
+    pub rig: RigRun,
+}
+
+/// What the rig did in a run.
+#[derive(Debug, Clone)]
+pub struct RigRun {
+    /// Per plate, the largest absolute displacement (m), velocity (m/s), acceleration
+    /// (m/s^2) and actuator force (N) in the run.
+    pub peaks: [[f64; 4]; 4],
+    /// The limits the plates exceeded in the run.
+    pub limits_exceeded: Vec<crate::rig::LimitExceeded>,
+    /// The plate motion achieved, at the output rate (the command in ideal mode).
+    pub achieved: crate::excitation::PlateSamples,
 }
 
 /// The pose of one body: where its link frame is.
@@ -85,6 +100,14 @@ pub struct Simulation<'m> {
     gyroscopic: bool,
     /// Kinetic energy given by initial velocities, J.
     initial_energy_j: f64,
+    /// The rig under the plates.
+    rig: Rig,
+    /// The model's body of each plate, in [`Plate::ALL`] order.
+    plate_body: [Option<usize>; 4],
+    /// Each servo's state (servo mode).
+    servo: [Option<ServoState>; 4],
+    /// The bodies rapier moves: the truck's and, in servo mode, the plates.
+    moving: Vec<usize>,
 }
 
 impl std::fmt::Debug for Simulation<'_> {
@@ -98,8 +121,23 @@ impl std::fmt::Debug for Simulation<'_> {
 }
 
 impl<'m> Simulation<'m> {
-    /// Builds rapier's world for a model at its design pose, at rest.
+    /// Builds rapier's world for a model at its design pose, at rest, on an ideal rig
+    /// without limits.
     pub fn new(model: &'m MultibodyModel, dt_s: f64) -> Result<Self, MultibodyError> {
+        let masses = Plate::ALL.map(|p| {
+            model
+                .bodies
+                .iter()
+                .find(|b| b.role == BodyRole::Plate(p))
+                .map_or(0.0, |b| b.mass_kg)
+        });
+        Self::on_rig(model, &Rig::ideal_unlimited(masses), dt_s)
+    }
+
+    /// Builds rapier's world for a model on a rig: in servo mode each plate a dynamic
+    /// body on a vertical prismatic joint to the ground, with its stroke's end stops, its
+    /// actuator's force applied by the servo.
+    pub fn on_rig(model: &'m MultibodyModel, rig: &Rig, dt_s: f64) -> Result<Self, MultibodyError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(MultibodyError::BadArgument(format!(
                 "time step {dt_s} s must be positive and finite"
@@ -117,7 +155,29 @@ impl<'m> Simulation<'m> {
         if let Some(stop) = model.stiffest_stop(dt_s) {
             return Err(stop);
         }
-        let world = world::build(model, dt_s)?;
+        let plate_body = Plate::ALL.map(|p| {
+            model
+                .bodies
+                .iter()
+                .position(|b| b.role == BodyRole::Plate(p))
+        });
+        let servo_plates: Vec<usize> = if rig.mode == RigMode::Servo {
+            for a in &rig.actuators {
+                let gain = a.servo.map_or(0.0, |s| s.parameters.position_gain_1_s);
+                let limit = SERVO_LOOP_STEP * 1.0 / gain;
+                if dt_s > limit * (1.0 + 1e-9) {
+                    return Err(MultibodyError::ServoStepTooLarge {
+                        step_s: dt_s,
+                        limit_s: limit,
+                        gain_1_s: gain,
+                    });
+                }
+            }
+            plate_body.iter().flatten().copied().collect()
+        } else {
+            Vec::new()
+        };
+        let world = world::build(model, dt_s, rig, &servo_plates)?;
         let designs: Vec<Design> = model.bodies.iter().map(Design::of).collect();
         let geometry = model
             .elements
@@ -148,7 +208,16 @@ impl<'m> Simulation<'m> {
             dissipated_j: 0.0,
             gyroscopic: model.effects.large_rotations,
             initial_energy_j: 0.0,
+            rig: rig.clone(),
+            plate_body,
+            servo: [None; 4],
+            moving: model.dynamic.iter().copied().chain(servo_plates).collect(),
         })
+    }
+
+    /// Whether the plate of body `i` is moved by its servo (not by the command).
+    fn servo_driven(&self, i: usize) -> bool {
+        self.rig.mode == RigMode::Servo && self.plate_body.contains(&Some(i))
     }
 
     /// The same simulation without the gyroscopic term of the Euler equations, with large
@@ -192,7 +261,9 @@ impl<'m> Simulation<'m> {
     /// analytic position and velocity, not rapier's lagging kinematic velocity).
     fn read_state(&mut self, plates: &[PlateMotion; 4]) {
         for (i, b) in self.model.bodies.iter().enumerate() {
-            if let BodyRole::Plate(p) = b.role {
+            if let BodyRole::Plate(p) = b.role
+                && !self.servo_driven(i)
+            {
                 let m = plates[p.index()];
                 let o = self.designs[i].origin + Vector::new(0.0, 0.0, m.displacement_m);
                 self.now[i] = BodyNow {
@@ -230,8 +301,9 @@ impl<'m> Simulation<'m> {
         }
     }
 
-    /// Computes the element forces and hands them to rapier.
-    fn apply_elements(&mut self) {
+    /// Computes the element forces and hands them to rapier, with the servos' forces on
+    /// their plates (each servo stepped with the command at the step's start).
+    fn apply_elements(&mut self, commands: &[PlateMotion; 4]) {
         forces::apply(
             self.model,
             &self.geometry,
@@ -263,6 +335,38 @@ impl<'m> Simulation<'m> {
             rb.add_force(self.force[i], false);
             rb.add_torque(torque, false);
         }
+        if self.rig.mode != RigMode::Servo {
+            return;
+        }
+        let g = self.model.gravity_m_s2;
+        for (k, body) in self.plate_body.iter().enumerate() {
+            let (Some(i), Some(actuator)) = (*body, self.rig.actuators[k].servo) else {
+                continue;
+            };
+            let mass = actuator.moving_mass_kg;
+            // Rapier applies the plate's weight; the tyre's force is the elements'.
+            let external = self.force[i].z - mass * g;
+            let state = *self.servo[k].get_or_insert_with(|| actuator.at_rest(-external));
+            let rb = &mut self.world.physics.bodies[self.world.handles[i]];
+            let x = rb.translation().z - self.designs[i].origin.z;
+            let v = rb.linvel().z;
+            let next = actuator.step(
+                &state,
+                commands[k].displacement_m,
+                commands[k].velocity_m_s,
+                x,
+                v,
+                external,
+                (
+                    self.rig.actuators[k].limits.lower_m,
+                    self.rig.actuators[k].limits.upper_m,
+                ),
+                self.dt_s,
+            );
+            self.servo[k] = Some(next);
+            rb.reset_forces(false);
+            rb.add_force(self.force[i] + Vector::new(0.0, 0.0, next.force_n), false);
+        }
     }
 
     /// Advances one step, with the plates' motion at its start. The plates are
@@ -271,7 +375,7 @@ impl<'m> Simulation<'m> {
     /// every step: their pose is taken from the excitation when it is recorded.
     fn step(&mut self, plates: &[PlateMotion; 4]) {
         self.read_state(plates);
-        self.apply_elements();
+        self.apply_elements(plates);
         // Work and dissipation over the last step, by the trapezoidal rule in the
         // displacements (not in time), so that a plate that jumps within one step (a
         // replay with a step in it) is accounted for as the work of the force through the
@@ -284,7 +388,7 @@ impl<'m> Simulation<'m> {
             }
         }
         self.previous_elements.clone_from(&self.elements_now);
-        for &i in &self.model.dynamic {
+        for &i in &self.moving {
             let rb = &self.world.physics.bodies[self.world.handles[i]];
             self.older_velocity[i] = self.previous_velocity[i];
             self.previous_velocity[i] = (rb.linvel(), rb.angvel());
@@ -328,27 +432,53 @@ impl<'m> Simulation<'m> {
     ) -> Result<MultibodyRun, MultibodyError> {
         let dt = self.dt_s;
         let steps = (duration_s / dt + 1e-9).floor() as usize;
-        let n_out = steps / output_every.max(1) + 1;
+        let every = output_every.max(1);
+        let n_out = steps / every + 1;
         let model = self.model;
         let mut rec = Recorder::new(&model.sensors, n_out);
+        let mut plate_rec = PlateRecorder::new(n_out);
         let mut lift_off: Vec<Option<f64>> = vec![None; model.elements.len()];
         let mut frames = Vec::new();
         let mut vel = vec![(Vector::ZERO, Vector::ZERO); model.bodies.len()];
         let mut acc = vec![(Vector::ZERO, Vector::ZERO); model.bodies.len()];
         let mut monitor = DivergenceMonitor::default();
-        let mut plates = excitation.plates_at(0.0);
-        check_plates(&plates, 0.0)?;
+        let mut limits = LimitMonitor::new(self.rig.limits(), LimitSource::Run);
+        let mut command = excitation.plates_at(0.0);
+        check_plates(&command, 0.0)?;
+        let mut previous = command;
         for n in 0..=steps {
             let t = n as f64 * dt;
             let next = excitation.plates_at(t + dt);
             check_plates(&next, t + dt)?;
+            let achieved_before = self.achieved(&command);
             if animation_every > 0 && n % animation_every == 0 {
                 frames.push(Frame {
                     time_s: t,
-                    poses: self.poses(&plates),
+                    poses: self.poses(&command),
                 });
             }
-            self.step(&plates);
+            self.step(&command);
+            let plates = self.plate_state(&achieved_before, (&previous, &next), n == 0);
+            for (k, p) in plates.iter().enumerate() {
+                let first = limits.observe(
+                    k,
+                    t,
+                    [
+                        Some(p.displacement_m),
+                        Some(p.velocity_m_s),
+                        Some(p.acceleration_m_s2),
+                        Some(p.actuator_force_n),
+                    ],
+                );
+                if first && self.rig.on_limit == crate::rig::OnLimit::Abort {
+                    let e = limits
+                        .exceeded()
+                        .into_iter()
+                        .find(|e| e.plate == Plate::ALL[k].as_str())
+                        .expect("a limit was exceeded");
+                    return Err(MultibodyError::RigLimit(e.describe()));
+                }
+            }
             for (k, el) in model.elements.iter().enumerate() {
                 if el.role == ElementRole::Tyre
                     && !self.elements_now[k].contact
@@ -357,10 +487,10 @@ impl<'m> Simulation<'m> {
                     lift_off[k] = Some(t);
                 }
             }
-            if n % output_every.max(1) == 0 {
+            if n % every == 0 {
                 // Velocity at t is the mean over the step; acceleration the change.
                 for (i, b) in model.bodies.iter().enumerate() {
-                    if b.role.is_dynamic() {
+                    if b.role.is_dynamic() || self.servo_driven(i) {
                         let rb = &self.world.physics.bodies[self.world.handles[i]];
                         let (v0, w0) = self.previous_velocity[i];
                         let (v1, w1) = (rb.linvel(), rb.angvel());
@@ -387,16 +517,19 @@ impl<'m> Simulation<'m> {
                         velocity: &vel,
                         acceleration: &acc,
                         elements: &self.elements_now,
-                        plates: &plates,
+                        plates: &achieved_before,
                         energy: &energy,
                         large_rotations: model.effects.large_rotations,
                     },
                 );
+                plate_rec.record(&plates, &command);
             }
-            plates = next;
+            previous = command;
+            command = next;
         }
         let mut series = rec.finish();
         super::sensors::add_group_channels(&mut series, &model.elements);
+        let achieved = plate_rec.finish(&mut series, dt * every as f64);
         let lift_off = model
             .elements
             .iter()
@@ -417,6 +550,79 @@ impl<'m> Simulation<'m> {
             lift_off,
             steps: self.steps,
             frames,
+            rig: RigRun {
+                peaks: std::array::from_fn(|k| limits.peaks(k)),
+                limits_exceeded: limits.exceeded(),
+                achieved,
+            },
+        })
+    }
+
+    /// The plates' motion at the start of the coming step: the command's in ideal mode,
+    /// rapier's bodies' in servo mode.
+    fn achieved(&self, command: &[PlateMotion; 4]) -> [PlateMotion; 4] {
+        let mut out = *command;
+        for (k, body) in self.plate_body.iter().enumerate() {
+            if let Some(i) = *body
+                && self.servo_driven(i)
+            {
+                let rb = &self.world.physics.bodies[self.world.handles[i]];
+                out[k] = PlateMotion {
+                    displacement_m: rb.translation().z - self.designs[i].origin.z,
+                    velocity_m_s: rb.linvel().z,
+                };
+            }
+        }
+        out
+    }
+
+    /// What each plate and its actuator did over the step just taken, from its start:
+    /// in ideal mode the command's motion (acceleration by central difference of its
+    /// velocity) and the force that makes it; in servo mode the plate body's motion
+    /// (velocity the mean over the step, acceleration its change) and the servo's force.
+    /// The load cell's force is the actuator's less the plate's mass times its
+    /// acceleration and gravity: the wheel's load on the plate.
+    fn plate_state(
+        &self,
+        before: &[PlateMotion; 4],
+        (previous, next): (&[PlateMotion; 4], &[PlateMotion; 4]),
+        first: bool,
+    ) -> [PlateState; 4] {
+        let dt = self.dt_s;
+        let g = self.model.gravity_m_s2;
+        std::array::from_fn(|k| {
+            let mass = self.rig.actuators[k].moving_mass_kg;
+            let Some(i) = self.plate_body[k] else {
+                return PlateState::default();
+            };
+            let wheel_n = -self.force[i].z;
+            if self.servo_driven(i) {
+                let rb = &self.world.physics.bodies[self.world.handles[i]];
+                let v0 = self.previous_velocity[i].0.z;
+                let v1 = rb.linvel().z;
+                let a = (v1 - v0) / dt;
+                let force = self.servo[k].map_or(0.0, |s| s.force_n);
+                PlateState {
+                    displacement_m: before[k].displacement_m,
+                    velocity_m_s: 0.5 * (v0 + v1),
+                    acceleration_m_s2: a,
+                    actuator_force_n: force,
+                    load_cell_n: force - mass * (a + g),
+                }
+            } else {
+                let a = if first {
+                    (next[k].velocity_m_s - before[k].velocity_m_s) / dt
+                } else {
+                    (next[k].velocity_m_s - previous[k].velocity_m_s) / (2.0 * dt)
+                };
+                PlateState {
+                    displacement_m: before[k].displacement_m,
+                    velocity_m_s: before[k].velocity_m_s,
+                    acceleration_m_s2: a,
+                    actuator_force_n: mass * (a + g) + wheel_n,
+                    load_cell_n: wheel_n,
+                }
+            }
         })
     }
 
@@ -480,7 +686,9 @@ impl<'m> Simulation<'m> {
             .enumerate()
             .map(|(i, b)| {
                 let d = &self.designs[i];
-                let (t, r) = if let BodyRole::Plate(p) = b.role {
+                let (t, r) = if let BodyRole::Plate(p) = b.role
+                    && !self.servo_driven(i)
+                {
                     // Where the excitation puts the plate.
                     let z = plates[p.index()].displacement_m;
                     (d.origin + Vector::new(0.0, 0.0, z), d.rotation)
@@ -586,5 +794,72 @@ impl<'a> Recorder<'a> {
             s.push(sensor.name.clone(), values);
         }
         s
+    }
+}
+
+/// What one plate and its actuator did at one instant.
+#[derive(Debug, Clone, Copy, Default)]
+struct PlateState {
+    displacement_m: f64,
+    velocity_m_s: f64,
+    acceleration_m_s2: f64,
+    actuator_force_n: f64,
+    load_cell_n: f64,
+}
+
+/// The steps between the servo loop's sampling and its gain: `K_p dt` at most this keeps
+/// the sampled loop's lag at its crossover (about `K_p dt / 2` rad) within 7 degrees.
+pub(crate) const SERVO_LOOP_STEP: f64 = 0.25;
+
+/// Collects the plates' channels at the output rate.
+struct PlateRecorder {
+    values: [Vec<[f64; 7]>; 4],
+}
+
+impl PlateRecorder {
+    fn new(n: usize) -> Self {
+        PlateRecorder {
+            values: std::array::from_fn(|_| Vec::with_capacity(n)),
+        }
+    }
+
+    fn record(&mut self, plates: &[PlateState; 4], command: &[PlateMotion; 4]) {
+        for k in 0..4 {
+            let p = &plates[k];
+            self.values[k].push([
+                p.velocity_m_s,
+                p.acceleration_m_s2,
+                p.load_cell_n,
+                p.actuator_force_n,
+                command[k].displacement_m,
+                command[k].displacement_m - p.displacement_m,
+                p.displacement_m,
+            ]);
+        }
+    }
+
+    /// Adds the plates' channels (the displacement is a sensor's) and returns the
+    /// achieved motion.
+    fn finish(self, series: &mut Series, step_s: f64) -> crate::excitation::PlateSamples {
+        let n = self.values[0].len();
+        for (k, p) in Plate::ALL.iter().enumerate() {
+            let col = |c: usize| self.values[k].iter().map(|v| v[c]).collect::<Vec<f64>>();
+            let name = p.as_str();
+            series.push(names::plate_velocity(name), col(0));
+            series.push(names::plate_acceleration(name), col(1));
+            series.push(names::plate_force(name), col(2));
+            series.push(names::plate_actuator_force(name), col(3));
+            series.push(names::plate_command(name), col(4));
+            series.push(names::plate_tracking_error(name), col(5));
+        }
+        crate::excitation::PlateSamples {
+            step_s,
+            displacement_m: (0..n)
+                .map(|i| std::array::from_fn(|k| self.values[k][i][6]))
+                .collect(),
+            velocity_m_s: (0..n)
+                .map(|i| std::array::from_fn(|k| self.values[k][i][0]))
+                .collect(),
+        }
     }
 }

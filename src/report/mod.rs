@@ -113,6 +113,12 @@ pub struct ModelSummary {
     pub effects: Vec<&'static str>,
     /// What this model does not represent (its results for these are null, not zero).
     pub not_modelled: Vec<&'static str>,
+    /// The plate motion that drove it: `command` (the excitation), or `achieved` (the
+    /// servo rig's in the multibody run, so that the models compare as trucks, not rigs).
+    pub input: &'static str,
+    /// What the rig did (multibody only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rig: Option<crate::rig::RigSummary>,
 }
 
 /// What a summary needs to know of the model besides its series.
@@ -134,6 +140,10 @@ pub struct ModelFacts {
     pub effects: Vec<&'static str>,
     /// What the model lacks.
     pub not_modelled: Vec<&'static str>,
+    /// The plate motion that drove it (`command` or `achieved`).
+    pub input: &'static str,
+    /// What the rig did (multibody only).
+    pub rig: Option<crate::rig::RigSummary>,
 }
 
 /// Summary of a run: what was run, and each model's results.
@@ -153,6 +163,11 @@ pub struct RunSummary {
     pub duration_s: f64,
     /// Output rate, Hz.
     pub output_rate_hz: f64,
+    /// How the road sources' plate inputs were made: `point` (the thesis), `disc`,
+    /// `flexible` or `mixed`.
+    pub tyre_envelope: String,
+    /// The rig's mode: `ideal` or `servo`.
+    pub rig_mode: String,
     /// Per model (`linear`, `multibody`).
     pub models: BTreeMap<String, ModelSummary>,
     /// Input that is legal but implausible (also printed on standard error).
@@ -288,6 +303,8 @@ pub fn summarise(series: &Series, facts: ModelFacts) -> Result<ModelSummary, Mis
         lift_off: facts.lift_off,
         effects: facts.effects,
         not_modelled: facts.not_modelled,
+        input: facts.input,
+        rig: facts.rig,
     })
 }
 

@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::excitation::{BuildContext, Excitation, ExcitationError, ExcitationSpec};
+use crate::excitation::{BuildContext, Excitation, ExcitationError, ExcitationSpec, TyreEnvelope};
 use crate::multibody::NonlinearEffects;
+use crate::rig::{Rig, RigError, RigFile, RigSpec};
 use crate::vehicle::{self, Description, ModelError, Override, Truck, Variant};
 
 pub use crate::kinds::ModelKind;
@@ -44,6 +45,10 @@ struct SceneFile {
     outputs: Outputs,
     #[serde(default)]
     multibody: NonlinearEffects,
+    #[serde(default)]
+    tyre_envelope: TyreEnvelope,
+    #[serde(default)]
+    rig: RigSpec,
 }
 
 /// Errors in a scene: the file, and the key or source.
@@ -81,6 +86,14 @@ pub enum SceneError {
     /// The truck (preset, scenario, overrides) is wrong.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The rig (its file, the scene's `[rig]`, the plates' joints) is wrong.
+    #[error("{}: [rig]: {error}", path.display())]
+    Rig {
+        /// The scene file.
+        path: PathBuf,
+        /// What is wrong.
+        error: RigError,
+    },
 }
 
 /// A validated scene.
@@ -111,6 +124,11 @@ pub struct Scene {
     pub outputs: Outputs,
     /// The nonlinear effects of the multibody model (`[multibody]`, all on by default).
     pub effects: NonlinearEffects,
+    /// How road sources become plate inputs, unless a source says (`point`, the thesis,
+    /// by default; `disc`: the tyre envelopes the road).
+    pub tyre_envelope: TyreEnvelope,
+    /// The rig: its mode, what a limit does, its file and servo overrides (`[rig]`).
+    pub rig: RigSpec,
 }
 
 /// The default scene, the thesis bump.
@@ -273,6 +291,8 @@ impl Scene {
             variant_from_cli: (false, false),
             outputs: f.outputs,
             effects: f.multibody,
+            tyre_envelope: f.tyre_envelope,
+            rig: f.rig,
         })
     }
 
@@ -281,6 +301,9 @@ impl Scene {
     pub fn files(&self) -> Vec<(PathBuf, String)> {
         let dir = self.path.parent().unwrap_or(Path::new("."));
         let mut out = vec![(self.path.clone(), "the scene file".to_string())];
+        if let Some(f) = &self.rig.file {
+            out.push((dir.join(f), "the scene's rig file".to_string()));
+        }
         for (i, e) in self.excitation.iter().enumerate() {
             if let ExcitationSpec::Replay(r) = e {
                 out.push((
@@ -368,16 +391,58 @@ impl Scene {
         })
     }
 
+    /// The rig the scene runs on: the scene's rig file or the truck file's, the plates'
+    /// joints and masses of the truck's URDF, and the scene's `[rig]` choices.
+    pub fn rig(&self, truck: &Truck, description: &Description) -> Result<Rig, SceneError> {
+        let wrap = |error: RigError| SceneError::Rig {
+            path: self.path.clone(),
+            error,
+        };
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        let path = match &self.rig.file {
+            Some(f) => Some(dir.join(f)),
+            None => description.rig_file().map(Path::to_path_buf),
+        };
+        let file = path
+            .as_deref()
+            .map(RigFile::load)
+            .transpose()
+            .map_err(wrap)?;
+        Rig::build(truck, file.as_ref(), &self.rig).map_err(wrap)
+    }
+
     /// Builds the excitation for a truck, and checks that `step_s` resolves it (at least
     /// ten samples over its shortest feature).
     pub fn excitation(&self, truck: &Truck, step_s: f64) -> Result<Excitation, SceneError> {
         let dir = self.path.parent().unwrap_or(Path::new("."));
+        let half = crate::linear::HalfTruck::from_truck(truck).ok();
+        let tyres = crate::vehicle::Plate::ALL.map(|p| {
+            let Some((name, geometry)) = truck.tyre_on(p) else {
+                return crate::vehicle::TyreGeometry {
+                    radius_m: f64::NAN,
+                    width_m: f64::NAN,
+                    contact_length_m: 0.0,
+                };
+            };
+            // The contact length under the tyre's static load (its group's per side).
+            let element = truck.elements.iter().find(|e| e.name == name);
+            let load = half.as_ref().zip(element).and_then(|(h, e)| {
+                let i = h.elements.iter().position(|g| g.name == e.group)?;
+                Some((h.static_force_n[i], e.vertical_rates().0))
+            });
+            match load {
+                Some((f, k)) => geometry.with_static_load(f, k),
+                None => geometry,
+            }
+        });
         let ex = Excitation::build(
             &self.excitation,
             BuildContext {
                 wheelbase_m: truck.wheelbase_m(),
                 duration_s: self.duration_s,
                 base_dir: dir,
+                tyres,
+                tyre_envelope: self.tyre_envelope,
             },
         )
         .map_err(|error| SceneError::Excitation {

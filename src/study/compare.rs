@@ -155,6 +155,7 @@ pub fn cell_scene(
         speed_kmh,
         start_s,
         plates: PlateSelection::all(),
+        tyre_envelope: None,
     })];
     s.duration_s = start_s + (wheelbase_m + length_m) / v + SETTLE_S;
     s.description = format!("bump {height_m} m x {length_m} m at {speed_kmh} km/h");

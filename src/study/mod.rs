@@ -3,10 +3,12 @@
 //! damping with constraints and an optimum ([`sweep`]), and the linear model against the
 //! multibody one across bump heights and speeds, saying which nonlinear effect makes them
 //! part ([`compare`]), with the difference split into structure and each nonlinear
-//! effect ([`explain`]). Designs run in parallel (rayon).
+//! effect ([`explain`]); the rig's own frequency response with the truck on it
+//! ([`rig_frf`]). Designs run in parallel (rayon).
 
 pub mod compare;
 pub mod explain;
+pub mod rig_frf;
 pub mod scenarios;
 pub mod sweep;
 

@@ -134,4 +134,8 @@ pub struct Joint {
     pub axis: Vector3<f64>,
     /// Travel limits, m or rad (lower, upper), when the URDF gives them.
     pub limits: Option<(f64, f64)>,
+    /// The URDF limit's `effort`: the largest force (N) or torque (N m), when given.
+    pub effort_limit: Option<f64>,
+    /// The URDF limit's `velocity`: the largest speed, m/s or rad/s, when given.
+    pub velocity_limit: Option<f64>,
 }

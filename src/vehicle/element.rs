@@ -291,6 +291,7 @@ pub(crate) struct TruckFile {
     pub gravity_m_s2: f64,
     pub presets: Option<String>,
     pub scenarios: Option<String>,
+    pub rig: Option<String>,
     #[serde(default)]
     pub element: Vec<toml::Table>,
     #[serde(default)]

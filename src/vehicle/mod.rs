@@ -13,6 +13,7 @@ mod overrides;
 mod urdf;
 mod urdf_schema;
 mod validate;
+mod wheel;
 
 use std::path::{Path, PathBuf};
 
@@ -24,6 +25,7 @@ pub use catalogue::{Preset, Scenario};
 pub use element::{Constraint, Dof, ElementRole, ForceElement};
 pub use error::ModelError;
 pub use overrides::{LINK_FIELDS, Override};
+pub use wheel::TyreGeometry;
 
 /// The default preset: Table 4.2, the existing Type-1 truck.
 pub const DEFAULT_PRESET: &str = "table-4.2";
@@ -318,6 +320,7 @@ pub struct Description {
     base: Truck,
     presets_file: Option<PathBuf>,
     scenarios_file: Option<PathBuf>,
+    rig_file: Option<PathBuf>,
     presets: Vec<Preset>,
     scenarios: Vec<Scenario>,
     /// Every file read, with what it is (`the truck file`, `the URDF`, ...).
@@ -437,7 +440,15 @@ impl Description {
             }
             None => Vec::new(),
         };
+        let rig_file = file.rig.as_ref().map(|r| dir.join(r));
+        if let (Some(path), Some(name)) = (&rig_file, &file.rig) {
+            // Read by the rig (`crate::rig::RigFile`); a missing one is the truck file's
+            // error, named with its key.
+            read_text(path).map_err(referenced("rig", name))?;
+            files.push((path.clone(), "the rig file"));
+        }
         Ok(Description {
+            rig_file,
             presets_file: file.presets.as_ref().map(|p| dir.join(p)),
             scenarios_file: file.scenarios.as_ref().map(|p| dir.join(p)),
             base,
@@ -451,6 +462,12 @@ impl Description {
     /// The truck as the files describe it, before any preset.
     pub fn base(&self) -> &Truck {
         &self.base
+    }
+
+    /// The rig file the truck file names (`rig = ...`), if any: the rig's servo
+    /// parameters and limits beyond the URDF's (read by [`crate::rig::RigFile::load`]).
+    pub fn rig_file(&self) -> Option<&Path> {
+        self.rig_file.as_deref()
     }
 
     /// Every file the description was read from, with what it is: no output may replace

@@ -205,9 +205,11 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
                     problem: "its axis is zero or not finite".into(),
                 });
             }
-            let limits = matches!(kind, JointKind::Prismatic | JointKind::Revolute)
+            let moving = matches!(kind, JointKind::Prismatic | JointKind::Revolute);
+            let limits = moving
                 .then_some((j.limit.lower, j.limit.upper))
                 .filter(|(lo, hi)| lo < hi);
+            let positive = |v: f64| (moving && v.is_finite() && v > 0.0).then_some(v);
             Ok(Joint {
                 name: j.name.clone(),
                 kind,
@@ -215,6 +217,8 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
                 child: j.child.link.clone(),
                 axis: axis / norm,
                 limits,
+                effort_limit: positive(j.limit.effort),
+                velocity_limit: positive(j.limit.velocity),
             })
         })
         .collect::<Result<Vec<_>, _>>()?;

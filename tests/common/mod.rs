@@ -42,7 +42,13 @@ pub fn scratch(name: &str) -> PathBuf {
 
 /// Copies the shipped model files into `dir` and returns the truck file there.
 pub fn copy_models(dir: &Path) -> PathBuf {
-    for f in ["truck.toml", "truck.urdf", "presets.toml", "scenarios.toml"] {
+    for f in [
+        "truck.toml",
+        "truck.urdf",
+        "presets.toml",
+        "scenarios.toml",
+        "rig.toml",
+    ] {
         std::fs::copy(root().join("models").join(f), dir.join(f)).unwrap();
     }
     dir.join("truck.toml")
@@ -50,4 +56,9 @@ pub fn copy_models(dir: &Path) -> PathBuf {
 
 pub fn relative_error(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
+}
+
+/// A shipped scene's path.
+pub fn scene_path(name: &str) -> PathBuf {
+    root().join("scenes").join(name)
 }

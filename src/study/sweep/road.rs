@@ -107,6 +107,7 @@ impl IsoRoad {
             n_max_cycles_per_m: self.n_max_cycles_per_m,
             start_s: 0.0,
             plates: PlateSelection::all(),
+            tyre_envelope: None,
         })];
         // Twenty samples per shortest wavelength, at least the scene's rate.
         let rate = (20.0 * self.n_max_cycles_per_m * v).ceil();
