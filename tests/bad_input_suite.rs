@@ -1133,6 +1133,10 @@ fn scene_cases() -> Vec<Case> {
         "pothole-front-left.toml",
         "pothole.toml",
         "twist.toml",
+        "bump-10kmh-enveloped.toml",
+        "pothole-enveloped.toml",
+        "cleat-40kmh.toml",
+        "iso8608-class-c-60kmh-servo.toml",
     ] {
         let path: &'static str = Box::leak(format!("scenes/{scene}").into_boxed_str());
         out.push(case(
@@ -1717,9 +1721,265 @@ fn cli_cases() -> Vec<Case> {
     out
 }
 
+/// The rig (its file, the scene's `[rig]`, the plates' joints) and the tyre envelope.
+fn rig_cases() -> Vec<Case> {
+    let c = "rig";
+    let mut out = Vec::new();
+    let run = |scene: &'static str| -> Vec<&'static str> {
+        vec![
+            "run",
+            scene,
+            "--json",
+            "--csv",
+            "out/case.csv",
+            "--rrd",
+            "out/case.rrd",
+        ]
+    };
+    let servo = "scenes/iso8608-class-c-60kmh-servo.toml";
+    let rig = "models/rig.toml";
+    // The rig file's values.
+    for (key, bad) in [
+        ("supply_pressure_pa = 21.0e6", "supply_pressure_pa = 0.0"),
+        ("bulk_modulus_pa = 1.2e9", "bulk_modulus_pa = -1.2e9"),
+        ("dead_volume_m3 = 1.0e-3", "dead_volume_m3 = -1.0"),
+        (
+            "hydraulic_damping_ratio = 0.15",
+            "hydraulic_damping_ratio = nan",
+        ),
+        ("valve_bandwidth_hz = 80.0", "valve_bandwidth_hz = inf"),
+        ("position_gain_1_s = 100.0", "position_gain_1_s = 0.0"),
+        ("integral_gain_1_s2 = 100.0", "integral_gain_1_s2 = -5.0"),
+        (
+            "max_acceleration_m_s2 = 200.0",
+            "max_acceleration_m_s2 = 0.0",
+        ),
+    ] {
+        let field = key.split(' ').next().unwrap();
+        out.push(case(
+            c,
+            format!("rig file: {bad}"),
+            vec![replace(rig, key, bad)],
+            &run(servo),
+            refused(&["rig.toml", field]),
+        ));
+    }
+    out.push(case(
+        c,
+        "rig file: a parameter misspelt",
+        vec![replace(rig, "bulk_modulus_pa", "bulk_modulos_pa")],
+        &run(servo),
+        refused(&["rig.toml", "bulk_modulos_pa"]),
+    ));
+    out.push(case(
+        c,
+        "rig file: no [limits]",
+        vec![replace(rig, "[limits]\nmax_acceleration_m_s2 = 200.0", "")],
+        &run(servo),
+        refused(&["rig.toml", "limits"]),
+    ));
+    out.push(case(
+        c,
+        "rig file: not TOML",
+        vec![write(rig, "[servo\nsupply = ")],
+        &run(servo),
+        refused(&["rig.toml", "line"]),
+    ));
+    out.push(case(
+        c,
+        "truck file names a rig file that is not there",
+        vec![replace(TRUCK, "rig = \"rig.toml\"", "rig = \"gone.toml\"")],
+        &run(SCENE),
+        refused(&["truck.toml", "rig", "gone.toml"]),
+    ));
+    // The scene's [rig].
+    for (from, to, needles) in [
+        (
+            "mode = \"servo\"",
+            "mode = \"servos\"",
+            vec!["servos", "ideal", "servo"],
+        ),
+        (
+            "mode = \"servo\"",
+            "mode = \"servo\"\non_limit = \"stop\"",
+            vec!["on_limit", "stop", "abort"],
+        ),
+        (
+            "mode = \"servo\"",
+            "mode = \"servo\"\ngain = 3.0",
+            vec!["gain"],
+        ),
+        (
+            "mode = \"servo\"",
+            "mode = \"servo\"\n[rig.servo]\nposition_gain_1_s = -100.0",
+            vec!["[rig]", "servo.position_gain_1_s", "-100"],
+        ),
+        (
+            "mode = \"servo\"",
+            "mode = \"servo\"\n[rig.servo]\nposition_gain = 100.0",
+            vec!["[rig]", "no parameter 'position_gain'"],
+        ),
+        (
+            "mode = \"servo\"",
+            "mode = \"servo\"\n[rig.servo]\nposition_gain_1_s = \"fast\"",
+            vec!["[rig]", "position_gain_1_s", "not a number"],
+        ),
+        (
+            "mode = \"servo\"",
+            "mode = \"servo\"\nfile = \"nowhere.toml\"",
+            vec!["nowhere.toml"],
+        ),
+    ] {
+        out.push(case(
+            c,
+            format!("servo scene: {}", to.replace('\n', " ")),
+            vec![replace(servo, from, to)],
+            &run(servo),
+            refused(&needles),
+        ));
+    }
+    out.push(case(
+        c,
+        "servo scene: a step too large for the position loop",
+        vec![
+            replace(SCENE, "mode = \"ideal\"", "mode = \"servo\""),
+            replace(SCENE, "time_step_s = 0.002", "time_step_s = 0.004"),
+            replace(SCENE, "output_rate_hz = 500.0", "output_rate_hz = 250.0"),
+        ],
+        &run(SCENE),
+        refused(&[
+            "bump-10kmh.toml",
+            "servo rig",
+            "position_gain_1_s = 100",
+            "time_step_s <= 0.00250",
+        ]),
+    ));
+    // The URDF's plate joints.
+    for (from, to, needles) in [
+        (
+            "<limit lower=\"-0.125\" upper=\"0.125\" effort=\"130000\" velocity=\"2.0\"/>",
+            "<limit lower=\"-0.125\" upper=\"0.125\" effort=\"0\" velocity=\"2.0\"/>",
+            vec![
+                "truck.urdf",
+                "plate 'front_left'",
+                "plate_front_left_actuator",
+                "effort",
+            ],
+        ),
+        (
+            "<limit lower=\"-0.125\" upper=\"0.125\" effort=\"130000\" velocity=\"2.0\"/>",
+            "<limit lower=\"-0.125\" upper=\"0.125\" effort=\"130000\" velocity=\"0\"/>",
+            vec!["truck.urdf", "plate 'front_left'", "velocity"],
+        ),
+        (
+            "<axis xyz=\"0 0 1\"/>\n    <limit lower=\"-0.125\"",
+            "<axis xyz=\"1 0 0\"/>\n    <limit lower=\"-0.125\"",
+            vec!["truck.urdf", "plate 'front_left'", "vertical prismatic"],
+        ),
+    ] {
+        out.push(case(
+            c,
+            format!("servo on a plate joint: {to}"),
+            vec![replace(URDF, from, to)],
+            &run(servo),
+            refused(&needles),
+        ));
+    }
+    // What a limit does.
+    out.push(case(
+        c,
+        "the 30 km/h bump on an aborting rig",
+        vec![replace(
+            "scenes/bump-30kmh.toml",
+            "on_limit = \"warn\"",
+            "on_limit = \"abort\"",
+        )],
+        &run("scenes/bump-30kmh.toml"),
+        refused(&[
+            "bump-30kmh.toml",
+            "on_limit = \"abort\"",
+            "plate front_left's command asks for a velocity of 5.236 m/s",
+        ]),
+    ));
+    out.push(case(
+        c,
+        "the 30 km/h bump warns",
+        vec![],
+        &run("scenes/bump-30kmh.toml"),
+        warned(&[
+            "plate rear_right's command asks for a velocity of",
+            "beyond the actuator's 2.000 m/s",
+            "an acceleration of",
+        ]),
+    ));
+    out.push(case(
+        c,
+        "the rigid disc's kinks warn",
+        vec![],
+        &run("scenes/bump-10kmh-disc.toml"),
+        warned(&["plate front_left's command asks for an acceleration of 403.0 m/s^2"]),
+    ));
+    // The tyre envelope.
+    for (from, to, needles) in [
+        (
+            "tyre_envelope = \"flexible\"",
+            "tyre_envelope = \"discs\"",
+            vec!["discs", "point", "disc", "flexible"],
+        ),
+        (
+            "start_s = 0.5\n",
+            "start_s = 0.5\ntyre_envelope = \"cylinder\"\n",
+            vec!["cylinder"],
+        ),
+    ] {
+        out.push(case(
+            c,
+            format!("envelope: {}", to.replace('\n', " ")),
+            vec![replace("scenes/bump-10kmh-enveloped.toml", from, to)],
+            &run("scenes/bump-10kmh-enveloped.toml"),
+            refused(&needles),
+        ));
+    }
+    out.push(case(
+        c,
+        "envelope on a rig signal",
+        vec![replace(
+            "scenes/twist.toml",
+            "type = \"sine\"",
+            "type = \"sine\"\ntyre_envelope = \"disc\"",
+        )],
+        &run("scenes/twist.toml"),
+        refused(&["twist.toml", "tyre_envelope"]),
+    ));
+    out.push(case(
+        c,
+        "a disc on a truck whose wheels have no cylinder",
+        vec![replace(
+            URDF,
+            "<geometry><cylinder radius=\"0.50\" length=\"0.32\"/></geometry>",
+            "<geometry><box size=\"1 0.32 1\"/></geometry>",
+        )],
+        &run("scenes/bump-10kmh-enveloped.toml"),
+        refused(&["tyre_envelope", "plate front_left", "no radius"]),
+    ));
+    // A multisine.
+    out.push(case(
+        c,
+        "multisine without a line in its band",
+        vec![write(
+            "scenes/ms.toml",
+            "duration_s = 10.0\ntime_step_s = 0.002\noutput_rate_hz = 500.0\n\n[[excitation]]\ntype = \"multisine\"\namplitude_m = 0.001\nstart_hz = 1.1\nend_hz = 1.4\nperiod_s = 2.0\n",
+        )],
+        &run("scenes/ms.toml"),
+        refused(&["ms.toml", "multisine", "end_hz", "no line"]),
+    ));
+    out
+}
+
 fn all_cases() -> Vec<Case> {
     let mut v = urdf_cases();
     v.extend(truck_cases());
+    v.extend(rig_cases());
     v.extend(scene_cases());
     v.extend(csv_cases());
     v.extend(cli_cases());
@@ -1962,7 +2222,7 @@ fn the_suite_has_at_least_300_cases() {
     }
     eprintln!("cases per category: {per:?}, total {}", all.len());
     assert!(all.len() >= 300, "{} cases", all.len());
-    assert_eq!(per.len(), 6);
+    assert_eq!(per.len(), 7);
 }
 
 #[test]
@@ -1988,6 +2248,11 @@ fn replay_csv() {
 #[test]
 fn comfort_csv() {
     check("comfort-csv");
+}
+
+#[test]
+fn rig_and_envelope() {
+    check("rig");
 }
 
 #[test]

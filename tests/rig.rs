@@ -301,7 +301,7 @@ fn the_load_cells_weigh_the_truck() {
     for mode in ["ideal", "servo"] {
         let text = std::fs::read_to_string(common::scene_path("bump-10kmh.toml"))
             .unwrap()
-            .replace("[set]", &format!("[rig]\nmode = \"{mode}\"\n\n[set]"))
+            .replace("mode = \"ideal\"", &format!("mode = \"{mode}\""))
             .replace("time_step_s = 0.002", "time_step_s = 0.001");
         let scene = Scene::parse(&text, &common::scene_path("bump-10kmh.toml")).unwrap();
         let out = run_scene(&scene, &d, &[ModelKind::Multibody]).unwrap();

@@ -4,6 +4,8 @@
 
 mod common;
 
+use truckride::excitation::TyreEnvelope;
+
 use std::path::Path;
 
 use common::{description, relative_error, root, scratch};
@@ -363,6 +365,7 @@ fn compare_says_which_effect_parts_the_models() {
         speeds_kmh: vec![20.0],
         length_m: 0.5,
         attribute: true,
+        tyre_envelope: TyreEnvelope::Point,
     };
     let r = compare::run(&bump_scene(), &description(), &spec).unwrap();
     let small = &r.cells[0];
@@ -393,6 +396,42 @@ fn compare_says_which_effect_parts_the_models() {
     assert_eq!(big.dominant.as_deref(), Some("tyre_lift_off"));
     // Switching lift-off off lowers the 3D seat r.m.s. towards the linear model's.
     assert!(big.effects["tyre_lift_off"] > 10.0);
+}
+
+/// With the 3D truck's tyres enveloping the bump, the envelope is one part of the
+/// difference: the 3D truck on the disc against the 3D truck on the point input (the
+/// comparison's own run with `point`), in percent of the half truck's, and the parts still
+/// add up.
+#[test]
+fn compare_reports_the_envelopes_share() {
+    let spec = |tyre_envelope| CompareSpec {
+        heights_m: vec![0.10],
+        speeds_kmh: vec![10.0],
+        length_m: 0.5,
+        attribute: true,
+        tyre_envelope,
+    };
+    let point = compare::run(&bump_scene(), &description(), &spec(TyreEnvelope::Point)).unwrap();
+    let disc = compare::run(&bump_scene(), &description(), &spec(TyreEnvelope::Flexible)).unwrap();
+    let (p, d) = (&point.cells[0], &disc.cells[0]);
+    assert_eq!(d.tyre_envelope, "flexible");
+    // The half truck is the thesis' point follower in both.
+    assert_eq!(p.linear_rms_m_s2, d.linear_rms_m_s2);
+    let e = d.explain.as_ref().unwrap();
+    let expected = 100.0 * (d.multibody_rms_m_s2 - p.multibody_rms_m_s2) / p.linear_rms_m_s2;
+    let share = e.effects["tyre_envelope_percent"];
+    assert!(
+        (share - expected).abs() < 1e-9,
+        "{share} against {expected}"
+    );
+    assert!(
+        share.abs() > 1.0,
+        "the envelope acts on the thesis bump: {share} %"
+    );
+    let sum = e.structure_percent + e.effects.values().sum::<f64>() + e.interaction_percent;
+    assert!((sum - e.total_percent).abs() < 1e-9);
+    let point_parts = &p.explain.as_ref().unwrap().effects;
+    assert!(!point_parts.contains_key("tyre_envelope_percent"));
 }
 
 fn png_size(path: &Path) -> (u32, u32) {

@@ -10,6 +10,17 @@ use truckride::study::compare::{
 };
 
 use super::{StudyOutputArgs, TruckArgs};
+use truckride::excitation::TyreEnvelope;
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum EnvelopeArg {
+    /// The plate follows the road under the wheel centre (the thesis).
+    Point,
+    /// A rigid disc of the tyre's radius.
+    Disc,
+    /// The disc averaged over the tyre's contact length.
+    Flexible,
+}
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -29,6 +40,11 @@ pub struct CompareArgs {
     /// eight; the events are still reported).
     #[arg(long)]
     no_attribution: bool,
+    /// How the 3D truck's tyres meet the bumps: point (the thesis), disc or flexible;
+    /// the half truck's follow them as points, and the envelope's share of the
+    /// difference is reported beside the other effects.
+    #[arg(long, value_enum, default_value = "point")]
+    tyre_envelope: EnvelopeArg,
     #[command(flatten)]
     truck: TruckArgs,
     #[command(flatten)]
@@ -50,6 +66,11 @@ pub fn run(a: CompareArgs) -> Result<()> {
         },
         length_m: a.length_m,
         attribute: !a.no_attribution,
+        tyre_envelope: match a.tyre_envelope {
+            EnvelopeArg::Point => TyreEnvelope::Point,
+            EnvelopeArg::Disc => TyreEnvelope::Disc,
+            EnvelopeArg::Flexible => TyreEnvelope::Flexible,
+        },
     };
     super::warn(description.warnings());
     let mut set = truckride::output::OutputSet::new();

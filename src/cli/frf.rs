@@ -1,4 +1,6 @@
-//! `truckride frf`: frequency response of the half truck per unit road displacement.
+//! `truckride frf`: frequency response of the half truck (or of the linearised 3D truck)
+//! per unit road displacement; with `--rig`, the servo rig's own response from command to
+//! plate displacement with the truck on it.
 
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
@@ -62,12 +64,28 @@ pub struct FrfArgs {
     /// Driving speed for --input both: the rear input lags by wheelbase / speed.
     #[arg(long, value_name = "KMH")]
     speed_kmh: Option<f64>,
-    /// Lowest frequency, Hz.
-    #[arg(long, default_value_t = 0.1)]
-    fmin: f64,
-    /// Highest frequency, Hz.
-    #[arg(long, default_value_t = 20.0)]
-    fmax: f64,
+    /// Lowest frequency, Hz [default: 0.1; with --rig 0.5].
+    #[arg(long)]
+    fmin: Option<f64>,
+    /// Highest frequency, Hz [default: 20; with --rig 40].
+    #[arg(long)]
+    fmax: Option<f64>,
+    /// Measure the servo rig's own response, command to plate displacement, with the
+    /// scene's truck on it (a periodic multisine on the plates of --input, simulated;
+    /// beside it the actuator model with the linearised truck): its -3 dB bandwidth and
+    /// phase lag at 10 Hz. The scene's rig runs in servo mode whatever its mode.
+    #[arg(long)]
+    rig: bool,
+    /// With --rig: the scene whose truck, rig and time step to use [default:
+    /// scenes/iso8608-class-c-60kmh-servo.toml].
+    #[arg(long, value_name = "PATH")]
+    scene: Option<std::path::PathBuf>,
+    /// With --rig: the command's r.m.s., m.
+    #[arg(long, default_value_t = 0.001, value_name = "M")]
+    amplitude_m: f64,
+    /// With --rig: the multisine's period, s (lines every 1 / period).
+    #[arg(long, default_value_t = 2.0, value_name = "S")]
+    period_s: f64,
     /// Number of frequencies.
     #[arg(long, default_value_t = 500)]
     points: usize,
@@ -104,25 +122,122 @@ fn parse_output(text: &str, model: &HalfTruck) -> Result<(FrfOutput, &'static st
 
 /// The frequencies asked for, checked.
 fn frequencies(a: &FrfArgs) -> Result<Vec<f64>> {
-    if !(a.fmin.is_finite() && a.fmax.is_finite() && a.fmin >= 0.0 && a.fmax > a.fmin) {
-        bail!(
-            "--fmin {} and --fmax {}: need 0 <= fmin < fmax, both finite",
-            a.fmin,
-            a.fmax
-        );
-    }
-    if matches!(a.spacing, Spacing::Log) && a.fmin <= 0.0 {
+    let (fmin, fmax) = band(a, (0.1, 20.0))?;
+    if matches!(a.spacing, Spacing::Log) && fmin <= 0.0 {
         bail!("--fmin must be positive for --spacing log");
     }
     if !(2..=MAX_POINTS).contains(&a.points) {
         bail!("--points {}: between 2 and {MAX_POINTS}", a.points);
     }
     Ok(frequency_grid(
-        a.fmin,
-        a.fmax,
+        fmin,
+        fmax,
         a.points,
         matches!(a.spacing, Spacing::Log),
     ))
+}
+
+/// The band asked for, or the default, checked.
+fn band(a: &FrfArgs, default: (f64, f64)) -> Result<(f64, f64)> {
+    let (fmin, fmax) = (a.fmin.unwrap_or(default.0), a.fmax.unwrap_or(default.1));
+    if !(fmin.is_finite() && fmax.is_finite() && fmin >= 0.0 && fmax > fmin) {
+        bail!("--fmin {fmin} and --fmax {fmax}: need 0 <= fmin < fmax, both finite");
+    }
+    Ok((fmin, fmax))
+}
+
+/// `frf --rig`: the servo rig's response with the truck on it.
+fn run_rig(a: &FrfArgs) -> Result<()> {
+    use truckride::rig::RigMode;
+    use truckride::study::rig_frf::{self, RigFrfOptions};
+    let default_scene =
+        truckride::scene::Scene::default_path().with_file_name("iso8608-class-c-60kmh-servo.toml");
+    let path = a.scene.clone().unwrap_or(default_scene);
+    let (mut scene, description) = a.truck.scene(Some(&path))?;
+    scene.rig.mode = RigMode::Servo;
+    let truck = scene.truck(&description)?;
+    let rig = scene.rig(&truck, &description)?;
+    let (fmin, fmax) = band(a, (0.5, 40.0))?;
+    let options = RigFrfOptions {
+        amplitude_m: a.amplitude_m,
+        start_hz: fmin.max(1.0 / a.period_s),
+        end_hz: fmax,
+        period_s: a.period_s,
+        plates: plates_of(&a.input)?,
+        ..RigFrfOptions::default()
+    };
+    if !(a.amplitude_m.is_finite() && a.amplitude_m > 0.0) {
+        bail!("--amplitude-m {}: must be positive", a.amplitude_m);
+    }
+    if !(a.period_s.is_finite() && a.period_s > 0.0 && a.period_s <= 100.0) {
+        bail!(
+            "--period-s {}: must be positive and at most 100 s",
+            a.period_s
+        );
+    }
+    let mut set = truckride::output::OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    a.out.declare(&mut set)?;
+    let model = MultibodyModel::from_truck(&truck, scene.effects)?;
+    let frf = rig_frf::measure(&model, &rig, scene.time_step_s, &options)?;
+    let mut columns: Vec<(String, Vec<f64>)> =
+        vec![("frequency_hz".into(), frf.frequency_hz.clone())];
+    for p in &frf.plates {
+        for (what, v) in [
+            ("magnitude", &p.magnitude),
+            ("phase_deg", &p.phase_deg),
+            ("analytic_magnitude", &p.analytic_magnitude),
+            ("analytic_phase_deg", &p.analytic_phase_deg),
+        ] {
+            columns.push((format!("{}.{what}", p.plate), v.clone()));
+        }
+    }
+    a.out.stage_csv(&mut set, || {
+        let refs: Vec<(&str, &[f64])> = columns
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect();
+        truckride::output::columns_csv(&refs)
+    })?;
+    set.commit()?;
+    if a.out.json {
+        let mut v = serde_json::to_value(&frf)?;
+        v["scene"] = json!(scene.path.display().to_string());
+        v["warnings"] = json!(description.warnings());
+        return print_json(&v);
+    }
+    outln!(
+        "Servo rig, command to plate displacement, truck on the rig ({}): {} m r.m.s. multisine, {}-{} Hz every {} Hz, step {} s",
+        scene.path.display(),
+        frf.amplitude_m,
+        frf.frequency_hz[0],
+        frf.frequency_hz[frf.frequency_hz.len() - 1],
+        1.0 / a.period_s,
+        frf.time_step_s
+    );
+    let show = |v: Option<f64>, unit: &str| {
+        v.map(|x| format!("{x:.2} {unit}"))
+            .unwrap_or_else(|| "beyond the band".into())
+    };
+    outln!(
+        "  {:<12} {:>18} {:>18} {:>18} {:>18}",
+        "plate",
+        "-3 dB bandwidth",
+        "(model)",
+        "lag at 10 Hz",
+        "(model)"
+    );
+    for p in &frf.plates {
+        outln!(
+            "  {:<12} {:>18} {:>18} {:>18} {:>18}",
+            p.plate,
+            show(p.bandwidth_hz, "Hz"),
+            show(p.analytic_bandwidth_hz, "Hz"),
+            show(p.phase_lag_at_10_hz_deg, "deg"),
+            show(p.analytic_phase_lag_at_10_hz_deg, "deg")
+        );
+    }
+    Ok(())
 }
 
 /// The 3D truck's input: the plates that move.
@@ -184,6 +299,12 @@ fn unit_of(channel: &str) -> &'static str {
 }
 
 pub fn run(a: FrfArgs) -> Result<()> {
+    if a.rig {
+        return run_rig(&a);
+    }
+    if a.scene.is_some() {
+        bail!("--scene applies to --rig");
+    }
     let (truck, description) = a.truck.build_with_description()?;
     let f = frequencies(&a)?;
     let quantity = match a.quantity {

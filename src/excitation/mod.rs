@@ -148,7 +148,7 @@ impl Excitation {
     pub fn build(specs: &[ExcitationSpec], ctx: BuildContext<'_>) -> Result<Self, ExcitationError> {
         let mut ex = Excitation::default();
         for (i, s) in specs.iter().enumerate() {
-            let (plates, mut signal, feature) = s.build(i + 1, ctx)?;
+            let (plates, mut signal, mut feature) = s.build(i + 1, ctx)?;
             ex.warnings
                 .extend(spec::check_timing(i + 1, s, &signal, ctx)?);
             if let Signal::Road {
@@ -173,6 +173,20 @@ impl Excitation {
                         plates.mask(),
                         ctx,
                     )?);
+                    // The tyre rounds what the road has sharper than itself: the plate
+                    // input's shortest feature is the envelope's.
+                    let radius = ctx
+                        .tyres
+                        .iter()
+                        .map(|t| t.radius_m)
+                        .fold(f64::INFINITY, f64::min);
+                    if let (Some(m), Some((t, what))) =
+                        (profile.enveloped_feature_m(radius), feature.as_mut())
+                        && m / *speed_m_s > *t
+                    {
+                        *t = m / *speed_m_s;
+                        *what = format!("{what} as the tyre envelopes it");
+                    }
                 }
             }
             ex.push(plates, signal);

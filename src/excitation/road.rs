@@ -52,6 +52,23 @@ impl RoadProfile {
         }
     }
 
+    /// The length of road over which a wheel of radius `radius_m` rides onto the
+    /// profile's sharpest feature, m: a bump's or cleat's chord at its height,
+    /// `sqrt(2 R H - H^2)`, or its own length if longer; `None` for roads that go on.
+    pub fn enveloped_feature_m(&self, radius_m: f64) -> Option<f64> {
+        let chord = |h: f64| {
+            let h = h.abs().min(radius_m);
+            (2.0 * radius_m * h - h * h).sqrt()
+        };
+        match *self {
+            RoadProfile::Bump { height_m, length_m } => Some(length_m.max(chord(height_m))),
+            RoadProfile::Cleat {
+                height_m, ramp_m, ..
+            } => Some(ramp_m.max(chord(height_m))),
+            RoadProfile::Sine { .. } | RoadProfile::Random(_) => None,
+        }
+    }
+
     /// Whether the left and right tracks are the same road.
     pub fn tracks_identical(&self) -> bool {
         match self {

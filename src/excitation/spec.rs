@@ -371,6 +371,30 @@ impl ExcitationSpec {
         }
     }
 
+    /// Sets the envelope a road source asks for (no effect on other sources).
+    pub fn set_tyre_envelope(&mut self, envelope: Option<super::TyreEnvelope>) {
+        match self {
+            ExcitationSpec::Bump(s) => s.tyre_envelope = envelope,
+            ExcitationSpec::Pothole(s) => s.tyre_envelope = envelope,
+            ExcitationSpec::Cleat(s) => s.tyre_envelope = envelope,
+            ExcitationSpec::RoadSine(s) => s.tyre_envelope = envelope,
+            ExcitationSpec::Iso8608(s) => s.tyre_envelope = envelope,
+            _ => {}
+        }
+    }
+
+    /// Whether the source is a road driven over (not a rig signal or a replay).
+    pub fn is_road(&self) -> bool {
+        matches!(
+            self,
+            ExcitationSpec::Bump(_)
+                | ExcitationSpec::Pothole(_)
+                | ExcitationSpec::Cleat(_)
+                | ExcitationSpec::RoadSine(_)
+                | ExcitationSpec::Iso8608(_)
+        )
+    }
+
     /// The source's type as written.
     pub fn kind(&self) -> &'static str {
         match self {

@@ -459,8 +459,11 @@ impl<'m> Simulation<'m> {
             }
             self.step(&command);
             let plates = self.plate_state(&achieved_before, (&previous, &next), n == 0);
+            // In ideal mode the plates' motion is the command's, checked before the run:
+            // only the force is new. Servo plates are watched in everything.
+            let servo = self.rig.mode == RigMode::Servo;
             for (k, p) in plates.iter().enumerate() {
-                let first = limits.observe(
+                let first = limits.observe_some(
                     k,
                     t,
                     [
@@ -469,6 +472,7 @@ impl<'m> Simulation<'m> {
                         Some(p.acceleration_m_s2),
                         Some(p.actuator_force_n),
                     ],
+                    [servo, servo, servo, true],
                 );
                 if first && self.rig.on_limit == crate::rig::OnLimit::Abort {
                     let e = limits

@@ -84,6 +84,12 @@ pub(crate) fn blueprint(out: &RunOutput) -> Blueprint {
                 TimeSeriesView::new("Plates, m")
                     .with_origin("plots/plates")
                     .into(),
+                TimeSeriesView::new("Rig: command (grey) against plates achieved, m")
+                    .with_origin("plots/rig")
+                    .into(),
+                TimeSeriesView::new("Rig: actuator force and load cell, N")
+                    .with_origin("plots/rig_force")
+                    .into(),
             ])
             .into(),
             TextDocumentView::new("Summary")

@@ -1,6 +1,7 @@
 //! The time series: both models' seat acceleration in one plot with the running Wk a_w,
 //! the cabin's acceleration, pitch and roll, every element's travel against its limits,
-//! the tyre loads with the instants a tyre is off its plate, the plates.
+//! the tyre loads with the instants a tyre is off its plate, the plates (the rig's
+//! command against what the plates did, the actuators' forces and load cells).
 
 use super::*;
 
@@ -148,6 +149,64 @@ pub(crate) fn log_series(
             .collect();
         scalar_series(rec, "plots/plates", &plates, [90, 90, 90, 255], t, every)?;
     }
+    log_rig(rec, s, every)
+}
+
+/// The rig's channels of a run that has them (the 3D truck's): each plate's command
+/// against its displacement, and its actuator's force against its load cell.
+fn log_rig(rec: &RecordingStream, s: &Series, every: usize) -> LogResult<()> {
+    let t = &s.time_s;
+    let mut command: Vec<(String, &[f64])> = Vec::new();
+    let mut achieved: Vec<(String, &[f64])> = Vec::new();
+    let mut actuator: Vec<(String, &[f64])> = Vec::new();
+    let mut cell: Vec<(String, &[f64])> = Vec::new();
+    for p in Plate::ALL {
+        let n = p.as_str();
+        let (Some(c), Some(x), Some(f), Some(l)) = (
+            s.get(&names::plate_command(n)),
+            s.get(&names::plate(n)),
+            s.get(&names::plate_actuator_force(n)),
+            s.get(&names::plate_force(n)),
+        ) else {
+            continue;
+        };
+        command.push((format!("{n} command"), c));
+        achieved.push((format!("{n} achieved"), x));
+        actuator.push((format!("{n} actuator"), f));
+        cell.push((format!("{n} load cell"), l));
+    }
+    scalar_series(
+        rec,
+        "plots/rig/command",
+        &as_lines(&command),
+        [150, 150, 150, 255],
+        t,
+        every,
+    )?;
+    scalar_series(
+        rec,
+        "plots/rig/achieved",
+        &as_lines(&achieved),
+        [230, 120, 20, 255],
+        t,
+        every,
+    )?;
+    scalar_series(
+        rec,
+        "plots/rig_force/actuator",
+        &as_lines(&actuator),
+        [230, 120, 20, 255],
+        t,
+        every,
+    )?;
+    scalar_series(
+        rec,
+        "plots/rig_force/load_cell",
+        &as_lines(&cell),
+        [40, 120, 200, 255],
+        t,
+        every,
+    )?;
     Ok(())
 }
 

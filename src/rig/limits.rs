@@ -190,10 +190,25 @@ impl LimitMonitor {
     /// force (`None` for what is not known). Returns whether a limit was exceeded for the
     /// first time.
     pub fn observe(&mut self, plate: usize, t_s: f64, values: [Option<f64>; 4]) -> bool {
+        self.observe_some(plate, t_s, values, [true; 4])
+    }
+
+    /// As [`Self::observe`], checking only the quantities of `checked` against their
+    /// limits (the others count for the peaks only).
+    pub fn observe_some(
+        &mut self,
+        plate: usize,
+        t_s: f64,
+        values: [Option<f64>; 4],
+        checked: [bool; 4],
+    ) -> bool {
         let mut first = false;
         for (q, value) in values.iter().enumerate() {
             let Some(v) = *value else { continue };
             self.peak[plate][q] = self.peak[plate][q].max(v.abs());
+            if !checked[q] {
+                continue;
+            }
             let (excess, _) = self.limits[plate].excess(Self::QUANTITIES[q], v);
             if excess > 0.0 {
                 match &mut self.seen[plate][q] {

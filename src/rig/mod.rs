@@ -229,7 +229,7 @@ impl Rig {
                 }
                 p.check().map_err(|e| RigError::Override {
                     key: e.field.to_string(),
-                    problem: e.problem,
+                    problem: format!("{} {}", e.value, e.problem),
                 })?;
                 Some(p)
             }

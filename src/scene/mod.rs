@@ -391,6 +391,23 @@ impl Scene {
         })
     }
 
+    /// The same scene with every road source followed by a point (the thesis' input).
+    pub fn with_point_contact(&self) -> Self {
+        let mut s = self.clone();
+        s.tyre_envelope = TyreEnvelope::Point;
+        for e in &mut s.excitation {
+            e.set_tyre_envelope(None);
+        }
+        s
+    }
+
+    /// Whether any road source is enveloped by a tyre (not a point follower).
+    pub fn envelopes_roads(&self) -> bool {
+        self.excitation.iter().any(|e| {
+            e.is_road() && e.tyre_envelope().unwrap_or(self.tyre_envelope) != TyreEnvelope::Point
+        })
+    }
+
     /// The rig the scene runs on: the scene's rig file or the truck file's, the plates'
     /// joints and masses of the truck's URDF, and the scene's `[rig]` choices.
     pub fn rig(&self, truck: &Truck, description: &Description) -> Result<Rig, SceneError> {

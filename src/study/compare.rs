@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::{StudyError, change_percent, progress};
 use crate::excitation::ExcitationSpec;
-use crate::excitation::PlateSelection;
+use crate::excitation::{PlateSelection, TyreEnvelope};
 use crate::multibody::NonlinearEffects;
 use crate::plot::{self, Line};
 use crate::report::ModelSummary;
@@ -53,6 +53,9 @@ pub struct CompareSpec {
     /// Whether to switch each effect off in turn (eight multibody runs per cell instead
     /// of one).
     pub attribute: bool,
+    /// How the 3D truck's tyres meet the bump (the half truck's follow it as points, as
+    /// in the thesis): with `disc` or `flexible`, the envelope's share is one more part.
+    pub tyre_envelope: TyreEnvelope,
 }
 
 impl Default for CompareSpec {
@@ -62,6 +65,7 @@ impl Default for CompareSpec {
             speeds_kmh: DEFAULT_SPEEDS_KMH.to_vec(),
             length_m: 0.5,
             attribute: true,
+            tyre_envelope: TyreEnvelope::Point,
         }
     }
 }
@@ -88,6 +92,8 @@ pub struct CompareCell {
     pub linear_rms_m_s2: f64,
     /// Seat r.m.s. of the 3D truck with every effect on, m/s^2.
     pub multibody_rms_m_s2: f64,
+    /// How the 3D truck's tyres met the bump (`point`, `disc`, `flexible`).
+    pub tyre_envelope: &'static str,
     /// Multibody over linear.
     pub rms_ratio: f64,
     /// Seat a_w of the half truck, m/s^2.
@@ -220,15 +226,17 @@ pub fn run(
     let rows: Vec<CompareCell> = cells
         .par_iter()
         .map(|&(h, v)| -> Result<CompareCell, StudyError> {
-            let mut scene = cell_scene(base, h, v, spec.length_m, wheelbase);
-            scene.effects = NonlinearEffects::default();
-            let out = run_scene(
-                &scene,
-                description,
-                &[ModelKind::Linear, ModelKind::Multibody],
-            )?;
+            let mut point = cell_scene(base, h, v, spec.length_m, wheelbase);
+            point.effects = NonlinearEffects::default();
+            point.tyre_envelope = TyreEnvelope::Point;
+            let mut scene = point.clone();
+            scene.tyre_envelope = spec.tyre_envelope;
+            let enveloped = spec.tyre_envelope != TyreEnvelope::Point;
+            let lin_out = run_scene(&point, description, &[ModelKind::Linear])?;
+            let out = run_scene(&scene, description, &[ModelKind::Multibody])?;
+            let lin_summary = lin_out.summary();
             let summary = out.summary();
-            let lin = &summary.models["linear"];
+            let lin = &lin_summary.models["linear"];
             let mb = &summary.models["multibody"];
             let mb_run = out
                 .models
@@ -239,29 +247,37 @@ pub fn run(
             let mut effects = BTreeMap::new();
             let mut explain = None;
             if spec.attribute {
-                let seat_rms = |effects: NonlinearEffects| -> Result<f64, StudyError> {
-                    let mut s = scene.clone();
-                    s.effects = effects;
-                    let o = run_scene(&s, description, &[ModelKind::Multibody])?;
+                let seat_rms = |s: &Scene| -> Result<f64, StudyError> {
+                    let o = run_scene(s, description, &[ModelKind::Multibody])?;
                     Ok(o.summary().models["multibody"].seat.rms_m_s2)
                 };
                 let mut without = BTreeMap::new();
                 for name in EFFECTS {
-                    let rms = seat_rms(scene.effects.without(name))?;
+                    let mut s = scene.clone();
+                    s.effects = scene.effects.without(name);
+                    let rms = seat_rms(&s)?;
                     without.insert(name, rms);
                     effects.insert(name.to_string(), change_percent(mb.seat.rms_m_s2, rms));
                 }
-                let linearised = run_scene(&scene, description, &[ModelKind::Linearised])?;
+                let linearised = run_scene(&point, description, &[ModelKind::Linearised])?;
                 let l3 = linearised.summary().models["linearised"].seat.rms_m_s2;
-                let nonlinear: Vec<(&str, f64)> = NonlinearEffects::NONLINEAR
+                let mut parts: Vec<(&str, f64)> = NonlinearEffects::NONLINEAR
                     .iter()
                     .map(|n| (*n, without[n]))
                     .collect();
+                if enveloped {
+                    let on_point = seat_rms(&point)?;
+                    effects.insert(
+                        "tyre_envelope".to_string(),
+                        change_percent(mb.seat.rms_m_s2, on_point),
+                    );
+                    parts.push(("tyre_envelope", on_point));
+                }
                 explain = Some(crate::study::explain::decompose(
                     lin.seat.rms_m_s2,
                     l3,
                     mb.seat.rms_m_s2,
-                    &nonlinear,
+                    &parts,
                 ));
             }
             let mut acting: Vec<String> = effects
@@ -293,6 +309,7 @@ pub fn run(
                 speed_kmh: v,
                 linear_rms_m_s2: lin.seat.rms_m_s2,
                 multibody_rms_m_s2: mb.seat.rms_m_s2,
+                tyre_envelope: spec.tyre_envelope.as_str(),
                 rms_ratio: mb.seat.rms_m_s2 / lin.seat.rms_m_s2,
                 linear_a_w_m_s2: lin.seat.iso.as_ref().map(|i| i.a_w_m_s2),
                 multibody_a_w_m_s2: mb.seat.iso.as_ref().map(|i| i.a_w_m_s2),

@@ -5,7 +5,9 @@
 //!
 //! With `L7`, `L3` and `N` the seat r.m.s. of the half truck, of the linearised 3D truck
 //! and of the 3D truck, and `N_e` that of the 3D truck with effect `e` off, all in percent
-//! of `L7`:
+//! of `L7`. When the scene's tyres envelope the road (`disc`, `flexible`), the half truck
+//! and the linearised truck are driven as the thesis drives them, by a point follower,
+//! and the envelope is one more part: `N` against the 3D truck on the point input.
 //!
 //! ```text
 //!     total       = (N - L7) / L7
@@ -78,27 +80,32 @@ pub fn decompose(linear: f64, linearised: f64, multibody: f64, without: &[(&str,
 }
 
 /// Runs what the decomposition of a scene needs: the three models, then the 3D truck once
-/// without each of the nonlinear effects the scene has on.
+/// without each of the nonlinear effects the scene has on (and on the point input, when
+/// the scene's tyres envelope the road).
 pub fn explain(scene: &Scene, description: &Description) -> Result<Explain, StudyError> {
-    let out = run_scene(scene, description, &ModelKind::ALL)?;
-    let summary = out.summary();
-    let rms = |kind: ModelKind| summary.models[kind.as_str()].seat.rms_m_s2;
+    let point = scene.with_point_contact();
+    let seat = |s: &Scene, kinds: &[ModelKind]| -> Result<Vec<f64>, StudyError> {
+        let o = run_scene(s, description, kinds)?.summary();
+        Ok(kinds
+            .iter()
+            .map(|k| o.models[k.as_str()].seat.rms_m_s2)
+            .collect())
+    };
+    let lin = seat(&point, &[ModelKind::Linear, ModelKind::Linearised])?;
+    let multibody = seat(scene, &[ModelKind::Multibody])?[0];
     let mut without = Vec::new();
+    if scene.envelopes_roads() {
+        without.push(("tyre_envelope", seat(&point, &[ModelKind::Multibody])?[0]));
+    }
     for name in NonlinearEffects::NONLINEAR {
         if !scene.effects.active().contains(&name) {
             continue;
         }
         let mut s = scene.clone();
         s.effects = scene.effects.without(name);
-        let o = run_scene(&s, description, &[ModelKind::Multibody])?;
-        without.push((name, o.summary().models["multibody"].seat.rms_m_s2));
+        without.push((name, seat(&s, &[ModelKind::Multibody])?[0]));
     }
-    Ok(decompose(
-        rms(ModelKind::Linear),
-        rms(ModelKind::Linearised),
-        rms(ModelKind::Multibody),
-        &without,
-    ))
+    Ok(decompose(lin[0], lin[1], multibody, &without))
 }
 
 #[cfg(test)]

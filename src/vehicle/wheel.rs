@@ -68,7 +68,8 @@ impl Truck {
                     // A wheel turns about an axis across the truck.
                     let axis = pose.rotation * nalgebra::Vector3::z();
                     let d = (pose.translation.vector - at.coords).norm();
-                    (axis.y.abs() > 0.9).then_some((d, radius_m, length_m))
+                    // The tyre's point lies in the wheel (not a beam or another wheel).
+                    (axis.y.abs() > 0.9 && d < radius_m).then_some((d, radius_m, length_m))
                 }
                 _ => None,
             })
