@@ -7,13 +7,14 @@
 //! The flow (see `README.md`):
 //!
 //! ```text
-//! models/truck.toml + truck.urdf      scenes/*.toml
-//!          |                               |
-//!   vehicle::Truck (immutable)        scene::Scene --> excitation::Excitation (4 plates)
-//!          |                               |
-//!   linear::HalfTruck  ----  simulate  ----'
+//! models/truck.toml + truck.urdf + rig.toml     scenes/*.toml
+//!          |                                         |
+//!   vehicle::Truck (immutable)   rig::Rig   scene::Scene --> excitation::Excitation
+//!          |                        |                         (4 plates; roads through
+//!          |                        |                          the tyre's envelope)
+//!   linear::HalfTruck, multibody::MultibodyModel + Rig ---- simulate ----'
 //!          |
-//!   series::Series (named time series) --> report (summary, JSON, CSV)
+//!   series::Series (named time series) --> report (summary, JSON, CSV), recording (rerun)
 //! ```
 //!
 //! Conventions: SI units throughout (m, kg, N/m, N s/m, s, Hz), angles in radians; the

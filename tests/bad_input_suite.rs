@@ -1917,7 +1917,10 @@ fn rig_cases() -> Vec<Case> {
         "the rigid disc's kinks warn",
         vec![],
         &run("scenes/bump-10kmh-disc.toml"),
-        warned(&["plate front_left's command asks for an acceleration of 403.0 m/s^2"]),
+        warned(&[
+            "plate front_left's command asks for an acceleration of",
+            "beyond the actuator's 200.0 m/s^2",
+        ]),
     ));
     // The tyre envelope.
     for (from, to, needles) in [

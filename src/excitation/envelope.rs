@@ -224,14 +224,14 @@ impl RoadSurface {
                     continue;
                 }
                 for j in first..=last {
-                    if j == centre {
+                    let top = self.z(j).max(self.z(j + 1));
+                    if j == centre || top + r <= best.centre_height_m {
                         continue;
                     }
                     let g = gap(s_m, self.x(j), self.x(j + 1));
                     if g >= r {
                         continue;
                     }
-                    let top = self.z(j).max(self.z(j + 1));
                     if top + (r * r - g * g).sqrt() > best.centre_height_m {
                         self.touch_cell(j, s_m, r, &mut best);
                     }
@@ -355,38 +355,46 @@ impl EnvelopedTrack {
         to_m: f64,
         spacing_m: f64,
     ) -> Self {
-        let half = (0.5 * tyre.contact_length_m / spacing_m).round() as usize;
-        if half == 0 {
-            return Self::rigid(profile, left, tyre, from_m, to_m, spacing_m);
+        let a = 0.5 * tyre.contact_length_m;
+        Self::rigid(profile, left, tyre, from_m - a, to_m + a, spacing_m)
+            .averaged(tyre.contact_length_m)
+    }
+
+    /// This path averaged over `length_m` (m) centred on each sample: a tread that gives
+    /// over its contact patch. It is shorter by the length: half of it at either end.
+    pub fn averaged(&self, length_m: f64) -> Self {
+        let half = (0.5 * length_m / self.spacing_m).round() as usize;
+        if half == 0 || self.samples.len() <= 2 * half + 1 {
+            return self.clone();
         }
-        let a = half as f64 * spacing_m;
-        let disc = Self::rigid(profile, left, tyre, from_m - a, to_m + a, spacing_m);
-        // Running integral of the disc's path (trapezoids), then the mean over 2a.
-        let mut integral = Vec::with_capacity(disc.samples.len());
+        let a = half as f64 * self.spacing_m;
+        // Running integral of the path (trapezoids), then the mean over 2a.
+        let mut integral = Vec::with_capacity(self.samples.len());
         let mut sum = 0.0;
         integral.push(0.0);
-        for w in disc.samples.windows(2) {
-            sum += 0.5 * (w[0].0 + w[1].0) * spacing_m;
+        for w in self.samples.windows(2) {
+            sum += 0.5 * (w[0].0 + w[1].0) * self.spacing_m;
             integral.push(sum);
         }
-        let n = disc.samples.len() - 2 * half;
+        let n = self.samples.len() - 2 * half;
         let samples = (0..n)
             .map(|k| {
                 let (lo, hi) = (k, k + 2 * half);
                 (
                     (integral[hi] - integral[lo]) / (2.0 * a),
-                    (disc.samples[hi].0 - disc.samples[lo].0) / (2.0 * a),
+                    (self.samples[hi].0 - self.samples[lo].0) / (2.0 * a),
                 )
             })
             .collect();
         EnvelopedTrack {
-            start_m: disc.start_m + a,
-            spacing_m,
+            start_m: self.start_m + a,
+            spacing_m: self.spacing_m,
             samples,
         }
     }
 
-    fn rigid(
+    /// The rigid disc's plate input (as [`Self::of_profile`]).
+    pub fn rigid(
         profile: &RoadProfile,
         left: bool,
         tyre: TyreGeometry,

@@ -351,8 +351,10 @@ impl Excitation {
 }
 
 /// The enveloped tracks of a road source for the plates it drives: each plate's distances
-/// over the run, only where the road is not flat (within a radius of an event), computed
-/// once per track and tyre and shared by the plates that run on it.
+/// over the run, only where the road is not flat (within reach of an event). The rigid
+/// disc's path is made once per track and radius and shared by the plates that run on it
+/// (the road is the same across a tyre's width, so the width does not change it); a
+/// flexible tread's is that path averaged over each tyre's contact length.
 #[allow(clippy::too_many_arguments)]
 fn envelope_plates(
     index: usize,
@@ -366,13 +368,15 @@ fn envelope_plates(
     ctx: BuildContext<'_>,
 ) -> Result<[Option<Arc<EnvelopedTrack>>; 4], ExcitationError> {
     let spacing = profile.surface_spacing_m();
-    let mut out: [Option<Arc<EnvelopedTrack>>; 4] = Default::default();
-    // The plates that run on one track with one tyre, and the distances they cover.
+    let flexible = envelope == TyreEnvelope::Flexible;
+    // The plates that run on one track with one radius, and the distances they cover.
     struct Group {
-        key: (bool, TyreGeometry),
+        left: bool,
+        radius_m: f64,
+        width_m: f64,
         from: f64,
         to: f64,
-        plates: Vec<usize>,
+        plates: Vec<(usize, f64)>,
     }
     let mut groups: Vec<Group> = Vec::new();
     for p in Plate::ALL {
@@ -393,12 +397,15 @@ fn envelope_plates(
                 ),
             });
         }
+        let contact = if flexible { tyre.contact_length_m } else { 0.0 };
         let behind = if p.is_front() { 0.0 } else { wheelbase_m };
-        // One step of margin each side for the plates read half a step ahead.
-        let mut from = -speed_m_s * start_s - behind - spacing;
-        let mut to = speed_m_s * (ctx.duration_s - start_s) - behind + spacing + speed_m_s;
+        // One step of margin each side for the plates read half a step ahead, and half
+        // the contact for the tread's average.
+        let margin = spacing + 0.5 * contact;
+        let mut from = -speed_m_s * start_s - behind - margin;
+        let mut to = speed_m_s * (ctx.duration_s - start_s) - behind + margin + speed_m_s;
         if let Some((a, b)) = profile.support_m() {
-            let reach = tyre.radius_m + 0.5 * tyre.contact_length_m;
+            let reach = tyre.radius_m + contact;
             from = from.max(a - reach);
             to = to.min(b + reach);
         }
@@ -406,29 +413,29 @@ fn envelope_plates(
             continue;
         }
         let left = profile.tracks_identical() || p.is_left();
-        let key = (left, tyre);
-        match groups.iter_mut().find(|g| g.key == key) {
+        match groups
+            .iter_mut()
+            .find(|g| g.left == left && g.radius_m == tyre.radius_m)
+        {
             Some(g) => {
                 g.from = g.from.min(from);
                 g.to = g.to.max(to);
-                g.plates.push(p.index());
+                g.width_m = g.width_m.max(tyre.width_m);
+                g.plates.push((p.index(), contact));
             }
             None => groups.push(Group {
-                key,
+                left,
+                radius_m: tyre.radius_m,
+                width_m: tyre.width_m,
                 from,
                 to,
-                plates: vec![p.index()],
+                plates: vec![(p.index(), contact)],
             }),
         }
     }
-    for Group {
-        key: (left, tyre),
-        from,
-        to,
-        plates: members,
-    } in groups
-    {
-        let samples = (to - from) / spacing;
+    let mut out: [Option<Arc<EnvelopedTrack>>; 4] = Default::default();
+    for g in groups {
+        let samples = (g.to - g.from) / spacing;
         if samples > crate::limits::MAX_ENVELOPE_SAMPLES {
             return Err(ExcitationError::Invalid {
                 index,
@@ -436,19 +443,33 @@ fn envelope_plates(
                 key: "tyre_envelope",
                 problem: format!(
                     "enveloping {:.0} m of road every {spacing:.4} m is {samples:.2e} samples, more than a run may keep ({:.0e}); shorten the run or use tyre_envelope = \"point\"",
-                    to - from,
+                    g.to - g.from,
                     crate::limits::MAX_ENVELOPE_SAMPLES
                 ),
             });
         }
-        let make = if envelope == TyreEnvelope::Flexible {
-            EnvelopedTrack::flexible
-        } else {
-            EnvelopedTrack::of_profile
+        let tyre = TyreGeometry {
+            radius_m: g.radius_m,
+            width_m: g.width_m,
+            contact_length_m: 0.0,
         };
-        let track = Arc::new(make(profile, left, tyre, from, to, spacing));
-        for k in members {
-            out[k] = Some(track.clone());
+        let rigid = Arc::new(EnvelopedTrack::rigid(
+            profile, g.left, tyre, g.from, g.to, spacing,
+        ));
+        let mut averaged: Vec<(f64, Arc<EnvelopedTrack>)> = Vec::new();
+        for (k, contact) in g.plates {
+            out[k] = Some(if contact > 0.0 {
+                match averaged.iter().find(|(c, _)| *c == contact) {
+                    Some((_, t)) => t.clone(),
+                    None => {
+                        let t = Arc::new(rigid.averaged(contact));
+                        averaged.push((contact, t.clone()));
+                        t
+                    }
+                }
+            } else {
+                rigid.clone()
+            });
         }
     }
     Ok(out)

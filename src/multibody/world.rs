@@ -1,9 +1,11 @@
 //! Rapier's world for a model: a dynamic body for every body that moves under forces
 //! (mass and inertia as user mass properties, no colliders), a kinematic body for every
 //! plate the command moves, and an impulse joint for every guide. A plate on a servo is
-//! a dynamic body with the plate link's mass on a vertical prismatic joint to the ground,
-//! whose limits are the actuator's ends of stroke. The ground is in rapier's world only
-//! when something is guided on it.
+//! a dynamic body with the actuator's moving mass whose only free motion is its vertical
+//! translation (a prismatic joint to the ground as rapier's locked axes: exact, and no
+//! constraint to solve); its ends of stroke are the servo's hard stops
+//! (`crate::rig::ServoActuator::step`). The ground is in rapier's world only when something
+//! is guided on it.
 
 use rapier3d_f64::prelude::*;
 
@@ -81,8 +83,7 @@ pub(crate) fn build(
         } else if let (true, BodyRole::Plate(plate)) =
             (servo_plates.contains(&handles.len()), b.role)
         {
-            // The actuator's moving mass; only its vertical translation is free (the
-            // joint adds the end stops).
+            // The actuator's moving mass; only its vertical translation is free.
             RigidBodyBuilder::dynamic()
                 .pose(pose)
                 .additional_mass_properties(MassProperties::new(
@@ -101,7 +102,6 @@ pub(crate) fn build(
         handles.push(physics.bodies.insert(builder.build()));
     }
     // A fixed body for the ground when a body is guided on it.
-    let mut ground = None;
     for &i in &model.dynamic {
         if let Mount::Guided { parent, .. } = &model.bodies[i].mount
             && model.bodies[*parent].role == BodyRole::Ground
@@ -112,31 +112,7 @@ pub(crate) fn build(
             handles[*parent] = physics
                 .bodies
                 .insert(RigidBodyBuilder::fixed().pose(pose).build());
-            ground = Some(handles[*parent]);
         }
-    }
-    // Each servo's plate on its actuator: a prismatic joint from the ground at the plate's
-    // design origin, limited to the stroke.
-    for &i in servo_plates {
-        let ground = *ground.get_or_insert_with(|| {
-            physics
-                .bodies
-                .insert(RigidBodyBuilder::fixed().pose(Pose::IDENTITY).build())
-        });
-        let b = &model.bodies[i];
-        let crate::vehicle::BodyRole::Plate(plate) = b.role else {
-            continue;
-        };
-        let limits = rig.actuators[plate.index()].limits;
-        let mut joint = PrismaticJointBuilder::new(Vector::Z)
-            .local_anchor1(vec(&b.origin))
-            .local_anchor2(Vector::ZERO);
-        if limits.lower_m.is_finite() && limits.upper_m.is_finite() {
-            joint = joint.limits([limits.lower_m, limits.upper_m]);
-        }
-        physics
-            .impulse_joints
-            .insert(ground, handles[i], joint.build(), true);
     }
     for &i in &model.dynamic {
         let b = &model.bodies[i];
