@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod comfort;
+pub mod drive;
 pub mod dsp;
 pub mod elements;
 pub mod excitation;
@@ -35,6 +36,7 @@ pub mod plot;
 pub mod recording;
 pub mod report;
 pub mod rig;
+pub mod rpc3;
 pub mod run;
 pub mod scene;
 pub mod series;

@@ -70,6 +70,26 @@ impl Series {
     }
 }
 
+/// The unit of a channel from its name's suffix (`_m_s2` is m/s^2, ...); "1" when it has
+/// none.
+pub fn unit_of(channel: &str) -> &'static str {
+    [
+        ("_rad_s2", "rad/s^2"),
+        ("_rad_s", "rad/s"),
+        ("_rad", "rad"),
+        ("_m_s2", "m/s^2"),
+        ("_m_s", "m/s"),
+        ("_m", "m"),
+        ("_n_m", "N m"),
+        ("_n", "N"),
+        ("_j", "J"),
+    ]
+    .iter()
+    .find(|(s, _)| channel.ends_with(s))
+    .map(|(_, u)| *u)
+    .unwrap_or("1")
+}
+
 /// The channel names both models write.
 pub mod names {
     /// Seat vertical acceleration (the driver's seat in 3D), m/s^2.

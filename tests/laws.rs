@@ -218,6 +218,8 @@ fn tyre_one_mass_lifts_off_and_lands() {
         &[truckride::excitation::ExcitationSpec::Replay(
             truckride::excitation::ReplaySpec {
                 file: "drop.csv".into(),
+                format: None,
+                channels: Default::default(),
             },
         )],
         truckride::excitation::BuildContext::new(4.0, 3.0, &dir),

@@ -280,24 +280,6 @@ fn channel_of(text: &str, truck: &truckride::vehicle::Truck) -> String {
     text.to_string()
 }
 
-/// The unit of a channel from its name.
-fn unit_of(channel: &str) -> &'static str {
-    [
-        ("_rad_s2", "rad/s^2"),
-        ("_rad_s", "rad/s"),
-        ("_rad", "rad"),
-        ("_m_s2", "m/s^2"),
-        ("_m_s", "m/s"),
-        ("_m", "m"),
-        ("_n_m", "N m"),
-        ("_n", "N"),
-    ]
-    .iter()
-    .find(|(s, _)| channel.ends_with(s))
-    .map(|(_, u)| *u)
-    .unwrap_or("1")
-}
-
 pub fn run(a: FrfArgs) -> Result<()> {
     if a.rig {
         return run_rig(&a);
@@ -363,7 +345,7 @@ pub fn run(a: FrfArgs) -> Result<()> {
                 mq,
                 &f,
             )?;
-            (h, unit_of(&channel).to_string(), channel)
+            (h, truckride::series::unit_of(&channel).to_string(), channel)
         }
     };
     let mut set = truckride::output::OutputSet::new();

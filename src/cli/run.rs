@@ -47,6 +47,20 @@ pub struct RunArgs {
     /// Also open the recording in the rerun viewer (needs `rerun` on PATH).
     #[arg(long)]
     spawn: bool,
+    /// Write the plates' commands as an MTS RPC III drive file (the CSV stays).
+    #[arg(long, value_name = "PATH")]
+    drive_out: Option<PathBuf>,
+    /// Write response channels as an MTS RPC III response file.
+    #[arg(long, value_name = "PATH")]
+    response_out: Option<PathBuf>,
+    /// The channels of --response-out, as in the CSV (MODEL.CHANNEL), comma-separated
+    /// [default: the 3D truck's axle and cabin-floor vertical accelerations].
+    #[arg(long, value_delimiter = ',', value_name = "CHANNEL,...")]
+    response_channels: Vec<String>,
+    /// Store RPC III samples as 16-bit integers (with a scale per channel) instead of
+    /// 32-bit floats.
+    #[arg(long)]
+    rpc3_short: bool,
     #[command(flatten)]
     truck: TruckArgs,
     #[command(flatten)]
@@ -85,6 +99,14 @@ pub fn run(a: RunArgs) -> Result<()> {
         set.declare(p, "the scene's [outputs] json")?;
     }
     set.declare(&rrd_path, rrd_what)?;
+    if let Some(p) = &a.drive_out {
+        set.declare(p, "--drive-out")?;
+    }
+    if let Some(p) = &a.response_out {
+        set.declare(p, "--response-out")?;
+    } else if !a.response_channels.is_empty() {
+        anyhow::bail!("--response-channels applies to --response-out");
+    }
     let recording_id = match &a.recording_id {
         Some(id) => id.clone(),
         None => default_recording_id(&scene, &description, &models)?,
@@ -122,6 +144,30 @@ pub fn run(a: RunArgs) -> Result<()> {
     }
     if let Some(p) = &json_path {
         set.stage(p, serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    }
+    let data_type = if a.rpc3_short {
+        truckride::rpc3::DataType::ShortInteger
+    } else {
+        truckride::rpc3::DataType::FloatingPoint
+    };
+    if let Some(p) = &a.drive_out {
+        let file = truckride::drive::drive_file(&result.plates);
+        set.stage(p, &file.to_bytes(data_type)?)?;
+    }
+    if let Some(p) = &a.response_out {
+        let named: Vec<(&str, &truckride::series::Series)> = result
+            .models
+            .iter()
+            .map(|m| (m.kind.as_str(), &m.series))
+            .collect();
+        let channels = if a.response_channels.is_empty() {
+            truckride::drive::default_response_channels(&named)
+        } else {
+            a.response_channels.clone()
+        };
+        let file = truckride::drive::response_file(&named, &channels)
+            .map_err(|e| anyhow::anyhow!("--response-channels: {e}"))?;
+        set.stage(p, &file.to_bytes(data_type)?)?;
     }
     let recording = match session {
         Some(s) => s.finish(&result, &summary)?,

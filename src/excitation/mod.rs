@@ -20,7 +20,10 @@ pub use iso8608::{
 pub use replay::Replay;
 pub use road::{RandomProfile, RoadProfile};
 pub use signal::{SweepLaw, TimeSignal, multisine_components};
-pub use spec::{BumpSpec, ExcitationSpec, Iso8608Spec, MultisineSpec, PlateSelection, ReplaySpec};
+pub use spec::{
+    BumpSpec, ChannelRef, ExcitationSpec, Iso8608Spec, MultisineSpec, PlateSelection, ReplayFormat,
+    ReplaySpec,
+};
 
 use crate::vehicle::Plate;
 
@@ -61,6 +64,17 @@ pub enum ExcitationError {
     /// A replay file is unreadable or malformed.
     #[error(transparent)]
     Replay(#[from] crate::table::TableError),
+    /// An RPC III replay file is unreadable or malformed.
+    #[error(transparent)]
+    Rpc3(#[from] crate::rpc3::Rpc3Error),
+    /// An RPC III file's channels do not map onto the plates.
+    #[error("{}: {problem}", path.display())]
+    Rpc3Mapping {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 /// What one source does.

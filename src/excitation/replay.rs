@@ -1,7 +1,9 @@
-//! Replay of plate motions from a CSV file: a header row, a time column (`t` or
-//! `time_s`) and one column per plate (`front_left`, `front_right`, `rear_left`,
-//! `rear_right`), in m. Linear interpolation between rows; the velocity is the slope of
-//! the segment; before the first and after the last row the plates hold still.
+//! Replay of plate motions from a CSV file (a header row, a time column `t` or `time_s`
+//! and one column per plate, `front_left`, `front_right`, `rear_left`, `rear_right`, in m)
+//! or from an MTS RPC III file (a drive file: its channels mapped to the plates by their
+//! descriptions or by a table, their units converted to m). Linear interpolation between
+//! samples; the velocity is the slope of the segment; before the first and after the last
+//! sample the plates hold still.
 
 use std::path::{Path, PathBuf};
 
@@ -82,6 +84,93 @@ impl Replay {
             path: path.to_path_buf(),
             time_s,
             displacement_m,
+        })
+    }
+
+    /// Reads an RPC III file: each plate's channel (by `map`, else the channel whose
+    /// description is the plate's name), in a length unit (m, mm, cm, in).
+    pub fn read_rpc3(
+        path: &Path,
+        map: &std::collections::BTreeMap<Plate, super::spec::ChannelRef>,
+    ) -> Result<Self, ExcitationError> {
+        use super::spec::ChannelRef;
+        let file = crate::rpc3::Rpc3::read(path)?;
+        let bad = |problem: String| ExcitationError::Rpc3Mapping {
+            path: path.to_path_buf(),
+            problem,
+        };
+        let names = || {
+            file.channels
+                .iter()
+                .enumerate()
+                .map(|(i, c)| format!("{} '{}'", i + 1, c.name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut columns: Vec<Vec<f64>> = Vec::with_capacity(4);
+        for p in Plate::ALL {
+            let (index, how) = match map.get(&p) {
+                Some(ChannelRef::Number(n)) => {
+                    if *n == 0 || *n > file.channels.len() {
+                        return Err(bad(format!(
+                            "plate {}: channel {n} is not among its {} channels ({})",
+                            p.as_str(),
+                            file.channels.len(),
+                            names()
+                        )));
+                    }
+                    (*n - 1, format!("channel {n}"))
+                }
+                Some(ChannelRef::Name(name)) => (
+                    file.channels.iter().position(|c| &c.name == name).ok_or_else(|| {
+                        bad(format!(
+                            "plate {}: no channel '{name}' (its channels: {})",
+                            p.as_str(),
+                            names()
+                        ))
+                    })?,
+                    format!("channel '{name}'"),
+                ),
+                None => (
+                    file.channels
+                        .iter()
+                        .position(|c| c.name.eq_ignore_ascii_case(p.as_str()))
+                        .ok_or_else(|| {
+                            bad(format!(
+                                "no channel is described '{}' (its channels: {}): map the plates with [excitation] channels = {{ {} = \"...\" }}",
+                                p.as_str(),
+                                names(),
+                                p.as_str()
+                            ))
+                        })?,
+                    format!("channel '{}'", p.as_str()),
+                ),
+            };
+            let c = &file.channels[index];
+            let factor = crate::rpc3::si_factor(&c.unit)
+                .filter(|_| {
+                    ["m", "mm", "cm", "in", "inch", ""]
+                        .contains(&c.unit.trim().to_ascii_lowercase().as_str())
+                })
+                .ok_or_else(|| {
+                    bad(format!(
+                        "plate {}: {how} is in '{}', not a length (m, mm, cm, in)",
+                        p.as_str(),
+                        c.unit
+                    ))
+                })?;
+            columns.push(c.values.iter().map(|v| v * factor).collect());
+        }
+        let n = columns[0].len();
+        if n < 2 {
+            return Err(bad(format!("{n} sample(s): a replay needs at least two")));
+        }
+        Ok(Replay {
+            path: path.to_path_buf(),
+            time_s: (0..n).map(|i| i as f64 * file.delta_t_s).collect(),
+            displacement_m: (0..n)
+                .map(|i| std::array::from_fn(|k| columns[k][i]))
+                .collect(),
         })
     }
 

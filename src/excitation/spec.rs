@@ -261,12 +261,39 @@ pub struct MultisineSpec {
     pub plates: PlateSelection,
 }
 
-/// Replay of plate motions from a CSV file.
+/// Replay of plate motions from a CSV or an RPC III file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReplaySpec {
-    /// CSV file, relative to the scene file.
+    /// The file, relative to the scene file.
     pub file: PathBuf,
+    /// `csv` or `rpc3` (default: by the extension, `.rsp`, `.drv`, `.tim`, `.rpc` for RPC
+    /// III, else CSV).
+    pub format: Option<ReplayFormat>,
+    /// RPC III: which channel drives which plate, by description or number from 1
+    /// (default: the channels whose descriptions are the plates' names).
+    #[serde(default)]
+    pub channels: std::collections::BTreeMap<Plate, ChannelRef>,
+}
+
+/// A replay file's format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReplayFormat {
+    /// A CSV table (`t`, `front_left`, ...).
+    Csv,
+    /// An MTS RPC III time history.
+    Rpc3,
+}
+
+/// A channel of an RPC III file, by description or by number (from 1).
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(untagged)]
+pub enum ChannelRef {
+    /// The channel's description (`DESC.CHAN_n`).
+    Name(String),
+    /// Its number, from 1.
+    Number(usize),
 }
 
 /// One source of a scene's excitation.
@@ -651,7 +678,22 @@ impl ExcitationSpec {
             }
             ExcitationSpec::Replay(s) => {
                 let path = ctx.base_dir.join(&s.file);
-                let r = Replay::read(&path)?;
+                let rpc3 = match s.format {
+                    Some(ReplayFormat::Rpc3) => true,
+                    Some(ReplayFormat::Csv) => false,
+                    None => crate::rpc3::Rpc3::is_rpc3_path(&path),
+                };
+                if !rpc3 && !s.channels.is_empty() {
+                    return Err(bad(
+                        "channels",
+                        "a channel map applies to an RPC III file (format = \"rpc3\")".into(),
+                    ));
+                }
+                let r = if rpc3 {
+                    Replay::read_rpc3(&path, &s.channels)?
+                } else {
+                    Replay::read(&path)?
+                };
                 let dt = r.min_interval_s();
                 (
                     PlateSelection::all(),
