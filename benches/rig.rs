@@ -95,6 +95,49 @@ fn bench(c: &mut Criterion) {
         );
     }
     group.finish();
+    iteration(&d);
+}
+
+/// Drive-file iteration on a 60 s target of the servo rig: the identification (512 s of
+/// commands) and one iteration (a 60 s 3D run and the update), timed as the difference
+/// of runs with one and with three iterations (a tolerance of zero never converges).
+fn iteration(d: &Description) {
+    use truckride::study::iteration::{self, IterationSpec, Target};
+    let mut scene = Scene::load(Path::new("scenes/iso8608-class-c-60kmh-servo.toml")).unwrap();
+    scene.duration_s = 60.0;
+    let out =
+        truckride::run::run_scene(&scene, d, &[truckride::scene::ModelKind::Multibody]).unwrap();
+    let s = &out.models[0].series;
+    let channels = [
+        "front_axle.acceleration_m_s2",
+        "rear_axle.acceleration_m_s2",
+        "cabin_floor_driver.acceleration_z_m_s2",
+        "cabin_floor_codriver.acceleration_z_m_s2",
+    ];
+    let target = Target {
+        step_s: s.step_s(),
+        channels: channels
+            .iter()
+            .map(|c| (c.to_string(), s.get(c).unwrap().to_vec()))
+            .collect(),
+    };
+    let time = |iterations: usize| {
+        let spec = IterationSpec {
+            tolerance: 1e-9,
+            max_iterations: iterations,
+            ..IterationSpec::default()
+        };
+        let t0 = std::time::Instant::now();
+        black_box(iteration::iterate(&scene, d, &target, &spec).unwrap());
+        t0.elapsed().as_secs_f64()
+    };
+    let (one, three) = (time(1), time(3));
+    let per = (three - one) / 2.0;
+    eprintln!(
+        "drive-file iteration, 60 s drive on the servo rig: identification {:.2} s, one iteration (60 s 3D run and the update) {:.2} s",
+        one - per,
+        per
+    );
 }
 
 criterion_group!(benches, bench);

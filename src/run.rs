@@ -197,6 +197,18 @@ pub fn run_scene_with(
     scene: &Scene,
     description: &Description,
     models: &[ModelKind],
+    on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), RunError>,
+) -> Result<RunOutput, RunError> {
+    run_scene_driven(scene, description, models, None, on_model)
+}
+
+/// As [`run_scene_with`], with `drive` (when given) in place of the scene's excitation:
+/// a drive file's plate commands, an iterated drive.
+pub fn run_scene_driven(
+    scene: &Scene,
+    description: &Description,
+    models: &[ModelKind],
+    drive: Option<&Excitation>,
     mut on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), RunError>,
 ) -> Result<RunOutput, RunError> {
     let truck = scene.truck(description)?;
@@ -207,7 +219,10 @@ pub fn run_scene_with(
     let mut causes: Vec<String> = static_checks(&truck)?;
     warnings.extend(causes.iter().cloned());
     let step = scene.output_step_s();
-    let excitation = scene.excitation(&truck, step)?;
+    let excitation = match drive {
+        Some(d) => d.clone(),
+        None => scene.excitation(&truck, step)?,
+    };
     warnings.extend(
         excitation
             .warnings()
@@ -299,7 +314,10 @@ pub fn run_scene_with(
                         error,
                     }
                 })?;
-                let mb_excitation = scene.excitation(&truck, scene.time_step_s)?;
+                let mb_excitation = match drive {
+                    Some(d) => d.clone(),
+                    None => scene.excitation(&truck, scene.time_step_s)?,
+                };
                 let animation_every = (1.0 / (scene.animation_rate_hz() * scene.time_step_s))
                     .round()
                     .max(1.0) as usize;

@@ -1965,6 +1965,110 @@ fn rig_cases() -> Vec<Case> {
         &run("scenes/bump-10kmh-enveloped.toml"),
         refused(&["tyre_envelope", "plate front_left", "no radius"]),
     ));
+    // Drive-file iteration and drive files.
+    let iterate = |extra: &[&'static str]| -> Vec<&'static str> {
+        let mut v = vec![
+            "iterate",
+            "scenes/iso8608-class-c-60kmh-servo.toml",
+            "--target",
+            "scenes/target.csv",
+            "--json",
+        ];
+        v.extend_from_slice(extra);
+        v
+    };
+    let target = (0..200)
+        .map(|i| format!("{},{}\n", i as f64 * 0.002, (i as f64 * 0.1).sin()))
+        .collect::<String>();
+    let good_target = format!("t,front_axle.acceleration_m_s2\n{target}");
+    out.push(case(
+        c,
+        "iterate: a target channel the truck does not have",
+        vec![write(
+            "scenes/target.csv",
+            &good_target.replace("front_axle", "front_axel"),
+        )],
+        &iterate(&[]),
+        refused(&["front_axel.acceleration_m_s2", "no channel"]),
+    ));
+    out.push(case(
+        c,
+        "iterate: --channels names one the file lacks",
+        vec![write("scenes/target.csv", &good_target)],
+        &iterate(&["--channels", "seat.acceleration_m_s2"]),
+        refused(&["--channels", "seat.acceleration_m_s2", "target.csv"]),
+    ));
+    out.push(case(
+        c,
+        "iterate: unequal sample spacing",
+        vec![write(
+            "scenes/target.csv",
+            &good_target.replacen("\n0.2,", "\n0.2013,", 1),
+        )],
+        &iterate(&[]),
+        refused(&["target.csv", "equally spaced"]),
+    ));
+    out.push(case(
+        c,
+        "iterate: a target sampled between physics steps",
+        vec![write(
+            "scenes/target.csv",
+            &format!(
+                "t,front_axle.acceleration_m_s2\n{}",
+                (0..200)
+                    .map(|i| format!("{},{}\n", i as f64 * 0.0015, (i as f64 * 0.1).sin()))
+                    .collect::<String>()
+            ),
+        )],
+        &iterate(&[]),
+        refused(&["0.0015", "whole number", "physics steps"]),
+    ));
+    for (args, needles) in [
+        (vec!["--band-hz", "50:1"], vec!["--band-hz", "LO:HI"]),
+        (vec!["--tolerance", "1.5"], vec!["--tolerance"]),
+        (vec!["--gain", "0"], vec!["--gain"]),
+        (vec!["--max-iterations", "0"], vec!["--max-iterations"]),
+    ] {
+        let mut a = iterate(&[]);
+        a.extend(args.iter().copied());
+        out.push(case(
+            c,
+            format!("iterate: {}", args.join(" ")),
+            vec![write("scenes/target.csv", &good_target)],
+            &a,
+            refused(&needles),
+        ));
+    }
+    out.push(case(
+        c,
+        "iterate: the target file is not there",
+        vec![],
+        &iterate(&[]),
+        refused(&["target.csv"]),
+    ));
+    out.push(case(
+        c,
+        "iterate: the drive would replace the scene",
+        vec![write("scenes/target.csv", &good_target)],
+        &iterate(&["--drive-out", "scenes/iso8608-class-c-60kmh-servo.toml"]),
+        refused(&["--drive-out", "the scene file"]),
+    ));
+    out.push(case(
+        c,
+        "run: --response-channels names a channel no model has",
+        vec![],
+        &[
+            "run",
+            SCENE,
+            "--response-out",
+            "out/r.rsp",
+            "--response-channels",
+            "multibody.front_axle.acceleration_m_s3",
+            "--rrd",
+            "out/x.rrd",
+        ],
+        refused(&["--response-channels", "acceleration_m_s3"]),
+    ));
     // A multisine.
     out.push(case(
         c,

@@ -11,6 +11,7 @@ macro_rules! outln {
 mod comfort;
 mod compare;
 mod frf;
+mod iterate;
 mod modes;
 mod params;
 mod run;
@@ -114,6 +115,9 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Linear against multibody across bump heights and speeds, and why they differ.
     Compare(compare::CompareArgs),
+    /// Drive-file iteration: the plate commands that make the 3D truck on the rig
+    /// reproduce target responses (RPC III or CSV), as a rig lab iterates its drives.
+    Iterate(iterate::IterateArgs),
 }
 
 /// Which truck: the description file, a preset, a design scenario, overrides.
@@ -279,5 +283,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scenarios(a) => scenarios::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::Iterate(a) => iterate::run(a),
     }
 }

@@ -174,3 +174,108 @@ pub fn spectrum_ratio(
         (0..=n / 2).map(|k| y[k] / x[k]).collect(),
     )
 }
+
+/// A multiple-input, multiple-output transfer estimate: per frequency the matrix of
+/// gains from each input to each output, and each output's multiple coherence.
+#[derive(Debug, Clone)]
+pub struct MimoEstimate {
+    /// Frequencies.
+    pub frequency: Vec<f64>,
+    /// Per frequency, outputs x inputs.
+    pub h: Vec<nalgebra::DMatrix<Complex<f64>>>,
+    /// Per frequency, each output's multiple coherence with all the inputs (0..1).
+    pub coherence: Vec<Vec<f64>>,
+}
+
+/// The H1 estimate of a MIMO system from records of its inputs and outputs, by Welch
+/// averaging (Hann segments of `segment_len` samples, 50 % overlap):
+/// `H = G_yx G_xx^-1`, with the inputs' cross-spectral matrix `G_xx = E[X X^H]` and the
+/// outputs' against the inputs' `G_yx = E[Y X^H]`; the multiple coherence of output `i`
+/// is `(H G_xx H^H)_ii / G_yy,ii`. The inputs must be uncorrelated enough for `G_xx` to be
+/// well conditioned (frequencies where it is singular get no estimate: NaN).
+pub fn mimo_h1(
+    inputs: &[&[f64]],
+    outputs: &[&[f64]],
+    spacing: f64,
+    segment_len: usize,
+) -> MimoEstimate {
+    use nalgebra::DMatrix;
+    let (ni, no) = (inputs.len(), outputs.len());
+    let nf = segment_len / 2 + 1;
+    let zero = Complex::new(0.0, 0.0);
+    let mut gxx = vec![DMatrix::<Complex<f64>>::from_element(ni, ni, zero); nf];
+    let mut gyx = vec![DMatrix::<Complex<f64>>::from_element(no, ni, zero); nf];
+    let mut gyy = vec![vec![0.0; no]; nf];
+    let all: Vec<&[f64]> = inputs.iter().chain(outputs).copied().collect();
+    segments(&all, segment_len, |s| {
+        for k in 0..nf {
+            for a in 0..ni {
+                for b in 0..ni {
+                    gxx[k][(a, b)] += s[a][k] * s[b][k].conj();
+                }
+                for o in 0..no {
+                    gyx[k][(o, a)] += s[ni + o][k] * s[a][k].conj();
+                }
+            }
+            for o in 0..no {
+                gyy[k][o] += s[ni + o][k].norm_sqr();
+            }
+        }
+    });
+    let mut h = Vec::with_capacity(nf);
+    let mut coherence = Vec::with_capacity(nf);
+    for k in 0..nf {
+        match gxx[k].clone().try_inverse() {
+            Some(inv) => {
+                let hk = &gyx[k] * inv;
+                let explained = &hk * &gxx[k] * hk.adjoint();
+                coherence.push(
+                    (0..no)
+                        .map(|o| {
+                            if gyy[k][o] > 0.0 {
+                                (explained[(o, o)].re / gyy[k][o]).clamp(0.0, 1.0)
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect(),
+                );
+                h.push(hk);
+            }
+            None => {
+                h.push(DMatrix::from_element(
+                    no,
+                    ni,
+                    Complex::new(f64::NAN, f64::NAN),
+                ));
+                coherence.push(vec![f64::NAN; no]);
+            }
+        }
+    }
+    let fs = 1.0 / spacing;
+    MimoEstimate {
+        frequency: (0..nf)
+            .map(|k| k as f64 * fs / segment_len as f64)
+            .collect(),
+        h,
+        coherence,
+    }
+}
+
+/// The discrete Fourier transform of a real signal zero-padded to `n` samples (all `n`
+/// bins).
+pub fn fft_real(x: &[f64], n: usize) -> Vec<Complex<f64>> {
+    let mut buf: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(*v, 0.0)).collect();
+    buf.resize(n, Complex::new(0.0, 0.0));
+    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    buf
+}
+
+/// The real signal of a spectrum of all `n` bins (its inverse transform's real part,
+/// scaled by `1 / n`).
+pub fn ifft_real(spectrum: &[Complex<f64>]) -> Vec<f64> {
+    let n = spectrum.len();
+    let mut buf = spectrum.to_vec();
+    FftPlanner::new().plan_fft_inverse(n).process(&mut buf);
+    buf.iter().map(|z| z.re / n as f64).collect()
+}

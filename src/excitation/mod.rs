@@ -259,6 +259,24 @@ impl Excitation {
         ex
     }
 
+    /// Plate displacements sampled every `step_s` (a drive), replayed by linear
+    /// interpolation; `name` says where they come from in messages.
+    pub fn from_samples(step_s: f64, displacement_m: Vec<[f64; 4]>, name: &str) -> Self {
+        let mut ex = Excitation::default();
+        let time_s = (0..displacement_m.len())
+            .map(|i| i as f64 * step_s)
+            .collect();
+        ex.push(
+            PlateSelection::all(),
+            Signal::Replay(Replay {
+                path: std::path::PathBuf::from(name),
+                time_s,
+                displacement_m,
+            }),
+        );
+        ex
+    }
+
     /// A single time signal on the selected plates.
     pub fn signal(signal: TimeSignal, plates: PlateSelection) -> Self {
         let mut ex = Excitation::default();

@@ -50,13 +50,21 @@ pub(crate) fn summary_markdown(s: &RunSummary) -> String {
     md
 }
 
-pub(crate) fn blueprint(out: &RunOutput) -> Blueprint {
+pub(crate) fn blueprint(out: &RunOutput, targets: bool) -> Blueprint {
     let both = out.models.len() > 1;
     let seat_title = if both {
         "Seat vertical acceleration, m/s²: linear against multibody"
     } else {
         "Seat vertical acceleration, m/s²"
     };
+    let mut tabs: Vec<_> = Vec::new();
+    if targets {
+        tabs.push(
+            TimeSeriesView::new("Targets (grey) against achieved")
+                .with_origin("plots/target")
+                .into(),
+        );
+    }
     Blueprint::new(Horizontal::new([
         Spatial3DView::new("Truck on the rig")
             .with_origin("world")
@@ -65,32 +73,34 @@ pub(crate) fn blueprint(out: &RunOutput) -> Blueprint {
             TimeSeriesView::new(seat_title)
                 .with_origin("plots/seat_acceleration")
                 .into(),
-            Tabs::new([
-                TimeSeriesView::new("Travel against limits, m")
-                    .with_origin("plots/travel")
-                    .into(),
-                TimeSeriesView::new("Tyre loads, N (red: off the plate)")
-                    .with_origin("plots/tyre_force")
-                    .into(),
-                TimeSeriesView::new("Running Wk a_w (1 s), m/s²")
-                    .with_origin("plots/seat_running_a_w")
-                    .into(),
-                TimeSeriesView::new("Cabin pitch and roll, rad")
-                    .with_origin("plots/cabin_angles")
-                    .into(),
-                TimeSeriesView::new("Cabin acceleration, m/s²")
-                    .with_origin("plots/cabin_acceleration")
-                    .into(),
-                TimeSeriesView::new("Plates, m")
-                    .with_origin("plots/plates")
-                    .into(),
-                TimeSeriesView::new("Rig: command (grey) against plates achieved, m")
-                    .with_origin("plots/rig")
-                    .into(),
-                TimeSeriesView::new("Rig: actuator force and load cell, N")
-                    .with_origin("plots/rig_force")
-                    .into(),
-            ])
+            Tabs::new(
+                tabs.into_iter().chain([
+                    TimeSeriesView::new("Travel against limits, m")
+                        .with_origin("plots/travel")
+                        .into(),
+                    TimeSeriesView::new("Tyre loads, N (red: off the plate)")
+                        .with_origin("plots/tyre_force")
+                        .into(),
+                    TimeSeriesView::new("Running Wk a_w (1 s), m/s²")
+                        .with_origin("plots/seat_running_a_w")
+                        .into(),
+                    TimeSeriesView::new("Cabin pitch and roll, rad")
+                        .with_origin("plots/cabin_angles")
+                        .into(),
+                    TimeSeriesView::new("Cabin acceleration, m/s²")
+                        .with_origin("plots/cabin_acceleration")
+                        .into(),
+                    TimeSeriesView::new("Plates, m")
+                        .with_origin("plots/plates")
+                        .into(),
+                    TimeSeriesView::new("Rig: command (grey) against plates achieved, m")
+                        .with_origin("plots/rig")
+                        .into(),
+                    TimeSeriesView::new("Rig: actuator force and load cell, N")
+                        .with_origin("plots/rig_force")
+                        .into(),
+                ]),
+            )
             .into(),
             TextDocumentView::new("Summary")
                 .with_origin("summary")

@@ -16,6 +16,8 @@ pub struct Session {
     animation_rate_hz: f64,
     frames: usize,
     models: Vec<ModelKind>,
+    /// Whether targets were logged beside what was achieved.
+    targets: bool,
 }
 
 impl std::fmt::Debug for Session {
@@ -54,6 +56,7 @@ impl Session {
             animation_rate_hz: options.animation_rate_hz,
             frames: 0,
             models: Vec::new(),
+            targets: false,
         };
         let logged = rec
             .log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())
@@ -107,6 +110,48 @@ impl Session {
         Ok(())
     }
 
+    /// Logs target channels beside what a model achieved (a drive-file iteration's): per
+    /// channel one plot under `plots/target/NAME` with both lines.
+    pub fn log_targets(
+        &mut self,
+        step_s: f64,
+        targets: &[(String, Vec<f64>)],
+        achieved: &Series,
+    ) -> Result<(), RecordingError> {
+        let logged = (|| -> LogResult<()> {
+            let t: Vec<f64> = (0..targets.first().map_or(0, |c| c.1.len()))
+                .map(|i| i as f64 * step_s)
+                .collect();
+            let every = self.every(achieved);
+            for (name, values) in targets {
+                let path = format!("plots/target/{name}");
+                super::plots::scalar_series(
+                    self.rec(),
+                    &format!("{path}/target"),
+                    &[("target", values)],
+                    [120, 120, 120, 255],
+                    &t,
+                    1,
+                )?;
+                if let Some(a) = achieved.get(name) {
+                    let n = a.len().min(t.len());
+                    super::plots::scalar_series(
+                        self.rec(),
+                        &format!("{path}/achieved"),
+                        &[("achieved", &a[..n])],
+                        [230, 120, 20, 255],
+                        &t[..n],
+                        every.min(1),
+                    )?;
+                }
+            }
+            Ok(())
+        })();
+        logged.map_err(|e| self.error(&e))?;
+        self.targets = true;
+        Ok(())
+    }
+
     /// Logs what needs the whole run (the half truck's animation when the 3D truck did not
     /// run, the summary, the layout), then completes the recording.
     pub fn finish(
@@ -127,7 +172,7 @@ impl Session {
                 "summary",
                 &rerun::TextDocument::from_markdown(summary_markdown(summary)),
             )?;
-            blueprint(out).send(self.rec(), BlueprintActivation::default())?;
+            blueprint(out, self.targets).send(self.rec(), BlueprintActivation::default())?;
             Ok(())
         })();
         logged.map_err(|e| self.error(&e))?;

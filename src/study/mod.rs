@@ -4,10 +4,12 @@
 //! multibody one across bump heights and speeds, saying which nonlinear effect makes them
 //! part ([`compare`]), with the difference split into structure and each nonlinear
 //! effect ([`explain`]); the rig's own frequency response with the truck on it
-//! ([`rig_frf`]). Designs run in parallel (rayon).
+//! ([`rig_frf`]); the drive-file iteration that makes it reproduce measured responses
+//! ([`iteration`]). Designs run in parallel (rayon).
 
 pub mod compare;
 pub mod explain;
+pub mod iteration;
 pub mod rig_frf;
 pub mod scenarios;
 pub mod sweep;
