@@ -90,7 +90,10 @@ fn apply(text: &str, m: &Mutation) -> String {
         }
         Mutation::SwapLines { a, b } => {
             let mut lines: Vec<&str> = text.lines().collect();
-            let n = lines.len().max(1);
+            if lines.is_empty() {
+                return text.to_string();
+            }
+            let n = lines.len();
             lines.swap(a % n, b % n);
             lines.join("\n")
         }
@@ -145,6 +148,17 @@ fn located(msg: &str, file: &str) -> bool {
     msg.contains(file) && (has_line || has_name || has_key)
 }
 
+/// A fixed seed, so that CI runs the same cases every time; `PROPTEST_RNG_SEED=N` explores
+/// others.
+fn reproducible_seed() -> proptest::test_runner::RngSeed {
+    match ProptestConfig::default().rng_seed {
+        proptest::test_runner::RngSeed::Random => {
+            proptest::test_runner::RngSeed::Fixed(0x7472_7563)
+        }
+        chosen => chosen,
+    }
+}
+
 fn scratch_models(name: &str) -> PathBuf {
     let dir = common::scratch(name);
     common::copy_models(&dir);
@@ -155,6 +169,7 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 256,
         failure_persistence: None,
+        rng_seed: reproducible_seed(),
         ..ProptestConfig::default()
     })]
 
