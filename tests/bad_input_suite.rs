@@ -1710,6 +1710,269 @@ fn cli_cases() -> Vec<Case> {
         (vec!["run", "nothing.toml"], vec!["nothing.toml"]),
         (vec!["run", "scenes"], vec!["scenes"]),
         (vec!["bogus"], vec!["bogus"]),
+        // Studies over any parameters, shards, merge, the optimiser, Slurm.
+        (
+            vec!["sweep", "--param", "seat.k=1000:2000"],
+            vec!["FROM:TO:N"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.k=2000:1000:3"],
+            vec!["inverted"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.k=1000:2000:0"],
+            vec!["N = 0"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.k"],
+            vec!["NAME.FIELD=FROM:TO"],
+        ),
+        (
+            vec!["sweep", "--param", "seat=1:2:2"],
+            vec!["'seat'", "NAME.FIELD"],
+        ),
+        (
+            vec!["sweep", "--param", "nothing.k=1:2:2"],
+            vec!["'nothing'"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.q=1:2:2"],
+            vec!["no field 'q'"],
+        ),
+        (vec!["sweep", "--param", "seat.k=-5:2:2"], vec!["negative"]),
+        (
+            vec!["sweep", "--param", "cabin.mass=0:900:2"],
+            vec!["mass", "positive"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1:2:2",
+                "--param",
+                "seat.k,seat.c=3:4:2",
+            ],
+            vec!["set the same field"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.k=1000:2000:2", "--design", "lhs"],
+            vec!["--samples"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000",
+                "--design",
+                "sobol",
+                "--samples",
+                "0",
+            ],
+            vec!["--samples 0"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.k=1000:2000:2", "--samples", "4"],
+            vec!["--samples"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--objective",
+                "comfort",
+            ],
+            vec!["'comfort'", "seat.a_w_m_s2"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--constraint",
+                "seat.a_w_m_s2<1",
+            ],
+            vec!["METRIC<=LIMIT"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--constraint",
+                "seat.a_w_m_s2<=nan",
+            ],
+            vec!["finite"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--constraint",
+                "<=1",
+            ],
+            vec!["no metric"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--shard",
+                "3/3",
+                "--part-out",
+                "out/p.json",
+            ],
+            vec!["--shard '3/3'"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--shard",
+                "one/3",
+                "--part-out",
+                "out/p.json",
+            ],
+            vec!["--shard 'one/3'"],
+        ),
+        (
+            vec!["sweep", "--param", "seat.k=1000:2000:2", "--shard", "0/2"],
+            vec!["--part-out"],
+        ),
+        (
+            vec![
+                "sweep",
+                "--k",
+                "20000:40000:2",
+                "--c",
+                "500:900:2",
+                "--shard",
+                "0/2",
+                "--part-out",
+                "out/p.json",
+            ],
+            vec!["--param"],
+        ),
+        (vec!["sweep", "--k", "20000:40000:2"], vec!["--c"]),
+        (vec!["merge"], vec!["PART"]),
+        (
+            vec!["merge", "models/truck.toml"],
+            vec!["models/truck.toml", "not a truckride part"],
+        ),
+        (vec!["merge", "nothing.json"], vec!["nothing.json"]),
+        (
+            vec![
+                "optimise",
+                "--param",
+                "seat.k=1000:2000",
+                "--max-evaluations",
+                "3",
+            ],
+            vec!["--max-evaluations 3"],
+        ),
+        (
+            vec!["optimise", "--param", "seat.k=1000:1000"],
+            vec!["empty range"],
+        ),
+        (
+            vec![
+                "optimise",
+                "--param",
+                "seat.k=1000:2000",
+                "--initial-samples",
+                "0",
+            ],
+            vec!["--initial-samples"],
+        ),
+        (
+            vec!["optimise", "--param", "nothing.c=1:2"],
+            vec!["'nothing'"],
+        ),
+        (
+            vec![
+                "slurm",
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--out",
+                "out/s",
+            ],
+            vec!["--shards"],
+        ),
+        (
+            vec![
+                "slurm",
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--shards",
+                "2",
+            ],
+            vec!["--out"],
+        ),
+        (
+            vec![
+                "slurm",
+                "sweep",
+                "--param",
+                "seat.k=1000:2000:2",
+                "--shards",
+                "0",
+                "--out",
+                "out/s",
+            ],
+            vec!["--shards '0'"],
+        ),
+        (
+            vec!["slurm", "run", "--shards", "2", "--out", "out/s"],
+            vec!["only `sweep`"],
+        ),
+        (
+            vec![
+                "slurm",
+                "sweep",
+                "--param",
+                "nothing.k=1:2:2",
+                "--shards",
+                "2",
+                "--out",
+                "out/s",
+            ],
+            vec!["'nothing'"],
+        ),
+        (
+            vec![
+                "slurm",
+                "sweep",
+                "--param",
+                "seat.k=1:2:2",
+                "--shard",
+                "0/2",
+                "--shards",
+                "2",
+                "--out",
+                "out/s",
+            ],
+            vec!["--shard"],
+        ),
+        (
+            vec![
+                "slurm",
+                "sweep",
+                "--k",
+                "20000:40000:2",
+                "--c",
+                "500:900:2",
+                "--shards",
+                "2",
+                "--out",
+                "out/s",
+            ],
+            vec!["--param"],
+        ),
     ] {
         let mut a = args.clone();
         a.extend(["--csv", "out/case.csv"]);

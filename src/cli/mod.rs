@@ -13,9 +13,12 @@ mod compare;
 mod frf;
 mod iterate;
 mod modes;
+mod optimise;
 mod params;
 mod run;
 mod scenarios;
+mod slurm;
+mod study;
 mod sweep;
 
 use std::path::PathBuf;
@@ -118,6 +121,14 @@ enum Command {
     /// Drive-file iteration: the plate commands that make the 3D truck on the rig
     /// reproduce target responses (RPC III or CSV), as a rig lab iterates its drives.
     Iterate(iterate::IterateArgs),
+    /// Constrained minimisation over any parameters (Sobol start, Nelder-Mead), the
+    /// optimum confirmed by a full run.
+    Optimise(optimise::OptimiseArgs),
+    /// Merge the part files of a sharded study into its result (exactly the unsharded
+    /// study's output).
+    Merge(study::MergeArgs),
+    /// Write a Slurm job array (one shard per task) and the merge job for a study.
+    Slurm(slurm::SlurmArgs),
 }
 
 /// Which truck: the description file, a preset, a design scenario, overrides.
@@ -284,5 +295,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => sweep::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Iterate(a) => iterate::run(a),
+        Command::Optimise(a) => optimise::run(a),
+        Command::Merge(a) => study::merge(a),
+        Command::Slurm(a) => slurm::run(a),
     }
 }

@@ -1,5 +1,6 @@
 //! `truckride sweep`: a grid over the cabin-mount rate and damping, with constraints and
-//! the optimum under them.
+//! the optimum under them (`--k`, `--c`); or a study over any parameters (`--param`),
+//! by grid or sampled design, with any objective and constraints, whole or as a shard.
 
 use std::path::PathBuf;
 
@@ -14,20 +15,20 @@ use truckride::study::sweep::{
 use super::{StudyOutputArgs, TruckArgs};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
-enum ModelArg {
+pub enum ModelArg {
     Linear,
     Multibody,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
-enum MountsArg {
+pub enum MountsArg {
     Both,
     Front,
     Rear,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
-enum RoadArg {
+pub enum RoadArg {
     /// The scene's own excitation (default scene: the thesis bump).
     Scene,
     /// An ISO 8608 road (--class, --speed-kmh).
@@ -35,93 +36,120 @@ enum RoadArg {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
-enum TracksArg {
+pub enum TracksArg {
     Independent,
     Identical,
+}
+
+/// The model that evaluates a study's designs and the road it runs on.
+#[derive(Debug, Clone, Args)]
+pub struct ModelRoadArgs {
+    /// Model that evaluates each design.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub model: ModelArg,
+    /// Road: the scene's excitation, or an ISO 8608 class at a speed (the linear model
+    /// then works exactly in the frequency domain).
+    #[arg(long, value_enum, default_value = "scene")]
+    pub road: RoadArg,
+    /// ISO 8608 class, A to H.
+    #[arg(long, default_value = "C")]
+    pub class: String,
+    /// ISO 8608 road: driving speed, km/h.
+    #[arg(long, default_value_t = 60.0)]
+    pub speed_kmh: f64,
+    /// ISO 8608 road: left and right tracks.
+    #[arg(long, value_enum, default_value = "independent")]
+    pub tracks: TracksArg,
+    /// Seed of the ISO 8608 road's realisation run in time, and of a sampled design
+    /// (--design lhs|sobol).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// ISO 8608 road: length of a run in time, s [default: 600 for the linear
+    /// cross-check, 60 for multibody designs].
+    #[arg(long, value_name = "S")]
+    pub duration_s: Option<f64>,
+}
+
+impl ModelRoadArgs {
+    /// The model.
+    pub fn model(&self) -> SweepModel {
+        match self.model {
+            ModelArg::Linear => SweepModel::Linear,
+            ModelArg::Multibody => SweepModel::Multibody,
+        }
+    }
 }
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Scene file: truck, step, rate, and the road for --road scene [default: the thesis
     /// bump, scenes/bump-10kmh.toml].
-    scene: Option<PathBuf>,
-    /// Cabin-mount rate per mount, N/m: FROM:TO:N.
-    #[arg(long, value_name = "FROM:TO:N")]
-    k: String,
+    pub(super) scene: Option<PathBuf>,
+    /// Cabin-mount rate per mount, N/m: FROM:TO:N (the cab-mount shorthand; with --c).
+    #[arg(
+        long,
+        value_name = "FROM:TO:N",
+        required_unless_present = "param",
+        requires = "c",
+        conflicts_with = "param"
+    )]
+    pub(super) k: Option<String>,
     /// Cabin-mount damping per mount, N s/m: FROM:TO:N.
-    #[arg(long, value_name = "FROM:TO:N")]
-    c: String,
+    #[arg(
+        long,
+        value_name = "FROM:TO:N",
+        requires = "k",
+        conflicts_with = "param"
+    )]
+    pub(super) c: Option<String>,
+    #[command(flatten)]
+    pub(super) study: super::study::StudyArgs,
     /// Which mounts the grid sets: both alike, or the front or rear ones on their own.
     #[arg(long, value_enum, default_value = "both")]
-    mounts: MountsArg,
-    /// Model that evaluates each design.
-    #[arg(long, value_enum, default_value = "linear")]
-    model: ModelArg,
-    /// Road: the scene's excitation, or an ISO 8608 class at a speed (the linear model
-    /// then works exactly in the frequency domain).
-    #[arg(long, value_enum, default_value = "scene")]
-    road: RoadArg,
-    /// ISO 8608 class, A to H.
-    #[arg(long, default_value = "C")]
-    class: String,
-    /// ISO 8608 road: driving speed, km/h.
-    #[arg(long, default_value_t = 60.0)]
-    speed_kmh: f64,
-    /// ISO 8608 road: left and right tracks.
-    #[arg(long, value_enum, default_value = "independent")]
-    tracks: TracksArg,
-    /// ISO 8608 road: seed of the realisation run in time.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// ISO 8608 road: length of a run in time, s [default: 600 for the linear
-    /// cross-check, 60 for multibody designs].
-    #[arg(long, value_name = "S")]
-    duration_s: Option<f64>,
+    pub(super) mounts: MountsArg,
+    #[command(flatten)]
+    pub(super) model_road: ModelRoadArgs,
     /// Largest cabin-mount travel allowed, m [default: the mounts' travel to their bump
     /// stops].
     #[arg(long, value_name = "M")]
-    max_travel_m: Option<f64>,
+    pub(super) max_travel_m: Option<f64>,
     /// Lowest seat damped natural frequency allowed, Hz (Section 4.2: about 1 Hz
     /// against motion sickness).
     #[arg(long, default_value_t = 1.0, value_name = "HZ")]
-    min_seat_hz: f64,
+    pub(super) min_seat_hz: f64,
     /// ISO 8608 road, linear model: skip the run in time that cross-checks the
     /// frequency-domain optimum.
     #[arg(long)]
-    no_cross_check: bool,
+    pub(super) no_cross_check: bool,
     #[command(flatten)]
-    truck: TruckArgs,
+    pub(super) truck: TruckArgs,
     #[command(flatten)]
-    out: StudyOutputArgs,
+    pub(super) out: StudyOutputArgs,
 }
 
 pub fn run(a: SweepArgs) -> Result<()> {
-    let k = GridAxis::parse(&a.k, "--k")?;
-    let c = GridAxis::parse(&a.c, "--c")?;
     let (scene, description) = a.truck.scene(a.scene.as_ref())?;
-    let model = match a.model {
-        ModelArg::Linear => SweepModel::Linear,
-        ModelArg::Multibody => SweepModel::Multibody,
+    let model = a.model_road.model();
+    let road = road(&a.model_road)?;
+    let (Some(k), Some(c)) = (&a.k, &a.c) else {
+        return super::study::sweep(
+            &a.study,
+            &a.out,
+            scene,
+            description,
+            model,
+            road,
+            a.model_road.seed,
+        );
     };
-    let road = match a.road {
-        RoadArg::Scene => Road::Scene,
-        RoadArg::Iso8608 => {
-            let mut r = IsoRoad::new(&a.class, a.speed_kmh);
-            r.tracks = match a.tracks {
-                TracksArg::Independent => TrackCoherence::Independent,
-                TracksArg::Identical => TrackCoherence::Identical,
-            };
-            r.seed = a.seed;
-            r.duration_s = a.duration_s.unwrap_or(match model {
-                SweepModel::Linear => 600.0,
-                SweepModel::Multibody => 60.0,
-            });
-            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
-                anyhow::bail!("--duration-s {}: must be positive", r.duration_s);
-            }
-            Road::Iso8608(r)
-        }
-    };
+    if a.study.any_given() {
+        anyhow::bail!(
+            "--shard, --part-out, --design, --samples, --objective and --constraint are for studies over --param; \
+             the cab-mount grid is --param cabin_mount_front.k,cabin_mount_rear.k=FROM:TO:N --param cabin_mount_front.c,cabin_mount_rear.c=FROM:TO:N"
+        );
+    }
+    let k = GridAxis::parse(k, "--k")?;
+    let c = GridAxis::parse(c, "--c")?;
     let truck = scene.truck(&description)?;
     let mut constraints = Constraints::for_truck(&truck);
     if let Some(t) = a.max_travel_m {
@@ -153,6 +181,30 @@ pub fn run(a: SweepArgs) -> Result<()> {
         |d| sweep::plot(&result, &scene, &description, d),
         || text(&result),
     )
+}
+
+/// The road of `--road`, with the ISO road's options.
+pub(super) fn road(a: &ModelRoadArgs) -> Result<Road> {
+    let model = a.model();
+    Ok(match a.road {
+        RoadArg::Scene => Road::Scene,
+        RoadArg::Iso8608 => {
+            let mut r = IsoRoad::new(&a.class, a.speed_kmh);
+            r.tracks = match a.tracks {
+                TracksArg::Independent => TrackCoherence::Independent,
+                TracksArg::Identical => TrackCoherence::Identical,
+            };
+            r.seed = a.seed;
+            r.duration_s = a.duration_s.unwrap_or(match model {
+                SweepModel::Linear => 600.0,
+                SweepModel::Multibody => 60.0,
+            });
+            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
+                anyhow::bail!("--duration-s {}: must be positive", r.duration_s);
+            }
+            Road::Iso8608(r)
+        }
+    })
 }
 
 fn text(r: &SweepResult) -> String {

@@ -8,8 +8,10 @@
 //! ([`iteration`]). Designs run in parallel (rayon).
 
 pub mod compare;
+pub mod design;
 pub mod explain;
 pub mod iteration;
+pub mod optimise;
 pub mod rig_frf;
 pub mod scenarios;
 pub mod sweep;

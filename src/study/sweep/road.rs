@@ -47,7 +47,7 @@ impl IsoRoad {
         }
     }
 
-    pub(super) fn class(&self) -> Result<RoadClass, StudyError> {
+    pub(crate) fn class(&self) -> Result<RoadClass, StudyError> {
         RoadClass::parse(&self.class).ok_or_else(|| {
             StudyError::Argument(format!(
                 "road class '{}': use A, B, C, D, E, F, G or H (ISO 8608)",
@@ -56,7 +56,7 @@ impl IsoRoad {
         })
     }
 
-    pub(super) fn speed_m_s(&self) -> Result<f64, StudyError> {
+    pub(crate) fn speed_m_s(&self) -> Result<f64, StudyError> {
         if !(self.speed_kmh.is_finite() && self.speed_kmh > 0.0) {
             return Err(StudyError::Argument(format!(
                 "road speed {} km/h must be positive",
@@ -81,7 +81,8 @@ impl IsoRoad {
         Ok(coherence * reference_psd_m3(self.class()?, n) / v)
     }
 
-    pub(super) fn label(&self) -> String {
+    /// The road as a person reads it: class, speed and tracks.
+    pub fn label(&self) -> String {
         let tracks = match self.tracks {
             TrackCoherence::Identical => "identical",
             TrackCoherence::Independent => "independent",
@@ -94,7 +95,7 @@ impl IsoRoad {
     }
 
     /// The sweep's scene with this road as its only excitation.
-    pub(super) fn scene(&self, base: &Scene, duration_s: f64) -> Result<Scene, StudyError> {
+    pub fn scene(&self, base: &Scene, duration_s: f64) -> Result<Scene, StudyError> {
         let v = self.speed_m_s()?;
         let mut s = base.clone();
         s.duration_s = duration_s;

@@ -1,0 +1,261 @@
+//! `truckride slurm sweep ARGS... --shards N --out DIR`: a Slurm job array that runs one
+//! shard of the study per task, a merge job that runs once every shard succeeded
+//! (`--dependency=afterok`), and the script that submits both; for a cluster where the
+//! binary, the models and the scenes are on a shared file system.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser};
+use truckride::output::OutputSet;
+use truckride::study::design;
+
+use super::sweep::SweepArgs;
+
+#[derive(Debug, Args)]
+#[command(trailing_var_arg = true)]
+pub struct SlurmArgs {
+    /// The study to shard: `sweep` (a study over --param).
+    study: String,
+    /// The study's arguments, and: --shards N (array tasks), --out DIR (scripts, parts,
+    /// logs, result), optionally --partition NAME, --time LIMIT (Slurm's format),
+    /// --cpus-per-task C (default 1), --binary PATH (truckride on the cluster, default
+    /// this one).
+    #[arg(allow_hyphen_values = true, num_args = 0..)]
+    args: Vec<String>,
+}
+
+#[derive(Debug, Parser)]
+#[command(name = "truckride sweep")]
+struct Sweep {
+    #[command(flatten)]
+    sweep: SweepArgs,
+}
+
+/// The options of `slurm` itself, taken out of the study's arguments.
+#[derive(Debug, Default)]
+struct Cluster {
+    shards: Option<usize>,
+    out: Option<PathBuf>,
+    partition: Option<String>,
+    time: Option<String>,
+    cpus_per_task: Option<usize>,
+    binary: Option<PathBuf>,
+    json: bool,
+}
+
+fn split(args: &[String]) -> Result<(Cluster, Vec<String>)> {
+    let mut c = Cluster::default();
+    let mut rest = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let (key, inline) = match a.split_once('=') {
+            Some((k, v)) if k.starts_with("--") => (k, Some(v.to_string())),
+            _ => (a.as_str(), None),
+        };
+        let mut value = |name: &str| -> Result<String> {
+            match &inline {
+                Some(v) => Ok(v.clone()),
+                None => it
+                    .next()
+                    .cloned()
+                    .with_context(|| format!("{name} needs a value")),
+            }
+        };
+        match key {
+            "--shards" => {
+                let v = value("--shards")?;
+                c.shards = Some(v.parse().ok().filter(|n| *n >= 1).with_context(|| {
+                    format!("--shards '{v}': a whole number of array tasks, at least 1")
+                })?);
+            }
+            "--out" => c.out = Some(PathBuf::from(value("--out")?)),
+            "--partition" => c.partition = Some(value("--partition")?),
+            "--time" => c.time = Some(value("--time")?),
+            "--cpus-per-task" => {
+                let v = value("--cpus-per-task")?;
+                c.cpus_per_task = Some(v.parse().ok().filter(|n| *n >= 1).with_context(|| {
+                    format!("--cpus-per-task '{v}': a whole number, at least 1")
+                })?);
+            }
+            "--binary" => c.binary = Some(PathBuf::from(value("--binary")?)),
+            "--json" => c.json = true,
+            "--shard" | "--part-out" => {
+                anyhow::bail!("{key}: slurm gives each array task its shard and part file itself")
+            }
+            _ => rest.push(a.clone()),
+        }
+    }
+    Ok((c, rest))
+}
+
+/// A word for a POSIX shell, single-quoted.
+fn quote(word: &str) -> String {
+    format!("'{}'", word.replace('\'', r"'\''"))
+}
+
+fn absolute(p: &Path) -> Result<PathBuf> {
+    Ok(if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir()?.join(p)
+    })
+}
+
+pub fn run(a: SlurmArgs) -> Result<()> {
+    if a.study != "sweep" {
+        anyhow::bail!(
+            "slurm {}: only `sweep` studies are sharded (a study over --param)",
+            a.study
+        );
+    }
+    let (cluster, args) = split(&a.args)?;
+    let shards = cluster
+        .shards
+        .context("--shards N: how many array tasks (shards) the study is cut into")?;
+    let out = absolute(
+        &cluster
+            .out
+            .context("--out DIR: where the scripts, parts, logs and result go")?,
+    )?;
+    // The study is checked here, before anything is submitted: its arguments, its
+    // parameters on the truck, its objective and constraints.
+    let parsed =
+        Sweep::try_parse_from(std::iter::once("truckride sweep".to_string()).chain(args.clone()))
+            .map_err(|e| anyhow::anyhow!("the study's arguments: {e}"))?
+            .sweep;
+    if parsed.k.is_some() {
+        anyhow::bail!(
+            "slurm shards studies over --param; the cab-mount grid is --param cabin_mount_front.k,cabin_mount_rear.k=FROM:TO:N --param cabin_mount_front.c,cabin_mount_rear.c=FROM:TO:N"
+        );
+    }
+    let (scene, description) = parsed.truck.scene(parsed.scene.as_ref())?;
+    let model = parsed.model_road.model();
+    let road = super::sweep::road(&parsed.model_road)?;
+    let spec = parsed.study.spec(model, road, parsed.model_road.seed)?;
+    let prepared = design::prepare(&scene, &description, &spec)?;
+    super::warn(&prepared.header.warnings);
+    if shards > prepared.header.designs_total {
+        super::warn(&[format!(
+            "--shards {shards}: more tasks than the study's {} designs; some shards are empty",
+            prepared.header.designs_total
+        )]);
+    }
+
+    let binary = match cluster.binary {
+        Some(b) => absolute(&b)?,
+        None => std::env::current_exe().context("the path of this truckride")?,
+    };
+    let cwd = std::env::current_dir()?;
+    let logs = out.join("logs");
+    std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
+    let part = |i: &str| out.join(format!("part-{i}-of-{shards}.json"));
+    let disp = |p: &Path| quote(&p.display().to_string());
+    let study_args: Vec<String> = args.iter().map(|s| quote(s)).collect();
+    let cpus = cluster.cpus_per_task.unwrap_or(1);
+    let mut head = String::new();
+    if let Some(p) = &cluster.partition {
+        head += &format!("#SBATCH --partition={p}\n");
+    }
+    if let Some(t) = &cluster.time {
+        head += &format!("#SBATCH --time={t}\n");
+    }
+    let array = format!(
+        "#!/bin/bash\n\
+         # Shard ${{SLURM_ARRAY_TASK_ID}} of {shards} of a truckride study ({total} designs, study {hash}).\n\
+         # Written by `truckride slurm sweep`; submit with submit.sh. A shard whose part is\n\
+         # already there is kept, so resubmitting runs only the missing ones.\n\
+         #SBATCH --job-name=truckride-sweep\n\
+         #SBATCH --array=0-{last}\n\
+         #SBATCH --cpus-per-task={cpus}\n\
+         #SBATCH --chdir={cwd}\n\
+         #SBATCH --output={log}\n\
+         {head}\
+         set -euo pipefail\n\
+         export RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n\
+         exec {bin} sweep {args} --shard \"${{SLURM_ARRAY_TASK_ID}}/{shards}\" --part-out {dir}/\"part-${{SLURM_ARRAY_TASK_ID}}-of-{shards}.json\"\n",
+        total = prepared.header.designs_total,
+        hash = prepared.hash(),
+        last = shards - 1,
+        cwd = cwd.display(),
+        log = logs.join("shard-%a.out").display(),
+        bin = disp(&binary),
+        args = study_args.join(" "),
+        dir = disp(&out),
+    );
+    let parts: Vec<String> = (0..shards).map(|i| disp(&part(&i.to_string()))).collect();
+    let result = out.join("result.json");
+    let merge = format!(
+        "#!/bin/bash\n\
+         # Merges the {shards} parts of the study into its result (exactly the unsharded\n\
+         # study's --json), once every array task succeeded.\n\
+         #SBATCH --job-name=truckride-merge\n\
+         #SBATCH --chdir={cwd}\n\
+         #SBATCH --output={log}\n\
+         {head}\
+         set -euo pipefail\n\
+         {bin} merge {parts} --json --csv {csv} > {tmp}\n\
+         mv {tmp} {result}\n",
+        cwd = cwd.display(),
+        log = logs.join("merge.out").display(),
+        bin = disp(&binary),
+        parts = parts.join(" "),
+        csv = disp(&out.join("result.csv")),
+        tmp = disp(&out.join(".result.json.partial")),
+        result = disp(&result),
+    );
+    let submit = format!(
+        "#!/bin/sh\n\
+         # Submits the study's job array and, after every task succeeded, its merge.\n\
+         set -eu\n\
+         cd \"$(dirname \"$0\")\"\n\
+         array=$(sbatch --parsable array.sbatch)\n\
+         array=${{array%%;*}}\n\
+         merge=$(sbatch --parsable --dependency=afterok:\"$array\" merge.sbatch)\n\
+         merge=${{merge%%;*}}\n\
+         echo \"array job $array ({shards} shards), merge job $merge: the result will be {result}\"\n",
+        result = result.display(),
+    );
+    let mut set = OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    let files = [
+        (out.join("array.sbatch"), array),
+        (out.join("merge.sbatch"), merge),
+        (out.join("submit.sh"), submit),
+    ];
+    for (p, _) in &files {
+        set.declare(p, "a Slurm script")?;
+    }
+    for (p, text) in &files {
+        set.stage(p, text.as_bytes())?;
+    }
+    set.commit()?;
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let submit = out.join("submit.sh");
+        let mut perm = std::fs::metadata(&submit)?.permissions();
+        perm.set_mode(0o755);
+        std::fs::set_permissions(&submit, perm)?;
+    }
+    if cluster.json {
+        return super::print_json(&serde_json::json!({
+            "array": out.join("array.sbatch"),
+            "merge": out.join("merge.sbatch"),
+            "submit": out.join("submit.sh"),
+            "shards": shards,
+            "designs_total": prepared.header.designs_total,
+            "study_hash": prepared.hash(),
+            "result": result,
+        }));
+    }
+    outln!(
+        "wrote {}, {} and {} for {} designs in {shards} shards (study {})",
+        out.join("array.sbatch").display(),
+        out.join("merge.sbatch").display(),
+        out.join("submit.sh").display(),
+        prepared.header.designs_total,
+        prepared.hash()
+    );
+    outln!("submit with: {}", out.join("submit.sh").display());
+    Ok(())
+}
