@@ -23,9 +23,11 @@ fn message(e: &anyhow::Error) -> String {
 }
 
 fn main() -> ExitCode {
-    // A failure to install the handler only loses the clean-up on a signal.
-    let _ = truckride::output::install_signal_cleanup();
     let args = cli::Cli::parse_args();
+    // A failure to install the handler only loses the clean-up on a signal.
+    if !args.handles_signals() {
+        let _ = truckride::output::install_signal_cleanup();
+    }
     match cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

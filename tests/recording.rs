@@ -106,6 +106,18 @@ fn recording_holds_the_truck_and_both_models_series() {
     }
 }
 
+/// A chunk's place in an order that does not depend on when it was written: its entity,
+/// rows and time ranges.
+fn chunk_key(c: &Chunk) -> String {
+    let mut t: Vec<String> = c
+        .timelines()
+        .iter()
+        .map(|(name, column)| format!("{name}:{:?}", column.time_range()))
+        .collect();
+    t.sort();
+    format!("{}|{}|{}", c.entity_path(), c.num_rows(), t.join(","))
+}
+
 /// Chunks of the recording store, in file order.
 fn chunks(path: &std::path::Path) -> Vec<Chunk> {
     let file = std::fs::File::open(path).unwrap();
@@ -152,7 +164,11 @@ fn identical_runs_give_identical_outputs() {
     let (j2, c2, r2) = run("b", &[]);
     assert!(j1 == j2, "the JSON of two identical runs differs");
     assert!(c1 == c2, "the CSV of two identical runs differs");
-    let (a, b) = (chunks(&r1), chunks(&r2));
+    // The order of chunks in the file follows rerun's batcher threads; their contents
+    // must be equal.
+    let (mut a, mut b) = (chunks(&r1), chunks(&r2));
+    a.sort_by_key(chunk_key);
+    b.sort_by_key(chunk_key);
     assert_eq!(a.len(), b.len());
     for (x, y) in a.iter().zip(&b) {
         Chunk::ensure_similar(x, y).unwrap_or_else(|e| panic!("{}: {e:#}", x.entity_path()));

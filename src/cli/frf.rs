@@ -280,15 +280,23 @@ fn channel_of(text: &str, truck: &truckride::vehicle::Truck) -> String {
     text.to_string()
 }
 
-pub fn run(a: FrfArgs) -> Result<()> {
-    if a.rig {
-        return run_rig(&a);
-    }
+/// The FRF the options ask for, with the description it was built from.
+struct Computed {
+    f: Vec<f64>,
+    magnitude: Vec<f64>,
+    phase_deg: Vec<f64>,
+    unit: String,
+    output: String,
+    quantity: Quantity,
+    description: truckride::vehicle::Description,
+}
+
+fn compute(a: &FrfArgs) -> Result<Computed> {
     if a.scene.is_some() {
         bail!("--scene applies to --rig");
     }
     let (truck, description) = a.truck.build_with_description()?;
-    let f = frequencies(&a)?;
+    let f = frequencies(a)?;
     let quantity = match a.quantity {
         QuantityArg::Displacement => Quantity::Displacement,
         QuantityArg::Velocity => Quantity::Velocity,
@@ -348,9 +356,6 @@ pub fn run(a: FrfArgs) -> Result<()> {
             (h, truckride::series::unit_of(&channel).to_string(), channel)
         }
     };
-    let mut set = truckride::output::OutputSet::new();
-    super::register_inputs(&mut set, &description, None);
-    a.out.declare(&mut set)?;
     let magnitude: Vec<f64> = h.iter().map(|z| z.norm()).collect();
     let phase_deg: Vec<f64> = h.iter().map(|z| z.arg().to_degrees()).collect();
     let unit = match quantity {
@@ -358,27 +363,68 @@ pub fn run(a: FrfArgs) -> Result<()> {
         Quantity::Velocity => format!("{unit}/s per m"),
         Quantity::Acceleration => format!("{unit}/s^2 per m"),
     };
+    Ok(Computed {
+        f,
+        magnitude,
+        phase_deg,
+        unit,
+        output,
+        quantity,
+        description,
+    })
+}
+
+/// Exactly what `truckride frf --json` prints (not for --rig).
+pub fn json(a: &FrfArgs) -> Result<serde_json::Value> {
+    if a.rig {
+        bail!("--rig runs a simulation of the rig; it is not part of this answer");
+    }
+    Ok(to_json(a, &compute(a)?))
+}
+
+fn to_json(a: &FrfArgs, c: &Computed) -> serde_json::Value {
+    json!({
+        "model": format!("{:?}", a.model).to_lowercase(),
+        "input": a.input,
+        "output": c.output,
+        "quantity": format!("{:?}", a.quantity).to_lowercase(),
+        "unit": c.unit,
+        "speed_kmh": a.speed_kmh,
+        "frequency_hz": c.f,
+        "magnitude": c.magnitude,
+        "phase_deg": c.phase_deg,
+        "warnings": c.description.warnings(),
+    })
+}
+
+pub fn run(a: FrfArgs) -> Result<()> {
+    if a.rig {
+        return run_rig(&a);
+    }
+    let c = compute(&a)?;
+    let Computed {
+        f,
+        magnitude,
+        phase_deg,
+        unit,
+        output,
+        quantity,
+        description,
+    } = &c;
+    let _ = quantity;
+    let mut set = truckride::output::OutputSet::new();
+    super::register_inputs(&mut set, description, None);
+    a.out.declare(&mut set)?;
     a.out.stage_csv(&mut set, || {
         truckride::output::columns_csv(&[
-            ("frequency_hz", &f),
-            ("magnitude", &magnitude),
-            ("phase_deg", &phase_deg),
+            ("frequency_hz", f),
+            ("magnitude", magnitude),
+            ("phase_deg", phase_deg),
         ])
     })?;
     set.commit()?;
     if a.out.json {
-        return print_json(&json!({
-            "model": format!("{:?}", a.model).to_lowercase(),
-            "input": a.input,
-            "output": output,
-            "quantity": format!("{:?}", a.quantity).to_lowercase(),
-            "unit": unit,
-            "speed_kmh": a.speed_kmh,
-            "frequency_hz": f,
-            "magnitude": magnitude,
-            "phase_deg": phase_deg,
-            "warnings": description.warnings(),
-        }));
+        return print_json(&to_json(&a, &c));
     }
     let (ipk, pk) =
         magnitude.iter().enumerate().fold(

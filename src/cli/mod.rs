@@ -10,12 +10,13 @@ macro_rules! outln {
 
 mod comfort;
 mod compare;
-mod frf;
+mod explore;
+pub(crate) mod frf;
 mod iterate;
-mod modes;
+pub(crate) mod modes;
 mod optimise;
-mod params;
-mod run;
+pub(crate) mod params;
+pub(crate) mod run;
 mod scenarios;
 mod slurm;
 mod study;
@@ -58,6 +59,12 @@ pub fn note(text: &str) {
 }
 
 impl Cli {
+    /// Whether the command handles SIGINT and SIGTERM itself (the explorer's server shuts
+    /// down cleanly on them) rather than by the temporary-file clean-up's exit.
+    pub fn handles_signals(&self) -> bool {
+        matches!(self.command, Command::Explore(_))
+    }
+
     /// Parses the command line; every option that takes a value also takes a negative
     /// number (`--heights-m -0.1` is a value, not a flag).
     pub fn parse_args() -> Self {
@@ -129,6 +136,9 @@ enum Command {
     Merge(study::MergeArgs),
     /// Write a Slurm job array (one shard per task) and the merge job for a study.
     Slurm(slurm::SlurmArgs),
+    /// The design explorer: a local web page with the parameters, the modes, the FRFs,
+    /// ISO 2631-1 comfort, the design map and 3D runs, live.
+    Explore(explore::ExploreArgs),
 }
 
 /// Which truck: the description file, a preset, a design scenario, overrides.
@@ -298,5 +308,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Optimise(a) => optimise::run(a),
         Command::Merge(a) => study::merge(a),
         Command::Slurm(a) => slurm::run(a),
+        Command::Explore(a) => explore::run(a),
     }
 }

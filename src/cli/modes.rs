@@ -28,16 +28,16 @@ pub struct ModesArgs {
     json: bool,
 }
 
-pub fn run(a: ModesArgs) -> Result<()> {
+/// Exactly what `truckride modes --json` prints.
+pub fn json(a: &ModesArgs) -> Result<serde_json::Value> {
     let (truck, description) = a.truck.build_with_description()?;
     if let ModelArg::Multibody = a.model {
-        return multibody(&truck, &description, a.json);
+        return multibody_json(&truck, &description);
     }
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
-    // A heavily damped cabin suspension has no lightly damped seat mode: say so.
     let seat_hz = modes.seat_damped_hz();
-    if a.json {
+    {
         let list: Vec<_> = modes
             .modes
             .iter()
@@ -53,7 +53,7 @@ pub fn run(a: ModesArgs) -> Result<()> {
                 })
             })
             .collect();
-        return print_json(&json!({
+        Ok(json!({
             "preset": truck.variant.preset,
             "scenario": truck.variant.scenario,
             "seat_damped_hz": seat_hz,
@@ -61,8 +61,22 @@ pub fn run(a: ModesArgs) -> Result<()> {
             "dofs": HalfTruckDof::ALL.iter().map(|d| d.symbol()).collect::<Vec<_>>(),
             "modes": list,
             "warnings": description.warnings(),
-        }));
+        }))
     }
+}
+
+pub fn run(a: ModesArgs) -> Result<()> {
+    if a.json {
+        return print_json(&json(&a)?);
+    }
+    let (truck, description) = a.truck.build_with_description()?;
+    if let ModelArg::Multibody = a.model {
+        return multibody(&truck, &description);
+    }
+    let model = HalfTruck::from_truck(&truck)?;
+    let modes = model.modes()?;
+    // A heavily damped cabin suspension has no lightly damped seat mode: say so.
+    let seat_hz = modes.seat_damped_hz();
     outln!(
         "Modes of the 7-DOF half truck (preset {}{})",
         truck.variant.preset,
@@ -112,18 +126,23 @@ pub fn run(a: ModesArgs) -> Result<()> {
     Ok(())
 }
 
-/// The modes of the linearised 3D truck: every mode with a name from its dominant motion.
-fn multibody(
+fn multibody_modes(
     truck: &truckride::vehicle::Truck,
-    description: &truckride::vehicle::Description,
-    json: bool,
-) -> Result<()> {
+) -> Result<truckride::multibody::LinearisedModes> {
     use truckride::multibody::{MultibodyModel, NonlinearEffects};
     let model = MultibodyModel::from_truck(truck, NonlinearEffects::default())?;
-    let modes = model
+    model
         .modes()
-        .ok_or_else(|| anyhow::anyhow!("the linearised 3D truck has a singular mass matrix"))?;
-    if json {
+        .ok_or_else(|| anyhow::anyhow!("the linearised 3D truck has a singular mass matrix"))
+}
+
+/// The modes of the linearised 3D truck as JSON.
+fn multibody_json(
+    truck: &truckride::vehicle::Truck,
+    description: &truckride::vehicle::Description,
+) -> Result<serde_json::Value> {
+    let modes = multibody_modes(truck)?;
+    {
         let list: Vec<_> = modes
             .modes
             .iter()
@@ -138,7 +157,7 @@ fn multibody(
                 })
             })
             .collect();
-        return print_json(&json!({
+        Ok(json!({
             "model": "multibody",
             "preset": truck.variant.preset,
             "scenario": truck.variant.scenario,
@@ -146,8 +165,17 @@ fn multibody(
             "seat_mode": modes.seat,
             "modes": list,
             "warnings": description.warnings(),
-        }));
+        }))
     }
+}
+
+/// The modes of the linearised 3D truck: every mode with a name from its dominant motion.
+fn multibody(
+    truck: &truckride::vehicle::Truck,
+    description: &truckride::vehicle::Description,
+) -> Result<()> {
+    let _ = description;
+    let modes = multibody_modes(truck)?;
     outln!(
         "Modes of the linearised 3D truck (preset {}{})",
         truck.variant.preset,

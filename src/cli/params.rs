@@ -16,19 +16,26 @@ pub struct ParamsArgs {
     json: bool,
 }
 
-pub fn run(a: ParamsArgs) -> Result<()> {
+/// Exactly what `truckride params --json` prints.
+pub fn json(a: &ParamsArgs) -> Result<serde_json::Value> {
     let (truck, description) = a.truck.build_with_description()?;
     let model = HalfTruck::from_truck(&truck)?;
-    let p = model.parameters;
+    Ok(json!({
+        "preset": truck.variant.preset,
+        "scenario": truck.variant.scenario,
+        "parameters": model.parameters,
+        "wheelbase_m": model.wheelbase_m,
+        "warnings": description.warnings(),
+    }))
+}
+
+pub fn run(a: ParamsArgs) -> Result<()> {
     if a.json {
-        return print_json(&json!({
-            "preset": truck.variant.preset,
-            "scenario": truck.variant.scenario,
-            "parameters": p,
-            "wheelbase_m": model.wheelbase_m,
-            "warnings": description.warnings(),
-        }));
+        return print_json(&json(&a)?);
     }
+    let (truck, _) = a.truck.build_with_description()?;
+    let model = HalfTruck::from_truck(&truck)?;
+    let p = model.parameters;
     outln!(
         "7-DOF half truck derived from {} (preset {})",
         truck.truck_file.display(),

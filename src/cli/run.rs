@@ -222,7 +222,7 @@ pub fn run(a: RunArgs) -> Result<()> {
 /// The recording id of a run: a hash of everything that decides what it records (the
 /// scene's and the truck files' contents, the variant, the models), so that identical
 /// runs get the same id and different ones different ids.
-fn default_recording_id(
+pub(super) fn default_recording_id(
     scene: &truckride::scene::Scene,
     description: &truckride::vehicle::Description,
     models: &[ModelKind],
