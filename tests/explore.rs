@@ -288,8 +288,10 @@ fn hundreds_of_malformed_requests_get_a_4xx_with_a_message_and_the_server_keeps_
         count += 1;
     }
     let huge = "a".repeat(1 << 20);
-    let r = a.post(&format!("{u}/api/load")).send(&huge).unwrap();
+    let mut r = a.post(&format!("{u}/api/load")).send(&huge).unwrap();
     assert_eq!(r.status().as_u16(), 413);
+    let v: Value = r.body_mut().read_json().unwrap();
+    assert!(v["error"].as_str().unwrap().contains("limit"), "{v}");
     count += 1;
     eprintln!("{count} malformed requests, each refused with a 4xx");
     assert!(count >= 250, "{count}");

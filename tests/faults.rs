@@ -195,3 +195,34 @@ fn full_and_closed_standard_output() {
     assert_eq!(out.status.signal(), Some(13), "{:?}", out.status);
     assert!(dir.join("out/frf.csv").is_file());
 }
+
+/// Runs that write into the same missing folder at once all succeed (the folder is made
+/// by whichever comes first; none fails with "File exists").
+#[test]
+fn parallel_runs_into_one_new_folder_all_succeed() {
+    let dir = common::scratch("parallel-folder");
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    common::copy_models(&dir.join("models"));
+    for round in 0..20 {
+        let children: Vec<_> = (0..6)
+            .map(|i| {
+                std::process::Command::new(env!("CARGO_BIN_EXE_truckride"))
+                    .args(["frf", "--points", "20", "--csv"])
+                    .arg(format!("new-{round}/deeper/frf-{i}.csv"))
+                    .current_dir(&dir)
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for c in children {
+            let out = c.wait_with_output().unwrap();
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+}

@@ -332,8 +332,13 @@ impl OutputSet {
             }
         }
         for d in missing.into_iter().rev() {
-            std::fs::create_dir(&d)?;
-            self.created_dirs.push(d);
+            match std::fs::create_dir(&d) {
+                Ok(()) => self.created_dirs.push(d),
+                // Another process (a parallel run into the same folder) made it first:
+                // it is theirs, not ours to remove.
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && d.is_dir() => {}
+                Err(e) => return Err(e),
+            }
         }
         Ok(())
     }

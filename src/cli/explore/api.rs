@@ -440,7 +440,12 @@ pub async fn export(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) ->
 
 /// `POST /api/load`: a scene file's design (its preset, scenario and `[set]`), checked on
 /// the truck.
-pub async fn load(Shared(state): Shared<Arc<State>>, body: String) -> ApiResult {
+pub async fn load(
+    Shared(state): Shared<Arc<State>>,
+    body: Result<String, axum::extract::rejection::StringRejection>,
+) -> ApiResult {
+    let body =
+        body.map_err(|e| ApiError::new(e.status(), format!("the scene file: {}", e.body_text())))?;
     let table: toml::Table =
         toml::from_str(&body).map_err(|e| ApiError::bad(format!("the scene file: {e}")))?;
     let preset = match table.get("preset") {
