@@ -317,3 +317,58 @@ fn the_gyroscopic_term_is_small_but_present_on_the_one_plate_pothole() {
         100.0 * (with / without - 1.0)
     );
 }
+
+/// The seat's three axes by ISO 2631-1 in the 3D run summary: z is the seat's vertical
+/// a_w (the same accelerometer), a symmetric bump gives no lateral seat motion, the twist
+/// (diagonal plates) a lateral one that the vibration total value counts; the half truck
+/// has no axes (null).
+#[test]
+fn the_3d_summary_judges_the_seat_on_three_axes() {
+    use truckride::scene::{ModelKind, Scene};
+    let description = common::description();
+    let run = |name: &str| {
+        let scene = Scene::load(&common::scene_path(name)).unwrap();
+        truckride::run::run_scene(
+            &scene,
+            &description,
+            &[ModelKind::Linear, ModelKind::Multibody],
+        )
+        .unwrap()
+        .summary()
+    };
+    let bump = run("bump-10kmh.toml");
+    let seat = &bump.models["multibody"].seat;
+    let axes = seat
+        .axes
+        .as_ref()
+        .expect("the 3D truck has the seat's three axes");
+    let z = seat.iso.as_ref().unwrap().a_w_m_s2;
+    assert!(common::relative_error(axes.z.a_w_m_s2, z) < 1e-12);
+    assert_eq!(
+        (axes.x.weighting, axes.y.weighting, axes.z.weighting),
+        ("wd", "wd", "wk")
+    );
+    assert!(
+        axes.y.a_w_m_s2 < 1e-3 * z,
+        "lateral {} on a symmetric bump",
+        axes.y.a_w_m_s2
+    );
+    assert!(
+        axes.x.a_w_m_s2 > 0.05 * z,
+        "the cabin's pitch moves the seat fore and aft"
+    );
+    let a_v = seat.a_v_m_s2.unwrap();
+    assert!(a_v > z && a_v < z + axes.x.a_w_m_s2 + axes.y.a_w_m_s2);
+    assert!(
+        bump.models["linear"].seat.axes.is_none() && bump.models["linear"].seat.a_v_m_s2.is_none()
+    );
+
+    let twist = run("twist.toml");
+    let t = twist.models["multibody"].seat.axes.as_ref().unwrap();
+    assert!(
+        t.y.a_w_m_s2 > 0.05 * t.z.a_w_m_s2,
+        "the twist rolls the cab: lateral {} against vertical {}",
+        t.y.a_w_m_s2,
+        t.z.a_w_m_s2
+    );
+}

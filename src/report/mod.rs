@@ -41,6 +41,62 @@ pub struct SeatSummary {
     /// Why the ISO 2631-1 evaluation is absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub iso_note: Option<String>,
+    /// The seat cushion's three axes by ISO 2631-1 (Table 1: Wd on x and y, Wk on z),
+    /// from the accelerometer in the seat's own axes; null when the model has only the
+    /// vertical (the half truck).
+    pub axes: Option<SeatAxes>,
+    /// Vibration total value over the three axes, `a_v = sqrt(sum (k_j a_wj)^2)` with the
+    /// comfort factors k = 1 (ISO 2631-1, eq. 9 and 8.2.2), m/s^2; null without `axes`.
+    pub a_v_m_s2: Option<f64>,
+    /// Comfort reaction bands of a_v (Annex C).
+    pub a_v_comfort: Option<Vec<ComfortBand>>,
+}
+
+/// One seat axis by ISO 2631-1.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxisSummary {
+    /// The frequency weighting (`wd`, `wk`).
+    pub weighting: &'static str,
+    /// Weighted r.m.s. a_w, m/s^2.
+    pub a_w_m_s2: f64,
+    /// Vibration dose value, m/s^1.75.
+    pub vdv_m_s1_75: f64,
+    /// Maximum transient vibration value (tau = 1 s), m/s^2.
+    pub mtvv_m_s2: f64,
+}
+
+/// The seat's fore-aft (x), lateral (y) and vertical (z) axes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeatAxes {
+    /// Fore-aft, Wd.
+    pub x: AxisSummary,
+    /// Lateral, Wd.
+    pub y: AxisSummary,
+    /// Vertical, Wk.
+    pub z: AxisSummary,
+}
+
+/// The seat accelerometer's three axes, when the series has them (the 3D truck's
+/// `driver_seat.acceleration_{x,y,z}_m_s2`) and the rate carries the weightings.
+fn seat_axes(series: &Series) -> Option<SeatAxes> {
+    use comfort::Axis;
+    let rate = 1.0 / series.step_s();
+    let axis = |a: Axis, name: &str| -> Option<AxisSummary> {
+        let x = series.get(&format!("driver_seat.acceleration_{name}_m_s2"))?;
+        let w = a.seat_weighting();
+        let r = comfort::evaluate(x, w, rate).ok()?;
+        Some(AxisSummary {
+            weighting: w.as_str(),
+            a_w_m_s2: r.a_w_m_s2,
+            vdv_m_s1_75: r.vdv_m_s1_75,
+            mtvv_m_s2: r.mtvv_m_s2,
+        })
+    };
+    Some(SeatAxes {
+        x: axis(Axis::X, "x")?,
+        y: axis(Axis::Y, "y")?,
+        z: axis(Axis::Z, "z")?,
+    })
 }
 
 /// Wk-weighted evaluation of a vertical acceleration (ISO 2631-1).
@@ -192,12 +248,24 @@ fn seat(series: &Series, model: &str) -> Result<SeatSummary, MissingChannel> {
         Err(e) => (None, Some(e.to_string())),
     };
     let rms_m_s2 = rms(x);
+    let axes = seat_axes(series);
+    let a_v_m_s2 = axes.as_ref().map(|a| {
+        use comfort::Axis;
+        comfort::vibration_total_value(&[
+            (a.x.a_w_m_s2, Axis::X.comfort_factor()),
+            (a.y.a_w_m_s2, Axis::Y.comfort_factor()),
+            (a.z.a_w_m_s2, Axis::Z.comfort_factor()),
+        ])
+    });
     Ok(SeatSummary {
         rms_m_s2,
         a_rms_m_s2: rms_m_s2,
         peak_m_s2: peak_abs(x),
         iso,
         iso_note,
+        a_v_m_s2,
+        a_v_comfort: a_v_m_s2.map(comfort::comfort_bands),
+        axes,
     })
 }
 

@@ -6,8 +6,8 @@
 use nalgebra::Complex;
 
 use super::metric::Metrics;
-use crate::comfort::{self, Axis, Weighting};
-use crate::dsp::{frequency_grid, rms};
+use crate::comfort::Weighting;
+use crate::dsp::frequency_grid;
 use crate::linear::{HalfTruck, HalfTruckDof, RoadInput};
 use crate::run::run_scene;
 use crate::scene::{ModelKind, Scene};
@@ -183,9 +183,7 @@ impl<'a> Evaluator<'a> {
         if !m.tyres.is_empty() {
             metrics.insert("tyre_load_variation".into(), worst);
         }
-        if let (SweepModel::Multibody, Some(run)) = (self.model, out.models.first())
-            && let Some(a_v) = seat_vibration_total_value(&run.series)
-        {
+        if let Some(a_v) = m.seat.a_v_m_s2 {
             metrics.insert("seat.a_v_m_s2".into(), a_v);
         }
         let half = HalfTruck::from_truck(&out.truck).map_err(|e| e.to_string())?;
@@ -194,19 +192,6 @@ impl<'a> Evaluator<'a> {
         }
         Ok(metrics)
     }
-}
-
-/// The vibration total value of the driver's seat accelerometer (ISO 2631-1, eq. 9):
-/// Wd on x and y, Wk on z, comfort factors 1 (8.2.2).
-fn seat_vibration_total_value(series: &crate::series::Series) -> Option<f64> {
-    let rate = 1.0 / series.step_s();
-    let mut parts = Vec::new();
-    for (axis, a) in [(Axis::X, "x"), (Axis::Y, "y"), (Axis::Z, "z")] {
-        let x = series.get(&format!("driver_seat.acceleration_{a}_m_s2"))?;
-        let w = comfort::weighted(x, axis.seat_weighting(), rate).ok()?;
-        parts.push((rms(&w), axis.comfort_factor()));
-    }
-    Some(comfort::vibration_total_value(&parts))
 }
 
 /// The half truck on an ISO 8608 road, exactly: every r.m.s. is the integral of its
