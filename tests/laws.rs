@@ -8,7 +8,7 @@ use std::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector3};
 use truckride::elements::{
-    Law, LawInput, LawOptions, ProgressiveStop, SpringDamper, TorsionBar, Tyre,
+    Damper, Law, LawInput, LawOptions, ProgressiveStop, SpringDamper, TorsionBar, Tyre,
 };
 use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
 use truckride::multibody::{
@@ -409,4 +409,133 @@ fn a_free_body_tumbles_about_its_intermediate_axis() {
             assert!(off < 1e-3, "it left its largest axis: {off}");
         }
     }
+}
+
+/// Damper with rebound and compression slopes and blow-off: the force curve by hand; its
+/// tangent the mean of the two low-speed slopes, which is the describing function (the
+/// energy one harmonic cycle dissipates, integrated from the law, equals that of the
+/// linear damper); on a mass beside a spring it carries no static load, the linearised
+/// damping ratio is the mean slope's, the simulated free decay falls as that ratio says,
+/// and the energy balance closes.
+#[test]
+fn damper_with_rebound_compression_and_blow_off_one_mass() {
+    let (cr, cc) = (300.0, 100.0);
+    let d = Damper {
+        rebound_n_s_m: cr,
+        compression_n_s_m: cc,
+        rebound_blow_off_m_s: 0.3,
+        compression_blow_off_m_s: 0.5,
+        rebound_after_n_s_m: 60.0,
+        compression_after_n_s_m: 40.0,
+    };
+    // The curve: below, at and beyond each blow-off.
+    for (v, f) in [
+        (0.1, 30.0),
+        (0.3, 90.0),
+        (0.5, 90.0 + 60.0 * 0.2),
+        (-0.2, -20.0),
+        (-0.5, -50.0),
+        (-0.9, -50.0 - 40.0 * 0.4),
+    ] {
+        assert!(
+            (d.force_n(v) - f).abs() < 1e-12,
+            "f({v}) = {} against {f}",
+            d.force_n(v)
+        );
+    }
+    let law = Law::new(d.clone());
+    assert!(!law.carries_load());
+    tangent_matches_finite_differences(&law, Vector3::zeros(), &[2]);
+    let c_eq = 0.5 * (cr + cc);
+    assert_eq!(law.tangent(&Vector3::zeros()).damping[(2, 2)], c_eq);
+    // Describing function: over one cycle of x = X sin(w t) (below blow-off), the law
+    // dissipates pi c_eq w X^2.
+    let (x_amp, w) = (0.004, TAU * 2.0);
+    let n = 20_000;
+    let dissipated: f64 = (0..n)
+        .map(|i| {
+            let t = (i as f64 + 0.5) / n as f64 * TAU / w;
+            let v = x_amp * w * (w * t).cos();
+            d.force_n(v) * v * (TAU / w) / n as f64
+        })
+        .sum();
+    let linear = std::f64::consts::PI * c_eq * w * x_amp * x_amp;
+    assert!(
+        (dissipated / linear - 1.0).abs() < 1e-6,
+        "{dissipated} J against {linear} J"
+    );
+
+    // On a mass beside a spring.
+    let mut mech = one_mass(
+        Law::new(SpringDamper::vertical(K, 0.0)),
+        ElementRole::SeatSuspension,
+        G,
+    );
+    let mut damper = mech.elements[0].clone();
+    damper.name = "damper".into();
+    damper.group = "damper".into();
+    damper.law = law.clone();
+    mech.elements.push(damper);
+    let model = MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap();
+    let loads = model.static_force_n();
+    let load = |name: &str| loads.iter().find(|(n, _, _)| n == name).unwrap().2;
+    assert!((load("spring") / (M * G) - 1.0).abs() < 1e-9);
+    assert_eq!(load("damper"), 0.0);
+    let zeta = c_eq / (2.0 * (K * M).sqrt());
+    let modes = model.modes().unwrap();
+    assert!((modes.modes[0].damping_ratio / zeta - 1.0).abs() < 1e-9);
+    let r = run(&model, &a_bump(), 6.0, 0.001);
+    let t = &r.series.time_s;
+    let x = r.series.get("mass.displacement_m").unwrap();
+    // Successive positive peaks of the free decay after the bump.
+    let start = t.iter().position(|v| *v > 0.8).unwrap();
+    let peaks: Vec<f64> = (start + 1..x.len() - 1)
+        .filter(|&i| x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)
+        .map(|i| x[i])
+        .collect();
+    assert!(peaks.len() >= 4, "{} peaks", peaks.len());
+    let per_cycle = (peaks[3] / peaks[0]).ln() / 3.0;
+    let expected = -TAU * zeta / (1.0 - zeta * zeta).sqrt();
+    assert!(
+        (per_cycle / expected - 1.0).abs() < 0.03,
+        "log decrement per cycle {per_cycle} against {expected} of the mean slope"
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// A damper in a truck file: both low-speed slopes required, a blow-off needs its slope
+/// beyond, a zero blow-off speed is refused; an override reaches its fields.
+#[test]
+fn a_damper_is_read_from_its_parameters_and_refuses_incomplete_ones() {
+    let table = |text: &str| -> toml::Table { toml::from_str(text).unwrap() };
+    let ok = Law::parse(
+        "damper",
+        &table("c_rebound = 3000.0\nc_compression = 1000.0"),
+    )
+    .unwrap();
+    assert_eq!(ok.get("c_rebound"), Some(3000.0));
+    assert_eq!(ok.get("blow_off_rebound_m_s"), Some(f64::INFINITY));
+    for (text, needle) in [
+        ("c_compression = 1000.0", "c_rebound"),
+        (
+            "c_rebound = 3000.0\nc_compression = 1000.0\nblow_off_rebound_m_s = 0.3",
+            "c_rebound_blow_off",
+        ),
+        (
+            "c_rebound = 3000.0\nc_compression = 1000.0\nblow_off_rebound_m_s = 0.0\nc_rebound_blow_off = 1.0",
+            "positive",
+        ),
+        ("c_rebound = 3000.0\nc_compression = -1.0", "negative"),
+        (
+            "c_rebound = 3000.0\nc_compression = 1.0\nk = 5.0",
+            "no parameter 'k'",
+        ),
+    ] {
+        let e = Law::parse("damper", &table(text)).unwrap_err();
+        assert!(e.contains(needle), "{text}: {e}");
+    }
+    let mut law = ok.clone();
+    law.set("c_compression", 1500.0).unwrap();
+    assert_eq!(law.tangent(&Vector3::zeros()).damping[(2, 2)], 2250.0);
+    assert!(law.set("blow_off_compression_m_s", 0.0).is_err());
 }

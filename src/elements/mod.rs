@@ -12,6 +12,7 @@
 //! A truck file names each element's `law` and gives its parameters beside it. A new law
 //! is one file here and one line in [`LAWS`].
 
+mod damper;
 mod preload;
 mod spring_damper;
 mod stop;
@@ -22,6 +23,7 @@ use std::fmt;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use damper::Damper;
 pub use preload::{PreloadGeometry, preload_geometric_forces};
 pub use spring_damper::SpringDamper;
 pub use stop::ProgressiveStop;
@@ -36,6 +38,7 @@ pub const LAWS: &[(&str, Parser)] = &[
     ("spring_damper", spring_damper::parse),
     ("tyre", tyre::parse),
     ("torsion_bar", torsion_bar::parse),
+    ("damper", damper::parse),
 ];
 
 /// What a law acts on.
@@ -134,6 +137,11 @@ pub trait ForceLaw: fmt::Debug + Send + Sync {
     /// Travel from the design position to a bump stop along the extension, each way, m.
     fn travel_m(&self) -> Option<f64> {
         None
+    }
+    /// Whether it can carry a static load (a spring can; a damper cannot, so a group of
+    /// dampers alone is no load path).
+    fn carries_load(&self) -> bool {
+        true
     }
     /// Values of internal state the law needs per element.
     fn state_len(&self) -> usize {

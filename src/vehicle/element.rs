@@ -61,13 +61,17 @@ impl ElementRole {
         match self {
             ElementRole::Tyre => &["tyre"],
             ElementRole::AntiRollBar => &["torsion_bar"],
-            _ => &["spring_damper"],
+            ElementRole::Locator => &["spring_damper"],
+            _ => &["spring_damper", "damper"],
         }
     }
 
     /// The law parameters an element of this role must give (it carries load through
     /// them, so a missing one is an error, not a zero).
-    pub fn required_parameters(self) -> &'static [&'static str] {
+    pub fn required_parameters(self, law: &str) -> &'static [&'static str] {
+        if law == "damper" {
+            return &["c_rebound", "c_compression"];
+        }
         match self {
             ElementRole::Tyre
             | ElementRole::LeafSpring
@@ -240,7 +244,7 @@ pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String,
         .filter(|(k, _)| !ELEMENT_KEYS.contains(&k.as_str()))
         .map(|(k, v)| (k.clone(), v.clone()))
         .collect();
-    for key in role.required_parameters() {
+    for key in role.required_parameters(&law_name) {
         if !params.contains_key(*key) {
             return Err(bad(format!("a {} needs '{key}'", role.as_str())));
         }

@@ -181,6 +181,7 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
     for g in t.groups() {
         let members: Vec<_> = t.group(g).collect();
         if members.iter().all(|e| e.role.is_vertical_spring())
+            && members.iter().any(|e| e.law.carries_load())
             && members.iter().all(|e| e.vertical_rates().0 == 0.0)
         {
             let e = members[0];
