@@ -287,7 +287,9 @@ fn hundreds_of_malformed_requests_get_a_4xx_with_a_message_and_the_server_keeps_
         );
         count += 1;
     }
-    let huge = "a".repeat(1 << 20);
+    // Just beyond the limit (a much larger body may still be in flight when the server
+    // answers and closes, which the client then sees as a broken connection).
+    let huge = "a".repeat(300_000);
     let mut r = a.post(&format!("{u}/api/load")).send(&huge).unwrap();
     assert_eq!(r.status().as_u16(), 413);
     let v: Value = r.body_mut().read_json().unwrap();

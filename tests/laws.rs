@@ -4,6 +4,8 @@
 //! energy balance; and each law's tangent against a finite difference of its force. Also a
 //! free rigid body tumbling about its intermediate axis (the gyroscopic term).
 
+mod common;
+
 use std::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Vector3};
@@ -538,4 +540,130 @@ fn a_damper_is_read_from_its_parameters_and_refuses_incomplete_ones() {
     law.set("c_compression", 1500.0).unwrap();
     assert_eq!(law.tangent(&Vector3::zeros()).damping[(2, 2)], 2250.0);
     assert!(law.set("blow_off_compression_m_s", 0.0).is_err());
+}
+
+/// Air spring: on one mass it carries the weight at its design height with the pressure
+/// `p_atm + m g / A`; its rate is `n p0 A^2 / V0` (hand), the tangent, the finite
+/// difference of its force and the linearised natural frequency agree, a simulated free
+/// vibration has that frequency; it hardens in compression and softens in extension;
+/// its stored energy is the integral of its force; the balance closes.
+#[test]
+fn air_spring_one_mass() {
+    use truckride::elements::{ATMOSPHERE_PA, AirSpring};
+    let spring = AirSpring {
+        effective_area_m2: 0.01,
+        volume_m3: 0.002,
+        polytropic_index: 1.3,
+        atmosphere_pa: ATMOSPHERE_PA,
+        k_lateral_n_m: 20_000.0,
+        k_longitudinal_n_m: 10_000.0,
+    };
+    let law = Law::new(spring.clone());
+    let p = M * G;
+    let p0 = ATMOSPHERE_PA + p / 0.01;
+    let k_hand = 1.3 * p0 * 0.01 * 0.01 / 0.002;
+    assert!((spring.rate_n_m(p) / k_hand - 1.0).abs() < 1e-12);
+    tangent_matches_finite_differences(&law, Vector3::new(0.0, 0.0, p), &[0, 1, 2]);
+    // Harder in compression than in extension, by the gas law.
+    let d = 0.03;
+    assert!(spring.force_n(p, -d) - p > k_hand * d);
+    assert!(p - spring.force_n(p, d) < k_hand * d);
+    // Stored energy: -int F dd (Simpson over 2000 intervals).
+    for end in [-0.03, 0.05] {
+        let n = 2000;
+        let h = end / n as f64;
+        let f = |s: f64| spring.force_n(p, s);
+        let integral: f64 = (0..=n)
+            .map(|i| {
+                let w = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                w * f(i as f64 * h)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0;
+        let mut x = LawInput::default();
+        x.deflection.z = end;
+        let e = law
+            .evaluate(
+                &x,
+                &Vector3::new(0.0, 0.0, p),
+                &LawOptions::default(),
+                &mut [],
+            )
+            .stored_energy_j;
+        assert!(
+            (e + integral).abs() < 1e-9 * integral.abs().max(1.0),
+            "{e} J against {}",
+            -integral
+        );
+    }
+    let model = MultibodyModel::new(
+        &one_mass(law, ElementRole::SeatSuspension, G),
+        NonlinearEffects::default(),
+    )
+    .unwrap();
+    let (_, _, load) = model.static_force_n()[0].clone();
+    assert!((load / p - 1.0).abs() < 1e-9, "static load {load} N");
+    let fn_hand = (k_hand / M).sqrt() / TAU;
+    let modes = model.modes().unwrap();
+    assert!((modes.modes[0].undamped_hz / fn_hand - 1.0).abs() < 1e-9);
+    let r = run(&model, &a_bump(), 6.0, 0.001);
+    let x = r.series.get("mass.displacement_m").unwrap();
+    let f = decay_frequency(&r.series.time_s, x, 0.6);
+    assert!(
+        (f / fn_hand - 1.0).abs() < 0.005,
+        "free vibration at {f} Hz, hand {fn_hand} Hz"
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// Air springs as the rear cab mounts of the shipped truck: the half truck takes their
+/// rate at their static load (the equilibrium and the load-dependent rate iterated), the
+/// rate the gas law gives for that load, and the 3D truck's statics give each mount the
+/// same load.
+#[test]
+fn air_spring_cab_mounts_are_linearised_at_their_static_load_in_both_models() {
+    use truckride::elements::ATMOSPHERE_PA;
+    use truckride::linear::HalfTruck;
+    use truckride::multibody::MultibodyModel;
+    use truckride::vehicle::{Description, Variant};
+    let dir = common::scratch("air-spring-mounts");
+    let file = common::copy_models(&dir);
+    let mut text = std::fs::read_to_string(&file).unwrap();
+    let old = "law = \"spring_damper\"\nparent = \"chassis\"\nchild = \"cabin\"\nparent_point = [1.921, 0.80, 1.20]\nchild_point = [1.921, 0.80, 1.45]\nk = 60000.0\nc = 2000.0\nk_lateral = 150000.0\nc_lateral = 1000.0\ntravel_m = 0.04\nstop_k = 400000.0\nstop_progression_m = 0.01";
+    let new = "law = \"air_spring\"\nparent = \"chassis\"\nchild = \"cabin\"\nparent_point = [1.921, 0.80, 1.20]\nchild_point = [1.921, 0.80, 1.45]\neffective_area_m2 = 0.005\nvolume_m3 = 0.0015\nk_lateral = 150000.0";
+    assert!(
+        text.contains(old),
+        "the shipped rear mount changed: update this test"
+    );
+    text = text.replace(old, new);
+    text = text.replace(&old.replace("0.80", "-0.80"), &new.replace("0.80", "-0.80"));
+    std::fs::write(&file, text).unwrap();
+    let description = Description::load(&file).unwrap();
+    let truck = description.truck(&Variant::default()).unwrap();
+    let half = HalfTruck::from_truck(&truck).unwrap();
+    let i = half.element_index("cabin_mount_rear").unwrap();
+    let load = half.static_force_n[i];
+    assert!(load > 500.0, "rear mount load {load} N");
+    let rate = 1.3 * (ATMOSPHERE_PA + load / 0.005) * 0.005 * 0.005 / 0.0015;
+    assert!(
+        (half.parameters.k_n_m[5] / rate - 1.0).abs() < 1e-9,
+        "k6 {} against {rate}",
+        half.parameters.k_n_m[5]
+    );
+    let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+    let loads = model.static_force_n();
+    for side in ["cabin_mount_rear_left", "cabin_mount_rear_right"] {
+        let l = loads.iter().find(|(n, _, _)| n == side).unwrap().2;
+        assert!(
+            (l / load - 1.0).abs() < 1e-3,
+            "{side}: {l} N in 3D against {load} N in the half truck"
+        );
+    }
 }

@@ -12,6 +12,7 @@
 //! A truck file names each element's `law` and gives its parameters beside it. A new law
 //! is one file here and one line in [`LAWS`].
 
+mod air_spring;
 mod damper;
 mod preload;
 mod spring_damper;
@@ -23,6 +24,7 @@ use std::fmt;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use air_spring::{ATMOSPHERE_PA, AirSpring};
 pub use damper::Damper;
 pub use preload::{PreloadGeometry, preload_geometric_forces};
 pub use spring_damper::SpringDamper;
@@ -39,6 +41,7 @@ pub const LAWS: &[(&str, Parser)] = &[
     ("tyre", tyre::parse),
     ("torsion_bar", torsion_bar::parse),
     ("damper", damper::parse),
+    ("air_spring", air_spring::parse),
 ];
 
 /// What a law acts on.

@@ -40,6 +40,9 @@ pub type DofMatrix = SMatrix<f64, N_DOF, N_DOF>;
 /// The element groups of the thesis, in the order of k1..k7 and c1..c7.
 pub const THESIS_GROUPS: [&str; 7] = crate::kinds::groups::THESIS;
 
+/// Most passes of the static equilibrium with load-dependent rates.
+const STATIC_PASSES: usize = 50;
+
 /// A degree of freedom of the half truck.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum HalfTruckDof {
@@ -304,6 +307,7 @@ impl HalfTruck {
             }
         }
         let roles = crate::kinds::groups::THESIS_ROLES;
+        let n_sides = 2.0; // one side of the symmetric truck
         let mut elements = Vec::with_capacity(groups.len());
         for (gi, g) in groups.iter().enumerate() {
             let members: Vec<_> = truck.group(g).collect();
@@ -338,7 +342,7 @@ impl HalfTruck {
                 }
             }
             let (b, road, _) = first.expect("non-empty group");
-            let n = 2.0; // one side of the symmetric truck
+            let n = n_sides;
             // Each element's k and c: its law's tangent at the design geometry.
             let (k, c) = members
                 .iter()
@@ -377,23 +381,26 @@ impl HalfTruck {
             (seats[0].mass_kg + seats[1].mass_kg) * half,
         ];
         let mass = DofMatrix::from_diagonal(&DofVector::from(m));
-        let mut stiffness = DofMatrix::zeros();
-        let mut damping = DofMatrix::zeros();
-        let mut road_stiffness = SMatrix::<f64, N_DOF, 2>::zeros();
-        let mut road_damping = SMatrix::<f64, N_DOF, 2>::zeros();
-        for e in &elements {
-            let bbt = e.b * e.b.transpose();
-            stiffness += bbt * e.stiffness_n_m;
-            damping += bbt * e.damping_n_s_m;
-            if let Some(axle) = e.road {
-                // d = b.q - y: the element force -(k d + c d') b contributes +k b y.
-                let col = axle as usize;
-                let mut ks = road_stiffness.column_mut(col);
-                ks += e.b * e.stiffness_n_m;
-                let mut cs = road_damping.column_mut(col);
-                cs += e.b * e.damping_n_s_m;
+        let assemble = |elements: &[HalfElement]| {
+            let mut stiffness = DofMatrix::zeros();
+            let mut damping = DofMatrix::zeros();
+            let mut road_stiffness = SMatrix::<f64, N_DOF, 2>::zeros();
+            let mut road_damping = SMatrix::<f64, N_DOF, 2>::zeros();
+            for e in elements {
+                let bbt = e.b * e.b.transpose();
+                stiffness += bbt * e.stiffness_n_m;
+                damping += bbt * e.damping_n_s_m;
+                if let Some(axle) = e.road {
+                    // d = b.q - y: the element force -(k d + c d') b contributes +k b y.
+                    let col = axle as usize;
+                    let mut ks = road_stiffness.column_mut(col);
+                    ks += e.b * e.stiffness_n_m;
+                    let mut cs = road_damping.column_mut(col);
+                    cs += e.b * e.damping_n_s_m;
+                }
             }
-        }
+            (stiffness, damping, road_stiffness, road_damping)
+        };
 
         // Static equilibrium under gravity: K q_s = -m g on the bounce coordinates; the
         // preload that holds the design geometry is each element's -k d(q_s).
@@ -403,15 +410,51 @@ impl HalfTruck {
                 weight[d.index()] = -m[d.index()] * truck.gravity_m_s2;
             }
         }
-        let sag = stiffness
-            .lu()
-            .solve(&weight)
-            .filter(|v| v.iter().all(|x| x.is_finite()))
-            .ok_or(LinearError::NoEquilibrium)?;
-        let static_force_n = elements
-            .iter()
-            .map(|e| -e.stiffness_n_m * e.b.dot(&sag))
-            .collect();
+        // A law whose rate depends on its load (an air spring) is linearised at its static
+        // load: the equilibrium and the rates are iterated together, each member of a
+        // group carrying an equal share of the group's load (left and right). Laws whose
+        // rate does not depend on the load settle in one pass.
+        let mut pass = 0;
+        let (stiffness, damping, road_stiffness, road_damping, static_force_n) = loop {
+            let (stiffness, ..) = assemble(&elements);
+            let sag = stiffness
+                .lu()
+                .solve(&weight)
+                .filter(|v| v.iter().all(|x| x.is_finite()))
+                .ok_or(LinearError::NoEquilibrium)?;
+            let static_force_n: Vec<f64> = elements
+                .iter()
+                .map(|e| -e.stiffness_n_m * e.b.dot(&sag))
+                .collect();
+            let mut change = 0.0f64;
+            for (e, force) in elements.iter_mut().zip(&static_force_n) {
+                let members: Vec<_> = truck.group(&e.name).collect();
+                let load = force * n_sides / members.len() as f64;
+                let (k, c) = members
+                    .iter()
+                    .map(|m| m.law.vertical_tangent(load))
+                    .fold((0.0, 0.0), |(k, c), (mk, mc)| (k + mk, c + mc));
+                let (k, c) = (k / n_sides, c / n_sides);
+                change = change.max((k - e.stiffness_n_m).abs() / k.abs().max(1.0));
+                change = change.max((c - e.damping_n_s_m).abs() / c.abs().max(1.0));
+                e.stiffness_n_m = k;
+                e.damping_n_s_m = c;
+            }
+            pass += 1;
+            if change <= 1e-12 || pass >= STATIC_PASSES {
+                let (stiffness, damping, road_stiffness, road_damping) = assemble(&elements);
+                if change > 1e-12 {
+                    return Err(LinearError::NoEquilibrium);
+                }
+                break (
+                    stiffness,
+                    damping,
+                    road_stiffness,
+                    road_damping,
+                    static_force_n,
+                );
+            }
+        };
 
         let k = |i: usize| elements[i].stiffness_n_m;
         let c = |i: usize| elements[i].damping_n_s_m;

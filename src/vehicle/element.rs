@@ -62,15 +62,17 @@ impl ElementRole {
             ElementRole::Tyre => &["tyre"],
             ElementRole::AntiRollBar => &["torsion_bar"],
             ElementRole::Locator => &["spring_damper"],
-            _ => &["spring_damper", "damper"],
+            _ => &["spring_damper", "damper", "air_spring"],
         }
     }
 
     /// The law parameters an element of this role must give (it carries load through
     /// them, so a missing one is an error, not a zero).
     pub fn required_parameters(self, law: &str) -> &'static [&'static str] {
-        if law == "damper" {
-            return &["c_rebound", "c_compression"];
+        match law {
+            "damper" => return &["c_rebound", "c_compression"],
+            "air_spring" => return &["effective_area_m2", "volume_m3"],
+            _ => {}
         }
         match self {
             ElementRole::Tyre

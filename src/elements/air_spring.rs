@@ -1,0 +1,220 @@
+//! An air spring (rolling-lobe bellows) levelled to its ride height: a gas column of
+//! effective area `A` and volume `V0` at the design height, whose pressure the levelling
+//! valve sets so that it carries its static load there, compressed and expanded
+//! polytropically in ride (Quaglia and Sorli, *Air Suspension Dimensional Analysis and
+//! Design*, Proc. AVEC 2000: `p V^n` constant, `n` between 1 (slow, isothermal) and 1.4
+//! (fast, adiabatic); about 1.3 at ride frequencies). The bellows' own lateral and
+//! fore-aft rates act across it. The effective area is taken constant (a straight piston).
+//!
+//! With `P_z` the static load along the extension, `p0 = p_atm + max(P_z, 0) / A` the
+//! absolute pressure at the design height, and the extension `d_z`:
+//!
+//! ```text
+//!     V = V0 + A d_z,      p = p0 (V0 / V)^n
+//!     F_z = (p - p_atm) A,             F_x,y = -k_x,y d_x,y
+//!     K_z = -dF_z/dd_z = n p A^2 / V   (at the design height: n p0 A^2 / V0)
+//!     V_e = -int_0^d F_z ds + (k_x d_x^2 + k_y d_y^2) / 2
+//!         = -p0 V0^n ((V0 + A d)^(1-n) - V0^(1-n)) / (1 - n) + p_atm A d + ...
+//! ```
+//!
+//! The rate grows with the load (a levelled air spring keeps its natural frequency as
+//! the load changes, which is why cabs and seats use them), so its tangent depends on the
+//! preload; the linear models take it at the static load. The gas volume is kept above
+//! 5 % of `V0` (beyond, the bellows would be flat: a bump stop belongs there).
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{
+    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, fields,
+    set_field,
+};
+
+/// Standard atmosphere, Pa.
+pub const ATMOSPHERE_PA: f64 = 101_325.0;
+/// Smallest gas volume, as a fraction of the design volume.
+const MIN_VOLUME_FRACTION: f64 = 0.05;
+
+const SPECS: [Spec; 6] = [
+    ("effective_area_m2", "effective area, m^2", None),
+    ("volume_m3", "gas volume at the design height, m^3", None),
+    (
+        "polytropic_index",
+        "polytropic index n of p V^n (1 isothermal, 1.4 adiabatic)",
+        Some(1.3),
+    ),
+    ("atmosphere_pa", "ambient pressure, Pa", Some(ATMOSPHERE_PA)),
+    ("k_lateral", "bellows lateral rate, N/m", Some(0.0)),
+    ("k_longitudinal", "bellows fore-aft rate, N/m", Some(0.0)),
+];
+
+/// A levelled air spring (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AirSpring {
+    /// `A`, m^2.
+    pub effective_area_m2: f64,
+    /// `V0`, m^3.
+    pub volume_m3: f64,
+    /// `n`.
+    pub polytropic_index: f64,
+    /// `p_atm`, Pa.
+    pub atmosphere_pa: f64,
+    /// Lateral rate, N/m.
+    pub k_lateral_n_m: f64,
+    /// Fore-aft rate, N/m.
+    pub k_longitudinal_n_m: f64,
+}
+
+impl AirSpring {
+    /// The absolute pressure at the design height that carries `load_n`, Pa.
+    pub fn design_pressure_pa(&self, load_n: f64) -> f64 {
+        self.atmosphere_pa + load_n.max(0.0) / self.effective_area_m2
+    }
+
+    fn volume_at(&self, d: f64) -> f64 {
+        (self.volume_m3 + self.effective_area_m2 * d).max(MIN_VOLUME_FRACTION * self.volume_m3)
+    }
+
+    /// The force along the extension at extension `d`, carrying `load_n` at the design
+    /// height, N (positive pushes the attachment points apart).
+    pub fn force_n(&self, load_n: f64, d: f64) -> f64 {
+        let p0 = self.design_pressure_pa(load_n);
+        let p = p0 * (self.volume_m3 / self.volume_at(d)).powf(self.polytropic_index);
+        (p - self.atmosphere_pa) * self.effective_area_m2
+    }
+
+    /// The rate along the extension at the design height, carrying `load_n`, N/m.
+    pub fn rate_n_m(&self, load_n: f64) -> f64 {
+        self.polytropic_index * self.design_pressure_pa(load_n) * self.effective_area_m2.powi(2)
+            / self.volume_m3
+    }
+
+    /// `-int_0^d F_z ds`, J.
+    fn energy_j(&self, load_n: f64, d: f64) -> f64 {
+        let (a, v0, n) = (
+            self.effective_area_m2,
+            self.volume_m3,
+            self.polytropic_index,
+        );
+        let p0 = self.design_pressure_pa(load_n);
+        let v = v0 + a * d;
+        let gas = if (n - 1.0).abs() < 1e-12 {
+            p0 * v0 * (v / v0).ln()
+        } else {
+            p0 * v0.powf(n) * (v.powf(1.0 - n) - v0.powf(1.0 - n)) / (1.0 - n)
+        };
+        -gas + self.atmosphere_pa * a * d
+    }
+
+    fn values(&self) -> [f64; 6] {
+        [
+            self.effective_area_m2,
+            self.volume_m3,
+            self.polytropic_index,
+            self.atmosphere_pa,
+            self.k_lateral_n_m,
+            self.k_longitudinal_n_m,
+        ]
+    }
+}
+
+fn check(area: f64, volume: f64, n: f64) -> Result<(), String> {
+    if area <= 0.0 || volume <= 0.0 {
+        return Err("an air spring needs a positive effective_area_m2 and volume_m3".into());
+    }
+    if !(1.0..=1.4).contains(&n) {
+        return Err(format!(
+            "polytropic_index = {n}: between 1 (isothermal) and 1.4 (adiabatic air)"
+        ));
+    }
+    Ok(())
+}
+
+pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
+    let v = p.read(&SPECS)?;
+    check(v[0], v[1], v[2])?;
+    Ok(Box::new(AirSpring {
+        effective_area_m2: v[0],
+        volume_m3: v[1],
+        polytropic_index: v[2],
+        atmosphere_pa: v[3],
+        k_lateral_n_m: v[4],
+        k_longitudinal_n_m: v[5],
+    }))
+}
+
+impl ForceLaw for AirSpring {
+    fn name(&self) -> &'static str {
+        "air_spring"
+    }
+
+    fn motion(&self) -> Motion {
+        Motion::Translation
+    }
+
+    fn fields(&self) -> Vec<Field> {
+        fields(&SPECS, &self.values())
+    }
+
+    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
+        let mut next = self.clone();
+        set_field(
+            "air_spring",
+            &SPECS,
+            &mut [
+                &mut next.effective_area_m2,
+                &mut next.volume_m3,
+                &mut next.polytropic_index,
+                &mut next.atmosphere_pa,
+                &mut next.k_lateral_n_m,
+                &mut next.k_longitudinal_n_m,
+            ],
+            field,
+            value,
+        )?;
+        check(
+            next.effective_area_m2,
+            next.volume_m3,
+            next.polytropic_index,
+        )?;
+        *self = next;
+        Ok(())
+    }
+
+    fn evaluate(
+        &self,
+        x: &LawInput,
+        preload: &Vector3<f64>,
+        _options: &LawOptions,
+        _state: &mut [f64],
+    ) -> LawOutput {
+        let d = x.deflection;
+        let force = Vector3::new(
+            preload.x - self.k_longitudinal_n_m * d.x,
+            preload.y - self.k_lateral_n_m * d.y,
+            self.force_n(preload.z, d.z),
+        );
+        let energy = -preload.x * d.x - preload.y * d.y
+            + 0.5 * (self.k_longitudinal_n_m * d.x * d.x + self.k_lateral_n_m * d.y * d.y)
+            + self.energy_j(preload.z, d.z);
+        LawOutput {
+            force,
+            stored_energy_j: energy,
+            engaged: true,
+        }
+    }
+
+    fn tangent(&self, preload: &Vector3<f64>) -> Tangent {
+        Tangent {
+            stiffness: Matrix3::from_diagonal(&Vector3::new(
+                self.k_longitudinal_n_m,
+                self.k_lateral_n_m,
+                self.rate_n_m(preload.z),
+            )),
+            damping: Matrix3::zeros(),
+        }
+    }
+
+    fn clone_box(&self) -> Box<dyn ForceLaw> {
+        Box::new(self.clone())
+    }
+}
