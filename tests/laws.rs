@@ -667,3 +667,148 @@ fn air_spring_cab_mounts_are_linearised_at_their_static_load_in_both_models() {
         );
     }
 }
+
+/// Leaf spring with interleaf friction (Fancher): the force follows the exponential
+/// approach to the envelopes `k d ± F_c` and reverses with the motion (a hysteresis loop
+/// of height 2 F_c, whose area is the energy a cycle dissipates); its tangent at rest is
+/// `k + F_c / beta`, the small-motion rate: a one-mass model vibrating well within beta
+/// has that frequency, one vibrating far beyond it the frequency of `k` alone; the
+/// balance closes with the friction's dissipation.
+#[test]
+fn leaf_spring_with_interleaf_friction_one_mass() {
+    use truckride::elements::LeafSpring;
+    let (fc, beta) = (150.0, 0.002);
+    let leaf = LeafSpring {
+        stiffness_n_m: [0.0, 0.0, K],
+        damping_n_s_m: [0.0, 0.0, 0.0],
+        friction_n: fc,
+        beta_m: beta,
+    };
+    let law = Law::new(leaf.clone());
+    let p = M * G;
+    // The friction's slope at a reversal is F_c / beta, and the exponential curves
+    // within beta: a central difference over 1 nm (the shared helper's 1 um would be off
+    // by h / 2 beta).
+    let h = 1e-9;
+    let at = |d: f64| {
+        let mut x = LawInput::default();
+        x.deflection.z = d;
+        law.evaluate(
+            &x,
+            &Vector3::new(0.0, 0.0, p),
+            &LawOptions::default(),
+            &mut [0.0, 0.0],
+        )
+        .force
+        .z
+    };
+    let fd = -(at(h) - at(-h)) / (2.0 * h);
+    assert!(
+        (fd / (K + fc / beta) - 1.0).abs() < 1e-6,
+        "finite difference {fd} N/m"
+    );
+    assert_eq!(
+        law.tangent(&Vector3::zeros()).stiffness[(2, 2)],
+        K + fc / beta
+    );
+    // A quasi-static cycle of +-20 mm (ten times beta): the friction reaches the envelope,
+    // reverses, and the loop encloses about 4 F_c X (less the rounding of each reversal).
+    let x_amp = 0.02;
+    let n = 4000;
+    let mut state = vec![0.0, 0.0];
+    let mut work = 0.0;
+    let mut last = (0.0, 0.0);
+    let mut extremes = (0.0f64, 0.0f64);
+    for i in 0..=2 * n {
+        let d = x_amp * (TAU * i as f64 / n as f64).sin();
+        let mut x = LawInput::default();
+        x.deflection.z = d;
+        let f = law
+            .evaluate(&x, &Vector3::zeros(), &LawOptions::default(), &mut state)
+            .force
+            .z;
+        let friction = f + K * d;
+        if i >= n {
+            // Second cycle: work done on the spring by the motion, -int F dd.
+            work += -0.5 * (f + last.1) * (d - last.0);
+            extremes = (extremes.0.min(friction), extremes.1.max(friction));
+        }
+        last = (d, f);
+    }
+    assert!(
+        (extremes.1 - fc).abs() < 1e-3 * fc && (extremes.0 + fc).abs() < 1e-3 * fc,
+        "{extremes:?}"
+    );
+    let loop_hand = 4.0 * fc * x_amp - 2.0 * 2.0 * fc * beta;
+    assert!(
+        (work / loop_hand - 1.0).abs() < 0.03,
+        "a cycle dissipates {work} J, hand {loop_hand} J"
+    );
+
+    let model = MultibodyModel::new(
+        &one_mass(law.clone(), ElementRole::LeafSpring, G),
+        NonlinearEffects::default(),
+    )
+    .unwrap();
+    let (_, _, load) = model.static_force_n()[0].clone();
+    assert!((load / p - 1.0).abs() < 1e-9);
+    let stuck_hz = ((K + fc / beta) / M).sqrt() / TAU;
+    let modes = model.modes().unwrap();
+    assert!((modes.modes[0].undamped_hz / stuck_hz - 1.0).abs() < 1e-9);
+    // Small motion (0.1 mm bump, well within beta): the stuck rate.
+    let small = Excitation::road(
+        RoadProfile::Bump {
+            height_m: 0.0001,
+            length_m: 0.5,
+        },
+        10.0 * KMH_TO_M_S,
+        0.2,
+        4.0,
+        PlateSelection(vec![Plate::FrontLeft]),
+    );
+    let r = run(&model, &small, 3.0, 0.0005);
+    let f = decay_frequency(
+        &r.series.time_s,
+        r.series.get("mass.displacement_m").unwrap(),
+        0.5,
+    );
+    assert!(
+        (f / stuck_hz - 1.0).abs() < 0.05,
+        "small motion at {f} Hz, stuck {stuck_hz} Hz"
+    );
+    balance_closes(&r, 0.02);
+    // Large motion (a 0.1 m bump): friction slips, the mass swings on k for its first
+    // cycles, slower than stuck, and stops at a friction offset.
+    let big = Excitation::road(
+        RoadProfile::Bump {
+            height_m: 0.1,
+            length_m: 0.5,
+        },
+        10.0 * KMH_TO_M_S,
+        0.2,
+        4.0,
+        PlateSelection(vec![Plate::FrontLeft]),
+    );
+    let r = run(&model, &big, 3.0, 0.0005);
+    let x = r.series.get("mass.displacement_m").unwrap();
+    let t = &r.series.time_s;
+    let start = t.iter().position(|v| *v > 0.5).unwrap();
+    let mut crossings = Vec::new();
+    let mean = 0.0;
+    for i in start + 1..x.len() {
+        if x[i - 1] < mean && x[i] >= mean {
+            crossings.push(t[i]);
+        }
+    }
+    assert!(crossings.len() >= 2, "{} crossings", crossings.len());
+    let f_big = 1.0 / (crossings[1] - crossings[0]);
+    assert!(
+        f_big < 0.8 * stuck_hz,
+        "large motion at {f_big} Hz, stuck {stuck_hz} Hz"
+    );
+    eprintln!(
+        "leaf spring: stuck {stuck_hz:.3} Hz, small motion {f:.3} Hz, large motion {f_big:.3} Hz (k alone {:.3} Hz); a +-20 mm cycle dissipates {work:.3} J (hand {loop_hand:.3} J)",
+        (K / M).sqrt() / TAU
+    );
+    balance_closes(&r, 0.02);
+}

@@ -14,6 +14,7 @@
 
 mod air_spring;
 mod damper;
+mod leaf_spring;
 mod preload;
 mod spring_damper;
 mod stop;
@@ -26,6 +27,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use air_spring::{ATMOSPHERE_PA, AirSpring};
 pub use damper::Damper;
+pub use leaf_spring::LeafSpring;
 pub use preload::{PreloadGeometry, preload_geometric_forces};
 pub use spring_damper::SpringDamper;
 pub use stop::ProgressiveStop;
@@ -42,6 +44,7 @@ pub const LAWS: &[(&str, Parser)] = &[
     ("torsion_bar", torsion_bar::parse),
     ("damper", damper::parse),
     ("air_spring", air_spring::parse),
+    ("leaf_spring", leaf_spring::parse),
 ];
 
 /// What a law acts on.

@@ -62,6 +62,7 @@ impl ElementRole {
             ElementRole::Tyre => &["tyre"],
             ElementRole::AntiRollBar => &["torsion_bar"],
             ElementRole::Locator => &["spring_damper"],
+            ElementRole::LeafSpring => &["spring_damper", "leaf_spring", "damper", "air_spring"],
             _ => &["spring_damper", "damper", "air_spring"],
         }
     }
@@ -72,6 +73,7 @@ impl ElementRole {
         match law {
             "damper" => return &["c_rebound", "c_compression"],
             "air_spring" => return &["effective_area_m2", "volume_m3"],
+            "leaf_spring" => return &["k", "friction_n", "beta_m"],
             _ => {}
         }
         match self {
