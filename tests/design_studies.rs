@@ -202,19 +202,21 @@ fn merge_refuses_a_missing_a_duplicate_a_foreign_and_an_edited_part_by_name() {
     );
 }
 
-#[test]
-fn the_generic_frequency_domain_study_agrees_with_the_cab_mount_sweep_design_by_design() {
-    let description = common::description();
-    let s = scene("bump-10kmh.toml");
-    let road = Road::Iso8608(IsoRoad::new("C", 60.0));
-    let truck = s.truck(&description).unwrap();
-    let limits = Constraints::for_truck(&truck);
-    let grid = sweep::run(
-        &s,
-        &description,
+/// The cab-mount sweep (both mounts alike, the half truck) on `road`.
+fn cab_mount_grid(
+    s: &Scene,
+    description: &truckride::vehicle::Description,
+    road: &Road,
+    limits: Constraints,
+    k: &str,
+    c: &str,
+) -> sweep::SweepResult {
+    sweep::run(
+        s,
+        description,
         &SweepSpec {
-            k: GridAxis::parse("20000:200000:5", "--k").unwrap(),
-            c: GridAxis::parse("500:10000:4", "--c").unwrap(),
+            k: GridAxis::parse(k, "--k").unwrap(),
+            c: GridAxis::parse(c, "--c").unwrap(),
             mounts: Mounts::Both,
             model: SweepModel::Linear,
             road: road.clone(),
@@ -222,8 +224,35 @@ fn the_generic_frequency_domain_study_agrees_with_the_cab_mount_sweep_design_by_
             cross_check: false,
         },
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// The cab-mount sweep's constraints written as a study's: both mounts' travel within the
+/// rattle space, the seat's frequency at least its limit.
+fn cab_mount_constraints(limits: Constraints) -> Vec<Constraint> {
     let travel = limits.max_travel_m;
+    constraints(&[
+        &format!("cabin_mount_front.max_travel_m<={travel}"),
+        &format!("cabin_mount_rear.max_travel_m<={travel}"),
+        &format!("seat_damped_hz>={}", limits.min_seat_hz),
+    ])
+}
+
+#[test]
+fn the_generic_frequency_domain_study_agrees_with_the_cab_mount_sweep_design_by_design() {
+    let description = common::description();
+    let s = scene("bump-10kmh.toml");
+    let road = Road::Iso8608(IsoRoad::new("C", 60.0));
+    let truck = s.truck(&description).unwrap();
+    let limits = Constraints::for_truck(&truck);
+    let grid = cab_mount_grid(
+        &s,
+        &description,
+        &road,
+        limits,
+        "20000:200000:5",
+        "500:10000:4",
+    );
     let spec = StudySpec {
         parameters: params(&[
             "cabin_mount_front.k,cabin_mount_rear.k=20000:200000:5",
@@ -233,11 +262,7 @@ fn the_generic_frequency_domain_study_agrees_with_the_cab_mount_sweep_design_by_
         model: SweepModel::Linear,
         road,
         objective: "seat.a_w_m_s2".into(),
-        constraints: constraints(&[
-            &format!("cabin_mount_front.max_travel_m<={travel}"),
-            &format!("cabin_mount_rear.max_travel_m<={travel}"),
-            &format!("seat_damped_hz>={}", limits.min_seat_hz),
-        ]),
+        constraints: cab_mount_constraints(limits),
     };
     let p = design::prepare(&s, &description, &spec).unwrap();
     let study = design::assemble(p.header.clone(), p.run(Shard::WHOLE)).unwrap();
@@ -262,23 +287,16 @@ fn the_optimiser_beats_the_100_by_100_cab_mount_grid_with_fewer_evaluations() {
     let s = scene("bump-10kmh.toml");
     let road = Road::Iso8608(IsoRoad::new("C", 60.0));
     let limits = Constraints::for_truck(&s.truck(&description).unwrap());
-    let grid = sweep::run(
+    let grid = cab_mount_grid(
         &s,
         &description,
-        &SweepSpec {
-            k: GridAxis::parse("20000:200000:100", "--k").unwrap(),
-            c: GridAxis::parse("500:10000:100", "--c").unwrap(),
-            mounts: Mounts::Both,
-            model: SweepModel::Linear,
-            road: road.clone(),
-            constraints: Some(limits),
-            cross_check: false,
-        },
-    )
-    .unwrap();
+        &road,
+        limits,
+        "20000:200000:100",
+        "500:10000:100",
+    );
     let grid_best = grid.optimum.as_ref().unwrap();
     assert!(grid_best.feasible);
-    let travel = limits.max_travel_m;
     let spec = OptimiseSpec {
         parameters: params(&[
             "cabin_mount_front.k,cabin_mount_rear.k=20000:200000",
@@ -287,11 +305,7 @@ fn the_optimiser_beats_the_100_by_100_cab_mount_grid_with_fewer_evaluations() {
         model: SweepModel::Linear,
         road,
         objective: "seat.a_w_m_s2".into(),
-        constraints: constraints(&[
-            &format!("cabin_mount_front.max_travel_m<={travel}"),
-            &format!("cabin_mount_rear.max_travel_m<={travel}"),
-            &format!("seat_damped_hz>={}", limits.min_seat_hz),
-        ]),
+        constraints: cab_mount_constraints(limits),
         seed: 1,
         initial_samples: 16,
         max_evaluations: 300,

@@ -6,13 +6,11 @@
 use nalgebra::Complex;
 
 use super::metric::Metrics;
-use crate::comfort::Weighting;
-use crate::dsp::frequency_grid;
 use crate::linear::{HalfTruck, HalfTruckDof, RoadInput};
 use crate::run::run_scene;
 use crate::scene::{ModelKind, Scene};
 use crate::study::StudyError;
-use crate::study::sweep::{FREQUENCY_POINTS, IsoRoad, Road, SweepModel};
+use crate::study::sweep::{IsoRoad, Road, SweepModel};
 use crate::vehicle::{Description, Override};
 
 /// How the designs are evaluated, prepared once for all of them.
@@ -48,36 +46,14 @@ impl<'a> Evaluator<'a> {
     ) -> Result<Self, StudyError> {
         let (how, label) = match (road, model) {
             (Road::Iso8608(r), SweepModel::Linear) => {
-                let v = r.speed_m_s()?;
-                r.class()?;
-                let f = frequency_grid(
-                    r.n_min_cycles_per_m * v,
-                    r.n_max_cycles_per_m * v,
-                    FREQUENCY_POINTS,
-                    true,
-                );
-                let n = f.len();
-                let mut weight_m2 = vec![0.0; n];
-                for i in 0..n {
-                    let lo = if i > 0 { 0.5 * (f[i] - f[i - 1]) } else { 0.0 };
-                    let hi = if i + 1 < n {
-                        0.5 * (f[i + 1] - f[i])
-                    } else {
-                        0.0
-                    };
-                    weight_m2[i] = (lo + hi) * r.axle_input_psd_m2_hz(f[i])?;
-                }
-                let wk2 = f
-                    .iter()
-                    .map(|&x| Weighting::Wk.magnitude(x).powi(2))
-                    .collect();
+                let q = r.quadrature()?;
                 (
                     How::Frequency {
                         scene: Box::new(scene.clone()),
                         road: r.clone(),
-                        frequencies_hz: f,
-                        weight_m2,
-                        wk2,
+                        frequencies_hz: q.frequencies_hz,
+                        weight_m2: q.weight_m2,
+                        wk2: q.wk2,
                     },
                     r.label(),
                 )

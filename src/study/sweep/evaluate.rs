@@ -55,35 +55,13 @@ pub(super) struct FrequencyDomain {
 impl FrequencyDomain {
     pub(super) fn new(half: &HalfTruck, road: &IsoRoad) -> Result<Self, StudyError> {
         let v = road.speed_m_s()?;
-        road.class()?;
-        if !(road.n_min_cycles_per_m > 0.0 && road.n_max_cycles_per_m > road.n_min_cycles_per_m) {
-            return Err(StudyError::Argument(format!(
-                "road band {} to {} cycle/m must be positive and increasing",
-                road.n_min_cycles_per_m, road.n_max_cycles_per_m
-            )));
-        }
-        let f = frequency_grid(
-            road.n_min_cycles_per_m * v,
-            road.n_max_cycles_per_m * v,
-            FREQUENCY_POINTS,
-            true,
-        );
-        let sweep = MountSweep::new(half, RoadInput::at_speed(half.wheelbase_m, v)?, &f)?;
-        let n = f.len();
-        let mut weight_m2 = vec![0.0; n];
-        for i in 0..n {
-            let lo = if i > 0 { 0.5 * (f[i] - f[i - 1]) } else { 0.0 };
-            let hi = if i + 1 < n {
-                0.5 * (f[i + 1] - f[i])
-            } else {
-                0.0
-            };
-            weight_m2[i] = (lo + hi) * road.axle_input_psd_m2_hz(f[i])?;
-        }
-        let wk2 = f
-            .iter()
-            .map(|&x| Weighting::Wk.magnitude(x).powi(2))
-            .collect();
+        let q = road.quadrature()?;
+        let sweep = MountSweep::new(
+            half,
+            RoadInput::at_speed(half.wheelbase_m, v)?,
+            &q.frequencies_hz,
+        )?;
+        let (weight_m2, wk2) = (q.weight_m2, q.wk2);
         Ok(FrequencyDomain {
             sweep,
             weight_m2,

@@ -32,6 +32,17 @@ pub struct IsoRoad {
     pub duration_s: f64,
 }
 
+/// The frequency-domain quadrature of an ISO 8608 road ([`IsoRoad::quadrature`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct RoadQuadrature {
+    /// Frequencies, Hz.
+    pub(crate) frequencies_hz: Vec<f64>,
+    /// Trapezoid weight times the axle-input PSD at each frequency, m^2.
+    pub(crate) weight_m2: Vec<f64>,
+    /// |Wk|^2 at each frequency.
+    pub(crate) wk2: Vec<f64>,
+}
+
 impl IsoRoad {
     /// Class C-style road at `speed_kmh` with the scene-file defaults (band 0.011 to 2.83
     /// cycle/m, independent tracks, seed 1, 600 s).
@@ -79,6 +90,46 @@ impl IsoRoad {
             TrackCoherence::Independent => 0.5,
         };
         Ok(coherence * reference_psd_m3(self.class()?, n) / v)
+    }
+
+    /// The quadrature of the frequency-domain integrals over the road's band: the
+    /// frequencies (logarithmic, [`super::FREQUENCY_POINTS`] of them), each one's trapezoid
+    /// weight times the axle-input PSD (m^2), and |Wk|^2 there.
+    pub(crate) fn quadrature(&self) -> Result<RoadQuadrature, StudyError> {
+        let v = self.speed_m_s()?;
+        self.class()?;
+        if !(self.n_min_cycles_per_m > 0.0 && self.n_max_cycles_per_m > self.n_min_cycles_per_m) {
+            return Err(StudyError::Argument(format!(
+                "road band {} to {} cycle/m must be positive and increasing",
+                self.n_min_cycles_per_m, self.n_max_cycles_per_m
+            )));
+        }
+        let f = crate::dsp::frequency_grid(
+            self.n_min_cycles_per_m * v,
+            self.n_max_cycles_per_m * v,
+            super::FREQUENCY_POINTS,
+            true,
+        );
+        let n = f.len();
+        let mut weight_m2 = vec![0.0; n];
+        for i in 0..n {
+            let lo = if i > 0 { 0.5 * (f[i] - f[i - 1]) } else { 0.0 };
+            let hi = if i + 1 < n {
+                0.5 * (f[i + 1] - f[i])
+            } else {
+                0.0
+            };
+            weight_m2[i] = (lo + hi) * self.axle_input_psd_m2_hz(f[i])?;
+        }
+        let wk2 = f
+            .iter()
+            .map(|&x| crate::comfort::Weighting::Wk.magnitude(x).powi(2))
+            .collect();
+        Ok(RoadQuadrature {
+            frequencies_hz: f,
+            weight_m2,
+            wk2,
+        })
     }
 
     /// The road as a person reads it: class, speed and tracks.
