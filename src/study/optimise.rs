@@ -485,19 +485,7 @@ pub fn text(r: &OptimiseResult) -> String {
         h.method.replace('_', " "),
         h.road
     );
-    let _ = writeln!(
-        s,
-        "constraints: {}",
-        if h.constraints.is_empty() {
-            "none".into()
-        } else {
-            h.constraints
-                .iter()
-                .map(Constraint::text)
-                .collect::<Vec<_>>()
-                .join(", ")
-        }
-    );
+    let _ = writeln!(s, "constraints: {}", Constraint::list(&h.constraints));
     let _ = writeln!(
         s,
         "{} evaluations ({} from a Sobol sample, seed {}), {} Nelder-Mead restarts; stopped: {}",

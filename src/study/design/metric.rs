@@ -86,6 +86,18 @@ impl Constraint {
         over.max(0.0) / self.limit.abs().max(f64::MIN_POSITIVE)
     }
 
+    /// Constraints as written, joined by commas (`none` for none).
+    pub fn list(constraints: &[Constraint]) -> String {
+        if constraints.is_empty() {
+            return "none".into();
+        }
+        constraints
+            .iter()
+            .map(Constraint::text)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
     /// The constraint as written.
     pub fn text(&self) -> String {
         let op = match self.bound {

@@ -478,15 +478,7 @@ pub fn text(r: &StudyResult) -> String {
         s,
         "objective: minimise {}; constraints: {}",
         h.objective,
-        if h.constraints.is_empty() {
-            "none".to_string()
-        } else {
-            h.constraints
-                .iter()
-                .map(Constraint::text)
-                .collect::<Vec<_>>()
-                .join(", ")
-        }
+        Constraint::list(&h.constraints)
     );
     let _ = writeln!(
         s,
