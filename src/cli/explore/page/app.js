@@ -235,6 +235,34 @@ function paintMap() {
   const k = fieldValue("cabin_mount_front.k"), c = fieldValue("cabin_mount_front.c");
   ctx.strokeStyle = "#000"; ctx.lineWidth = 2;
   ctx.beginPath(); ctx.arc(X(c), Y(k), 6, 0, 2 * Math.PI); ctx.stroke();
+  // Each constraint's boundary: the cell edges between designs that meet it and designs
+  // that do not (travel red, seat frequency white).
+  const holds = [
+    { color: "#d62728", label: "travel", ok: (p) => !(p.violations || []).some((v) => v.includes("travel")) },
+    { color: "#ffffff", label: "seat frequency", ok: (p) => !(p.violations || []).some((v) => v.includes("seat")) },
+  ];
+  const at = (i, j) => r.grid[i * cs.length + j];
+  ctx.lineWidth = 2;
+  holds.forEach((h, n) => {
+    ctx.strokeStyle = h.color;
+    ctx.beginPath();
+    for (let i = 0; i < ks.length; i++) {
+      for (let j = 0; j < cs.length; j++) {
+        const here = h.ok(at(i, j));
+        if (j + 1 < cs.length && here !== h.ok(at(i, j + 1))) {
+          const x = X(cs[j] + dc / 2);
+          ctx.moveTo(x, Y(ks[i] - dk / 2)); ctx.lineTo(x, Y(ks[i] + dk / 2));
+        }
+        if (i + 1 < ks.length && here !== h.ok(at(i + 1, j))) {
+          const y = Y(ks[i] + dk / 2);
+          ctx.moveTo(X(cs[j] - dc / 2), y); ctx.lineTo(X(cs[j] + dc / 2), y);
+        }
+      }
+    }
+    ctx.stroke();
+    ctx.fillStyle = h.color === "#ffffff" ? "#555" : h.color;
+    ctx.fillText(`— ${h.label} limit`, cv.width - 150, 40 + 14 * n);
+  });
   if (r.optimum) { ctx.fillStyle = "#fff"; ctx.fillRect(X(r.optimum.c) - 3, Y(r.optimum.k) - 3, 6, 6); }
   cv.onclick = (ev) => {
     const b = cv.getBoundingClientRect();
