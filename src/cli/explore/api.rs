@@ -202,6 +202,9 @@ pub async fn frf(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> Ap
     blocking(move || Ok(Json(frf::json(&a)?))).await
 }
 
+/// How the picker describes a scene file that does not load.
+pub const DOES_NOT_LOAD: &str = "(does not load: ";
+
 /// The scene files of the scenes folder, with their descriptions, by name.
 pub fn list_scenes(dir: &Path) -> std::io::Result<Vec<(String, String)>> {
     let mut out = Vec::new();
@@ -213,7 +216,7 @@ pub fn list_scenes(dir: &Path) -> std::io::Result<Vec<(String, String)>> {
         }
         let description = match Scene::load(&e.path()) {
             Ok(s) => s.description,
-            Err(err) => format!("(does not load: {err})"),
+            Err(err) => format!("{DOES_NOT_LOAD}{err})"),
         };
         out.push((name, description));
     }
