@@ -27,6 +27,7 @@ pub mod drive;
 pub mod dsp;
 pub mod elements;
 pub mod excitation;
+pub mod fingerprint;
 pub mod kinds;
 pub mod limits;
 pub mod linear;

@@ -8,20 +8,6 @@ mod cli;
 use std::io::Write;
 use std::process::ExitCode;
 
-/// The error and its causes, each said once: a cause whose text the message already holds
-/// (`cannot read X: No such file` over the I/O error itself) is not repeated.
-fn message(e: &anyhow::Error) -> String {
-    let mut msg = e.to_string();
-    for cause in e.chain().skip(1) {
-        let c = cause.to_string();
-        if !msg.contains(&c) {
-            msg.push_str(": ");
-            msg.push_str(&c);
-        }
-    }
-    msg
-}
-
 fn main() -> ExitCode {
     let args = cli::Cli::parse_args();
     // A failure to install the handler only loses the clean-up on a signal.
@@ -40,7 +26,7 @@ fn main() -> ExitCode {
                     signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
                 return ExitCode::from(141);
             }
-            let _ = writeln!(std::io::stderr(), "error: {}", message(&e));
+            let _ = writeln!(std::io::stderr(), "error: {}", cli::message(&e));
             ExitCode::from(2)
         }
     }

@@ -5,8 +5,6 @@
 
 mod common;
 
-use std::process::Command;
-
 use truckride::scene::Scene;
 use truckride::study::GridAxis;
 use truckride::study::design::{self, Constraint, Parameter, Part, Sampling, Shard, StudySpec};
@@ -342,16 +340,7 @@ fn the_optimiser_beats_the_100_by_100_cab_mount_grid_with_fewer_evaluations() {
 }
 
 fn truckride(args: &[&str], dir: &std::path::Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_truckride"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::truckride_in(dir, args)
 }
 
 #[test]

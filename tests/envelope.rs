@@ -104,7 +104,7 @@ fn over_the_thesis_bump_the_disc_is_the_geometry_smoother_and_slower() {
         height_m: 0.1,
         length_m: 0.5,
     };
-    let track = EnvelopedTrack::of_profile(&bump, true, TYRE, -0.6, 1.1, bump.surface_spacing_m());
+    let track = EnvelopedTrack::rigid(&bump, true, TYRE, -0.6, 1.1, bump.surface_spacing_m());
     let v = 10.0 * KMH_TO_M_S;
     let (mut peak_point, mut peak_disc, mut crest): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut rises_at = None;
@@ -149,8 +149,7 @@ fn in_the_thesis_pothole_a_wheel_sinks_about_half_the_depth() {
         height_m: -0.1,
         length_m: 0.5,
     };
-    let track =
-        EnvelopedTrack::of_profile(&pothole, true, TYRE, -0.6, 1.1, pothole.surface_spacing_m());
+    let track = EnvelopedTrack::rigid(&pothole, true, TYRE, -0.6, 1.1, pothole.surface_spacing_m());
     let deepest = track
         .samples
         .iter()
@@ -183,7 +182,7 @@ fn on_a_random_road_the_rigid_disc_passes_gentle_waves_and_the_tread_filters_sho
         "{}",
         tyre.contact_length_m
     );
-    let rigid = EnvelopedTrack::of_profile(&profile, true, tyre, 10.0, 590.0, spacing);
+    let rigid = EnvelopedTrack::rigid(&profile, true, tyre, 10.0, 590.0, spacing);
     let tread = EnvelopedTrack::flexible(&profile, true, tyre, 10.0, 590.0, spacing);
     // Parry's cylinder agrees with the disc on this road too.
     let surface = RoadSurface::of_profile(&profile, true, 99.0, 101.0, spacing, 0.32);

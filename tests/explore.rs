@@ -6,7 +6,6 @@ mod common;
 #[path = "common/webdriver.rs"]
 mod webdriver;
 
-use std::process::Command;
 use std::time::Duration;
 
 use serde_json::Value;
@@ -17,17 +16,9 @@ fn binary() -> &'static std::path::Path {
 }
 
 fn cli_json(args: &[&str]) -> Value {
-    let out = Command::new(binary())
-        .args(args)
-        .current_dir(common::root())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    let (code, stdout, stderr) = common::truckride_in(&common::root(), args);
+    assert_eq!(code, 0, "{stderr}");
+    serde_json::from_str(&stdout).unwrap()
 }
 
 fn get(url: &str) -> (u16, Value) {

@@ -34,16 +34,7 @@ fn slurm_ready() -> Result<(), String> {
 }
 
 fn truckride(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_truckride"))
-        .args(args)
-        .current_dir(common::root())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::truckride_in(&common::root(), args)
 }
 
 #[test]

@@ -287,7 +287,6 @@ struct Computed {
     phase_deg: Vec<f64>,
     unit: String,
     output: String,
-    quantity: Quantity,
     description: truckride::vehicle::Description,
 }
 
@@ -369,7 +368,6 @@ fn compute(a: &FrfArgs) -> Result<Computed> {
         phase_deg,
         unit,
         output,
-        quantity,
         description,
     })
 }
@@ -408,10 +406,8 @@ pub fn run(a: FrfArgs) -> Result<()> {
         phase_deg,
         unit,
         output,
-        quantity,
         description,
     } = &c;
-    let _ = quantity;
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, description, None);
     a.out.declare(&mut set)?;

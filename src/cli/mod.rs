@@ -43,6 +43,20 @@ pub fn emit(text: &str) -> Result<()> {
         .map_err(|e| StdoutError(e).into())
 }
 
+/// The error and its causes, each said once: a cause whose text the message already holds
+/// (`cannot read X: No such file` over the I/O error itself) is not repeated.
+pub fn message(e: &anyhow::Error) -> String {
+    let mut msg = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg
+}
+
 /// Prints warnings on standard error, one per line.
 pub fn warn(warnings: &[String]) {
     use std::io::Write;

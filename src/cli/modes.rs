@@ -69,9 +69,9 @@ pub fn run(a: ModesArgs) -> Result<()> {
     if a.json {
         return print_json(&json(&a)?);
     }
-    let (truck, description) = a.truck.build_with_description()?;
+    let (truck, _) = a.truck.build_with_description()?;
     if let ModelArg::Multibody = a.model {
-        return multibody(&truck, &description);
+        return multibody(&truck);
     }
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
@@ -170,11 +170,7 @@ fn multibody_json(
 }
 
 /// The modes of the linearised 3D truck: every mode with a name from its dominant motion.
-fn multibody(
-    truck: &truckride::vehicle::Truck,
-    description: &truckride::vehicle::Description,
-) -> Result<()> {
-    let _ = description;
+fn multibody(truck: &truckride::vehicle::Truck) -> Result<()> {
     let modes = multibody_modes(truck)?;
     outln!(
         "Modes of the linearised 3D truck (preset {}{})",

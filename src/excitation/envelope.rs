@@ -59,7 +59,7 @@ pub enum TyreEnvelope {
     /// The wheel as a rigid cylinder of the tyre's radius rolling over the road.
     Disc,
     /// The rigid disc's path averaged over the tyre's static contact length: a tread that
-    /// gives over the patch (see [`EnvelopedTrack::of_profile`]).
+    /// gives over the patch (see [`EnvelopedTrack::rigid`]).
     Flexible,
 }
 
@@ -330,20 +330,6 @@ pub struct EnvelopedTrack {
 }
 
 impl EnvelopedTrack {
-    /// The disc's plate input over `[from_m, to_m]` for a track of `profile`: a surface
-    /// sampled every `spacing_m`, a radius beyond either end, and the disc at every column
-    /// in between.
-    pub fn of_profile(
-        profile: &RoadProfile,
-        left: bool,
-        tyre: TyreGeometry,
-        from_m: f64,
-        to_m: f64,
-        spacing_m: f64,
-    ) -> Self {
-        Self::rigid(profile, left, tyre, from_m, to_m, spacing_m)
-    }
-
     /// The flexible tread's plate input: the rigid disc's averaged over the static
     /// contact length (see the module documentation); the rigid disc's when the length is
     /// not known.
@@ -393,7 +379,9 @@ impl EnvelopedTrack {
         }
     }
 
-    /// The rigid disc's plate input (as [`Self::of_profile`]).
+    /// The disc's plate input over `[from_m, to_m]` for a track of `profile`: a surface
+    /// sampled every `spacing_m`, a radius beyond either end, and the disc at every column
+    /// in between.
     pub fn rigid(
         profile: &RoadProfile,
         left: bool,

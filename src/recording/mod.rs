@@ -66,14 +66,12 @@ pub struct RecordingOptions {
 /// A recording id from a description of the run's inputs (their contents and the
 /// options): `truckride-` and 16 hex digits of a stable 64-bit FNV-1a hash.
 pub fn recording_id_for(inputs: &[&[u8]]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = crate::fingerprint::Fnv1a::default();
     for part in inputs {
-        for b in part.iter().chain(&[0xff]) {
-            h ^= u64::from(*b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        h.write(part);
+        h.write(&[0xff]);
     }
-    format!("truckride-{h:016x}")
+    format!("truckride-{}", h.hex())
 }
 
 /// A finished recording, not yet written.

@@ -65,11 +65,7 @@ impl GridAxis {
             return Err(bad("expected FROM:TO:N, e.g. 20000:200000:10".into()));
         };
         let num = |s: &str| -> Result<f64, StudyError> {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(format!("'{s}' is not a finite number")))
+            finite_number(s).ok_or_else(|| bad(format!("'{s}' is not a finite number")))
         };
         let (from, to) = (num(from)?, num(to)?);
         let n: usize = n
@@ -100,6 +96,11 @@ impl GridAxis {
             .map(|i| self.from + (self.to - self.from) * i as f64 / (self.n - 1) as f64)
             .collect()
     }
+}
+
+/// A finite number from a range's text (surrounding blanks allowed).
+pub(crate) fn finite_number(s: &str) -> Option<f64> {
+    s.trim().parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
 /// A progress bar on a terminal; nothing otherwise.

@@ -62,3 +62,18 @@ pub fn relative_error(a: f64, b: f64) -> f64 {
 pub fn scene_path(name: &str) -> PathBuf {
     root().join("scenes").join(name)
 }
+
+/// Runs the `truckride` binary with `args` in `dir`: exit code, standard output, standard
+/// error.
+pub fn truckride_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_truckride"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}

@@ -47,15 +47,7 @@ impl ApiError {
 
 impl From<anyhow::Error> for ApiError {
     fn from(e: anyhow::Error) -> Self {
-        let mut msg = e.to_string();
-        for cause in e.chain().skip(1) {
-            let c = cause.to_string();
-            if !msg.contains(&c) {
-                msg.push_str(": ");
-                msg.push_str(&c);
-            }
-        }
-        ApiError::bad(msg)
+        ApiError::bad(crate::cli::message(&e))
     }
 }
 
@@ -205,39 +197,45 @@ pub async fn frf(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> Ap
 /// How the picker describes a scene file that does not load.
 pub const DOES_NOT_LOAD: &str = "(does not load: ";
 
-/// The scene files of the scenes folder, with their descriptions, by name.
-pub fn list_scenes(dir: &Path) -> std::io::Result<Vec<(String, String)>> {
+/// The scene files (`*.toml`) of the scenes folder, by name: read from the folder only.
+pub fn scene_names(dir: &Path) -> std::io::Result<Vec<String>> {
     let mut out = Vec::new();
     for e in std::fs::read_dir(dir)? {
         let e = e?;
         let name = e.file_name().to_string_lossy().into_owned();
-        if !name.ends_with(".toml") || !e.file_type()?.is_file() {
-            continue;
+        if name.ends_with(".toml") && e.file_type()?.is_file() {
+            out.push(name);
         }
-        let description = match Scene::load(&e.path()) {
-            Ok(s) => s.description,
-            Err(err) => format!("{DOES_NOT_LOAD}{err})"),
-        };
-        out.push((name, description));
     }
     out.sort();
     Ok(out)
 }
 
+/// The scene files of the scenes folder with their descriptions (each file loaded: for
+/// the picker, not for every request).
+pub fn list_scenes(dir: &Path) -> std::io::Result<Vec<(String, String)>> {
+    Ok(scene_names(dir)?
+        .into_iter()
+        .map(|name| {
+            let description = match Scene::load(&dir.join(&name)) {
+                Ok(s) => s.description,
+                Err(err) => format!("{DOES_NOT_LOAD}{err})"),
+            };
+            (name, description)
+        })
+        .collect())
+}
+
 /// A scene of the scenes folder by its file name (nothing else is read).
 pub fn scene_path(state: &State, name: &str) -> Result<PathBuf, ApiError> {
-    let names = list_scenes(&state.scenes).map_err(|e| ApiError::bad(e.to_string()))?;
-    if names.iter().any(|(n, _)| n == name) {
+    let names = scene_names(&state.scenes).map_err(|e| ApiError::bad(e.to_string()))?;
+    if names.iter().any(|n| n == name) {
         Ok(state.scenes.join(name))
     } else {
         Err(ApiError::bad(format!(
             "scene '{name}' is not a scene file of the scenes folder {} (it has: {})",
             state.scenes.display(),
-            names
-                .iter()
-                .map(|(n, _)| n.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
+            names.join(", ")
         )))
     }
 }
@@ -273,42 +271,56 @@ const DESIGN_KEYS: [(&str, &str); 5] = [
     ("c", "--c"),
 ];
 
-/// The design of a query: its scene (the default: the thesis bump) with the truck
-/// options, and the description.
+/// A design as a query gives it, checked: its options, the ISO road and the map's axes
+/// they name, its scene (the default: the thesis bump) with the truck options, and the
+/// description.
+pub struct Design {
+    pub query: DesignQuery,
+    pub road: IsoRoad,
+    pub k: GridAxis,
+    pub c: GridAxis,
+    pub scene: Scene,
+    pub description: truckride::vehicle::Description,
+}
+
+/// The design of a query; every option given is checked, whichever endpoint uses it.
 pub fn design(
     state: &State,
     command: &str,
     query: &[(String, String)],
-) -> Result<(DesignQuery, Scene, truckride::vehicle::Description), ApiError> {
+) -> Result<Design, ApiError> {
     let args = cli_args(state, command, query, &DESIGN_KEYS)?;
     let d: DesignQuery = parse(args)?;
-    // Every option given is checked, whichever endpoint uses it.
-    iso_road(&d)?;
-    GridAxis::parse(&d.k, "k").map_err(anyhow::Error::from)?;
-    GridAxis::parse(&d.c, "c").map_err(anyhow::Error::from)?;
+    let road = iso_road(&d)?;
+    let k = GridAxis::parse(&d.k, "k").map_err(anyhow::Error::from)?;
+    let c = GridAxis::parse(&d.c, "c").map_err(anyhow::Error::from)?;
     let path = match &d.scene {
         Some(name) => scene_path(state, name)?,
         None => scene_path(state, "bump-10kmh.toml").unwrap_or_else(|_| Scene::default_path()),
     };
     let (scene, description) = d.truck.scene(Some(&path))?;
     scene.truck(&description).map_err(anyhow::Error::from)?;
-    Ok((d, scene, description))
+    Ok(Design {
+        query: d,
+        road,
+        k,
+        c,
+        scene,
+        description,
+    })
 }
 
 fn iso_road(d: &DesignQuery) -> Result<IsoRoad, ApiError> {
-    if !(d.speed_kmh.is_finite() && d.speed_kmh > 0.0 && d.speed_kmh <= 200.0) {
+    // The page's range; the road itself checks the rest.
+    if d.speed_kmh > 200.0 {
         return Err(ApiError::bad(format!(
-            "speed_kmh={}: a speed from above 0 to 200 km/h",
+            "speed_kmh={}: at most 200 km/h here",
             d.speed_kmh
         )));
     }
     let r = IsoRoad::new(&d.class, d.speed_kmh);
-    if truckride::excitation::RoadClass::parse(&d.class).is_none() {
-        return Err(ApiError::bad(format!(
-            "class={}: an ISO 8608 class A to H",
-            d.class
-        )));
-    }
+    r.class().map_err(anyhow::Error::from)?;
+    r.speed_m_s().map_err(anyhow::Error::from)?;
     Ok(r)
 }
 
@@ -316,8 +328,12 @@ fn iso_road(d: &DesignQuery) -> Result<IsoRoad, ApiError> {
 /// on an ISO 8608 road (exactly, in the frequency domain), the cab-mount travel against
 /// its rattle space, and the sweep's constraints.
 pub async fn comfort(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> ApiResult {
-    let (d, scene, description) = design(&state, "comfort", &pairs(q))?;
-    let road = iso_road(&d)?;
+    let Design {
+        road,
+        scene,
+        description,
+        ..
+    } = design(&state, "comfort", &pairs(q))?;
     blocking(move || {
         let out = truckride::run::run_scene(&scene, &description, &[ModelKind::Linear])
             .map_err(anyhow::Error::from)?;
@@ -376,10 +392,14 @@ pub async fn comfort(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -
 /// `GET /api/map`: the cab-mount sweep on the ISO road in the frequency domain (what
 /// `truckride sweep --road iso8608 --k K --c C --no-cross-check --json` prints).
 pub async fn map(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> ApiResult {
-    let (d, scene, description) = design(&state, "map", &pairs(q))?;
-    let road = iso_road(&d)?;
-    let k = GridAxis::parse(&d.k, "k").map_err(anyhow::Error::from)?;
-    let c = GridAxis::parse(&d.c, "c").map_err(anyhow::Error::from)?;
+    let Design {
+        road,
+        k,
+        c,
+        scene,
+        description,
+        ..
+    } = design(&state, "map", &pairs(q))?;
     if k.n > MAX_MAP_SIDE || c.n > MAX_MAP_SIDE {
         return Err(ApiError::bad(format!(
             "the design map is at most {MAX_MAP_SIDE} x {MAX_MAP_SIDE} here, not {} x {} (the CLI's sweep takes more)",
@@ -408,7 +428,9 @@ pub async fn map(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> Ap
 /// `GET /api/export`: the current design as a scene file (the chosen scene with the
 /// preset, the scenario and the overrides) and as `--set` options.
 pub async fn export(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> ApiResult {
-    let (d, scene, _) = design(&state, "export", &pairs(q))?;
+    let Design {
+        query: d, scene, ..
+    } = design(&state, "export", &pairs(q))?;
     let text = std::fs::read_to_string(&scene.path)
         .map_err(|e| ApiError::bad(format!("{}: {e}", scene.path.display())))?;
     let mut table: toml::Table = toml::from_str(&text)

@@ -91,7 +91,9 @@ fn poisoned() -> ApiError {
 
 /// `POST /api/run3d?scene=...&set=...`: starts the 3D run of a design; answers its job.
 pub async fn start(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> ApiResult {
-    let (_, scene, description) = design(&state, "run3d", &pairs(q))?;
+    let super::api::Design {
+        scene, description, ..
+    } = design(&state, "run3d", &pairs(q))?;
     let jobs = &state.jobs;
     let pending = jobs
         .table

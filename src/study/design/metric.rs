@@ -60,11 +60,7 @@ impl Constraint {
                 "expected METRIC<=LIMIT or METRIC>=LIMIT, e.g. cabin_mount_front.max_travel_m<=0.04",
             ));
         };
-        let limit: f64 = limit
-            .trim()
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
+        let limit = crate::study::finite_number(limit)
             .ok_or_else(|| bad("the limit is not a finite number"))?;
         let metric = metric.trim();
         if metric.is_empty() {

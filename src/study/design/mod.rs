@@ -135,9 +135,6 @@ pub struct Prepared<'a> {
     pub designs: Vec<Vec<f64>>,
     /// What evaluates them.
     pub evaluator: Evaluator<'a>,
-    parameters: Vec<Parameter>,
-    objective: String,
-    constraints: Vec<Constraint>,
 }
 
 /// Validates `spec` on `scene` (every parameter applied to the truck at both ends of its
@@ -207,9 +204,6 @@ pub fn prepare<'a>(
         header,
         designs,
         evaluator,
-        parameters: spec.parameters.clone(),
-        objective: spec.objective.clone(),
-        constraints: spec.constraints.clone(),
     })
 }
 
@@ -230,17 +224,18 @@ impl Prepared<'_> {
 
     /// Evaluates one design's values.
     pub fn evaluate(&self, index: usize, values: &[f64]) -> Design {
-        let metrics = parameter::design_overrides(&self.parameters, values)
+        let h = &self.header;
+        let metrics = parameter::design_overrides(&h.parameters, values)
             .map_err(|e| e.to_string())
             .and_then(|o| self.evaluator.evaluate(&o));
         let verdict = judge(
             metrics.as_ref().map_err(String::as_str),
-            &self.objective,
-            &self.constraints,
+            &h.objective,
+            &h.constraints,
         );
         Design {
             index,
-            parameters: self
+            parameters: h
                 .parameters
                 .iter()
                 .zip(values)

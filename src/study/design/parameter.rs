@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::study::StudyError;
+use crate::study::{StudyError, finite_number};
 use crate::vehicle::{Override, Truck};
 
 /// One design variable.
@@ -42,11 +42,7 @@ impl Parameter {
         }
         let parts: Vec<&str> = range.split(':').collect();
         let num = |s: &str| -> Result<f64, StudyError> {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(format!("'{s}' is not a finite number")))
+            finite_number(s).ok_or_else(|| bad(format!("'{s}' is not a finite number")))
         };
         let (from, to, points) = match parts.as_slice() {
             [a, b] => (num(a)?, num(b)?, None),

@@ -136,15 +136,8 @@ pub fn study_hash(header: &StudyHeader) -> String {
     fnv1a(&serde_json::to_string(header).unwrap_or_default())
 }
 
-/// FNV-1a, 64 bit, as 16 hex digits: an identity and a guard against damage, not
-/// against forgery.
 fn fnv1a(text: &str) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    crate::fingerprint::fnv1a_hex(text.as_bytes())
 }
 
 /// Merges parts (with their file names) into the study's result: every shard of one

@@ -58,7 +58,8 @@ impl IsoRoad {
         }
     }
 
-    pub(crate) fn class(&self) -> Result<RoadClass, StudyError> {
+    /// The class, or why the letter is not one.
+    pub fn class(&self) -> Result<RoadClass, StudyError> {
         RoadClass::parse(&self.class).ok_or_else(|| {
             StudyError::Argument(format!(
                 "road class '{}': use A, B, C, D, E, F, G or H (ISO 8608)",
@@ -67,7 +68,8 @@ impl IsoRoad {
         })
     }
 
-    pub(crate) fn speed_m_s(&self) -> Result<f64, StudyError> {
+    /// The speed in m/s, or why it is not a speed.
+    pub fn speed_m_s(&self) -> Result<f64, StudyError> {
         if !(self.speed_kmh.is_finite() && self.speed_kmh > 0.0) {
             return Err(StudyError::Argument(format!(
                 "road speed {} km/h must be positive",
