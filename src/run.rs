@@ -469,9 +469,8 @@ fn model_facts(
             model: m.kind.as_str().into(),
             angles: pitch,
             elements: truck
-                .groups()
+                .half_truck_groups()
                 .iter()
-                .filter(|g| truck.group(g).all(|e| e.role.is_vertical_spring()))
                 .map(|g| (g.to_string(), vec![g.to_string()]))
                 .collect(),
             tyres: truck

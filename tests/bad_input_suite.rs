@@ -2447,6 +2447,7 @@ fn run_cases(category: &str) -> Counts {
         for e in std::fs::read_dir(common::root().join("scenes"))
             .unwrap()
             .flatten()
+            .filter(|e| e.path().is_file())
         {
             std::fs::copy(e.path(), dir.join("scenes").join(e.file_name())).unwrap();
         }

@@ -553,6 +553,8 @@ fn air_spring_one_mass() {
     let spring = AirSpring {
         effective_area_m2: 0.01,
         volume_m3: 0.002,
+        design_rate_n_m: 0.0,
+        damping_n_s_m: 0.0,
         polytropic_index: 1.3,
         atmosphere_pa: ATMOSPHERE_PA,
         k_lateral_n_m: 20_000.0,

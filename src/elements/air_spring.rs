@@ -19,7 +19,13 @@
 //!
 //! The rate grows with the load (a levelled air spring keeps its natural frequency as
 //! the load changes, which is why cabs and seats use them), so its tangent depends on the
-//! preload; the linear models take it at the static load. The gas volume is kept above
+//! preload; the linear models take it at the static load.
+//!
+//! A designer often chooses the rate rather than the volume (a design scenario's `k6`, a
+//! seat's `k7`): given `k`, the volume is the one that gives that rate at the spring's
+//! static load, `V0 = n p0 A^2 / k` (the air spring a supplier would pick for it), and the
+//! gas law above is unchanged. A module with a damper inside the bellows (the cab and seat
+//! air-spring dampers trucks use) adds `F_z -= c v_z`, `C_z = c`. The gas volume is kept above
 //! 5 % of `V0` (beyond, the bellows would be flat: a bump stop belongs there).
 
 use nalgebra::{Matrix3, Vector3};
@@ -34,9 +40,19 @@ pub const ATMOSPHERE_PA: f64 = 101_325.0;
 /// Smallest gas volume, as a fraction of the design volume.
 const MIN_VOLUME_FRACTION: f64 = 0.05;
 
-const SPECS: [Spec; 6] = [
+const SPECS: [Spec; 8] = [
     ("effective_area_m2", "effective area, m^2", None),
-    ("volume_m3", "gas volume at the design height, m^3", None),
+    (
+        "volume_m3",
+        "gas volume at the design height, m^3 (0: the one that gives rate k)",
+        Some(0.0),
+    ),
+    (
+        "k",
+        "rate at the design height under the static load, N/m (0: from volume_m3)",
+        Some(0.0),
+    ),
+    ("c", "damping of a damper in the module, N s/m", Some(0.0)),
     (
         "polytropic_index",
         "polytropic index n of p V^n (1 isothermal, 1.4 adiabatic)",
@@ -52,8 +68,13 @@ const SPECS: [Spec; 6] = [
 pub struct AirSpring {
     /// `A`, m^2.
     pub effective_area_m2: f64,
-    /// `V0`, m^3.
+    /// `V0`, m^3; zero when the volume follows from `rate_n_m`.
     pub volume_m3: f64,
+    /// The rate at the design height under the static load, N/m; zero when the volume is
+    /// given.
+    pub design_rate_n_m: f64,
+    /// Damping of the module's damper along the extension, N s/m.
+    pub damping_n_s_m: f64,
     /// `n`.
     pub polytropic_index: f64,
     /// `p_atm`, Pa.
@@ -70,29 +91,41 @@ impl AirSpring {
         self.atmosphere_pa + load_n.max(0.0) / self.effective_area_m2
     }
 
-    fn volume_at(&self, d: f64) -> f64 {
-        (self.volume_m3 + self.effective_area_m2 * d).max(MIN_VOLUME_FRACTION * self.volume_m3)
+    /// The gas volume at the design height carrying `load_n`, m^3: the given one, or the
+    /// one that gives the design rate (`V0 = n p0 A^2 / k`).
+    pub fn design_volume_m3(&self, load_n: f64) -> f64 {
+        if self.design_rate_n_m > 0.0 {
+            self.polytropic_index * self.design_pressure_pa(load_n) * self.effective_area_m2.powi(2)
+                / self.design_rate_n_m
+        } else {
+            self.volume_m3
+        }
+    }
+
+    fn volume_at(&self, v0: f64, d: f64) -> f64 {
+        (v0 + self.effective_area_m2 * d).max(MIN_VOLUME_FRACTION * v0)
     }
 
     /// The force along the extension at extension `d`, carrying `load_n` at the design
     /// height, N (positive pushes the attachment points apart).
     pub fn force_n(&self, load_n: f64, d: f64) -> f64 {
         let p0 = self.design_pressure_pa(load_n);
-        let p = p0 * (self.volume_m3 / self.volume_at(d)).powf(self.polytropic_index);
+        let v0 = self.design_volume_m3(load_n);
+        let p = p0 * (v0 / self.volume_at(v0, d)).powf(self.polytropic_index);
         (p - self.atmosphere_pa) * self.effective_area_m2
     }
 
     /// The rate along the extension at the design height, carrying `load_n`, N/m.
     pub fn rate_n_m(&self, load_n: f64) -> f64 {
         self.polytropic_index * self.design_pressure_pa(load_n) * self.effective_area_m2.powi(2)
-            / self.volume_m3
+            / self.design_volume_m3(load_n)
     }
 
     /// `-int_0^d F_z ds`, J.
     fn energy_j(&self, load_n: f64, d: f64) -> f64 {
         let (a, v0, n) = (
             self.effective_area_m2,
-            self.volume_m3,
+            self.design_volume_m3(load_n),
             self.polytropic_index,
         );
         let p0 = self.design_pressure_pa(load_n);
@@ -105,10 +138,12 @@ impl AirSpring {
         -gas + self.atmosphere_pa * a * d
     }
 
-    fn values(&self) -> [f64; 6] {
+    fn values(&self) -> [f64; 8] {
         [
             self.effective_area_m2,
             self.volume_m3,
+            self.design_rate_n_m,
+            self.damping_n_s_m,
             self.polytropic_index,
             self.atmosphere_pa,
             self.k_lateral_n_m,
@@ -117,9 +152,15 @@ impl AirSpring {
     }
 }
 
-fn check(area: f64, volume: f64, n: f64) -> Result<(), String> {
-    if area <= 0.0 || volume <= 0.0 {
-        return Err("an air spring needs a positive effective_area_m2 and volume_m3".into());
+fn check(area: f64, volume: f64, rate: f64, n: f64) -> Result<(), String> {
+    if area <= 0.0 {
+        return Err("an air spring needs a positive effective_area_m2".into());
+    }
+    if (volume > 0.0) == (rate > 0.0) {
+        return Err(format!(
+            "an air spring needs either its gas volume (volume_m3) or its rate (k), not {}",
+            if volume > 0.0 { "both" } else { "neither" }
+        ));
     }
     if !(1.0..=1.4).contains(&n) {
         return Err(format!(
@@ -131,14 +172,16 @@ fn check(area: f64, volume: f64, n: f64) -> Result<(), String> {
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
     let v = p.read(&SPECS)?;
-    check(v[0], v[1], v[2])?;
+    check(v[0], v[1], v[2], v[4])?;
     Ok(Box::new(AirSpring {
         effective_area_m2: v[0],
         volume_m3: v[1],
-        polytropic_index: v[2],
-        atmosphere_pa: v[3],
-        k_lateral_n_m: v[4],
-        k_longitudinal_n_m: v[5],
+        design_rate_n_m: v[2],
+        damping_n_s_m: v[3],
+        polytropic_index: v[4],
+        atmosphere_pa: v[5],
+        k_lateral_n_m: v[6],
+        k_longitudinal_n_m: v[7],
     }))
 }
 
@@ -163,6 +206,8 @@ impl ForceLaw for AirSpring {
             &mut [
                 &mut next.effective_area_m2,
                 &mut next.volume_m3,
+                &mut next.design_rate_n_m,
+                &mut next.damping_n_s_m,
                 &mut next.polytropic_index,
                 &mut next.atmosphere_pa,
                 &mut next.k_lateral_n_m,
@@ -171,9 +216,16 @@ impl ForceLaw for AirSpring {
             field,
             value,
         )?;
+        // Setting the rate makes the volume follow it, and the other way round.
+        match field {
+            "k" if value > 0.0 => next.volume_m3 = 0.0,
+            "volume_m3" if value > 0.0 => next.design_rate_n_m = 0.0,
+            _ => {}
+        }
         check(
             next.effective_area_m2,
             next.volume_m3,
+            next.design_rate_n_m,
             next.polytropic_index,
         )?;
         *self = next;
@@ -191,7 +243,7 @@ impl ForceLaw for AirSpring {
         let force = Vector3::new(
             preload.x - self.k_longitudinal_n_m * d.x,
             preload.y - self.k_lateral_n_m * d.y,
-            self.force_n(preload.z, d.z),
+            self.force_n(preload.z, d.z) - self.damping_n_s_m * x.rate.z,
         );
         let energy = -preload.x * d.x - preload.y * d.y
             + 0.5 * (self.k_longitudinal_n_m * d.x * d.x + self.k_lateral_n_m * d.y * d.y)
@@ -210,7 +262,7 @@ impl ForceLaw for AirSpring {
                 self.k_lateral_n_m,
                 self.rate_n_m(preload.z),
             )),
-            damping: Matrix3::zeros(),
+            damping: Matrix3::from_diagonal(&Vector3::new(0.0, 0.0, self.damping_n_s_m)),
         }
     }
 

@@ -69,12 +69,7 @@ pub struct LeafSpring {
 impl LeafSpring {
     /// The friction force after moving from `d_was` (with friction `f_was`) to `d`.
     pub fn friction_after(&self, d_was: f64, f_was: f64, d: f64) -> f64 {
-        let step = d - d_was;
-        if step == 0.0 {
-            return f_was;
-        }
-        let target = -self.friction_n * step.signum();
-        target + (f_was - target) * (-step.abs() / self.beta_m).exp()
+        super::friction_after(self.friction_n, self.beta_m, d_was, f_was, d)
     }
 
     fn values(&self) -> [f64; 8] {

@@ -14,6 +14,8 @@
 
 mod air_spring;
 mod damper;
+mod end_stop;
+mod friction;
 mod leaf_spring;
 mod preload;
 mod spring_damper;
@@ -27,6 +29,8 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use air_spring::{ATMOSPHERE_PA, AirSpring};
 pub use damper::Damper;
+pub use end_stop::EndStop;
+pub use friction::{Friction, friction_after};
 pub use leaf_spring::LeafSpring;
 pub use preload::{PreloadGeometry, preload_geometric_forces};
 pub use spring_damper::SpringDamper;
@@ -45,6 +49,8 @@ pub const LAWS: &[(&str, Parser)] = &[
     ("damper", damper::parse),
     ("air_spring", air_spring::parse),
     ("leaf_spring", leaf_spring::parse),
+    ("friction", friction::parse),
+    ("end_stop", end_stop::parse),
 ];
 
 /// What a law acts on.

@@ -187,6 +187,17 @@ pub enum LinearError {
         /// Another.
         b: String,
     },
+    /// An element acts on a body that has no coordinate in the half truck and is not
+    /// lumped into one that has.
+    #[error("{}: element '{element}' acts on link '{link}', which has no coordinate in the half truck: lump it into the body it moves with ([[lump]] link = \"{link}\", into = ..., why = ...)", file.display())]
+    Unplaced {
+        /// The truck file.
+        file: std::path::PathBuf,
+        /// The link.
+        link: String,
+        /// The element.
+        element: String,
+    },
     /// The truck cannot stand: the stiffness matrix is singular.
     #[error(
         "the half truck has no static equilibrium: its stiffness matrix is singular (is a rate zero?)"
@@ -240,35 +251,49 @@ impl HalfTruck {
         let (front_axle, rear_axle) = (body(BodyRole::FrontAxle), body(BodyRole::RearAxle));
         let (chassis, cabin) = (body(BodyRole::Chassis), body(BodyRole::Cabin));
         let seats = [body(BodyRole::DriverSeat), body(BodyRole::CodriverSeat)];
+        // A body with the ones lumped into it (`[[lump]]`): their mass and common CG.
+        let cg_x = |b: &crate::vehicle::Body| truck.lumped_mass_and_cg(&b.name).1.x;
+        for e in &truck.elements {
+            for link in [&e.parent, &e.child] {
+                let host = truck.half_truck_body(link);
+                if truck.body(host).is_some_and(|b| b.role == BodyRole::Other) {
+                    return Err(LinearError::Unplaced {
+                        file: truck.truck_file.clone(),
+                        link: link.clone(),
+                        element: e.name.clone(),
+                    });
+                }
+            }
+        }
 
         let place = |link: &str| -> Place {
-            let b = truck.body(link).expect("validated");
+            let b = truck.body(truck.half_truck_body(link)).expect("validated");
             let dof = |d: HalfTruckDof| d.index();
             match b.role {
                 BodyRole::FrontAxle => Place::Body {
                     bounce: dof(HalfTruckDof::FrontAxle),
                     pitch: None,
-                    cg_x_m: b.cg_m.x,
+                    cg_x_m: cg_x(b),
                 },
                 BodyRole::RearAxle => Place::Body {
                     bounce: dof(HalfTruckDof::RearAxle),
                     pitch: None,
-                    cg_x_m: b.cg_m.x,
+                    cg_x_m: cg_x(b),
                 },
                 BodyRole::Chassis => Place::Body {
                     bounce: dof(HalfTruckDof::ChassisBounce),
                     pitch: Some(dof(HalfTruckDof::ChassisPitch)),
-                    cg_x_m: b.cg_m.x,
+                    cg_x_m: cg_x(b),
                 },
                 BodyRole::Cabin => Place::Body {
                     bounce: dof(HalfTruckDof::CabinBounce),
                     pitch: Some(dof(HalfTruckDof::CabinPitch)),
-                    cg_x_m: b.cg_m.x,
+                    cg_x_m: cg_x(b),
                 },
                 BodyRole::DriverSeat | BodyRole::CodriverSeat => Place::Body {
                     bounce: dof(HalfTruckDof::Seat),
                     pitch: None,
-                    cg_x_m: b.cg_m.x,
+                    cg_x_m: cg_x(b),
                 },
                 BodyRole::Plate(p) => Place::Road(if p.is_front() {
                     Axle::Front
@@ -276,7 +301,7 @@ impl HalfTruck {
                     Axle::Rear
                 }),
                 BodyRole::Ground | BodyRole::Other => {
-                    unreachable!("validation keeps the truck's elements on its bodies")
+                    unreachable!("every element's bodies were placed above")
                 }
             }
         };
@@ -299,10 +324,12 @@ impl HalfTruck {
             }
         };
 
+        // An element inside one lump (an engine mount, the frame's torsion spring, a seat
+        // cushion) deflects only when the lump does not move as one: the half truck has no
+        // such motion, so it has no such element.
         let mut groups: Vec<&str> = THESIS_GROUPS.to_vec();
-        for g in truck.groups() {
-            let vertical = truck.group(g).all(|e| e.role.is_vertical_spring());
-            if vertical && !groups.contains(&g) {
+        for g in truck.half_truck_groups() {
+            if !groups.contains(&g) {
                 groups.push(g);
             }
         }
@@ -361,24 +388,18 @@ impl HalfTruck {
         }
 
         let half = 0.5;
-        // A body's pitch inertia with that of the bodies whose pitch rides on it (the
-        // axles on the chassis, the seats in the cabin).
-        let pitch_inertia = |b: &crate::vehicle::Body| {
-            b.inertia_kg_m2[(1, 1)]
-                + truck
-                    .pitch_riders(&b.name)
-                    .iter()
-                    .map(|r| r.inertia_kg_m2[(1, 1)])
-                    .sum::<f64>()
-        };
+        // Each body with the ones lumped into it; its pitch inertia with that of the
+        // bodies whose pitch rides on it (the axles on the frame, the seats in the cabin).
+        let mass = |b: &crate::vehicle::Body| truck.lumped_mass_and_cg(&b.name).0;
+        let pitch_inertia = |b: &crate::vehicle::Body| truck.lumped_pitch_inertia_kg_m2(&b.name);
         let m = [
-            front_axle.mass_kg * half,
-            rear_axle.mass_kg * half,
-            chassis.mass_kg * half,
+            mass(front_axle) * half,
+            mass(rear_axle) * half,
+            mass(chassis) * half,
             pitch_inertia(chassis) * half,
-            cabin.mass_kg * half,
+            mass(cabin) * half,
             pitch_inertia(cabin) * half,
-            (seats[0].mass_kg + seats[1].mass_kg) * half,
+            (mass(seats[0]) + mass(seats[1])) * half,
         ];
         let mass = DofMatrix::from_diagonal(&DofVector::from(m));
         let assemble = |elements: &[HalfElement]| {
@@ -414,9 +435,21 @@ impl HalfTruck {
         // load: the equilibrium and the rates are iterated together, each member of a
         // group carrying an equal share of the group's load (left and right). Laws whose
         // rate does not depend on the load settle in one pass.
+        // Only laws that can carry a static load take part in it (a damper, a friction, an
+        // end stop carry none, whatever their tangent).
+        let carries: Vec<bool> = elements
+            .iter()
+            .map(|e| truck.group(&e.name).any(|m| m.law.carries_load()))
+            .collect();
         let mut pass = 0;
         let (stiffness, damping, road_stiffness, road_damping, static_force_n) = loop {
-            let (stiffness, ..) = assemble(&elements);
+            let carrying: Vec<HalfElement> = elements
+                .iter()
+                .zip(&carries)
+                .filter(|(_, c)| **c)
+                .map(|(e, _)| e.clone())
+                .collect();
+            let (stiffness, ..) = assemble(&carrying);
             let sag = stiffness
                 .lu()
                 .solve(&weight)
@@ -424,7 +457,14 @@ impl HalfTruck {
                 .ok_or(LinearError::NoEquilibrium)?;
             let static_force_n: Vec<f64> = elements
                 .iter()
-                .map(|e| -e.stiffness_n_m * e.b.dot(&sag))
+                .zip(&carries)
+                .map(|(e, c)| {
+                    if *c {
+                        -e.stiffness_n_m * e.b.dot(&sag)
+                    } else {
+                        0.0
+                    }
+                })
                 .collect();
             let mut change = 0.0f64;
             for (e, force) in elements.iter_mut().zip(&static_force_n) {
@@ -468,10 +508,10 @@ impl HalfTruck {
             m5_kg: m[6],
             k_n_m: std::array::from_fn(k),
             c_n_s_m: std::array::from_fn(c),
-            l1_m: front_axle.cg_m.x - chassis.cg_m.x,
-            l3_m: chassis.cg_m.x - rear_axle.cg_m.x,
-            l2_m: mean_x(truck, crate::kinds::groups::CABIN_MOUNT_FRONT) - cabin.cg_m.x,
-            l4_m: cabin.cg_m.x - mean_x(truck, crate::kinds::groups::CABIN_MOUNT_REAR),
+            l1_m: cg_x(front_axle) - cg_x(chassis),
+            l3_m: cg_x(chassis) - cg_x(rear_axle),
+            l2_m: mean_x(truck, crate::kinds::groups::CABIN_MOUNT_FRONT) - cg_x(cabin),
+            l4_m: cg_x(cabin) - mean_x(truck, crate::kinds::groups::CABIN_MOUNT_REAR),
         };
 
         Ok(HalfTruck {

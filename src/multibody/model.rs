@@ -292,7 +292,14 @@ fn static_preloads(
         return Ok(());
     }
     for _ in 0..STATIC_ITERATIONS {
-        let (_, k, _, _, _, _) = Linearised::material(bodies, dynamic, elements, &basis);
+        // Only laws that can carry a static load take part (a damper, a friction, an end
+        // stop carry none, whatever their tangent).
+        let carrying: Vec<ElementModel> = elements
+            .iter()
+            .filter(|e| e.law.carries_load())
+            .cloned()
+            .collect();
+        let (_, k, _, _, _, _) = Linearised::material(bodies, dynamic, &carrying, &basis);
         let q = k
             .lu()
             .solve(&load)
@@ -301,7 +308,7 @@ fn static_preloads(
         let body = &basis * q;
         let mut change = 0.0f64;
         let mut scale = 0.0f64;
-        for e in elements.iter_mut() {
+        for e in elements.iter_mut().filter(|e| e.law.carries_load()) {
             let t = e.law.tangent(&e.preload);
             let preload = match e.motion {
                 Motion::Torsion => {

@@ -24,19 +24,36 @@ pub enum ElementRole {
     SeatSuspension,
     /// Torsion (anti-roll) bar: a roll rate between two bodies; no vertical rate.
     AntiRollBar,
-    /// A locator: horizontal rates only (fore-aft and lateral), no vertical rate.
+    /// A locator: horizontal rates only (fore-aft and lateral), no vertical rate (a
+    /// Panhard rod, a rig's restraint).
     Locator,
+    /// A damper beside a spring (an axle's or a seat's): no static load.
+    Damper,
+    /// An engine (and gearbox) mount: frame to powertrain, a rubber mount with rates
+    /// along all three axes.
+    EngineMount,
+    /// The frame's torsion between two frame bodies: a roll rate about the frame's axis.
+    FrameTorsion,
+    /// End stops of a travel (bump stop and rebound strap): no load until engaged.
+    EndStop,
+    /// A seat cushion: seat frame to seat pan, with the occupant on it.
+    SeatCushion,
 }
 
 impl ElementRole {
     /// Every role.
-    pub const ALL: [ElementRole; 6] = [
+    pub const ALL: [ElementRole; 11] = [
         ElementRole::Tyre,
         ElementRole::LeafSpring,
         ElementRole::CabinMount,
         ElementRole::SeatSuspension,
         ElementRole::AntiRollBar,
         ElementRole::Locator,
+        ElementRole::Damper,
+        ElementRole::EngineMount,
+        ElementRole::FrameTorsion,
+        ElementRole::EndStop,
+        ElementRole::SeatCushion,
     ];
 
     /// The role as written in the file.
@@ -48,6 +65,11 @@ impl ElementRole {
             ElementRole::SeatSuspension => "seat_suspension",
             ElementRole::AntiRollBar => "anti_roll_bar",
             ElementRole::Locator => "locator",
+            ElementRole::Damper => "damper",
+            ElementRole::EngineMount => "engine_mount",
+            ElementRole::FrameTorsion => "frame_torsion",
+            ElementRole::EndStop => "end_stop",
+            ElementRole::SeatCushion => "seat_cushion",
         }
     }
 
@@ -60,10 +82,15 @@ impl ElementRole {
     pub fn laws(self) -> &'static [&'static str] {
         match self {
             ElementRole::Tyre => &["tyre"],
-            ElementRole::AntiRollBar => &["torsion_bar"],
-            ElementRole::Locator => &["spring_damper"],
+            ElementRole::AntiRollBar | ElementRole::FrameTorsion => &["torsion_bar"],
+            ElementRole::Locator | ElementRole::EngineMount | ElementRole::SeatCushion => {
+                &["spring_damper"]
+            }
             ElementRole::LeafSpring => &["spring_damper", "leaf_spring", "damper", "air_spring"],
-            _ => &["spring_damper", "damper", "air_spring"],
+            ElementRole::Damper => &["damper"],
+            ElementRole::EndStop => &["end_stop"],
+            ElementRole::SeatSuspension => &["spring_damper", "damper", "air_spring", "friction"],
+            ElementRole::CabinMount => &["spring_damper", "damper", "air_spring"],
         }
     }
 
@@ -72,24 +99,30 @@ impl ElementRole {
     pub fn required_parameters(self, law: &str) -> &'static [&'static str] {
         match law {
             "damper" => return &["c_rebound", "c_compression"],
-            "air_spring" => return &["effective_area_m2", "volume_m3"],
+            "air_spring" => return &["effective_area_m2"],
             "leaf_spring" => return &["k", "friction_n", "beta_m"],
+            "friction" | "end_stop" => return &[],
             _ => {}
         }
         match self {
             ElementRole::Tyre
             | ElementRole::LeafSpring
             | ElementRole::CabinMount
-            | ElementRole::SeatSuspension => &["k", "c"],
-            ElementRole::AntiRollBar => &["k_roll"],
-            ElementRole::Locator => &[],
+            | ElementRole::SeatSuspension
+            | ElementRole::EngineMount
+            | ElementRole::SeatCushion => &["k", "c"],
+            ElementRole::AntiRollBar | ElementRole::FrameTorsion => &["k_roll"],
+            ElementRole::Locator | ElementRole::Damper | ElementRole::EndStop => &[],
         }
     }
 
     /// Whether the element carries vertical load through a translational spring-damper
     /// (everything but the anti-roll bar and the locators).
     pub fn is_vertical_spring(self) -> bool {
-        !matches!(self, ElementRole::AntiRollBar | ElementRole::Locator)
+        !matches!(
+            self,
+            ElementRole::AntiRollBar | ElementRole::Locator | ElementRole::FrameTorsion
+        )
     }
 }
 
@@ -177,6 +210,19 @@ pub struct Constraint {
     pub relative_to: String,
     /// The degrees of freedom left free.
     pub free: Vec<Dof>,
+}
+
+/// A body that the 7-DOF half truck has no coordinate for, carried rigidly with one it
+/// has (the engine with the chassis, a seat's frame with its pan): what the half truck
+/// lumps, written down in the truck file with why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lump {
+    /// The lumped link.
+    pub link: String,
+    /// The half truck's body it moves with (chassis, cabin, an axle, a seat).
+    pub into: String,
+    /// What the lumping neglects, in the file's words.
+    pub why: String,
 }
 
 /// The keys of an `[[element]]` that are the element's, not its law's.
@@ -291,6 +337,16 @@ pub(crate) struct ConstraintEntry {
     pub free: Vec<Dof>,
 }
 
+/// One `[[lump]]` entry of the truck file: a body the 7-DOF half truck carries rigidly
+/// with another.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LumpEntry {
+    pub link: String,
+    pub into: String,
+    pub why: String,
+}
+
 /// The truck file (`models/truck.toml`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -304,4 +360,6 @@ pub(crate) struct TruckFile {
     pub element: Vec<toml::Table>,
     #[serde(default)]
     pub constraint: Vec<ConstraintEntry>,
+    #[serde(default)]
+    pub lump: Vec<LumpEntry>,
 }

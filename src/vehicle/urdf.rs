@@ -9,7 +9,7 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 
-use super::body::{Body, Joint, JointKind, Shape, Visual};
+use super::body::{Body, BodyRole, Joint, JointKind, Shape, Visual};
 use super::error::ModelError;
 use super::links;
 
@@ -119,17 +119,9 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
 
     let mut bodies = Vec::with_capacity(robot.links.len());
     for l in &robot.links {
-        let Some(role) = links::role_of(&l.name) else {
-            return Err(ModelError::BadLink {
-                path: path.to_path_buf(),
-                line: link_line(&l.name),
-                link: l.name.clone(),
-                problem: format!(
-                    "is not a body of the truck; the links are: {}",
-                    links::ALL.join(", ")
-                ),
-            });
-        };
+        // A link the models do not know by name (an engine, a frame part, a seat's frame)
+        // is another body that moves under its elements' forces.
+        let role = links::role_of(&l.name).unwrap_or(BodyRole::Other);
         let frame = vehicle_from_link[l.name.as_str()];
         let inertial_frame = frame * pose(&l.inertial.origin);
         let i = &l.inertial.inertia;

@@ -201,6 +201,56 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             });
         }
     }
+    // Another body must be held by something: an element or a guide on a parent.
+    for b in t.bodies.iter().filter(|b| b.role == BodyRole::Other) {
+        let held = t
+            .elements
+            .iter()
+            .any(|e| e.parent == b.name || e.child == b.name)
+            || t.guide(&b.name).is_some();
+        if !held {
+            return Err(ModelError::BadLink {
+                path: urdf.clone(),
+                line: b.urdf_line,
+                link: b.name.clone(),
+                problem: "no force element acts on it and no guide holds it: it would fall off the truck (connect it with an [[element]], or give it a fixed, revolute or prismatic joint)".into(),
+            });
+        }
+    }
+    for l in &t.lumps {
+        let bad = |problem: String| ModelError::BadElement {
+            path: file.clone(),
+            line: None,
+            element: format!("lump of {}", l.link),
+            problem,
+        };
+        let role = |name: &str| {
+            t.body(name).map(|b| b.role).ok_or_else(|| {
+                bad(format!(
+                    "link '{name}' does not exist in {}",
+                    urdf.display()
+                ))
+            })
+        };
+        if role(&l.link)? != BodyRole::Other {
+            return Err(bad(format!(
+                "'{}' has a coordinate of its own in the half truck; only another body (engine, frame part, seat frame) is lumped",
+                l.link
+            )));
+        }
+        if matches!(
+            role(&l.into)?,
+            BodyRole::Other | BodyRole::Ground | BodyRole::Plate(_)
+        ) {
+            return Err(bad(format!(
+                "'{}' is not one of the half truck's bodies (chassis, cabin, front_axle, rear_axle, driver_seat, codriver_seat)",
+                l.into
+            )));
+        }
+        if t.lumps.iter().filter(|m| m.link == l.link).count() > 1 {
+            return Err(bad("lumped twice".into()));
+        }
+    }
     for c in &t.constraints {
         for link in [&c.link, &c.relative_to] {
             if t.body(link).is_none() {

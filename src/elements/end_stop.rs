@@ -1,0 +1,194 @@
+//! End stops of a suspension's travel: a rubber bump stop in compression and a rebound
+//! strap (or rebound buffer) in extension, each engaging only past its own clearance,
+//! the limits that axles, cabs and seats have beside their springs (Gillespie,
+//! *Fundamentals of Vehicle Dynamics*, 1992, ch. 6: progressive jounce bumpers). It holds
+//! no static load. With `d` the extension, `e_b = -d - travel_bump_m` the bump stop's
+//! compression and `e_r = d - travel_rebound_m` the strap's stretch (each zero until it
+//! engages):
+//!
+//! ```text
+//!     F_z = P + k_b e_b (1 + e_b / progression) - k_r e_r
+//!     V   = -P . d + k_b (e_b^2 / 2 + e_b^3 / (3 progression)) + k_r e_r^2 / 2
+//! ```
+//!
+//! Its tangent at the design geometry is zero (both ends are clear).
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{
+    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, ProgressiveStop, Spec,
+    Tangent, fields, set_field,
+};
+
+const SPECS: [Spec; 5] = [
+    (
+        "travel_bump_m",
+        "travel in compression before the bump stop, m",
+        None,
+    ),
+    (
+        "travel_rebound_m",
+        "travel in extension before the rebound strap, m",
+        None,
+    ),
+    ("stop_k", "bump stop's initial rate, N/m", None),
+    (
+        "stop_progression_m",
+        "compression over which the bump stop's rate doubles, m",
+        Some(0.01),
+    ),
+    ("strap_k", "rebound strap's rate, N/m", None),
+];
+
+/// A bump stop and a rebound strap (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndStop {
+    /// Clearance to the bump stop, m.
+    pub travel_bump_m: f64,
+    /// Clearance to the rebound strap, m.
+    pub travel_rebound_m: f64,
+    /// Bump stop's initial rate, N/m.
+    pub stop_k_n_m: f64,
+    /// Bump stop's progression, m.
+    pub stop_progression_m: f64,
+    /// Rebound strap's rate, N/m.
+    pub strap_k_n_m: f64,
+}
+
+impl EndStop {
+    fn bump(&self) -> ProgressiveStop {
+        ProgressiveStop {
+            travel_m: self.travel_bump_m,
+            stiffness_n_m: self.stop_k_n_m,
+            progression_m: self.stop_progression_m,
+        }
+    }
+
+    /// The force along the extension at extension `d`, preload aside, N (positive pushes
+    /// the points apart).
+    pub fn force_n(&self, d: f64) -> f64 {
+        let bump = if d < 0.0 { self.bump().force_n(d) } else { 0.0 };
+        let stretch = (d - self.travel_rebound_m).max(0.0);
+        bump - self.strap_k_n_m * stretch
+    }
+
+    /// Stored energy at extension `d`, preload aside, J.
+    pub fn energy_j(&self, d: f64) -> f64 {
+        let bump = if d < 0.0 {
+            self.bump().energy_j(d)
+        } else {
+            0.0
+        };
+        let stretch = (d - self.travel_rebound_m).max(0.0);
+        bump + 0.5 * self.strap_k_n_m * stretch * stretch
+    }
+
+    fn values(&self) -> [f64; 5] {
+        [
+            self.travel_bump_m,
+            self.travel_rebound_m,
+            self.stop_k_n_m,
+            self.stop_progression_m,
+            self.strap_k_n_m,
+        ]
+    }
+}
+
+fn check(s: &EndStop) -> Result<(), String> {
+    if s.travel_bump_m <= 0.0 || s.travel_rebound_m <= 0.0 {
+        return Err(
+            "travel_bump_m and travel_rebound_m must be positive: an end stop engaged at the design geometry would carry load".into(),
+        );
+    }
+    if s.stop_progression_m <= 0.0 {
+        return Err("stop_progression_m must be positive".into());
+    }
+    Ok(())
+}
+
+pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
+    let v = p.read(&SPECS)?;
+    let s = EndStop {
+        travel_bump_m: v[0],
+        travel_rebound_m: v[1],
+        stop_k_n_m: v[2],
+        stop_progression_m: v[3],
+        strap_k_n_m: v[4],
+    };
+    check(&s)?;
+    Ok(Box::new(s))
+}
+
+impl ForceLaw for EndStop {
+    fn name(&self) -> &'static str {
+        "end_stop"
+    }
+
+    fn motion(&self) -> Motion {
+        Motion::Translation
+    }
+
+    fn fields(&self) -> Vec<Field> {
+        fields(&SPECS, &self.values())
+    }
+
+    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
+        let mut next = self.clone();
+        set_field(
+            "end_stop",
+            &SPECS,
+            &mut [
+                &mut next.travel_bump_m,
+                &mut next.travel_rebound_m,
+                &mut next.stop_k_n_m,
+                &mut next.stop_progression_m,
+                &mut next.strap_k_n_m,
+            ],
+            field,
+            value,
+        )?;
+        check(&next)?;
+        *self = next;
+        Ok(())
+    }
+
+    fn evaluate(
+        &self,
+        x: &LawInput,
+        preload: &Vector3<f64>,
+        options: &LawOptions,
+        _state: &mut [f64],
+    ) -> LawOutput {
+        let d = x.deflection.z;
+        let mut force = *preload;
+        let mut energy = -preload.dot(&x.deflection);
+        if options.stops {
+            force.z += self.force_n(d);
+            energy += self.energy_j(d);
+        }
+        LawOutput {
+            force,
+            stored_energy_j: energy,
+            engaged: true,
+        }
+    }
+
+    fn tangent(&self, _preload: &Vector3<f64>) -> Tangent {
+        Tangent {
+            stiffness: Matrix3::zeros(),
+            damping: Matrix3::zeros(),
+        }
+    }
+
+    fn travel_m(&self) -> Option<f64> {
+        Some(self.travel_bump_m.min(self.travel_rebound_m))
+    }
+
+    fn carries_load(&self) -> bool {
+        false
+    }
+
+    fn clone_box(&self) -> Box<dyn ForceLaw> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,136 @@
+//! Dry friction of a sliding mechanism (a scissor seat's rollers and pivots): a force
+//! against the motion that builds up over a small slip and saturates at `F_c`, the
+//! exponential approach of Fancher's leaf-spring model without the spring (Fancher et
+//! al., *Measurement and Representation of the Mechanical Properties of Truck Leaf
+//! Springs*, SAE 800905, 1980). It holds no static load (the springs beside it carry the
+//! weight). With `s` the step of the extension since the last evaluation,
+//!
+//! ```text
+//!     F_f' = -F_c sign(s) + (F_f - (-F_c sign(s))) exp(-|s| / beta)
+//!     F_z = P + F_f',     V = -P . d       (the friction stores nothing: its work is dissipated)
+//! ```
+//!
+//! Its tangent at rest is the slope at a reversal, `F_c / beta` (a seat that sticks for
+//! motions well within `beta`: what the linear models see).
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{
+    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, fields,
+    set_field,
+};
+
+const SPECS: [Spec; 2] = [
+    ("friction_n", "friction force once sliding, F_c, N", None),
+    (
+        "beta_m",
+        "slip over which the friction builds (Fancher's beta), m",
+        None,
+    ),
+];
+
+/// The friction force after the extension moved from `d_was` (friction `f_was`) to `d`,
+/// for a friction `friction_n` building over `beta_m`: the exponential approach, shared
+/// by every law with interleaf or mechanism friction.
+pub fn friction_after(friction_n: f64, beta_m: f64, d_was: f64, f_was: f64, d: f64) -> f64 {
+    let step = d - d_was;
+    if step == 0.0 {
+        return f_was;
+    }
+    let target = -friction_n * step.signum();
+    target + (f_was - target) * (-step.abs() / beta_m).exp()
+}
+
+/// Dry friction along an element's extension (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Friction {
+    /// `F_c`, N.
+    pub friction_n: f64,
+    /// `beta`, m.
+    pub beta_m: f64,
+}
+
+pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
+    let v = p.read(&SPECS)?;
+    if v[1] <= 0.0 {
+        return Err(format!("beta_m = {}: must be positive", v[1]));
+    }
+    Ok(Box::new(Friction {
+        friction_n: v[0],
+        beta_m: v[1],
+    }))
+}
+
+impl ForceLaw for Friction {
+    fn name(&self) -> &'static str {
+        "friction"
+    }
+
+    fn motion(&self) -> Motion {
+        Motion::Translation
+    }
+
+    fn fields(&self) -> Vec<Field> {
+        fields(&SPECS, &[self.friction_n, self.beta_m])
+    }
+
+    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
+        if field == "beta_m" && value <= 0.0 {
+            return Err(format!("beta_m = {value}: must be positive"));
+        }
+        set_field(
+            "friction",
+            &SPECS,
+            &mut [&mut self.friction_n, &mut self.beta_m],
+            field,
+            value,
+        )
+    }
+
+    fn evaluate(
+        &self,
+        x: &LawInput,
+        preload: &Vector3<f64>,
+        _options: &LawOptions,
+        state: &mut [f64],
+    ) -> LawOutput {
+        let d = x.deflection.z;
+        let (d_was, f_was) = match state {
+            [dw, fw, ..] => (*dw, *fw),
+            _ => (0.0, 0.0),
+        };
+        let f = friction_after(self.friction_n, self.beta_m, d_was, f_was, d);
+        if let [dw, fw, ..] = state {
+            *dw = d;
+            *fw = f;
+        }
+        let mut force = *preload;
+        force.z += f;
+        LawOutput {
+            force,
+            stored_energy_j: -preload.dot(&x.deflection),
+            engaged: true,
+        }
+    }
+
+    fn tangent(&self, _preload: &Vector3<f64>) -> Tangent {
+        let mut stiffness = Matrix3::zeros();
+        stiffness[(2, 2)] = self.friction_n / self.beta_m;
+        Tangent {
+            stiffness,
+            damping: Matrix3::zeros(),
+        }
+    }
+
+    fn carries_load(&self) -> bool {
+        false
+    }
+
+    fn state_len(&self) -> usize {
+        2
+    }
+
+    fn clone_box(&self) -> Box<dyn ForceLaw> {
+        Box::new(self.clone())
+    }
+}
