@@ -814,3 +814,250 @@ fn leaf_spring_with_interleaf_friction_one_mass() {
     );
     balance_closes(&r, 0.02);
 }
+
+/// A mass on a spring (`K`) with a second element of `law` beside it.
+fn beside_a_spring(law: Law, role: ElementRole) -> MultibodyModel {
+    let mut mech = one_mass(
+        Law::new(SpringDamper::vertical(K, 0.0)),
+        ElementRole::SeatSuspension,
+        G,
+    );
+    let mut second = mech.elements[0].clone();
+    second.name = "second".into();
+    second.group = "second".into();
+    second.role = role;
+    second.law = law;
+    mech.elements.push(second);
+    MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap()
+}
+
+/// Dry friction (a scissor seat's): it holds no static load (the spring beside it carries
+/// the weight); its tangent at rest is `F_c / beta`, the slope at a reversal; a quasi-static
+/// cycle far beyond beta encloses the loop `4 F_c X` less the rounding of its reversals; a
+/// free vibration on a spring decays by `4 F_c / K` per cycle (Coulomb's linear decay), and
+/// the balance closes with the friction's dissipation.
+#[test]
+fn friction_one_mass() {
+    use truckride::elements::Friction;
+    let (fc, beta) = (20.0, 2e-5);
+    let law = Law::new(Friction {
+        friction_n: fc,
+        beta_m: beta,
+    });
+    assert!(!law.carries_load());
+    assert_eq!(law.tangent(&Vector3::zeros()).stiffness[(2, 2)], fc / beta);
+    // The slope at a reversal, over 0.1 nm (the exponential curves within beta).
+    let h = 1e-10;
+    let at = |d: f64| {
+        let mut x = LawInput::default();
+        x.deflection.z = d;
+        law.evaluate(
+            &x,
+            &Vector3::zeros(),
+            &LawOptions::default(),
+            &mut [0.0, 0.0],
+        )
+        .force
+        .z
+    };
+    let fd = -(at(h) - at(-h)) / (2.0 * h);
+    assert!((fd / (fc / beta) - 1.0).abs() < 1e-4, "{fd} N/m");
+    // A quasi-static cycle of +-2 mm: the loop.
+    let x_amp = 0.002;
+    let n = 20_000;
+    let mut state = vec![0.0, 0.0];
+    let (mut work, mut last) = (0.0, (0.0, 0.0));
+    for i in 0..=2 * n {
+        let d = x_amp * (TAU * i as f64 / n as f64).sin();
+        let mut x = LawInput::default();
+        x.deflection.z = d;
+        let f = law
+            .evaluate(&x, &Vector3::zeros(), &LawOptions::default(), &mut state)
+            .force
+            .z;
+        if i >= n {
+            work += -0.5 * (f + last.1) * (d - last.0);
+        }
+        last = (d, f);
+    }
+    let loop_hand = 4.0 * fc * x_amp - 4.0 * fc * beta;
+    assert!(
+        (work / loop_hand - 1.0).abs() < 0.01,
+        "a cycle dissipates {work} J, hand {loop_hand} J"
+    );
+
+    let model = beside_a_spring(law, ElementRole::SeatSuspension);
+    let loads = model.static_force_n();
+    let load = |name: &str| loads.iter().find(|(n, _, _)| n == name).unwrap().2;
+    assert!((load("spring") / (M * G) - 1.0).abs() < 1e-9);
+    assert_eq!(load("second"), 0.0);
+    // A 50 mm bump sets it vibrating; the positive peaks then fall by 4 F_c / K per cycle
+    // until the spring's force no longer overcomes the friction (within F_c / K of rest).
+    let bump = Excitation::road(
+        RoadProfile::Bump {
+            height_m: 0.05,
+            length_m: 0.5,
+        },
+        10.0 * KMH_TO_M_S,
+        0.2,
+        4.0,
+        PlateSelection(vec![Plate::FrontLeft]),
+    );
+    let r = run(&model, &bump, 4.0, 0.0002);
+    let t = &r.series.time_s;
+    let x = r.series.get("mass.displacement_m").unwrap();
+    let start = t.iter().position(|v| *v > 0.5).unwrap();
+    let peaks: Vec<f64> = (start + 1..x.len() - 1)
+        .filter(|&i| x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)
+        .map(|i| x[i])
+        .collect();
+    assert!(peaks.len() >= 3, "{} peaks", peaks.len());
+    let coulomb = 4.0 * fc / K;
+    assert!(peaks[1] > coulomb, "{peaks:?}");
+    let per_cycle = (peaks[0] - peaks[2]) / 2.0;
+    assert!(
+        (per_cycle / coulomb - 1.0).abs() < 0.03,
+        "the peaks fall {per_cycle} m per cycle, Coulomb {coulomb} m"
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// End stops (bump stop and rebound strap): no force inside their clearances, a
+/// progressive stop beyond the bump clearance and a linear strap beyond the rebound one;
+/// force and energy agree (`F = -dV/dd`); switched off with the stops; no static load and a
+/// zero tangent; a mass on a spring driven into them travels less than without, and the
+/// balance closes.
+#[test]
+fn end_stop_one_mass() {
+    use truckride::elements::EndStop;
+    let stop = EndStop {
+        travel_bump_m: 0.005,
+        travel_rebound_m: 0.008,
+        stop_k_n_m: 10.0 * K,
+        stop_progression_m: 0.005,
+        strap_k_n_m: 5.0 * K,
+    };
+    assert_eq!(stop.force_n(-0.0049), 0.0);
+    assert_eq!(stop.force_n(0.0079), 0.0);
+    // 5 mm into the bump stop: k e (1 + e / p) = 1e5 * 0.005 * 2 = 1000 N, pushing apart.
+    assert!((stop.force_n(-0.01) - 1000.0).abs() < 1e-9);
+    // 2 mm past the strap: 5e4 * 0.002 = 100 N, pulling back.
+    assert!((stop.force_n(0.01) + 100.0).abs() < 1e-9);
+    for d in [-0.012, -0.007, 0.009, 0.02] {
+        let h = 1e-7;
+        let de = (stop.energy_j(d + h) - stop.energy_j(d - h)) / (2.0 * h);
+        assert!(
+            (de + stop.force_n(d)).abs() < 1e-5 * stop.force_n(d).abs(),
+            "{d}"
+        );
+    }
+    let law = Law::new(stop.clone());
+    assert!(!law.carries_load());
+    assert_eq!(law.tangent(&Vector3::zeros()).stiffness, Matrix3::zeros());
+    let mut x = LawInput::default();
+    x.deflection.z = -0.01;
+    let off = LawOptions {
+        stops: false,
+        ..LawOptions::default()
+    };
+    assert_eq!(
+        law.evaluate(&x, &Vector3::zeros(), &off, &mut []).force.z,
+        0.0
+    );
+
+    let bump = Excitation::road(
+        RoadProfile::Bump {
+            height_m: 0.03,
+            length_m: 0.5,
+        },
+        10.0 * KMH_TO_M_S,
+        0.2,
+        3.0,
+        PlateSelection(vec![Plate::FrontLeft]),
+    );
+    // The first compression, until the spring is back at its design length: the stop
+    // then throws the mass up against its strap.
+    let travel = |model: &MultibodyModel| -> (f64, MultibodyRun) {
+        let r = run(model, &bump, 3.0, 0.0005);
+        let d = r.series.get("element.spring.deflection_m").unwrap();
+        let mut first = 0.0f64;
+        for v in d {
+            if first > 1e-3 && *v >= 0.0 {
+                break;
+            }
+            first = first.max(-v);
+        }
+        (first, r)
+    };
+    let model = beside_a_spring(law, ElementRole::EndStop);
+    let loads = model.static_force_n();
+    assert_eq!(loads.iter().find(|(n, _, _)| n == "second").unwrap().2, 0.0);
+    let (with, r) = travel(&model);
+    let mut free = one_mass(
+        Law::new(SpringDamper::vertical(K, 0.0)),
+        ElementRole::SeatSuspension,
+        G,
+    );
+    free.elements[0].name = "spring".into();
+    let (without, _) = travel(&MultibodyModel::new(&free, NonlinearEffects::default()).unwrap());
+    assert!(
+        without > 0.012 && with > stop.travel_bump_m && with < 0.8 * without,
+        "compression {with} m with the stops, {without} m without"
+    );
+    let strap = r.series.get("element.second.deflection_m").unwrap();
+    assert!(
+        strap.iter().any(|d| *d > stop.travel_rebound_m),
+        "the strap never acts"
+    );
+    balance_closes(&r, 0.01);
+}
+
+/// An air spring given by its rate: the volume is the one that gives that rate at its
+/// static load (`V0 = n p0 A^2 / k`), for any load; setting `k` replaces a given volume
+/// and setting `volume_m3` a given rate; both or neither are refused; the module's
+/// damper is its vertical tangent damping; on one mass the natural frequency is
+/// `sqrt(k / m)`.
+#[test]
+fn an_air_spring_given_by_its_rate() {
+    let table = |text: &str| -> toml::Table { toml::from_str(text).unwrap() };
+    let mut law = Law::parse(
+        "air_spring",
+        &table("effective_area_m2 = 0.005\nk = 10000.0\nc = 1500.0"),
+    )
+    .unwrap();
+    for load in [500.0, 981.0, 3000.0] {
+        let t = law.tangent(&Vector3::new(0.0, 0.0, load));
+        assert!(
+            (t.stiffness[(2, 2)] / 10_000.0 - 1.0).abs() < 1e-12,
+            "{load} N"
+        );
+        assert_eq!(t.damping[(2, 2)], 1500.0);
+    }
+    tangent_matches_finite_differences(&law, Vector3::new(0.0, 0.0, 981.0), &[2]);
+    law.set("volume_m3", 0.002).unwrap();
+    assert_eq!(law.get("k"), Some(0.0));
+    law.set("k", 20_000.0).unwrap();
+    assert_eq!(law.get("volume_m3"), Some(0.0));
+    for (text, why) in [
+        (
+            "effective_area_m2 = 0.005\nk = 1.0e4\nvolume_m3 = 0.002",
+            "both",
+        ),
+        ("effective_area_m2 = 0.005", "neither"),
+    ] {
+        let e = Law::parse("air_spring", &table(text)).unwrap_err();
+        assert!(e.contains(why), "{e}");
+    }
+    let spring = Law::parse(
+        "air_spring",
+        &table("effective_area_m2 = 0.005\nk = 10000.0"),
+    )
+    .unwrap();
+    let model = MultibodyModel::new(
+        &one_mass(spring, ElementRole::SeatSuspension, G),
+        NonlinearEffects::default(),
+    )
+    .unwrap();
+    let hand = (K / M).sqrt() / TAU;
+    assert!((model.modes().unwrap().modes[0].undamped_hz / hand - 1.0).abs() < 1e-9);
+}

@@ -266,6 +266,10 @@ impl ForceLaw for AirSpring {
         }
     }
 
+    fn is_linear(&self) -> bool {
+        false
+    }
+
     fn clone_box(&self) -> Box<dyn ForceLaw> {
         Box::new(self.clone())
     }

@@ -193,6 +193,12 @@ impl ForceLaw for Damper {
         false
     }
 
+    fn is_linear(&self) -> bool {
+        self.rebound_n_s_m == self.compression_n_s_m
+            && self.rebound_blow_off_m_s.is_infinite()
+            && self.compression_blow_off_m_s.is_infinite()
+    }
+
     fn clone_box(&self) -> Box<dyn ForceLaw> {
         Box::new(self.clone())
     }

@@ -126,6 +126,10 @@ impl ForceLaw for Friction {
         false
     }
 
+    fn is_linear(&self) -> bool {
+        false
+    }
+
     fn state_len(&self) -> usize {
         2
     }

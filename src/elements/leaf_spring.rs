@@ -175,6 +175,10 @@ impl ForceLaw for LeafSpring {
         }
     }
 
+    fn is_linear(&self) -> bool {
+        self.friction_n == 0.0
+    }
+
     fn state_len(&self) -> usize {
         2
     }

@@ -155,6 +155,13 @@ pub trait ForceLaw: fmt::Debug + Send + Sync {
     fn carries_load(&self) -> bool {
         true
     }
+    /// Whether the law is linear apart from its stops and a tyre's lift-off (which are
+    /// effects of their own): its force is then exactly its tangent's. A law with
+    /// friction, a gas law or a damper's asymmetric or digressive curve is not; with the
+    /// 3D truck's `nonlinear_laws` off it acts as its tangent.
+    fn is_linear(&self) -> bool {
+        true
+    }
     /// Values of internal state the law needs per element.
     fn state_len(&self) -> usize {
         0

@@ -156,6 +156,9 @@ pub struct Linearised {
     /// Mass matrix in body coordinates (6 per dynamic body).
     pub(crate) body_mass: DMatrix<f64>,
     pub(crate) dynamic: Vec<usize>,
+    /// The pairs of bodies (indices among the dynamic ones) that a frame-torsion element
+    /// joins: a mode in which they roll against each other is the frame's torsion.
+    pub(crate) torsion_pairs: Vec<(usize, usize)>,
 }
 
 /// Reduced coordinates of the bodies: the basis from reduced to body coordinates.
@@ -457,6 +460,14 @@ impl Linearised {
             eigenvalues,
             body_mass,
             dynamic: dynamic.to_vec(),
+            torsion_pairs: elements
+                .iter()
+                .filter(|e| e.role == crate::vehicle::ElementRole::FrameTorsion)
+                .filter_map(|e| {
+                    let at = |b: usize| dynamic.iter().position(|d| *d == b);
+                    Some((at(e.parent)?, at(e.child)?))
+                })
+                .collect(),
         };
         // The body and the element that hold most of the fastest mode's energy.
         let (_, shape) = modal::refine(&lin.mass, &lin.damping, &lin.stiffness, lam, lam.im == 0.0);
@@ -603,13 +614,26 @@ impl Linearised {
             .copied()
             .max_by(|x, y| x.3.total_cmp(&y.3))
             .unwrap_or((0, 0, 2, 0.0));
-        let name = mode_name(
-            bodies,
-            b,
-            i,
-            seats.contains(&k) && seats.len() > 1,
-            seats_in_phase,
-        );
+        // The frame's torsion: the dominant motion is the roll of a body that a
+        // frame-torsion element joins to another, and the two roll against each other.
+        let twists = i == 3
+            && self.torsion_pairs.iter().any(|&(p, c)| {
+                (p == k || c == k) && {
+                    let (rp, rc) = (body_shape[6 * p + 3], body_shape[6 * c + 3]);
+                    (rp * rc.conj()).re < 0.0
+                }
+            });
+        let name = if twists {
+            "frame torsion".to_string()
+        } else {
+            mode_name(
+                bodies,
+                b,
+                i,
+                seats.contains(&k) && seats.len() > 1,
+                seats_in_phase,
+            )
+        };
         LinearisedMode {
             damped_hz: pair.damped_hz(),
             undamped_hz: pair.undamped_hz(),

@@ -65,6 +65,11 @@ pub struct NonlinearEffects {
     /// The seats at their lateral offsets in the cabin, where cabin roll moves them
     /// vertically (off: both on the centreline).
     pub seat_lateral_offset: bool,
+    /// The laws' own nonlinearities: friction (interleaf, a seat's), the dampers'
+    /// rebound-compression asymmetry and blow-off, the air springs' gas law (off: each
+    /// such law acts as its tangent at the static equilibrium, as the linearised truck
+    /// has it). The thesis truck has none.
+    pub nonlinear_laws: bool,
 }
 
 impl Default for NonlinearEffects {
@@ -76,6 +81,7 @@ impl Default for NonlinearEffects {
             bump_stops: true,
             roll_pitch_coupling: true,
             seat_lateral_offset: true,
+            nonlinear_laws: true,
         }
     }
 }
@@ -90,12 +96,18 @@ impl NonlinearEffects {
             bump_stops: false,
             roll_pitch_coupling: false,
             seat_lateral_offset: false,
+            nonlinear_laws: false,
         }
     }
 
     /// The effects that are nonlinear at the equilibrium: what the linearised truck leaves
     /// out (the others, preload geometry, roll and the seats' offsets, are in it).
-    pub const NONLINEAR: [&'static str; 3] = ["large_rotations", "tyre_lift_off", "bump_stops"];
+    pub const NONLINEAR: [&'static str; 4] = [
+        "large_rotations",
+        "tyre_lift_off",
+        "bump_stops",
+        "nonlinear_laws",
+    ];
 
     /// These effects with the nonlinear ones off: what the linearised truck has.
     pub fn linear_part(&self) -> Self {
@@ -103,6 +115,7 @@ impl NonlinearEffects {
             large_rotations: false,
             tyre_lift_off: false,
             bump_stops: false,
+            nonlinear_laws: false,
             ..*self
         }
     }
@@ -117,6 +130,7 @@ impl NonlinearEffects {
             "bump_stops" => e.bump_stops = false,
             "roll_pitch_coupling" => e.roll_pitch_coupling = false,
             "seat_lateral_offset" => e.seat_lateral_offset = false,
+            "nonlinear_laws" => e.nonlinear_laws = false,
             _ => {}
         }
         e
@@ -131,6 +145,7 @@ impl NonlinearEffects {
             (self.bump_stops, "bump_stops"),
             (self.roll_pitch_coupling, "roll_pitch_coupling"),
             (self.seat_lateral_offset, "seat_lateral_offset"),
+            (self.nonlinear_laws, "nonlinear_laws"),
         ]
         .into_iter()
         .filter_map(|(on, n)| on.then_some(n))

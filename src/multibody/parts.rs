@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::elements::{Law, LawOptions, Motion};
+use crate::elements::{Law, LawInput, LawOptions, LawOutput, Motion};
 use crate::vehicle::{BodyRole, ElementRole};
 
 /// How a body is held.
@@ -71,6 +71,22 @@ impl ElementModel {
     /// The parent's axes from the element's.
     pub fn to_parent(&self, v: Vector3<f64>) -> Vector3<f64> {
         self.to_element(v)
+    }
+
+    /// The law's force, stored energy and engagement at a state; with `nonlinear_laws`
+    /// off, a law that is not linear in its own right gives its tangent's (`P - K d - C v`,
+    /// `V = -P . d + d K d / 2`), as the linearised truck has it.
+    pub fn evaluate(&self, x: &LawInput, state: &mut [f64], nonlinear_laws: bool) -> LawOutput {
+        if nonlinear_laws || self.law.is_linear() {
+            return self.law.evaluate(x, &self.preload, &self.options, state);
+        }
+        let t = self.law.tangent(&self.preload);
+        let elastic = t.stiffness * x.deflection;
+        LawOutput {
+            force: self.preload - elastic - t.damping * x.rate,
+            stored_energy_j: -self.preload.dot(&x.deflection) + 0.5 * x.deflection.dot(&elastic),
+            engaged: true,
+        }
     }
 
     /// The preload in the parent's axes, N.

@@ -32,13 +32,15 @@ pub const ACTING_THRESHOLD_PERCENT: f64 = 1.0;
 pub const SETTLE_S: f64 = 5.0;
 
 /// The effects, each switched off in turn.
-const EFFECTS: [&str; 6] = [
+/// (`nonlinear_laws` only on a truck that has such a law: on the others it does nothing.)
+const EFFECTS: [&str; 7] = [
     "large_rotations",
     "preload_geometry",
     "tyre_lift_off",
     "bump_stops",
     "roll_pitch_coupling",
     "seat_lateral_offset",
+    "nonlinear_laws",
 ];
 
 /// A comparison to run.
@@ -252,7 +254,10 @@ pub fn run(
                     Ok(o.summary().models["multibody"].seat.rms_m_s2)
                 };
                 let mut without = BTreeMap::new();
-                for name in EFFECTS {
+                for name in EFFECTS
+                    .into_iter()
+                    .filter(|n| *n != "nonlinear_laws" || truck.has_nonlinear_laws())
+                {
                     let mut s = scene.clone();
                     s.effects = scene.effects.without(name);
                     let rms = seat_rms(&s)?;
@@ -263,7 +268,7 @@ pub fn run(
                 let l3 = linearised.summary().models["linearised"].seat.rms_m_s2;
                 let mut parts: Vec<(&str, f64)> = NonlinearEffects::NONLINEAR
                     .iter()
-                    .map(|n| (*n, without[n]))
+                    .filter_map(|n| Some((*n, *without.get(n)?)))
                     .collect();
                 if enveloped {
                     let on_point = seat_rms(&point)?;

@@ -97,8 +97,14 @@ pub fn explain(scene: &Scene, description: &Description) -> Result<Explain, Stud
     if scene.envelopes_roads() {
         without.push(("tyre_envelope", seat(&point, &[ModelKind::Multibody])?[0]));
     }
+    let has_nonlinear_laws = scene
+        .truck(description)
+        .map_err(crate::run::RunError::from)?
+        .has_nonlinear_laws();
     for name in NonlinearEffects::NONLINEAR {
-        if !scene.effects.active().contains(&name) {
+        if !scene.effects.active().contains(&name)
+            || (name == "nonlinear_laws" && !has_nonlinear_laws)
+        {
             continue;
         }
         let mut s = scene.clone();

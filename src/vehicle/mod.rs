@@ -385,6 +385,12 @@ impl Truck {
             .sum::<f64>()
     }
 
+    /// Whether a law of the truck is nonlinear in its own right (friction, a gas law, a
+    /// damper's asymmetric or digressive curve): the 3D truck's `nonlinear_laws` effect.
+    pub fn has_nonlinear_laws(&self) -> bool {
+        self.elements.iter().any(|e| !e.law.is_linear())
+    }
+
     /// Total mass of the dynamic bodies, kg.
     pub fn total_mass_kg(&self) -> f64 {
         self.bodies
