@@ -559,3 +559,47 @@ fn every_full_truck_scene_runs_on_the_full_truck() {
         );
     }
 }
+
+/// A bump that throws the unladen tractor off its plates (0.1 m at 40 km/h, a plate
+/// speed of 7 m/s that no rig plays, but legal): its wheels leave the plates and land
+/// again, and the energy balance still closes within 1 %: each tyre takes hold where it
+/// lands (a tyre that remembered its old contact point snapped the truck back there and
+/// threw it off the rig).
+#[test]
+fn a_truck_thrown_off_its_plates_lands_and_its_balance_closes() {
+    let d = description();
+    let mut s = scene("bump-10kmh.toml");
+    s.tyre_envelope = truckride::excitation::TyreEnvelope::Point;
+    let out = truckride::study::compare::cell_scene(&s, 0.1, 40.0, 0.5, d.base().wheelbase_m());
+    let out = run_scene(&out, &d, &[ModelKind::Multibody]).unwrap();
+    let series = &out.models[0].series;
+    let lifted = series
+        .channels
+        .iter()
+        .filter(|c| c.name.ends_with(".contact") && c.values.contains(&0.0))
+        .count();
+    assert!(lifted >= 4, "{lifted} tyres left their plates");
+    let col = |n: &str| series.get(n).unwrap();
+    let flow = col("energy.vibration_j")
+        .iter()
+        .chain(col("energy.input_j"))
+        .chain(col("energy.dissipated_j"))
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let residual = col("energy.residual_j")
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        residual < 0.01 * flow,
+        "off by {residual:.1} J of {flow:.1} J"
+    );
+    // It never gains energy without input: the dissipated energy never decreases.
+    let dissipated = col("energy.dissipated_j");
+    let worst = dissipated
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(0.0f64, f64::min);
+    assert!(
+        worst > -0.01 * flow,
+        "the dissipated energy fell by {worst:.1} J in a sample"
+    );
+}

@@ -196,6 +196,7 @@ fn tyre_one_mass_lifts_off_and_lands() {
     let law = Law::new(Tyre {
         stiffness_n_m: [0.0, 0.0, K],
         damping_n_s_m: [0.0, 0.0, 20.0],
+        friction_coefficient: 0.8,
     });
     tangent_matches_finite_differences(&law, Vector3::new(0.0, 0.0, M * G), &[2]);
     let model = MultibodyModel::new(
@@ -1060,4 +1061,62 @@ fn an_air_spring_given_by_its_rate() {
     .unwrap();
     let hand = (K / M).sqrt() / TAU;
     assert!((model.modes().unwrap().modes[0].undamped_hz / hand - 1.0).abs() < 1e-9);
+}
+
+/// A tyre's grip: the horizontal force from its contact point is at most `mu F_z` (beyond,
+/// the contact slides); off the plate it is zero and the contact point follows the wheel,
+/// so that a wheel that lands takes hold where it lands (no memory of where it left, which
+/// would release the stored horizontal energy of its old contact at once). Its stored
+/// energy stays continuous through lift-off.
+#[test]
+fn a_tyre_holds_by_its_grip_and_takes_hold_where_it_lands() {
+    let (k, kx, mu) = (K, 10.0 * K, 0.8);
+    let law = Law::new(Tyre {
+        stiffness_n_m: [kx, kx, k],
+        damping_n_s_m: [0.0, 0.0, 0.0],
+        friction_coefficient: mu,
+    });
+    let p = Vector3::new(0.0, 0.0, M * G);
+    let opts = LawOptions::default();
+    let mut state = vec![0.0, 0.0];
+    let at = |dx: f64, dz: f64, state: &mut Vec<f64>| {
+        let x = LawInput {
+            deflection: Vector3::new(dx, 0.0, dz),
+            ..LawInput::default()
+        };
+        law.evaluate(&x, &p, &opts, state)
+    };
+    // Holding: F_x = -k_x d_x while below the grip.
+    let o = at(1e-4, 0.0, &mut state);
+    assert!((o.force.x + kx * 1e-4).abs() < 1e-9, "{}", o.force.x);
+    // Sliding: 20 mm asks for 2000 N, the grip gives mu m g.
+    let o = at(0.02, 0.0, &mut state);
+    assert!((o.force.x.abs() - mu * M * G).abs() < 1e-9, "{}", o.force.x);
+    assert!(o.force.x < 0.0);
+    // Off the plate (the axle 10 cm above it): no force, and the contact point follows.
+    let lifted = M * G / k + 0.1;
+    let o = at(0.2, lifted, &mut state);
+    assert_eq!(o.force, Vector3::zeros());
+    assert!(!o.engaged);
+    // It lands 0.2 m further on: no horizontal force where it lands.
+    let o = at(0.2, 0.0, &mut state);
+    assert!(o.engaged);
+    assert!(o.force.x.abs() < 1e-9, "{}", o.force.x);
+    // Unloading it continuously while it holds 700 N sideways (2.45 J in its spring): the
+    // stored energy has no jump at lift-off (each step changes it by at most the vertical
+    // work of the step, 0.06 J).
+    let mut state = vec![0.0, 0.0];
+    let dx = 700.0 / kx;
+    let mut last = at(dx, 0.0, &mut state).stored_energy_j;
+    let n = 2000;
+    for i in 1..=n {
+        let dz = (M * G / k) * 1.2 * i as f64 / n as f64;
+        let e = at(dx, dz, &mut state).stored_energy_j;
+        assert!(
+            (e - last).abs() < 0.1,
+            "a jump of {} J at d_z = {dz}",
+            e - last
+        );
+        last = e;
+    }
 }

@@ -95,6 +95,7 @@ fn quarter_car() -> MultibodyModel {
             law: Law::new(Tyre {
                 stiffness_n_m: [0.0, 0.0, 900_000.0],
                 damping_n_s_m: [0.0, 0.0, 2000.0],
+                friction_coefficient: 0.8,
             }),
         }],
         gravity_m_s2: 9.81,

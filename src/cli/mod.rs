@@ -161,7 +161,7 @@ pub struct TruckArgs {
     /// Truck description file [default: models/truck.toml].
     #[arg(long, value_name = "PATH")]
     pub truck: Option<PathBuf>,
-    /// Parameter preset: table-4.2 (default) or matlab-listing.
+    /// Parameter preset of the truck's presets file (the thesis truck: table-4.2, the default, or matlab-listing).
     #[arg(long = "params", value_name = "PRESET")]
     pub preset: Option<String>,
     /// Design scenario of Table 4.3 (1-12), applied to the cabin mounts.

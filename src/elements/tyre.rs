@@ -1,17 +1,24 @@
 //! A tyre on its plate: a vertical spring-damper that pushes but cannot pull, and
-//! horizontal rates (lateral, and the rig's fore-aft restraint) while it touches.
+//! horizontal rates (lateral, and fore and aft the tread's or the rig's restraint) from
+//! its contact point, which the tyre's grip holds: the horizontal force is at most
+//! `mu F_z`, beyond which the contact slides (Coulomb), so that it fades as the wheel
+//! unloads and a wheel that lands takes hold where it lands.
 //!
-//! Along the extension (`z`, plate to axle) with the static wheel load `P` (> 0):
+//! Along the extension (`z`, plate to axle) with the static wheel load `P` (> 0), and `a`
+//! the contact point's shift on the plate (state):
 //!
 //! ```text
 //!     F_z = max(0, P - k d_z - c v_z)        on the plate while P - k d_z > 0 (the gap closed)
-//!     F_x,y = -k_x,y d_x,y - c_x,y v_x,y      while it carries load; 0 off the plate
-//!     V = -P d_z + k d_z^2 / 2 + (k_x d_x^2 + k_y d_y^2) / 2      on the plate
-//!     V = -P^2 / (2 k)                                           off it (no spring force)
+//!     F_h = P_h - k_h (d_h - a) - c_h v_h    with |F_h| <= mu F_z; beyond it F_h is scaled to
+//!                                            mu F_z and a moves so that the spring gives it
+//!     V = -P d_z + k d_z^2 / 2 + sum_h (-P_h (d_h - a) + k_h (d_h - a)^2 / 2)   on the plate
+//!     V = -P^2 / (2 k) + ...                                     off it (no spring force)
 //! ```
 //!
-//! With lift-off off (`LawOptions::one_sided` false) it is bilateral. The tangent at the
-//! design geometry is its rates and dampings (it carries its static load there).
+//! Off the plate `F_z = 0`, so `F_h = 0` and the contact point follows the wheel. With
+//! lift-off off (`LawOptions::one_sided` false) it is bilateral and holds without limit.
+//! The tangent at the design geometry is its rates and dampings (it carries its static
+//! load there, and holds).
 
 use nalgebra::Vector3;
 
@@ -20,7 +27,7 @@ use super::{
     fields, set_field,
 };
 
-const SPECS: [Spec; 6] = [
+const SPECS: [Spec; 7] = [
     ("k", "vertical rate, N/m", None),
     ("c", "vertical damping, N s/m", None),
     ("k_lateral", "lateral rate, N/m", Some(0.0)),
@@ -31,6 +38,11 @@ const SPECS: [Spec; 6] = [
         Some(0.0),
     ),
     ("c_longitudinal", "longitudinal damping, N s/m", Some(0.0)),
+    (
+        "friction_coefficient",
+        "grip on the plate, mu: the horizontal force is at most mu F_z",
+        Some(0.8),
+    ),
 ];
 
 /// A one-sided tyre (see the module documentation).
@@ -40,6 +52,8 @@ pub struct Tyre {
     pub stiffness_n_m: [f64; 3],
     /// Dampings along x, y and the extension, N s/m.
     pub damping_n_s_m: [f64; 3],
+    /// Grip on the plate, `mu` (a truck tyre on a rig's steel plate, 0.6 to 0.9).
+    pub friction_coefficient: f64,
 }
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
@@ -47,6 +61,7 @@ pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
     Ok(Box::new(Tyre {
         stiffness_n_m: [v[4], v[2], v[0]],
         damping_n_s_m: [v[5], v[3], v[1]],
+        friction_coefficient: v[6],
     }))
 }
 
@@ -61,13 +76,30 @@ impl ForceLaw for Tyre {
 
     fn fields(&self) -> Vec<Field> {
         let (k, c) = (self.stiffness_n_m, self.damping_n_s_m);
-        fields(&SPECS, &[k[2], c[2], k[1], c[1], k[0], c[0]])
+        fields(
+            &SPECS,
+            &[
+                k[2],
+                c[2],
+                k[1],
+                c[1],
+                k[0],
+                c[0],
+                self.friction_coefficient,
+            ],
+        )
     }
 
     fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
         let [kx, ky, kz] = &mut self.stiffness_n_m;
         let [cx, cy, cz] = &mut self.damping_n_s_m;
-        set_field("tyre", &SPECS, &mut [kz, cz, ky, cy, kx, cx], field, value)
+        set_field(
+            "tyre",
+            &SPECS,
+            &mut [kz, cz, ky, cy, kx, cx, &mut self.friction_coefficient],
+            field,
+            value,
+        )
     }
 
     fn evaluate(
@@ -75,7 +107,7 @@ impl ForceLaw for Tyre {
         x: &LawInput,
         preload: &Vector3<f64>,
         options: &LawOptions,
-        _state: &mut [f64],
+        state: &mut [f64],
     ) -> LawOutput {
         let k = Vector3::from(self.stiffness_n_m);
         let c = Vector3::from(self.damping_n_s_m);
@@ -93,27 +125,60 @@ impl ForceLaw for Tyre {
         // with the damper too, but never pulls.
         let spring = preload.z - k.z * d.z;
         let engaged = spring > 0.0 && bilateral.z > 0.0;
-        if engaged {
-            LawOutput {
-                force: bilateral,
-                stored_energy_j: on_plate_energy,
-                engaged,
-            }
+        let vertical_energy = if spring > 0.0 {
+            -preload.z * d.z + 0.5 * k.z * d.z * d.z
+        } else if k.z > 0.0 {
+            -0.5 * preload.z * preload.z / k.z
         } else {
-            let energy = if spring > 0.0 {
-                // Touching, but the damper pulls it off: only the vertical spring stores.
-                -preload.z * d.z + 0.5 * k.z * d.z * d.z
-            } else if k.z > 0.0 {
-                -0.5 * preload.z * preload.z / k.z
+            0.0
+        };
+        let f_z = if engaged { bilateral.z } else { 0.0 };
+        // The horizontal force from the contact point, limited by the grip.
+        let mut anchor = match state {
+            [ax, ay, ..] => [*ax, *ay],
+            _ => [0.0, 0.0],
+        };
+        let mut f_h = [0.0; 2];
+        for i in 0..2 {
+            f_h[i] = preload[i] - k[i] * (d[i] - anchor[i]) - c[i] * x.rate[i];
+        }
+        let limit = self.friction_coefficient * f_z;
+        let magnitude = f_h[0].hypot(f_h[1]);
+        if magnitude > limit {
+            let scale = if magnitude > 0.0 {
+                limit / magnitude
             } else {
                 0.0
             };
-            LawOutput {
-                force: Vector3::zeros(),
-                stored_energy_j: energy,
-                engaged: false,
+            for i in 0..2 {
+                f_h[i] *= scale;
+                // Sliding: the contact point moves so that the spring alone gives it.
+                anchor[i] = if k[i] > 0.0 {
+                    d[i] - (preload[i] - f_h[i]) / k[i]
+                } else {
+                    d[i]
+                };
             }
         }
+        if let [ax, ay, ..] = state {
+            *ax = anchor[0];
+            *ay = anchor[1];
+        }
+        let horizontal_energy: f64 = (0..2)
+            .map(|i| {
+                let e = d[i] - anchor[i];
+                -preload[i] * e + 0.5 * k[i] * e * e
+            })
+            .sum();
+        LawOutput {
+            force: Vector3::new(f_h[0], f_h[1], f_z),
+            stored_energy_j: vertical_energy + horizontal_energy,
+            engaged,
+        }
+    }
+
+    fn state_len(&self) -> usize {
+        2
     }
 
     fn tangent(&self, _preload: &Vector3<f64>) -> Tangent {
