@@ -4,8 +4,10 @@
 //!
 //! The step: before timing, the same 20 s are run at 2, 1, 0.5 and 0.25 ms, and the
 //! seat's ISO 2631-1 values (a_w in z, the vibration total value a_v) and the largest
-//! cabin-mount travel are compared with the 0.25 ms run's; the largest step within 1 %
-//! of it is the one timed (printed with the table). `cargo bench --bench full_truck`.
+//! rear cab-mount travel are compared with the 0.25 ms run's; the largest step whose ISO
+//! values are within 1 % and whose travel is within 0.5 mm (a rattle space is designed to
+//! the millimetre) is the one timed (printed with the table).
+//! `cargo bench --bench full_truck`.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -38,7 +40,7 @@ fn bench(c: &mut Criterion) {
     let steps = [0.002, 0.001, 0.0005];
     let reference = figures(&scene, &d, 0.00025);
     println!("step convergence on {SCENE} (3D truck, 20 s), against dt = 0.25 ms:");
-    println!("  dt ms   a_w z m/s^2   a_v m/s^2   cab mount mm   largest change");
+    println!("  dt ms   a_w z m/s^2   a_v m/s^2   cab mount mm   ISO change   travel change");
     println!(
         "   0.25   {:11.5}   {:9.5}   {:12.3}",
         reference[0], reference[1], reference[2]
@@ -46,22 +48,27 @@ fn bench(c: &mut Criterion) {
     let mut chosen = steps[steps.len() - 1];
     for dt in steps.iter().rev() {
         let f = figures(&scene, &d, *dt);
-        let change = (0..3)
+        let iso = (0..2)
             .map(|i| (f[i] / reference[i] - 1.0).abs())
             .fold(0.0f64, f64::max);
+        let travel_mm = (f[2] - reference[2]).abs();
         println!(
-            "  {:5.2}   {:11.5}   {:9.5}   {:12.3}   {:.3} %",
+            "  {:5.2}   {:11.5}   {:9.5}   {:12.3}   {:8.3} %   {:8.3} mm",
             dt * 1e3,
             f[0],
             f[1],
             f[2],
-            100.0 * change
+            100.0 * iso,
+            travel_mm
         );
-        if change < 0.01 {
+        if iso < 0.01 && travel_mm < 0.5 {
             chosen = *dt;
         }
     }
-    println!("  the largest step within 1 %: {} ms", chosen * 1e3);
+    println!(
+        "  the largest step with the ISO values within 1 % and the travel within 0.5 mm: {} ms",
+        chosen * 1e3
+    );
     let mut timed = scene.clone();
     timed.time_step_s = chosen;
     let mut group = c.benchmark_group("full_truck");
