@@ -603,3 +603,93 @@ fn a_truck_thrown_off_its_plates_lands_and_its_balance_closes() {
         "the dissipated energy fell by {worst:.1} J in a sample"
     );
 }
+
+/// The design studies' rattle-space constraint on the full truck is its cab's end stops'
+/// clearance (30 mm, the buffers and straps beside the air-spring modules), as on the
+/// thesis truck it is its mounts' own stops' travel (40 mm).
+#[test]
+fn the_rattle_space_is_the_cabs_end_stops_clearance() {
+    use truckride::study::sweep::Constraints;
+    let t = truck(&[]);
+    let clearance = t
+        .elements
+        .iter()
+        .find(|e| e.name == "cabin_end_stop_rear_left")
+        .unwrap()
+        .law
+        .get("travel_bump_m")
+        .unwrap();
+    assert_eq!(Constraints::for_truck(&t).max_travel_m, clearance);
+    assert_eq!(
+        Constraints::for_truck(&common::truck("table-4.2", None, &[])).max_travel_m,
+        0.04
+    );
+}
+
+/// Bad lumps and a loose body are refused with what is wrong and where: a lump into a
+/// body the half truck does not have, a lump of one of its own bodies, a lump of a link
+/// that does not exist, and a link that nothing holds.
+#[test]
+fn bad_lumps_and_a_loose_body_are_named() {
+    let src = common::root().join("models/full-truck");
+    let text = std::fs::read_to_string(src.join("truck.toml")).unwrap();
+    let urdf = std::fs::read_to_string(src.join("truck.urdf")).unwrap();
+    let fix = |t: &str| {
+        t.replace(
+            "../scenarios.toml",
+            &common::root()
+                .join("models/scenarios.toml")
+                .display()
+                .to_string(),
+        )
+        .replace(
+            "../rig.toml",
+            &common::root().join("models/rig.toml").display().to_string(),
+        )
+    };
+    let engine = "[[lump]]\nlink = \"engine\"\ninto = \"chassis\"\n";
+    assert!(text.contains(engine));
+    let loose = urdf.replace(
+        "</robot>",
+        "  <link name=\"spare_wheel\"><inertial><mass value=\"80\"/><inertia ixx=\"5\" ixy=\"0\" ixz=\"0\" iyy=\"5\" iyz=\"0\" izz=\"8\"/></inertial></link>\n  <joint name=\"spare_free\" type=\"floating\"><parent link=\"rear_frame\"/><child link=\"spare_wheel\"/></joint>\n</robot>",
+    );
+    for (i, (toml, urdf_text, expected)) in [
+        (
+            text.replace(
+                engine,
+                "[[lump]]\nlink = \"engine\"\ninto = \"rear_frame\"\n",
+            ),
+            urdf.clone(),
+            "'rear_frame' is not one of the half truck's bodies",
+        ),
+        (
+            text.replace(engine, "[[lump]]\nlink = \"cabin\"\ninto = \"chassis\"\n"),
+            urdf.clone(),
+            "'cabin' has a coordinate of its own",
+        ),
+        (
+            text.replace(engine, "[[lump]]\nlink = \"gearbox\"\ninto = \"chassis\"\n"),
+            urdf.clone(),
+            "link 'gearbox' does not exist",
+        ),
+        (text.clone(), loose, "link 'spare_wheel'"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let dir = common::scratch(&format!("full-truck-bad-{i}"));
+        std::fs::write(dir.join("truck.toml"), fix(&toml)).unwrap();
+        std::fs::write(dir.join("truck.urdf"), urdf_text).unwrap();
+        std::fs::copy(src.join("presets.toml"), dir.join("presets.toml")).unwrap();
+        let e = Description::load(&dir.join("truck.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(expected), "{i}: {e}");
+        if i == 3 {
+            assert!(
+                e.contains("would fall off") && e.contains("truck.urdf"),
+                "{e}"
+            );
+        }
+    }
+}

@@ -97,12 +97,23 @@ pub struct Constraints {
 }
 
 impl Constraints {
-    /// The rattle space of the truck's cabin mounts (their travel to the bump stops) and
-    /// 1 Hz.
+    /// The rattle space of the truck's cabin mounts (their travel to the bump stops, their
+    /// own or the end stops beside them) and 1 Hz.
     pub fn for_truck(truck: &crate::vehicle::Truck) -> Self {
-        let travel = CABIN_MOUNTS
+        // The cab's rattle space: its mounts' own stops, or the end stops beside them
+        // (between the same two links: the full truck's cab buffers and straps).
+        let mounts: Vec<_> = CABIN_MOUNTS.iter().flat_map(|g| truck.group(g)).collect();
+        let beside = |e: &crate::vehicle::ForceElement| {
+            e.role == crate::vehicle::ElementRole::EndStop
+                && mounts
+                    .iter()
+                    .any(|m| m.parent == e.parent && m.child == e.child)
+        };
+        let travel = truck
+            .elements
             .iter()
-            .flat_map(|g| truck.group(g).filter_map(|e| e.travel_m()))
+            .filter(|e| mounts.iter().any(|m| m.name == e.name) || beside(e))
+            .filter_map(|e| e.travel_m())
             .fold(f64::INFINITY, f64::min);
         Constraints {
             max_travel_m: if travel.is_finite() {
