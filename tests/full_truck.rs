@@ -693,3 +693,47 @@ fn bad_lumps_and_a_loose_body_are_named() {
         }
     }
 }
+
+/// `truckride params` writes down what the half truck lumps (each with why) and the
+/// elements it has beyond the thesis' seven, per side: the axle dampers at the mean of
+/// their two slopes, the seat's friction at its stuck rate.
+#[test]
+fn params_names_the_lumps_and_the_other_elements() {
+    let root = common::root();
+    let file = truck_file();
+    let (code, out, err) = common::truckride_in(
+        &root,
+        &["params", "--truck", file.to_str().unwrap(), "--json"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let lumps = v["lumps"].as_array().unwrap();
+    assert_eq!(lumps.len(), 4);
+    assert!(lumps.iter().any(|l| l["link"] == "engine"
+        && l["into"] == "chassis"
+        && !l["why"].as_str().unwrap().is_empty()));
+    let other = |name: &str| {
+        v["other_elements"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == name)
+            .unwrap_or_else(|| panic!("{name}: {out}"))
+            .clone()
+    };
+    let t = truck(&[]);
+    let law = |n: &str, f: &str| {
+        t.elements
+            .iter()
+            .find(|e| e.name == n)
+            .unwrap()
+            .law
+            .get(f)
+            .unwrap()
+    };
+    let damper =
+        0.5 * (law("damper_front_left", "c_rebound") + law("damper_front_left", "c_compression"));
+    assert!((other("damper_front")["damping_n_s_m"].as_f64().unwrap() - damper).abs() < 1e-9);
+    let stuck = law("seat_friction_driver", "friction_n") / law("seat_friction_driver", "beta_m");
+    assert!((other("seat_friction")["stiffness_n_m"].as_f64().unwrap() - stuck).abs() < 1e-9);
+}

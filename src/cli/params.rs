@@ -25,6 +25,17 @@ pub fn json(a: &ParamsArgs) -> Result<serde_json::Value> {
         "scenario": truck.variant.scenario,
         "parameters": model.parameters,
         "wheelbase_m": model.wheelbase_m,
+        "other_elements": model
+            .elements
+            .iter()
+            .skip(THESIS_GROUPS.len())
+            .map(|e| json!({
+                "name": e.name,
+                "stiffness_n_m": e.stiffness_n_m,
+                "damping_n_s_m": e.damping_n_s_m,
+            }))
+            .collect::<Vec<_>>(),
+        "lumps": truck.lumps,
         "warnings": description.warnings(),
     }))
 }
@@ -70,5 +81,23 @@ pub fn run(a: ParamsArgs) -> Result<()> {
         p.l4_m,
         model.wheelbase_m
     );
+    let others: Vec<_> = model.elements.iter().skip(THESIS_GROUPS.len()).collect();
+    if !others.is_empty() {
+        outln!("  other elements of the half truck (per side):");
+        for e in others {
+            outln!(
+                "     {:<21} {:>10.0} N/m       {:>8.0} N s/m",
+                e.name,
+                e.stiffness_n_m,
+                e.damping_n_s_m
+            );
+        }
+    }
+    if !truck.lumps.is_empty() {
+        outln!("  lumped (moving rigidly with a body of the half truck):");
+        for l in &truck.lumps {
+            outln!("     {} with the {}: {}", l.link, l.into, l.why);
+        }
+    }
     Ok(())
 }

@@ -215,7 +215,7 @@ pub struct Constraint {
 /// A body that the 7-DOF half truck has no coordinate for, carried rigidly with one it
 /// has (the engine with the chassis, a seat's frame with its pan): what the half truck
 /// lumps, written down in the truck file with why.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Lump {
     /// The lumped link.
     pub link: String,
