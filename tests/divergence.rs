@@ -43,16 +43,7 @@ fn every_shipped_scene_runs_through_every_model_without_a_false_alarm() {
         let scene = Scene::load(path).unwrap();
         let out = run_scene(&scene, &d, &[ModelKind::Linear, ModelKind::Multibody])
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let mb = &out.models[1].series;
-        let col = |n: &str| mb.get(n).unwrap_or_else(|| panic!("{n}"));
-        let flow = col("energy.vibration_j")
-            .iter()
-            .chain(col("energy.input_j"))
-            .chain(col("energy.dissipated_j"))
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        let residual = col("energy.residual_j")
-            .iter()
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let (residual, flow) = common::energy_balance(&out.models[1].series);
         assert!(
             residual < 0.01 * flow + 1.0,
             "{}: energy balance off by {residual:.2} J of {flow:.1} J",

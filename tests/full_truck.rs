@@ -122,18 +122,37 @@ fn the_axle_loads_are_the_weight_split_and_the_truck_rests_at_its_design_geometr
     assert!(worst.0 < 1e-6, "{} moves by {}", worst.1, worst.0);
 }
 
-/// A copy of the full truck's files with no gravity and no damping: the truck whose
-/// modes a hand model gives exactly (no preload, so no pendulum terms; real modes).
-fn weightless_undamped_copy(name: &str) -> PathBuf {
+/// The full truck's files in a scratch folder `name`, its truck file and URDF edited by
+/// `edit_truck` and `edit_urdf` (the shared scenarios and rig files copied beside them):
+/// the truck file there.
+fn edited_copy(
+    name: &str,
+    edit_truck: impl Fn(&str) -> String,
+    edit_urdf: impl Fn(&str) -> String,
+) -> PathBuf {
     let dir = common::scratch(name);
     let src = common::root().join("models/full-truck");
-    for f in ["truck.urdf", "presets.toml"] {
-        std::fs::copy(src.join(f), dir.join(f)).unwrap();
-    }
+    std::fs::copy(src.join("presets.toml"), dir.join("presets.toml")).unwrap();
     for f in ["scenarios.toml", "rig.toml"] {
         std::fs::copy(common::root().join("models").join(f), dir.join(f)).unwrap();
     }
-    let text = std::fs::read_to_string(src.join("truck.toml")).unwrap();
+    let read = |f: &str| std::fs::read_to_string(src.join(f)).unwrap();
+    let text = edit_truck(&read("truck.toml"))
+        .replace("../scenarios.toml", "scenarios.toml")
+        .replace("../rig.toml", "rig.toml");
+    std::fs::write(dir.join("truck.toml"), text).unwrap();
+    std::fs::write(dir.join("truck.urdf"), edit_urdf(&read("truck.urdf"))).unwrap();
+    dir.join("truck.toml")
+}
+
+/// The full truck's truck file as shipped.
+fn shipped_text() -> String {
+    std::fs::read_to_string(truck_file()).unwrap()
+}
+
+/// A copy of the full truck's files with no gravity and no damping: the truck whose
+/// modes a hand model gives exactly (no preload, so no pendulum terms; real modes).
+fn weightless_undamped_copy(name: &str) -> PathBuf {
     let damping = [
         "c",
         "c_lateral",
@@ -144,23 +163,23 @@ fn weightless_undamped_copy(name: &str) -> PathBuf {
         "c_rebound_blow_off",
         "c_compression_blow_off",
     ];
-    let mut out = String::new();
-    for line in text.lines() {
-        let key = line.split('=').next().unwrap_or("").trim();
-        let line = if damping.contains(&key) {
-            format!("{key} = 0.0")
-        } else if key == "gravity_m_s2" {
-            "gravity_m_s2 = 1e-9".to_string()
-        } else {
-            line.replace("../scenarios.toml", "scenarios.toml")
-                .replace("../rig.toml", "rig.toml")
-        };
-        out.push_str(&line);
-        out.push('\n');
-    }
-    assert!(out.contains("gravity_m_s2 = 1e-9"));
-    std::fs::write(dir.join("truck.toml"), out).unwrap();
-    dir.join("truck.toml")
+    let weightless = |text: &str| {
+        let mut out = String::new();
+        for line in text.lines() {
+            let key = line.split('=').next().unwrap_or("").trim();
+            if damping.contains(&key) {
+                out.push_str(&format!("{key} = 0.0"));
+            } else if key == "gravity_m_s2" {
+                out.push_str("gravity_m_s2 = 1e-9");
+            } else {
+                out.push_str(line);
+            }
+            out.push('\n');
+        }
+        assert!(out.contains("gravity_m_s2 = 1e-9"));
+        out
+    };
+    edited_copy(name, weightless, str::to_string)
 }
 
 /// A gravity of 1e-9 m/s^2 is not the Earth's (a warning) but legal: the preloads and
@@ -224,7 +243,6 @@ fn point_spring(k: Vector3<f64>, p: Vector3<f64>, cg: Vector3<f64>) -> DMatrix<f
 #[test]
 fn frame_torsion_and_cab_modes_match_hand_models() {
     let d = load_weightless(&weightless_undamped_copy("full-truck-modes"));
-    let t0 = truck_of(&d, &[]);
     let heavy = |link: &str| {
         ["mass", "ixx", "iyy", "izz"]
             .map(|f| format!("{link}.{f}=1e9"))
@@ -357,7 +375,6 @@ fn frame_torsion_and_cab_modes_match_hand_models() {
         eprintln!("cab: hand {f:.5} Hz, 3D {f3:.5} Hz");
     }
     eprintln!("cab on its mounts (frame held): hand {hand:.4?} Hz");
-    let _ = t0;
 }
 
 /// Energy balance under input, with interleaf and seat friction, air springs, digressive
@@ -472,38 +489,18 @@ fn the_half_truck_lumps_what_the_file_says() {
 /// mounts on a body that has no coordinate.
 #[test]
 fn an_unlumped_body_is_named() {
-    let dir = common::scratch("full-truck-unlumped");
-    let src = common::root().join("models/full-truck");
-    for f in ["truck.urdf", "presets.toml"] {
-        std::fs::copy(src.join(f), dir.join(f)).unwrap();
-    }
-    let text = std::fs::read_to_string(src.join("truck.toml")).unwrap();
+    let text = shipped_text();
     let start = text.find("[[lump]]\nlink = \"engine\"").unwrap();
     let end = start + text[start..].find("\n\n").unwrap();
-    let fix = |t: String| {
-        t.replace(
-            "../scenarios.toml",
-            &common::root()
-                .join("models/scenarios.toml")
-                .display()
-                .to_string(),
-        )
-        .replace(
-            "../rig.toml",
-            &common::root().join("models/rig.toml").display().to_string(),
-        )
-    };
     // Lumped twice: refused.
     let twice = format!("{}\n\n{}", &text[..end], &text[start..]);
-    std::fs::write(dir.join("truck.toml"), fix(twice)).unwrap();
-    let e = Description::load(&dir.join("truck.toml"))
-        .unwrap_err()
-        .to_string();
+    let file = edited_copy("full-truck-twice", |_| twice.clone(), str::to_string);
+    let e = Description::load(&file).unwrap_err().to_string();
     assert!(e.contains("lumped twice") && e.contains("engine"), "{e}");
     // Not lumped: the half truck names the engine and one of its mounts.
     let cut = format!("{}{}", &text[..start], &text[end..]);
-    std::fs::write(dir.join("truck.toml"), fix(cut)).unwrap();
-    let d = Description::load(&dir.join("truck.toml")).unwrap();
+    let file = edited_copy("full-truck-unlumped", |_| cut.clone(), str::to_string);
+    let d = Description::load(&file).unwrap();
     let t = d.truck(&Variant::default()).unwrap();
     let e = HalfTruck::from_truck(&t).unwrap_err().to_string();
     assert!(
@@ -543,16 +540,7 @@ fn every_full_truck_scene_runs_on_the_full_truck() {
         } else {
             assert_ne!(envelope, "point", "{name}");
         }
-        let mb = &out.models[1].series;
-        let col = |n: &str| mb.get(n).unwrap_or_else(|| panic!("{n}"));
-        let flow = col("energy.vibration_j")
-            .iter()
-            .chain(col("energy.input_j"))
-            .chain(col("energy.dissipated_j"))
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        let residual = col("energy.residual_j")
-            .iter()
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let (residual, flow) = common::energy_balance(&out.models[1].series);
         assert!(
             residual < 0.01 * flow,
             "{name}: energy balance off by {residual:.3} J of {flow:.1} J"
@@ -579,21 +567,13 @@ fn a_truck_thrown_off_its_plates_lands_and_its_balance_closes() {
         .filter(|c| c.name.ends_with(".contact") && c.values.contains(&0.0))
         .count();
     assert!(lifted >= 4, "{lifted} tyres left their plates");
-    let col = |n: &str| series.get(n).unwrap();
-    let flow = col("energy.vibration_j")
-        .iter()
-        .chain(col("energy.input_j"))
-        .chain(col("energy.dissipated_j"))
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let residual = col("energy.residual_j")
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let (residual, flow) = common::energy_balance(series);
     assert!(
         residual < 0.01 * flow,
         "off by {residual:.1} J of {flow:.1} J"
     );
     // It never gains energy without input: the dissipated energy never decreases.
-    let dissipated = col("energy.dissipated_j");
+    let dissipated = series.get("energy.dissipated_j").unwrap();
     let worst = dissipated
         .windows(2)
         .map(|w| w[1] - w[0])
@@ -631,59 +611,47 @@ fn the_rattle_space_is_the_cabs_end_stops_clearance() {
 /// that does not exist, and a link that nothing holds.
 #[test]
 fn bad_lumps_and_a_loose_body_are_named() {
-    let src = common::root().join("models/full-truck");
-    let text = std::fs::read_to_string(src.join("truck.toml")).unwrap();
-    let urdf = std::fs::read_to_string(src.join("truck.urdf")).unwrap();
-    let fix = |t: &str| {
-        t.replace(
-            "../scenarios.toml",
-            &common::root()
-                .join("models/scenarios.toml")
-                .display()
-                .to_string(),
-        )
-        .replace(
-            "../rig.toml",
-            &common::root().join("models/rig.toml").display().to_string(),
+    let engine = "[[lump]]\nlink = \"engine\"\ninto = \"chassis\"\n";
+    assert!(shipped_text().contains(engine));
+    let lump = |replacement: &'static str| move |t: &str| t.replace(engine, replacement);
+    let loose = |u: &str| {
+        u.replace(
+            "</robot>",
+            "  <link name=\"spare_wheel\"><inertial><mass value=\"80\"/><inertia ixx=\"5\" ixy=\"0\" ixz=\"0\" iyy=\"5\" iyz=\"0\" izz=\"8\"/></inertial></link>\n  <joint name=\"spare_free\" type=\"floating\"><parent link=\"rear_frame\"/><child link=\"spare_wheel\"/></joint>\n</robot>",
         )
     };
-    let engine = "[[lump]]\nlink = \"engine\"\ninto = \"chassis\"\n";
-    assert!(text.contains(engine));
-    let loose = urdf.replace(
-        "</robot>",
-        "  <link name=\"spare_wheel\"><inertial><mass value=\"80\"/><inertia ixx=\"5\" ixy=\"0\" ixz=\"0\" iyy=\"5\" iyz=\"0\" izz=\"8\"/></inertial></link>\n  <joint name=\"spare_free\" type=\"floating\"><parent link=\"rear_frame\"/><child link=\"spare_wheel\"/></joint>\n</robot>",
-    );
-    for (i, (toml, urdf_text, expected)) in [
+    let cases = [
         (
-            text.replace(
-                engine,
-                "[[lump]]\nlink = \"engine\"\ninto = \"rear_frame\"\n",
+            edited_copy(
+                "full-truck-bad-0",
+                lump("[[lump]]\nlink = \"engine\"\ninto = \"rear_frame\"\n"),
+                str::to_string,
             ),
-            urdf.clone(),
             "'rear_frame' is not one of the half truck's bodies",
         ),
         (
-            text.replace(engine, "[[lump]]\nlink = \"cabin\"\ninto = \"chassis\"\n"),
-            urdf.clone(),
+            edited_copy(
+                "full-truck-bad-1",
+                lump("[[lump]]\nlink = \"cabin\"\ninto = \"chassis\"\n"),
+                str::to_string,
+            ),
             "'cabin' has a coordinate of its own",
         ),
         (
-            text.replace(engine, "[[lump]]\nlink = \"gearbox\"\ninto = \"chassis\"\n"),
-            urdf.clone(),
+            edited_copy(
+                "full-truck-bad-2",
+                lump("[[lump]]\nlink = \"gearbox\"\ninto = \"chassis\"\n"),
+                str::to_string,
+            ),
             "link 'gearbox' does not exist",
         ),
-        (text.clone(), loose, "link 'spare_wheel'"),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let dir = common::scratch(&format!("full-truck-bad-{i}"));
-        std::fs::write(dir.join("truck.toml"), fix(&toml)).unwrap();
-        std::fs::write(dir.join("truck.urdf"), urdf_text).unwrap();
-        std::fs::copy(src.join("presets.toml"), dir.join("presets.toml")).unwrap();
-        let e = Description::load(&dir.join("truck.toml"))
-            .unwrap_err()
-            .to_string();
+        (
+            edited_copy("full-truck-bad-3", str::to_string, loose),
+            "link 'spare_wheel'",
+        ),
+    ];
+    for (i, (file, expected)) in cases.iter().enumerate() {
+        let e = Description::load(file).unwrap_err().to_string();
         assert!(e.contains(expected), "{i}: {e}");
         if i == 3 {
             assert!(

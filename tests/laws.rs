@@ -80,9 +80,14 @@ fn decay_frequency(t: &[f64], x: &[f64], after_s: f64) -> f64 {
 }
 
 fn a_bump() -> Excitation {
+    bump_of(0.005)
+}
+
+/// A cosine bump `height_m` high and 0.5 m long under the plate at 10 km/h, from 0.2 s.
+fn bump_of(height_m: f64) -> Excitation {
     Excitation::road(
         RoadProfile::Bump {
-            height_m: 0.005,
+            height_m,
             length_m: 0.5,
         },
         10.0 * KMH_TO_M_S,
@@ -759,16 +764,7 @@ fn leaf_spring_with_interleaf_friction_one_mass() {
     let modes = model.modes().unwrap();
     assert!((modes.modes[0].undamped_hz / stuck_hz - 1.0).abs() < 1e-9);
     // Small motion (0.1 mm bump, well within beta): the stuck rate.
-    let small = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.0001,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.2,
-        4.0,
-        PlateSelection(vec![Plate::FrontLeft]),
-    );
+    let small = bump_of(0.0001);
     let r = run(&model, &small, 3.0, 0.0005);
     let f = decay_frequency(
         &r.series.time_s,
@@ -782,16 +778,7 @@ fn leaf_spring_with_interleaf_friction_one_mass() {
     balance_closes(&r, 0.02);
     // Large motion (a 0.1 m bump): friction slips, the mass swings on k for its first
     // cycles, slower than stuck, and stops at a friction offset.
-    let big = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.1,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.2,
-        4.0,
-        PlateSelection(vec![Plate::FrontLeft]),
-    );
+    let big = bump_of(0.1);
     let r = run(&model, &big, 3.0, 0.0005);
     let x = r.series.get("mass.displacement_m").unwrap();
     let t = &r.series.time_s;
@@ -894,16 +881,7 @@ fn friction_one_mass() {
     assert_eq!(load("second"), 0.0);
     // A 50 mm bump sets it vibrating; the positive peaks then fall by 4 F_c / K per cycle
     // until the spring's force no longer overcomes the friction (within F_c / K of rest).
-    let bump = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.05,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.2,
-        4.0,
-        PlateSelection(vec![Plate::FrontLeft]),
-    );
+    let bump = bump_of(0.05);
     let r = run(&model, &bump, 4.0, 0.0002);
     let t = &r.series.time_s;
     let x = r.series.get("mass.displacement_m").unwrap();
@@ -966,16 +944,7 @@ fn end_stop_one_mass() {
         0.0
     );
 
-    let bump = Excitation::road(
-        RoadProfile::Bump {
-            height_m: 0.03,
-            length_m: 0.5,
-        },
-        10.0 * KMH_TO_M_S,
-        0.2,
-        3.0,
-        PlateSelection(vec![Plate::FrontLeft]),
-    );
+    let bump = bump_of(0.03);
     // The first compression, until the spring is back at its design length: the stop
     // then throws the mass up against its strap.
     let travel = |model: &MultibodyModel| -> (f64, MultibodyRun) {

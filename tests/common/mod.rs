@@ -77,3 +77,19 @@ pub fn truckride_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// The largest |residual| of a 3D run's energy balance, and the most energy that flowed
+/// through the truck (the largest of the vibration energy, the plates' work and the
+/// dissipated energy), J.
+pub fn energy_balance(series: &truckride::series::Series) -> (f64, f64) {
+    let col = |n: &str| series.get(n).unwrap_or_else(|| panic!("no channel {n}"));
+    let flow = col("energy.vibration_j")
+        .iter()
+        .chain(col("energy.input_j"))
+        .chain(col("energy.dissipated_j"))
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let residual = col("energy.residual_j")
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    (residual, flow)
+}
