@@ -705,3 +705,39 @@ fn params_names_the_lumps_and_the_other_elements() {
     let stuck = law("seat_friction_driver", "friction_n") / law("seat_friction_driver", "beta_m");
     assert!((other("seat_friction")["stiffness_n_m"].as_f64().unwrap() - stuck).abs() < 1e-9);
 }
+
+/// The thesis' scenarios set this truck's cab suspension as they set the thesis truck's:
+/// scenario 11's k6 is the rear air-spring modules' rate at their static load in both
+/// models, c6 their damper, k5 and c5 the hinge bushings'; and the full truck's modes name
+/// its frame's torsion.
+#[test]
+fn the_scenarios_set_the_cab_and_the_modes_name_the_frames_torsion() {
+    let d = description();
+    let sc = d.scenario(11).unwrap().clone();
+    let t = d
+        .truck(&Variant {
+            scenario: Some(11),
+            ..Variant::default()
+        })
+        .unwrap();
+    let p = HalfTruck::from_truck(&t).unwrap().parameters;
+    assert!(common::relative_error(p.k_n_m[4], sc.k5) < 1e-12);
+    assert!(common::relative_error(p.c_n_s_m[4], sc.c5) < 1e-12);
+    assert!(
+        common::relative_error(p.k_n_m[5], sc.k6) < 1e-9,
+        "{}",
+        p.k_n_m[5]
+    );
+    assert!(common::relative_error(p.c_n_s_m[5], sc.c6) < 1e-12);
+    let model = MultibodyModel::from_truck(&t, NonlinearEffects::default()).unwrap();
+    let torsion: Vec<f64> = model
+        .modes()
+        .unwrap()
+        .modes
+        .iter()
+        .filter(|m| m.name == "frame torsion")
+        .map(|m| m.undamped_hz)
+        .collect();
+    assert_eq!(torsion.len(), 1, "{torsion:?}");
+    assert!((3.0..10.0).contains(&torsion[0]), "{torsion:?}");
+}

@@ -614,15 +614,15 @@ impl Linearised {
             .copied()
             .max_by(|x, y| x.3.total_cmp(&y.3))
             .unwrap_or((0, 0, 2, 0.0));
-        // The frame's torsion: the dominant motion is the roll of a body that a
-        // frame-torsion element joins to another, and the two roll against each other.
-        let twists = i == 3
-            && self.torsion_pairs.iter().any(|&(p, c)| {
-                (p == k || c == k) && {
-                    let (rp, rc) = (body_shape[6 * p + 3], body_shape[6 * c + 3]);
-                    (rp * rc.conj()).re < 0.0
-                }
-            });
+        // The frame's torsion: the dominant motion is a body that a frame-torsion element
+        // joins to another, and the two roll mostly against each other (their twist more
+        // than twice their common roll).
+        let twists = self.torsion_pairs.iter().any(|&(p, c)| {
+            (p == k || c == k) && {
+                let (rp, rc) = (body_shape[6 * p + 3], body_shape[6 * c + 3]);
+                (rc - rp).norm() > (rc + rp).norm()
+            }
+        });
         let name = if twists {
             "frame torsion".to_string()
         } else {
