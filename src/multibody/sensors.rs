@@ -411,13 +411,17 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
         }
     }
     // Accelerometers, in the body's own axes: seat cushions, the cabin floor under each
-    // seat (where its suspension meets the cabin), the chassis CG.
+    // seat (where its suspension meets the cabin, under the seat or under its frame), the
+    // chassis CG.
     let cabin = find(BodyRole::Cabin);
     let floor = |seat: usize| -> Option<(usize, Vector)> {
         let c = cabin?;
+        // The suspension carries the seat itself, or the seat's frame under its cushion.
+        let carries =
+            |b: usize| b == seat || elements.iter().any(|e| e.parent == b && e.child == seat);
         let p = elements
             .iter()
-            .find(|e| e.child == seat && e.parent == c)
+            .find(|e| e.parent == c && carries(e.child))
             .map(|e| e.parent_point)
             .unwrap_or(bodies[seat].origin);
         let b = &bodies[c];
