@@ -30,10 +30,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, fields,
-    set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent, set_field};
 
 /// Standard atmosphere, Pa.
 pub const ATMOSPHERE_PA: f64 = 101_325.0;
@@ -137,9 +134,35 @@ impl AirSpring {
         };
         -gas + self.atmosphere_pa * a * d
     }
+}
 
-    fn values(&self) -> [f64; 8] {
-        [
+pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
+    let v = p.read(&SPECS)?;
+    let law = AirSpring {
+        effective_area_m2: v[0],
+        volume_m3: v[1],
+        design_rate_n_m: v[2],
+        damping_n_s_m: v[3],
+        polytropic_index: v[4],
+        atmosphere_pa: v[5],
+        k_lateral_n_m: v[6],
+        k_longitudinal_n_m: v[7],
+    };
+    law.check()?;
+    Ok(Box::new(law))
+}
+
+impl ForceLaw for AirSpring {
+    fn name(&self) -> &'static str {
+        "air_spring"
+    }
+
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
+    }
+
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![
             self.effective_area_m2,
             self.volume_m3,
             self.design_rate_n_m,
@@ -150,52 +173,38 @@ impl AirSpring {
             self.k_longitudinal_n_m,
         ]
     }
-}
 
-fn check(area: f64, volume: f64, rate: f64, n: f64) -> Result<(), String> {
-    if area <= 0.0 {
-        return Err("an air spring needs a positive effective_area_m2".into());
-    }
-    if (volume > 0.0) == (rate > 0.0) {
-        return Err(format!(
-            "an air spring needs either its gas volume (volume_m3) or its rate (k), not {}",
-            if volume > 0.0 { "both" } else { "neither" }
-        ));
-    }
-    if !(1.0..=1.4).contains(&n) {
-        return Err(format!(
-            "polytropic_index = {n}: between 1 (isothermal) and 1.4 (adiabatic air)"
-        ));
-    }
-    Ok(())
-}
-
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    check(v[0], v[1], v[2], v[4])?;
-    Ok(Box::new(AirSpring {
-        effective_area_m2: v[0],
-        volume_m3: v[1],
-        design_rate_n_m: v[2],
-        damping_n_s_m: v[3],
-        polytropic_index: v[4],
-        atmosphere_pa: v[5],
-        k_lateral_n_m: v[6],
-        k_longitudinal_n_m: v[7],
-    }))
-}
-
-impl ForceLaw for AirSpring {
-    fn name(&self) -> &'static str {
-        "air_spring"
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
+        vec![
+            &mut self.effective_area_m2,
+            &mut self.volume_m3,
+            &mut self.design_rate_n_m,
+            &mut self.damping_n_s_m,
+            &mut self.polytropic_index,
+            &mut self.atmosphere_pa,
+            &mut self.k_lateral_n_m,
+            &mut self.k_longitudinal_n_m,
+        ]
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
-    }
-
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &self.values())
+    fn check(&self) -> Result<(), String> {
+        if self.effective_area_m2 <= 0.0 {
+            return Err("an air spring needs a positive effective_area_m2".into());
+        }
+        let (volume, rate) = (self.volume_m3, self.design_rate_n_m);
+        if (volume > 0.0) == (rate > 0.0) {
+            return Err(format!(
+                "an air spring needs either its gas volume (volume_m3) or its rate (k), not {}",
+                if volume > 0.0 { "both" } else { "neither" }
+            ));
+        }
+        let n = self.polytropic_index;
+        if !(1.0..=1.4).contains(&n) {
+            return Err(format!(
+                "polytropic_index = {n}: between 1 (isothermal) and 1.4 (adiabatic air)"
+            ));
+        }
+        Ok(())
     }
 
     fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
@@ -203,16 +212,7 @@ impl ForceLaw for AirSpring {
         set_field(
             "air_spring",
             &SPECS,
-            &mut [
-                &mut next.effective_area_m2,
-                &mut next.volume_m3,
-                &mut next.design_rate_n_m,
-                &mut next.damping_n_s_m,
-                &mut next.polytropic_index,
-                &mut next.atmosphere_pa,
-                &mut next.k_lateral_n_m,
-                &mut next.k_longitudinal_n_m,
-            ],
+            &mut next.parameter_slots(),
             field,
             value,
         )?;
@@ -222,12 +222,7 @@ impl ForceLaw for AirSpring {
             "volume_m3" if value > 0.0 => next.design_rate_n_m = 0.0,
             _ => {}
         }
-        check(
-            next.effective_area_m2,
-            next.volume_m3,
-            next.design_rate_n_m,
-            next.polytropic_index,
-        )?;
+        next.check()?;
         *self = next;
         Ok(())
     }
@@ -268,9 +263,5 @@ impl ForceLaw for AirSpring {
 
     fn is_linear(&self) -> bool {
         false
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

@@ -22,10 +22,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, fields,
-    set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent};
 
 const SPECS: [Spec; 6] = [
     (
@@ -95,17 +92,6 @@ impl Damper {
                 + self.compression_after_n_s_m * (v + self.compression_blow_off_m_s)
         }
     }
-
-    fn values(&self) -> [f64; 6] {
-        [
-            self.rebound_n_s_m,
-            self.compression_n_s_m,
-            self.rebound_blow_off_m_s,
-            self.compression_blow_off_m_s,
-            self.rebound_after_n_s_m,
-            self.compression_after_n_s_m,
-        ]
-    }
 }
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
@@ -118,17 +104,16 @@ pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
             ));
         }
     }
-    if v[2] == 0.0 || v[3] == 0.0 {
-        return Err("a blow-off speed must be positive".into());
-    }
-    Ok(Box::new(Damper {
+    let law = Damper {
         rebound_n_s_m: v[0],
         compression_n_s_m: v[1],
         rebound_blow_off_m_s: v[2],
         compression_blow_off_m_s: v[3],
         rebound_after_n_s_m: v[4],
         compression_after_n_s_m: v[5],
-    }))
+    };
+    law.check()?;
+    Ok(Box::new(law))
 }
 
 impl ForceLaw for Damper {
@@ -136,32 +121,42 @@ impl ForceLaw for Damper {
         "damper"
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
     }
 
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &self.values())
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![
+            self.rebound_n_s_m,
+            self.compression_n_s_m,
+            self.rebound_blow_off_m_s,
+            self.compression_blow_off_m_s,
+            self.rebound_after_n_s_m,
+            self.compression_after_n_s_m,
+        ]
     }
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        if field.starts_with("blow_off") && value == 0.0 {
-            return Err(format!("{field} = 0: a blow-off speed must be positive"));
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
+        vec![
+            &mut self.rebound_n_s_m,
+            &mut self.compression_n_s_m,
+            &mut self.rebound_blow_off_m_s,
+            &mut self.compression_blow_off_m_s,
+            &mut self.rebound_after_n_s_m,
+            &mut self.compression_after_n_s_m,
+        ]
+    }
+
+    fn check(&self) -> Result<(), String> {
+        for (field, v) in [
+            ("blow_off_rebound_m_s", self.rebound_blow_off_m_s),
+            ("blow_off_compression_m_s", self.compression_blow_off_m_s),
+        ] {
+            if v == 0.0 {
+                return Err(format!("{field} = 0: a blow-off speed must be positive"));
+            }
         }
-        set_field(
-            "damper",
-            &SPECS,
-            &mut [
-                &mut self.rebound_n_s_m,
-                &mut self.compression_n_s_m,
-                &mut self.rebound_blow_off_m_s,
-                &mut self.compression_blow_off_m_s,
-                &mut self.rebound_after_n_s_m,
-                &mut self.compression_after_n_s_m,
-            ],
-            field,
-            value,
-        )
+        Ok(())
     }
 
     fn evaluate(
@@ -197,9 +192,5 @@ impl ForceLaw for Damper {
         self.rebound_n_s_m == self.compression_n_s_m
             && self.rebound_blow_off_m_s.is_infinite()
             && self.compression_blow_off_m_s.is_infinite()
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

@@ -15,10 +15,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, ProgressiveStop, Spec,
-    Tangent, fields, set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, ProgressiveStop, Spec, Tangent};
 
 const SPECS: [Spec; 5] = [
     (
@@ -82,28 +79,6 @@ impl EndStop {
         let stretch = (d - self.travel_rebound_m).max(0.0);
         bump + 0.5 * self.strap_k_n_m * stretch * stretch
     }
-
-    fn values(&self) -> [f64; 5] {
-        [
-            self.travel_bump_m,
-            self.travel_rebound_m,
-            self.stop_k_n_m,
-            self.stop_progression_m,
-            self.strap_k_n_m,
-        ]
-    }
-}
-
-fn check(s: &EndStop) -> Result<(), String> {
-    if s.travel_bump_m <= 0.0 || s.travel_rebound_m <= 0.0 {
-        return Err(
-            "travel_bump_m and travel_rebound_m must be positive: an end stop engaged at the design geometry would carry load".into(),
-        );
-    }
-    if s.stop_progression_m <= 0.0 {
-        return Err("stop_progression_m must be positive".into());
-    }
-    Ok(())
 }
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
@@ -115,7 +90,7 @@ pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
         stop_progression_m: v[3],
         strap_k_n_m: v[4],
     };
-    check(&s)?;
+    s.check()?;
     Ok(Box::new(s))
 }
 
@@ -124,31 +99,39 @@ impl ForceLaw for EndStop {
         "end_stop"
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
     }
 
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &self.values())
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![
+            self.travel_bump_m,
+            self.travel_rebound_m,
+            self.stop_k_n_m,
+            self.stop_progression_m,
+            self.strap_k_n_m,
+        ]
     }
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        let mut next = self.clone();
-        set_field(
-            "end_stop",
-            &SPECS,
-            &mut [
-                &mut next.travel_bump_m,
-                &mut next.travel_rebound_m,
-                &mut next.stop_k_n_m,
-                &mut next.stop_progression_m,
-                &mut next.strap_k_n_m,
-            ],
-            field,
-            value,
-        )?;
-        check(&next)?;
-        *self = next;
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
+        vec![
+            &mut self.travel_bump_m,
+            &mut self.travel_rebound_m,
+            &mut self.stop_k_n_m,
+            &mut self.stop_progression_m,
+            &mut self.strap_k_n_m,
+        ]
+    }
+
+    fn check(&self) -> Result<(), String> {
+        if self.travel_bump_m <= 0.0 || self.travel_rebound_m <= 0.0 {
+            return Err(
+                "travel_bump_m and travel_rebound_m must be positive: an end stop engaged at the design geometry would carry load".into(),
+            );
+        }
+        if self.stop_progression_m <= 0.0 {
+            return Err("stop_progression_m must be positive".into());
+        }
         Ok(())
     }
 
@@ -186,9 +169,5 @@ impl ForceLaw for EndStop {
 
     fn carries_load(&self) -> bool {
         false
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

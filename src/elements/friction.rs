@@ -15,10 +15,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, fields,
-    set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent};
 
 const SPECS: [Spec; 2] = [
     ("friction_n", "friction force once sliding, F_c, N", None),
@@ -41,6 +38,14 @@ pub fn friction_after(friction_n: f64, beta_m: f64, d_was: f64, f_was: f64, d: f
     target + (f_was - target) * (-step.abs() / beta_m).exp()
 }
 
+/// The slip over which a friction builds must be positive (at zero it would be a step).
+pub(super) fn check_beta(beta_m: f64) -> Result<(), String> {
+    if beta_m <= 0.0 {
+        return Err(format!("beta_m = {beta_m}: must be positive"));
+    }
+    Ok(())
+}
+
 /// Dry friction along an element's extension (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Friction {
@@ -52,9 +57,7 @@ pub struct Friction {
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
     let v = p.read(&SPECS)?;
-    if v[1] <= 0.0 {
-        return Err(format!("beta_m = {}: must be positive", v[1]));
-    }
+    check_beta(v[1])?;
     Ok(Box::new(Friction {
         friction_n: v[0],
         beta_m: v[1],
@@ -66,25 +69,20 @@ impl ForceLaw for Friction {
         "friction"
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
     }
 
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &[self.friction_n, self.beta_m])
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![self.friction_n, self.beta_m]
     }
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        if field == "beta_m" && value <= 0.0 {
-            return Err(format!("beta_m = {value}: must be positive"));
-        }
-        set_field(
-            "friction",
-            &SPECS,
-            &mut [&mut self.friction_n, &mut self.beta_m],
-            field,
-            value,
-        )
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
+        vec![&mut self.friction_n, &mut self.beta_m]
+    }
+
+    fn check(&self) -> Result<(), String> {
+        check_beta(self.beta_m)
     }
 
     fn evaluate(
@@ -132,9 +130,5 @@ impl ForceLaw for Friction {
 
     fn state_len(&self) -> usize {
         2
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

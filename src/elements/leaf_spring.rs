@@ -25,10 +25,7 @@
 
 use nalgebra::Vector3;
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, diagonal,
-    fields, set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent, diagonal};
 
 const SPECS: [Spec; 8] = [
     (
@@ -71,26 +68,11 @@ impl LeafSpring {
     pub fn friction_after(&self, d_was: f64, f_was: f64, d: f64) -> f64 {
         super::friction_after(self.friction_n, self.beta_m, d_was, f_was, d)
     }
-
-    fn values(&self) -> [f64; 8] {
-        [
-            self.stiffness_n_m[2],
-            self.damping_n_s_m[2],
-            self.friction_n,
-            self.beta_m,
-            self.stiffness_n_m[1],
-            self.damping_n_s_m[1],
-            self.stiffness_n_m[0],
-            self.damping_n_s_m[0],
-        ]
-    }
 }
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
     let v = p.read(&SPECS)?;
-    if v[3] <= 0.0 {
-        return Err(format!("beta_m = {}: must be positive", v[3]));
-    }
+    super::friction::check_beta(v[3])?;
     Ok(Box::new(LeafSpring {
         stiffness_n_m: [v[6], v[4], v[0]],
         damping_n_s_m: [v[7], v[5], v[1]],
@@ -104,36 +86,40 @@ impl ForceLaw for LeafSpring {
         "leaf_spring"
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
     }
 
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &self.values())
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![
+            self.stiffness_n_m[2],
+            self.damping_n_s_m[2],
+            self.friction_n,
+            self.beta_m,
+            self.stiffness_n_m[1],
+            self.damping_n_s_m[1],
+            self.stiffness_n_m[0],
+            self.damping_n_s_m[0],
+        ]
     }
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        if field == "beta_m" && value <= 0.0 {
-            return Err(format!("beta_m = {value}: must be positive"));
-        }
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
         let [kx, ky, kz] = &mut self.stiffness_n_m;
         let [cx, cy, cz] = &mut self.damping_n_s_m;
-        set_field(
-            "leaf_spring",
-            &SPECS,
-            &mut [
-                kz,
-                cz,
-                &mut self.friction_n,
-                &mut self.beta_m,
-                ky,
-                cy,
-                kx,
-                cx,
-            ],
-            field,
-            value,
-        )
+        vec![
+            kz,
+            cz,
+            &mut self.friction_n,
+            &mut self.beta_m,
+            ky,
+            cy,
+            kx,
+            cx,
+        ]
+    }
+
+    fn check(&self) -> Result<(), String> {
+        super::friction::check_beta(self.beta_m)
     }
 
     fn evaluate(
@@ -181,9 +167,5 @@ impl ForceLaw for LeafSpring {
 
     fn state_len(&self) -> usize {
         2
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

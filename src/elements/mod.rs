@@ -125,15 +125,43 @@ pub struct Field {
 
 /// A force law. Immutable: a law with an internal state (friction) keeps it in the slice
 /// the simulation owns for it (`state_len` values).
-pub trait ForceLaw: fmt::Debug + Send + Sync {
+///
+/// A law lists its parameters once, as [`Spec`]s with their values and their places in
+/// the same order; reading them as fields and changing one (an override) follow from that.
+pub trait ForceLaw: fmt::Debug + Send + Sync + CloneLaw {
     /// The name a truck file gives it.
     fn name(&self) -> &'static str;
-    /// What it acts on.
-    fn motion(&self) -> Motion;
+    /// What it acts on (a translation, unless it is a torsion law).
+    fn motion(&self) -> Motion {
+        Motion::Translation
+    }
+    /// Its parameters' specifications: name, meaning with unit, default.
+    fn specs(&self) -> &'static [Spec];
+    /// Its parameters' values, in the order of [`ForceLaw::specs`].
+    fn parameter_values(&self) -> Vec<f64>;
+    /// Its parameters' places, in the order of [`ForceLaw::specs`].
+    fn parameter_slots(&mut self) -> Vec<&mut f64>;
+    /// Checks the parameters together (a positive length scale, a consistent pair);
+    /// what a single value must be (finite, not negative) is checked for every law.
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
     /// Its parameters.
-    fn fields(&self) -> Vec<Field>;
-    /// Changes a parameter (an override); an unknown field or a bad value is refused.
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String>;
+    fn fields(&self) -> Vec<Field> {
+        fields(self.specs(), &self.parameter_values())
+    }
+    /// Changes a parameter (an override); an unknown field, a bad value or one that
+    /// [`ForceLaw::check`] refuses is refused, and the law is left as it was.
+    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
+        let (name, specs) = (self.name(), self.specs());
+        let Some(i) = specs.iter().position(|(n, _, _)| *n == field) else {
+            return set_field(name, specs, &mut self.parameter_slots(), field, value);
+        };
+        let old = *self.parameter_slots()[i];
+        set_field(name, specs, &mut self.parameter_slots(), field, value)?;
+        self.check()
+            .inspect_err(|_| *self.parameter_slots()[i] = old)
+    }
     /// Force, stored energy and engagement at a state, with the element's static preload
     /// (force on the child at the design geometry, element axes).
     fn evaluate(
@@ -166,8 +194,18 @@ pub trait ForceLaw: fmt::Debug + Send + Sync {
     fn state_len(&self) -> usize {
         0
     }
+}
+
+/// A boxed copy of a law (every law that is `Clone` has it).
+pub trait CloneLaw {
     /// A copy.
     fn clone_box(&self) -> Box<dyn ForceLaw>;
+}
+
+impl<T: ForceLaw + Clone + 'static> CloneLaw for T {
+    fn clone_box(&self) -> Box<dyn ForceLaw> {
+        Box::new(self.clone())
+    }
 }
 
 /// A force law of an element (a boxed [`ForceLaw`] that can be cloned and compared).

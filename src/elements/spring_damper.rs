@@ -14,8 +14,7 @@
 use nalgebra::Vector3;
 
 use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, ProgressiveStop, Spec,
-    Tangent, diagonal, fields, set_field,
+    ForceLaw, LawInput, LawOptions, LawOutput, Params, ProgressiveStop, Spec, Tangent, diagonal,
 };
 
 const SPECS: [Spec; 9] = [
@@ -59,20 +58,6 @@ impl SpringDamper {
         }
     }
 
-    fn values(&self) -> [f64; 9] {
-        [
-            self.stiffness_n_m[2],
-            self.damping_n_s_m[2],
-            self.stiffness_n_m[1],
-            self.damping_n_s_m[1],
-            self.stiffness_n_m[0],
-            self.damping_n_s_m[0],
-            self.stop.travel_m,
-            self.stop.stiffness_n_m,
-            self.stop.progression_m,
-        ]
-    }
-
     fn has_stop(&self) -> bool {
         self.stop.travel_m.is_finite() && self.stop.stiffness_n_m > 0.0
     }
@@ -85,10 +70,7 @@ pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
             "a bump stop needs both 'travel_m' (where it starts) and 'stop_k' (its rate)".into(),
         );
     }
-    if v[8] <= 0.0 {
-        return Err(format!("stop_progression_m = {} must be positive", v[8]));
-    }
-    Ok(Box::new(SpringDamper {
+    let law = SpringDamper {
         stiffness_n_m: [v[4], v[2], v[0]],
         damping_n_s_m: [v[5], v[3], v[1]],
         stop: ProgressiveStop {
@@ -96,7 +78,9 @@ pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
             stiffness_n_m: v[7],
             progression_m: v[8],
         },
-    }))
+    };
+    law.check()?;
+    Ok(Box::new(law))
 }
 
 impl ForceLaw for SpringDamper {
@@ -104,38 +88,49 @@ impl ForceLaw for SpringDamper {
         "spring_damper"
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
     }
 
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &self.values())
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![
+            self.stiffness_n_m[2],
+            self.damping_n_s_m[2],
+            self.stiffness_n_m[1],
+            self.damping_n_s_m[1],
+            self.stiffness_n_m[0],
+            self.damping_n_s_m[0],
+            self.stop.travel_m,
+            self.stop.stiffness_n_m,
+            self.stop.progression_m,
+        ]
     }
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        if field == "stop_progression_m" && value <= 0.0 {
-            return Err(format!("stop_progression_m = {value} must be positive"));
-        }
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
         let [kx, ky, kz] = &mut self.stiffness_n_m;
         let [cx, cy, cz] = &mut self.damping_n_s_m;
         let s = &mut self.stop;
-        set_field(
-            "spring_damper",
-            &SPECS,
-            &mut [
-                kz,
-                cz,
-                ky,
-                cy,
-                kx,
-                cx,
-                &mut s.travel_m,
-                &mut s.stiffness_n_m,
-                &mut s.progression_m,
-            ],
-            field,
-            value,
-        )
+        vec![
+            kz,
+            cz,
+            ky,
+            cy,
+            kx,
+            cx,
+            &mut s.travel_m,
+            &mut s.stiffness_n_m,
+            &mut s.progression_m,
+        ]
+    }
+
+    fn check(&self) -> Result<(), String> {
+        if self.stop.progression_m <= 0.0 {
+            return Err(format!(
+                "stop_progression_m = {} must be positive",
+                self.stop.progression_m
+            ));
+        }
+        Ok(())
     }
 
     fn evaluate(
@@ -170,9 +165,5 @@ impl ForceLaw for SpringDamper {
 
     fn travel_m(&self) -> Option<f64> {
         self.stop.travel_m.is_finite().then_some(self.stop.travel_m)
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

@@ -8,10 +8,7 @@
 
 use nalgebra::Vector3;
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, diagonal,
-    fields, set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, diagonal};
 
 const SPECS: [Spec; 2] = [
     ("k_roll", "torsional rate, N m/rad", None),
@@ -40,22 +37,20 @@ impl ForceLaw for TorsionBar {
         "torsion_bar"
     }
 
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
+    }
+
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![self.stiffness_n_m_rad, self.damping_n_m_s_rad]
+    }
+
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
+        vec![&mut self.stiffness_n_m_rad, &mut self.damping_n_m_s_rad]
+    }
+
     fn motion(&self) -> Motion {
         Motion::Torsion
-    }
-
-    fn fields(&self) -> Vec<Field> {
-        fields(&SPECS, &[self.stiffness_n_m_rad, self.damping_n_m_s_rad])
-    }
-
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        set_field(
-            "torsion_bar",
-            &SPECS,
-            &mut [&mut self.stiffness_n_m_rad, &mut self.damping_n_m_s_rad],
-            field,
-            value,
-        )
     }
 
     fn evaluate(
@@ -79,9 +74,5 @@ impl ForceLaw for TorsionBar {
             stiffness: diagonal([self.stiffness_n_m_rad, 0.0, 0.0]),
             damping: diagonal([self.damping_n_m_s_rad, 0.0, 0.0]),
         }
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }

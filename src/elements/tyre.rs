@@ -22,10 +22,7 @@
 
 use nalgebra::Vector3;
 
-use super::{
-    Field, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, diagonal,
-    fields, set_field,
-};
+use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent, diagonal};
 
 const SPECS: [Spec; 7] = [
     ("k", "vertical rate, N/m", None),
@@ -70,36 +67,26 @@ impl ForceLaw for Tyre {
         "tyre"
     }
 
-    fn motion(&self) -> Motion {
-        Motion::Translation
+    fn specs(&self) -> &'static [Spec] {
+        &SPECS
     }
 
-    fn fields(&self) -> Vec<Field> {
-        let (k, c) = (self.stiffness_n_m, self.damping_n_s_m);
-        fields(
-            &SPECS,
-            &[
-                k[2],
-                c[2],
-                k[1],
-                c[1],
-                k[0],
-                c[0],
-                self.friction_coefficient,
-            ],
-        )
+    fn parameter_values(&self) -> Vec<f64> {
+        vec![
+            self.stiffness_n_m[2],
+            self.damping_n_s_m[2],
+            self.stiffness_n_m[1],
+            self.damping_n_s_m[1],
+            self.stiffness_n_m[0],
+            self.damping_n_s_m[0],
+            self.friction_coefficient,
+        ]
     }
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
+    fn parameter_slots(&mut self) -> Vec<&mut f64> {
         let [kx, ky, kz] = &mut self.stiffness_n_m;
         let [cx, cy, cz] = &mut self.damping_n_s_m;
-        set_field(
-            "tyre",
-            &SPECS,
-            &mut [kz, cz, ky, cy, kx, cx, &mut self.friction_coefficient],
-            field,
-            value,
-        )
+        vec![kz, cz, ky, cy, kx, cx, &mut self.friction_coefficient]
     }
 
     fn evaluate(
@@ -186,9 +173,5 @@ impl ForceLaw for Tyre {
             stiffness: diagonal(self.stiffness_n_m),
             damping: diagonal(self.damping_n_s_m),
         }
-    }
-
-    fn clone_box(&self) -> Box<dyn ForceLaw> {
-        Box::new(self.clone())
     }
 }
