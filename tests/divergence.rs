@@ -31,13 +31,7 @@ fn bump(height_m: f64, speed_kmh: f64, wheelbase_m: f64) -> Excitation {
 #[test]
 fn every_shipped_scene_runs_through_every_model_without_a_false_alarm() {
     let d = common::description();
-    let mut scenes: Vec<_> = std::fs::read_dir(common::root().join("scenes"))
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    scenes.sort();
+    let scenes = common::scene_files("scenes");
     assert!(scenes.len() >= 7, "{scenes:?}");
     for path in &scenes {
         let scene = Scene::load(path).unwrap();

@@ -515,13 +515,7 @@ fn an_unlumped_body_is_named() {
 #[test]
 fn every_full_truck_scene_runs_on_the_full_truck() {
     let d = description();
-    let mut scenes: Vec<_> = std::fs::read_dir(common::root().join("scenes/full-truck"))
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    scenes.sort();
+    let scenes = common::scene_files("scenes/full-truck");
     assert_eq!(scenes.len(), 12, "{scenes:?}");
     for path in &scenes {
         let scene = Scene::load(path).unwrap();

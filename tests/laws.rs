@@ -100,20 +100,22 @@ fn bump_of(height_m: f64) -> Excitation {
 /// The energy balance closes: work of the plate = dissipated + change of stored (springs,
 /// gravity, kinetic), within `share` of the energy that flowed.
 fn balance_closes(r: &MultibodyRun, share: f64) {
-    let col = |n: &str| r.series.get(n).unwrap();
-    let flow = col("energy.vibration_j")
-        .iter()
-        .chain(col("energy.input_j"))
-        .chain(col("energy.dissipated_j"))
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let residual = col("energy.residual_j")
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let (residual, flow) = common::energy_balance(&r.series);
     assert!(flow > 0.0);
     assert!(
         residual <= share * flow,
         "residual {residual} J of {flow} J"
     );
+}
+
+/// The mass's positive displacement peaks after `after_s`, m.
+fn positive_peaks(r: &MultibodyRun, after_s: f64) -> Vec<f64> {
+    let x = r.series.get("mass.displacement_m").unwrap();
+    let start = r.series.time_s.iter().position(|v| *v > after_s).unwrap();
+    (start + 1..x.len() - 1)
+        .filter(|&i| x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)
+        .map(|i| x[i])
+        .collect()
 }
 
 /// The tangent of a law at the design geometry against central differences of its force.
@@ -493,14 +495,8 @@ fn damper_with_rebound_compression_and_blow_off_one_mass() {
     let modes = model.modes().unwrap();
     assert!((modes.modes[0].damping_ratio / zeta - 1.0).abs() < 1e-9);
     let r = run(&model, &a_bump(), 6.0, 0.001);
-    let t = &r.series.time_s;
-    let x = r.series.get("mass.displacement_m").unwrap();
     // Successive positive peaks of the free decay after the bump.
-    let start = t.iter().position(|v| *v > 0.8).unwrap();
-    let peaks: Vec<f64> = (start + 1..x.len() - 1)
-        .filter(|&i| x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)
-        .map(|i| x[i])
-        .collect();
+    let peaks = positive_peaks(&r, 0.8);
     assert!(peaks.len() >= 4, "{} peaks", peaks.len());
     let per_cycle = (peaks[3] / peaks[0]).ln() / 3.0;
     let expected = -TAU * zeta / (1.0 - zeta * zeta).sqrt();
@@ -883,13 +879,7 @@ fn friction_one_mass() {
     // until the spring's force no longer overcomes the friction (within F_c / K of rest).
     let bump = bump_of(0.05);
     let r = run(&model, &bump, 4.0, 0.0002);
-    let t = &r.series.time_s;
-    let x = r.series.get("mass.displacement_m").unwrap();
-    let start = t.iter().position(|v| *v > 0.5).unwrap();
-    let peaks: Vec<f64> = (start + 1..x.len() - 1)
-        .filter(|&i| x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)
-        .map(|i| x[i])
-        .collect();
+    let peaks = positive_peaks(&r, 0.5);
     assert!(peaks.len() >= 3, "{} peaks", peaks.len());
     let coulomb = 4.0 * fc / K;
     assert!(peaks[1] > coulomb, "{peaks:?}");

@@ -268,41 +268,30 @@ impl HalfTruck {
 
         let place = |link: &str| -> Place {
             let b = truck.body(truck.half_truck_body(link)).expect("validated");
-            let dof = |d: HalfTruckDof| d.index();
-            match b.role {
-                BodyRole::FrontAxle => Place::Body {
-                    bounce: dof(HalfTruckDof::FrontAxle),
-                    pitch: None,
-                    cg_x_m: cg_x(b),
-                },
-                BodyRole::RearAxle => Place::Body {
-                    bounce: dof(HalfTruckDof::RearAxle),
-                    pitch: None,
-                    cg_x_m: cg_x(b),
-                },
-                BodyRole::Chassis => Place::Body {
-                    bounce: dof(HalfTruckDof::ChassisBounce),
-                    pitch: Some(dof(HalfTruckDof::ChassisPitch)),
-                    cg_x_m: cg_x(b),
-                },
-                BodyRole::Cabin => Place::Body {
-                    bounce: dof(HalfTruckDof::CabinBounce),
-                    pitch: Some(dof(HalfTruckDof::CabinPitch)),
-                    cg_x_m: cg_x(b),
-                },
-                BodyRole::DriverSeat | BodyRole::CodriverSeat => Place::Body {
-                    bounce: dof(HalfTruckDof::Seat),
-                    pitch: None,
-                    cg_x_m: cg_x(b),
-                },
-                BodyRole::Plate(p) => Place::Road(if p.is_front() {
-                    Axle::Front
-                } else {
-                    Axle::Rear
-                }),
+            let (bounce, pitch) = match b.role {
+                BodyRole::FrontAxle => (HalfTruckDof::FrontAxle, None),
+                BodyRole::RearAxle => (HalfTruckDof::RearAxle, None),
+                BodyRole::Chassis => (
+                    HalfTruckDof::ChassisBounce,
+                    Some(HalfTruckDof::ChassisPitch),
+                ),
+                BodyRole::Cabin => (HalfTruckDof::CabinBounce, Some(HalfTruckDof::CabinPitch)),
+                BodyRole::DriverSeat | BodyRole::CodriverSeat => (HalfTruckDof::Seat, None),
+                BodyRole::Plate(p) => {
+                    return Place::Road(if p.is_front() {
+                        Axle::Front
+                    } else {
+                        Axle::Rear
+                    });
+                }
                 BodyRole::Ground | BodyRole::Other => {
                     unreachable!("every element's bodies were placed above")
                 }
+            };
+            Place::Body {
+                bounce: bounce.index(),
+                pitch: pitch.map(HalfTruckDof::index),
+                cg_x_m: cg_x(b),
             }
         };
         // Vertical displacement of a point per unit of each coordinate.

@@ -94,7 +94,7 @@ pub(crate) fn apply(
                     deflection: nalgebra::Vector3::new(phi, 0.0, 0.0),
                     rate: nalgebra::Vector3::new(rate, 0.0, 0.0),
                 };
-                let o = e.evaluate(&x, &mut law_state[k], model.effects.nonlinear_laws);
+                let o = e.evaluate(&x, &mut law_state[k]);
                 let t = o.force.x;
                 // The preload's part about the design axis when it does not follow.
                 let axis0 = g.parent_rotation0 * Vector::X;
@@ -139,7 +139,7 @@ pub(crate) fn apply(
                     deflection: e.to_element(na(kin.delta)),
                     rate: e.to_element(na(kin.rate)),
                 };
-                let o = e.evaluate(&x, &mut law_state[k], model.effects.nonlinear_laws);
+                let o = e.evaluate(&x, &mut law_state[k]);
                 // The law's force in the parent's axes, with and without its preload.
                 let f_parent = vec(&e.to_parent(o.force));
                 let p_parent = vec(&e.preload_parent_axes());

@@ -148,9 +148,16 @@ impl MultibodyModel {
                 } else {
                     -1.0
                 },
+                as_tangent: None,
             });
         }
         static_preloads(&bodies, &dynamic, &mut elements, mechanism.gravity_m_s2)?;
+        if !effects.nonlinear_laws {
+            // Each law nonlinear in its own right acts as its tangent at its static load.
+            for e in elements.iter_mut().filter(|e| !e.law.is_linear()) {
+                e.as_tangent = Some(e.law.tangent(&e.preload));
+            }
+        }
         let lin = Linearised::new(
             &bodies,
             &dynamic,

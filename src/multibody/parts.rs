@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::elements::{Law, LawInput, LawOptions, LawOutput, Motion};
+use crate::elements::{Law, LawInput, LawOptions, LawOutput, Motion, Tangent};
 use crate::vehicle::{BodyRole, ElementRole};
 
 /// How a body is held.
@@ -60,6 +60,9 @@ pub(crate) struct ElementModel {
     /// +1 when the child point is above the parent point (extension = +delta_z of the
     /// parent's axes), -1 below.
     pub extension_sign: f64,
+    /// With the model's `nonlinear_laws` off, the tangent (at the static preload) that a
+    /// law nonlinear in its own right acts as; `None`: the law itself.
+    pub as_tangent: Option<Tangent>,
 }
 
 impl ElementModel {
@@ -73,14 +76,13 @@ impl ElementModel {
         self.to_element(v)
     }
 
-    /// The law's force, stored energy and engagement at a state; with `nonlinear_laws`
-    /// off, a law that is not linear in its own right gives its tangent's (`P - K d - C v`,
-    /// `V = -P . d + d K d / 2`), as the linearised truck has it.
-    pub fn evaluate(&self, x: &LawInput, state: &mut [f64], nonlinear_laws: bool) -> LawOutput {
-        if nonlinear_laws || self.law.is_linear() {
+    /// The law's force, stored energy and engagement at a state; acting as its tangent
+    /// (`as_tangent`), `P - K d - C v` and `V = -P . d + d K d / 2`, as the linearised
+    /// truck has it.
+    pub fn evaluate(&self, x: &LawInput, state: &mut [f64]) -> LawOutput {
+        let Some(t) = &self.as_tangent else {
             return self.law.evaluate(x, &self.preload, &self.options, state);
-        }
-        let t = self.law.tangent(&self.preload);
+        };
         let elastic = t.stiffness * x.deflection;
         LawOutput {
             force: self.preload - elastic - t.damping * x.rate,

@@ -93,3 +93,15 @@ pub fn energy_balance(series: &truckride::series::Series) -> (f64, f64) {
         .fold(0.0f64, |m, v| m.max(v.abs()));
     (residual, flow)
 }
+
+/// The scene files (`*.toml`) of a folder of the source tree, sorted.
+pub fn scene_files(folder: &str) -> Vec<PathBuf> {
+    let mut scenes: Vec<_> = std::fs::read_dir(root().join(folder))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    scenes.sort();
+    scenes
+}
