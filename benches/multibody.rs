@@ -68,6 +68,7 @@ fn bench(c: &mut Criterion) {
         path: dir.join("bench.rrd"),
         animation_rate_hz: 100.0,
         recording_id: "truckride-bench".into(),
+        name: "bench".into(),
     };
     // As `truckride run` does it: each model recorded as soon as it has run.
     let recorded_run = || {

@@ -591,6 +591,18 @@ fn summarise(
             report::summarise(&m.series, facts)?,
         );
     }
+    // The cab's rattle space: the travel of the cabin mounts' groups.
+    let cab_mounts: Vec<String> = truck
+        .groups()
+        .into_iter()
+        .filter(|g| {
+            truck
+                .group(g)
+                .all(|e| e.role == crate::vehicle::ElementRole::CabinMount)
+        })
+        .map(String::from)
+        .collect();
+    let comparison = report::comparison::compare(&summaries, &cab_mounts);
     Ok(RunSummary {
         scene: scene.path.display().to_string(),
         description: scene.description.clone(),
@@ -602,6 +614,7 @@ fn summarise(
         tyre_envelope: tyre_envelope.to_string(),
         rig_mode: rig.mode.as_str().to_string(),
         models: summaries,
+        comparison,
         warnings: warnings.to_vec(),
     })
 }

@@ -52,6 +52,7 @@ fn recording_holds_the_truck_and_both_models_series() {
             path: path.clone(),
             animation_rate_hz: 100.0,
             recording_id: "truckride-test".into(),
+            name: "bump-small-symmetric".into(),
         },
     )
     .unwrap();

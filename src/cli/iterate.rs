@@ -178,6 +178,7 @@ pub fn run(a: IterateArgs) -> Result<()> {
     let options = RecordingOptions {
         path: rrd.clone(),
         animation_rate_hz: scene_run.animation_rate_hz(),
+        name: format!("{} (drive iteration)", scene.name()),
         recording_id: recording::recording_id_for(&[
             std::fs::read(&a.target).unwrap_or_default().as_slice(),
             std::fs::read(&scene.path).unwrap_or_default().as_slice(),

@@ -4,6 +4,7 @@ use anyhow::Result;
 use clap::Args;
 use serde_json::json;
 use truckride::linear::{HalfTruck, HalfTruckDof};
+use truckride::report::modes::ModeRow;
 
 use super::{TruckArgs, print_json};
 
@@ -47,6 +48,7 @@ pub fn json(a: &ModesArgs) -> Result<serde_json::Value> {
                     "undamped_hz": m.undamped_hz,
                     "damping_ratio": m.damping_ratio,
                     "overdamped": m.overdamped,
+                    "time_constant_s": m.time_constant_s,
                     "seat_energy_fraction": m.seat_energy_fraction,
                     "shape": m.shape.iter().map(|z| z.re).collect::<Vec<_>>(),
                     "shape_phase_deg": m.shape.iter().map(|z| z.arg().to_degrees()).collect::<Vec<_>>(),
@@ -86,35 +88,29 @@ pub fn run(a: ModesArgs) -> Result<()> {
             .map(|n| format!(", scenario {n}"))
             .unwrap_or_default()
     );
-    outln!(
-        "  {:>3} {:>10} {:>12} {:>8}   shape (largest = 1): {}",
-        "#",
-        "damped Hz",
-        "undamped Hz",
-        "zeta",
-        HalfTruckDof::ALL
-            .map(|d| format!("{:>6}", d.symbol()))
-            .join(" ")
-    );
-    for (i, m) in modes.modes.iter().enumerate() {
-        let mark = if Some(i) == modes.seat {
-            "  <- seat mode"
-        } else {
-            ""
-        };
-        outln!(
-            "  {:>3} {:>10.4} {:>12.4} {:>8.4}   {}{mark}",
-            i + 1,
-            m.damped_hz,
-            m.undamped_hz,
-            m.damping_ratio,
-            m.shape
+    let rows: Vec<ModeRow> = modes
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| ModeRow {
+            damped_hz: m.damped_hz,
+            undamped_hz: m.undamped_hz,
+            damping_ratio: m.damping_ratio,
+            time_constant_s: m.time_constant_s,
+            detail: m
+                .shape
                 .iter()
                 .map(|z| format!("{:>6.3}", z.re))
                 .collect::<Vec<_>>()
-                .join(" ")
-        );
-    }
+                .join(" "),
+            seat: Some(i) == modes.seat,
+        })
+        .collect();
+    outln!("  mode shapes over q, the largest component 1:");
+    let detail = HalfTruckDof::ALL
+        .map(|d| format!("{:>6}", d.symbol()))
+        .join(" ");
+    super::emit(&truckride::report::modes::table(&detail, &rows))?;
     match seat_hz {
         Some(hz) => outln!("seat damped natural frequency: {hz:.4} Hz"),
         None => outln!(
@@ -153,6 +149,7 @@ fn multibody_json(
                     "undamped_hz": m.undamped_hz,
                     "damping_ratio": m.damping_ratio,
                     "overdamped": m.overdamped,
+                    "time_constant_s": m.time_constant_s,
                     "seat_energy_fraction": m.seat_facts.seat_energy_fraction,
                 })
             })
@@ -181,29 +178,20 @@ fn multibody(truck: &truckride::vehicle::Truck) -> Result<()> {
             .map(|n| format!(", scenario {n}"))
             .unwrap_or_default()
     );
-    outln!(
-        "  {:>3} {:>10} {:>12} {:>8}   {}",
-        "#",
-        "damped Hz",
-        "undamped Hz",
-        "zeta",
-        "dominant motion"
-    );
-    for (i, m) in modes.modes.iter().enumerate() {
-        let mark = if Some(i) == modes.seat {
-            "  <- seat mode"
-        } else {
-            ""
-        };
-        outln!(
-            "  {:>3} {:>10.4} {:>12.4} {:>8.4}   {}{mark}",
-            i + 1,
-            m.damped_hz,
-            m.undamped_hz,
-            m.damping_ratio,
-            m.name
-        );
-    }
+    let rows: Vec<ModeRow> = modes
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| ModeRow {
+            damped_hz: m.damped_hz,
+            undamped_hz: m.undamped_hz,
+            damping_ratio: m.damping_ratio,
+            time_constant_s: m.time_constant_s,
+            detail: m.name.clone(),
+            seat: Some(i) == modes.seat,
+        })
+        .collect();
+    super::emit(&truckride::report::modes::table("dominant motion", &rows))?;
     match modes.seat_damped_hz() {
         Some(hz) => outln!("seat damped natural frequency: {hz:.4} Hz"),
         None => outln!("no lightly damped seat mode"),

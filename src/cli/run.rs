@@ -25,6 +25,16 @@ enum ModelArg {
     All,
 }
 
+/// How the text summary lists the members of an element group.
+#[derive(Debug, Clone, Copy, Default, ValueEnum)]
+enum ElementsArg {
+    /// Each group once, and its members only where they differ from it.
+    #[default]
+    Grouped,
+    /// Every member of every group.
+    All,
+}
+
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scene file [default: scenes/bump-10kmh.toml].
@@ -61,6 +71,10 @@ pub struct RunArgs {
     /// 32-bit floats.
     #[arg(long)]
     rpc3_short: bool,
+    /// Which element rows the text summary lists: each group once with the members that
+    /// differ from it (`grouped`), or every member (`all`).
+    #[arg(long, value_enum, default_value = "grouped")]
+    elements: ElementsArg,
     #[command(flatten)]
     truck: TruckArgs,
     #[command(flatten)]
@@ -116,6 +130,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         path: rrd_path.clone(),
         animation_rate_hz: scene.animation_rate_hz(),
         recording_id,
+        name: scene.name(),
     };
     let mut session: Option<recording::Session> = None;
     let result = run_scene_with(&scene, &description, &models, |truck, model| {
@@ -190,7 +205,10 @@ pub fn run(a: RunArgs) -> Result<()> {
         }
         print_json(&v)
     } else {
-        super::emit(&summary.to_text())?;
+        let options = truckride::report::TextOptions {
+            all_members: matches!(a.elements, ElementsArg::All),
+        };
+        super::emit(&summary.to_text_with(options))?;
         if let Some(e) = explain.as_ref().filter(|e| e.total_percent.is_nan()) {
             outln!(
                 "\nwhy the models differ: the half truck does not respond to this input (seat r.m.s. {:.3e} m/s^2), so the difference has no share of it",

@@ -50,6 +50,12 @@ impl ModalPair {
     pub fn damping_ratio(&self) -> f64 {
         -self.eigenvalue.re / self.eigenvalue.norm()
     }
+
+    /// The time constant of an overdamped mode, `tau = -1 / lambda` for its real root
+    /// (its motion decays as `exp(-t / tau)`), s; `None` for an oscillating mode.
+    pub fn time_constant_s(&self) -> Option<f64> {
+        self.overdamped.then(|| -1.0 / self.eigenvalue.re)
+    }
 }
 
 fn complex(m: &DMatrix<f64>) -> DMatrix<C64> {

@@ -24,6 +24,8 @@ pub struct Mode {
     pub shape: SVector<C64, N_DOF>,
     /// Whether the eigenvalue is real (no oscillation).
     pub overdamped: bool,
+    /// An overdamped mode's time constant `-1 / lambda`, s (`None` when it oscillates).
+    pub time_constant_s: Option<f64>,
     /// Share of the mode's kinetic energy (M-weighted) in the seat, 0..1.
     pub seat_energy_fraction: f64,
 }
@@ -78,6 +80,7 @@ impl HalfTruck {
                     .map(|i| self.mass[(i, i)] * shape[i].norm_sqr())
                     .sum();
                 Mode {
+                    time_constant_s: p.time_constant_s(),
                     eigenvalue: p.eigenvalue,
                     damped_hz: p.damped_hz(),
                     undamped_hz: p.undamped_hz(),

@@ -639,6 +639,7 @@ impl Linearised {
             undamped_hz: pair.undamped_hz(),
             damping_ratio: pair.damping_ratio(),
             overdamped: pair.overdamped,
+            time_constant_s: pair.time_constant_s(),
             name,
             seat_facts: SeatModeFacts {
                 damping_ratio: pair.damping_ratio(),
@@ -710,6 +711,8 @@ pub struct LinearisedMode {
     pub damping_ratio: f64,
     /// Whether the eigenvalue is real.
     pub overdamped: bool,
+    /// An overdamped mode's time constant `-1 / lambda`, s (`None` when it oscillates).
+    pub time_constant_s: Option<f64>,
     /// A name from its dominant motion.
     pub name: String,
     /// What the seat-mode rule reads.

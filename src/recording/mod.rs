@@ -61,6 +61,8 @@ pub struct RecordingOptions {
     /// Rerun's recording id: the viewer merges recordings that share one. Derive it from
     /// the run's inputs ([`recording_id_for`]) so that identical runs record identically.
     pub recording_id: String,
+    /// The recording's name, by which the viewer lists it (the scene's).
+    pub name: String,
 }
 
 /// A recording id from a description of the run's inputs (their contents and the

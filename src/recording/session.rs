@@ -49,6 +49,10 @@ impl Session {
             .memory()
             .map_err(|e| error(&e))?;
         rec.set_log_time_enabled(false);
+        // A recording id of our own means rerun sends no properties: the name is sent
+        // here, so that the viewer lists the recording by it (not as `<unknown>`).
+        rec.send_recording_name(options.name.clone())
+            .map_err(|e| error(&e))?;
         let mut session = Session {
             rec: None,
             storage,

@@ -7,6 +7,11 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+pub mod comparison;
+pub mod modes;
+
+pub use comparison::{Comparison, ComparisonRow};
+
 use crate::comfort::{self, ComfortBand, Weighting};
 use crate::dsp::{peak_abs, rms};
 use crate::series::{MissingChannel, Series, names};
@@ -175,6 +180,10 @@ pub struct ModelSummary {
     /// What the rig did (multibody only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rig: Option<crate::rig::RigSummary>,
+    /// The members of each group among `elements` and `tyres` (a group's summary is the
+    /// worst of them): what the text lists once.
+    #[serde(skip)]
+    pub members: BTreeMap<String, Vec<String>>,
 }
 
 /// What a summary needs to know of the model besides its series.
@@ -226,8 +235,19 @@ pub struct RunSummary {
     pub rig_mode: String,
     /// Per model (`linear`, `multibody`).
     pub models: BTreeMap<String, ModelSummary>,
+    /// The models side by side, when more than one ran (`comparison.ROW.{MODEL: value,
+    /// difference_percent}`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Comparison>,
     /// Input that is legal but implausible (also printed on standard error).
     pub warnings: Vec<String>,
+}
+
+/// How much the text summary lists.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TextOptions {
+    /// Every member of a group, also where it equals its group (`--elements all`).
+    pub all_members: bool,
 }
 
 fn seat(series: &Series, model: &str) -> Result<SeatSummary, MissingChannel> {
@@ -362,7 +382,15 @@ pub fn summarise(series: &Series, facts: ModelFacts) -> Result<ModelSummary, Mis
             tyres.insert(name.clone(), w);
         }
     }
+    let members = facts
+        .elements
+        .iter()
+        .chain(&facts.tyres)
+        .filter(|(name, m)| m.len() > 1 || m.first() != Some(name))
+        .map(|(name, m)| (name.clone(), m.clone()))
+        .collect();
     Ok(ModelSummary {
+        members,
         seat: seat(series, &facts.model)?,
         cabin: acceleration(series, "cabin", &facts)?,
         chassis: acceleration(series, "chassis", &facts)?,
@@ -377,8 +405,14 @@ pub fn summarise(series: &Series, facts: ModelFacts) -> Result<ModelSummary, Mis
 }
 
 impl RunSummary {
-    /// The summary as a readable text.
+    /// The summary as a readable text (groups listed once).
     pub fn to_text(&self) -> String {
+        self.to_text_with(TextOptions::default())
+    }
+
+    /// The summary as a readable text: what was run, the models side by side when more
+    /// than one ran, then each model's block.
+    pub fn to_text_with(&self, options: TextOptions) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "scene     {}", self.scene);
         if !self.description.is_empty() {
@@ -397,97 +431,151 @@ impl RunSummary {
             "run       {} s at {} Hz output",
             self.duration_s, self.output_rate_hz
         );
+        if let Some(c) = &self.comparison {
+            let _ = writeln!(s);
+            s.push_str(&c.to_text());
+        }
         for (name, m) in &self.models {
             let _ = writeln!(s, "\n[{name}]");
-            let _ = writeln!(
-                s,
-                "  {:<22} {:>12} {:>12}",
-                "vertical acceleration", "rms m/s^2", "peak m/s^2"
-            );
-            let _ = writeln!(
-                s,
-                "  {:<22} {:>12.4} {:>12.4}",
-                "seat", m.seat.rms_m_s2, m.seat.peak_m_s2
-            );
-            for (label, a) in [("cabin", &m.cabin), ("chassis", &m.chassis)] {
-                let angle = |v: Option<f64>| {
-                    v.map_or("not modelled".to_string(), |r| format!("{:.5} rad", r))
-                };
-                let _ = writeln!(
-                    s,
-                    "  {:<22} {:>12.4} {:>12.4}   pitch rms {}, roll rms {}",
-                    label,
-                    a.rms_m_s2,
-                    a.peak_m_s2,
-                    angle(a.pitch_rms_rad),
-                    angle(a.roll_rms_rad)
-                );
-            }
-            match (&m.seat.iso, &m.seat.iso_note) {
-                (Some(i), _) => {
-                    let _ = writeln!(
-                        s,
-                        "  seat by ISO 2631-1 (Wk): a_w {:.4} m/s^2, VDV {:.4} m/s^1.75, MTVV {:.4} m/s^2, crest factor {:.2}: {}{}",
-                        i.a_w_m_s2,
-                        i.vdv_m_s1_75,
-                        i.mtvv_m_s2,
-                        i.crest_factor,
-                        comfort::describe(&i.comfort),
-                        if i.additional_methods_needed {
-                            " (additional methods needed)"
-                        } else {
-                            ""
-                        }
-                    );
-                }
-                (None, Some(note)) => {
-                    let _ = writeln!(s, "  seat by ISO 2631-1: not evaluated: {note}");
-                }
-                (None, None) => {}
-            }
-            let _ = writeln!(
-                s,
-                "  {:<22} {:>12} {:>12} {:>12}",
-                "element", "travel mm", "static N", "max dyn N"
-            );
-            for (g, e) in &m.elements {
-                let _ = writeln!(
-                    s,
-                    "  {:<22} {:>12.2} {:>12.0} {:>12.0}",
-                    g,
-                    e.max_deflection_m * 1e3,
-                    e.static_force_n,
-                    e.max_dynamic_force_n
-                );
-            }
-            if let Some(lift) = &m.lift_off {
-                for (tyre, l) in lift {
-                    if let Some(t) = l.first_s {
-                        let _ = writeln!(s, "  {tyre} leaves its plate at {t:.3} s");
-                    }
-                }
-                if lift.values().all(|l| !l.lifted) {
-                    let _ = writeln!(s, "  every tyre stays on its plate");
-                }
-            }
-            if !m.effects.is_empty() {
-                let _ = writeln!(s, "  nonlinear effects on: {}", m.effects.join(", "));
-            }
-            if !m.not_modelled.is_empty() {
-                let _ = writeln!(s, "  not modelled: {}", m.not_modelled.join(", "));
-            }
-            for (g, t) in &m.tyres {
-                let _ = write!(
-                    s,
-                    "  tyre {:<17} static {:.0} N, min {:.0} N, load variation {:.3}",
-                    g, t.static_load_n, t.min_load_n, t.load_variation
-                );
-                if let Some(ts) = t.first_tensile_s {
-                    let _ = write!(s, "  TENSILE from {ts:.3} s (lift-off)");
-                }
-                let _ = writeln!(s);
-            }
+            m.write_text(&mut s, options);
         }
         s
+    }
+}
+
+/// The rows of a table of named entries, each group followed by those of its members
+/// whose row differs from the group's (or by all of them), indented; entries that are
+/// neither a group nor a member as themselves.
+fn grouped_rows(
+    entries: &[(&String, String)],
+    members: &BTreeMap<String, Vec<String>>,
+    options: TextOptions,
+) -> Vec<String> {
+    let is_member = |n: &String| members.iter().any(|(g, m)| g != n && m.contains(n));
+    let row = |n: &String| entries.iter().find(|(e, _)| *e == n).map(|(_, r)| r);
+    let mut out = Vec::new();
+    for (name, text) in entries {
+        if is_member(name) && !members.contains_key(*name) {
+            continue;
+        }
+        out.push(format!("  {name:<22} {text}"));
+        for m in members.get(*name).into_iter().flatten() {
+            if m == *name {
+                continue;
+            }
+            if let Some(r) = row(m)
+                && (options.all_members || r != text)
+            {
+                out.push(format!("    {m:<20} {r}"));
+            }
+        }
+    }
+    out
+}
+
+impl ModelSummary {
+    fn write_text(&self, s: &mut String, options: TextOptions) {
+        let m = self;
+        let _ = writeln!(
+            s,
+            "  {:<22} {:>12} {:>12}",
+            "vertical acceleration", "rms m/s^2", "peak m/s^2"
+        );
+        let _ = writeln!(
+            s,
+            "  {:<22} {:>12.4} {:>12.4}",
+            "seat", m.seat.rms_m_s2, m.seat.peak_m_s2
+        );
+        for (label, a) in [("cabin", &m.cabin), ("chassis", &m.chassis)] {
+            let angle =
+                |v: Option<f64>| v.map_or("not modelled".to_string(), |r| format!("{r:.5} rad"));
+            let _ = writeln!(
+                s,
+                "  {:<22} {:>12.4} {:>12.4}   pitch rms {}, roll rms {}",
+                label,
+                a.rms_m_s2,
+                a.peak_m_s2,
+                angle(a.pitch_rms_rad),
+                angle(a.roll_rms_rad)
+            );
+        }
+        match (&m.seat.iso, &m.seat.iso_note) {
+            (Some(i), _) => {
+                let _ = writeln!(
+                    s,
+                    "  seat by ISO 2631-1 (Wk): a_w {:.4} m/s^2, VDV {:.4} m/s^1.75, MTVV {:.4} m/s^2, crest factor {:.2}: {}{}",
+                    i.a_w_m_s2,
+                    i.vdv_m_s1_75,
+                    i.mtvv_m_s2,
+                    i.crest_factor,
+                    comfort::describe(&i.comfort),
+                    if i.additional_methods_needed {
+                        " (additional methods needed)"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            (None, Some(note)) => {
+                let _ = writeln!(s, "  seat by ISO 2631-1: not evaluated: {note}");
+            }
+            (None, None) => {}
+        }
+        let _ = writeln!(
+            s,
+            "  {:<22} {:>12} {:>12} {:>12}",
+            "element", "travel mm", "static N", "max dyn N"
+        );
+        let elements: Vec<(&String, String)> = m
+            .elements
+            .iter()
+            .map(|(g, e)| {
+                (
+                    g,
+                    format!(
+                        "{:>12.2} {:>12.0} {:>12.0}",
+                        e.max_deflection_m * 1e3,
+                        e.static_force_n,
+                        e.max_dynamic_force_n
+                    ),
+                )
+            })
+            .collect();
+        for line in grouped_rows(&elements, &m.members, options) {
+            let _ = writeln!(s, "{line}");
+        }
+        if let Some(lift) = &m.lift_off {
+            for (tyre, l) in lift {
+                if let Some(t) = l.first_s {
+                    let _ = writeln!(s, "  {tyre} leaves its plate at {t:.3} s");
+                }
+            }
+            if lift.values().all(|l| !l.lifted) {
+                let _ = writeln!(s, "  every tyre stays on its plate");
+            }
+        }
+        if !m.effects.is_empty() {
+            let _ = writeln!(s, "  nonlinear effects on: {}", m.effects.join(", "));
+        }
+        if !m.not_modelled.is_empty() {
+            let _ = writeln!(s, "  not modelled: {}", m.not_modelled.join(", "));
+        }
+        let tyres: Vec<(&String, String)> = m
+            .tyres
+            .iter()
+            .map(|(g, t)| {
+                let mut row = format!(
+                    "static {:.0} N, min {:.0} N, load variation {:.3}",
+                    t.static_load_n, t.min_load_n, t.load_variation
+                );
+                if let Some(ts) = t.first_tensile_s {
+                    let _ = write!(row, "  TENSILE from {ts:.3} s (lift-off)");
+                }
+                (g, row)
+            })
+            .collect();
+        for line in grouped_rows(&tyres, &m.members, options) {
+            let _ = writeln!(s, "  tyre{}", line.strip_prefix(' ').unwrap_or(&line));
+        }
     }
 }

@@ -320,7 +320,15 @@ impl Scene {
         1.0 / self.output_rate_hz
     }
 
-    /// The recording's path: the scene's, or `out/<scene file stem>.rrd`.
+    /// The scene's name: its file's stem (`bump-10kmh`).
+    pub fn name(&self) -> String {
+        self.path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "run".into())
+    }
+
+    /// The recording's path: the scene's `[outputs] rrd`, else `out/<scene>.rrd`.
     pub fn rrd_path(&self) -> PathBuf {
         self.outputs.rrd.clone().unwrap_or_else(|| {
             let stem = self

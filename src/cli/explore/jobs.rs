@@ -193,6 +193,7 @@ fn run(
         path: rrd.to_path_buf(),
         animation_rate_hz: scene.animation_rate_hz(),
         recording_id,
+        name: scene.name(),
     };
     let mut session: Option<recording::Session> = None;
     let out = run_scene_with(scene, description, &models, |truck, model| {

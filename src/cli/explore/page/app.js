@@ -152,7 +152,12 @@ function drawModes(m) {
   seat.textContent = m.seat_damped_hz === null ? "none (no lightly damped seat mode)" : fmt(m.seat_damped_hz);
   seat.dataset.value = m.seat_damped_hz === null ? "" : String(m.seat_damped_hz);
   const body = $("modes").querySelector("tbody");
-  body.innerHTML = m.modes.map((x, i) => `<tr${i === m.seat_mode ? ' class="changed"' : ""}><td>${i + 1}</td><td>${fmt(x.damped_hz)}</td><td>${fmt(x.damping_ratio, 3)}</td><td>${fmt(x.seat_energy_fraction, 3)}</td></tr>`).join("");
+  // A mode that does not oscillate has no damped frequency: it is overdamped, with a time
+  // constant.
+  const numbers = (x) => x.overdamped
+    ? `<td colspan="2" class="overdamped">overdamped, τ = ${fmt(x.time_constant_s, 4)} s</td>`
+    : `<td>${fmt(x.damped_hz)}</td><td>${fmt(x.damping_ratio, 3)}</td>`;
+  body.innerHTML = m.modes.map((x, i) => `<tr${i === m.seat_mode ? ' class="changed"' : ""}><td>${i + 1}</td>${numbers(x)}<td>${fmt(x.seat_energy_fraction, 3)}</td></tr>`).join("");
 }
 
 function drawComfort(c) {
