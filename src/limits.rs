@@ -9,6 +9,9 @@ pub const MAX_DURATION_S: f64 = 3600.0;
 pub const MAX_OUTPUT_SAMPLES: f64 = 2.0e6;
 /// Most physics steps of one multibody run (ten minutes at 10 us).
 pub const MAX_PHYSICS_STEPS: f64 = 6.0e7;
+/// Most lines a multisine may have: each is a sine evaluated on every plate at every
+/// physics step (20 000 lines are a 200 s period over 0.5-100 Hz).
+pub const MAX_MULTISINE_LINES: f64 = 2.0e4;
 /// Smallest physics step, s.
 pub const MIN_TIME_STEP_S: f64 = 1.0e-6;
 /// Most samples of a generated random road (both tracks).

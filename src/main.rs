@@ -18,9 +18,16 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             truckride::output::remove_live_temporaries();
+            let pipe = |k: std::io::ErrorKind| k == std::io::ErrorKind::BrokenPipe;
             let broken_pipe = e
                 .downcast_ref::<cli::StdoutError>()
-                .is_some_and(|s| s.0.kind() == std::io::ErrorKind::BrokenPipe);
+                .is_some_and(|s| pipe(s.0.kind()))
+                || e.chain().any(|c| {
+                    matches!(
+                        c.downcast_ref::<truckride::output::OutputError>(),
+                        Some(truckride::output::OutputError::Stdout(io)) if pipe(io.kind())
+                    )
+                });
             if broken_pipe {
                 let _ =
                     signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);

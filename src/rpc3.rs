@@ -30,6 +30,38 @@ pub const PTS_PER_FRAME: usize = 1024;
 /// Samples per group of the files written here (two frames).
 pub const PTS_PER_GROUP: usize = 2048;
 
+/// A float sample beyond this magnitude (in its file's unit) is no measured or drive
+/// signal; it is what a float read in the wrong byte order looks like.
+const MAX_PLAUSIBLE_FLOAT: f64 = 1e15;
+
+/// When a float channel read in its header's byte order holds an absurd sample: the
+/// largest magnitude of the channel read in the other byte order, if every sample there
+/// is finite and plausible (then the byte order is what is wrong).
+fn other_byte_order(
+    bytes: &[u8],
+    offset: impl Fn(usize) -> usize,
+    samples: usize,
+    big_endian: bool,
+    scale: f64,
+) -> Option<f64> {
+    let mut max = 0.0f64;
+    for k in 0..samples {
+        let at = offset(k);
+        let b = [bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]];
+        let v = if big_endian {
+            f32::from_le_bytes(b)
+        } else {
+            f32::from_be_bytes(b)
+        } as f64
+            * scale;
+        if !v.is_finite() || v.abs() > MAX_PLAUSIBLE_FLOAT {
+            return None;
+        }
+        max = max.max(v.abs());
+    }
+    Some(max)
+}
+
 const BLOCK: usize = 512;
 const RECORD: usize = 128;
 const KEY: usize = 32;
@@ -171,6 +203,17 @@ pub enum Rpc3Error {
         /// The value.
         value: f64,
     },
+    /// The samples read in the header's byte order are absurd, and read in the other one
+    /// they are not: the header's `FORMAT` is wrong.
+    #[error("{}: RPC III channel {channel}: {problem}: the file's byte order is mislabelled (is FORMAT right?)", path.display())]
+    ByteOrder {
+        /// The file.
+        path: PathBuf,
+        /// The channel, from 1.
+        channel: usize,
+        /// What was read, both ways.
+        problem: String,
+    },
     /// What a writer was given cannot be written.
     #[error("RPC III: {0}")]
     Write(String),
@@ -249,10 +292,13 @@ impl Header {
 impl Rpc3 {
     /// Reads a file.
     pub fn read(path: &Path) -> Result<Self, Rpc3Error> {
-        let bytes = std::fs::read(path).map_err(|source| Rpc3Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let bytes =
+            crate::source::read_bytes(path, crate::source::MAX_BINARY_BYTES).map_err(|source| {
+                Rpc3Error::Io {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
         Self::parse(&bytes, path)
     }
 
@@ -306,7 +352,9 @@ impl Rpc3 {
         };
         let blocks = header.required_integer("NUM_HEADER_BLOCKS", 1)?;
         let params = header.required_integer("NUM_PARAMS", 3)?;
-        if params > blocks * 4 {
+        // Sizes from the header in saturating arithmetic: a count near 2^64 is a header
+        // larger than any file, found cut short below.
+        if params > blocks.saturating_mul(4) {
             return Err(header.at(
                 2,
                 format!("{params} parameters do not fit in {blocks} header blocks of 4 records"),
@@ -336,9 +384,9 @@ impl Rpc3 {
             }
             header.records.push((k, v, i));
         }
-        let header_bytes = blocks * BLOCK;
+        let header_bytes = blocks.saturating_mul(BLOCK);
         if bytes.len() < header_bytes {
-            return Err(cut(params.min(blocks * 4 - 1), "(padding)"));
+            return Err(cut(params.min(blocks.saturating_mul(4) - 1), "(padding)"));
         }
         let (format, _) = header.find("FORMAT").expect("read first");
         let big_endian = match format {
@@ -392,6 +440,26 @@ impl Rpc3 {
         let frames = header.required_integer("FRAMES", 0)?;
         let frames_per_group = per_group / per_frame;
         let groups = frames.div_ceil(frames_per_group);
+        let size = match data_type {
+            DataType::ShortInteger => 2,
+            DataType::FloatingPoint => 4,
+        };
+        // Every size from the header in checked arithmetic; the samples are allocated only
+        // once the file's size is known to be the header's.
+        let data_bytes = groups
+            .checked_mul(per_group)
+            .and_then(|n| n.checked_mul(channels))
+            .and_then(|n| n.checked_mul(size));
+        let Some(expected) = data_bytes.and_then(|n| n.checked_add(header_bytes)) else {
+            let (_, i) = header.find("FRAMES").expect("found");
+            return Err(header.at(
+                i,
+                format!(
+                    "{frames} frames of {per_frame} samples in {channels} channels of {size}-byte samples are more than 2^64 bytes, and the file has {}: are FRAMES, PTS_PER_FRAME, PTS_PER_GROUP and CHANNELS right?",
+                    bytes.len()
+                ),
+            ));
+        };
         let mut samples = frames * per_frame;
         if let Some(n) = header.integer("SAMPLES")? {
             if n < 0 || n as usize > samples {
@@ -405,11 +473,6 @@ impl Rpc3 {
         }
         // Checked for a number; the values are raw x scale whatever the full scale.
         header.real("INT_FULL_SCALE")?;
-        let size = match data_type {
-            DataType::ShortInteger => 2,
-            DataType::FloatingPoint => 4,
-        };
-        let expected = header_bytes + groups * per_group * channels * size;
         if bytes.len() != expected {
             return Err(Rpc3Error::Size {
                 path,
@@ -432,14 +495,33 @@ impl Rpc3 {
                 .find(&format!("UNITS.CHAN_{c}"))
                 .map(|(v, _)| v.to_string())
                 .unwrap_or_default();
-            let scale = match data_type {
-                DataType::FloatingPoint => header.real(&format!("SCALE.CHAN_{c}"))?.unwrap_or(1.0),
-                DataType::ShortInteger => {
-                    let key = format!("SCALE.CHAN_{c}");
-                    let s = header.real(&key)?.ok_or_else(|| header.missing(&key))?;
+            if let Some(first) = out.iter().position(|o: &Channel| o.name == name) {
+                let i = [c, first + 1]
+                    .iter()
+                    .find_map(|n| header.find(&format!("DESC.CHAN_{n}")))
+                    .map_or(2, |(_, i)| i);
+                return Err(header.at(
+                    i,
+                    format!(
+                        "channels {} and {c} have the same description '{name}': a channel must be named once (plates and targets are found by it)",
+                        first + 1
+                    ),
+                ));
+            }
+            let key = format!("SCALE.CHAN_{c}");
+            let scale = match (data_type, header.real(&key)?) {
+                (DataType::FloatingPoint, None) => 1.0,
+                (DataType::ShortInteger, None) => return Err(header.missing(&key)),
+                (_, Some(s)) => {
+                    let (_, i) = header.find(&key).expect("found");
                     if s == 0.0 {
-                        let (_, i) = header.find(&key).expect("found");
                         return Err(header.at(i, "a scale of zero: every value would be 0".into()));
+                    }
+                    if s < 0.0 {
+                        return Err(header.at(
+                            i,
+                            format!("a negative scale ({s}) would turn the channel upside down: RPC III scales are positive"),
+                        ));
                     }
                     s
                 }
@@ -463,6 +545,28 @@ impl Rpc3 {
                         f32::from_be_bytes([b[0], b[1], b[2], b[3]]) as f64 * scale
                     }
                 };
+                let absurd = data_type == DataType::FloatingPoint
+                    && (!v.is_finite() || v.abs() > MAX_PLAUSIBLE_FLOAT);
+                if absurd
+                    && let Some(other_max) = other_byte_order(
+                        bytes,
+                        |k| {
+                            let (g, j) = (k / per_group, k % per_group);
+                            header_bytes + ((g * channels + (c - 1)) * per_group + j) * size
+                        },
+                        samples,
+                        big_endian,
+                        scale,
+                    )
+                {
+                    return Err(Rpc3Error::ByteOrder {
+                        path,
+                        channel: c,
+                        problem: format!(
+                            "('{name}'), sample {k}: {v:e} read in the byte order of FORMAT = {format}, while in the other byte order every sample of the channel is within {other_max:.4e}"
+                        ),
+                    });
+                }
                 if !v.is_finite() {
                     return Err(Rpc3Error::Value {
                         path,

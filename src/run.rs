@@ -214,6 +214,11 @@ pub fn run_scene_driven(
     let truck = scene.truck(description)?;
     let rig = scene.rig(&truck, description)?;
     let mut warnings: Vec<String> = description.warnings().to_vec();
+    warnings.extend(
+        rig.warnings
+            .iter()
+            .map(|w| format!("{}: rig: {w}", scene.path.display())),
+    );
     // The warnings that could explain a divergence: the truck's sag and the plates'
     // motion.
     let mut causes: Vec<String> = static_checks(&truck)?;

@@ -32,24 +32,89 @@ pub enum SourceError {
     },
 }
 
+/// Largest binary input file read whole, bytes (an RPC III drive file of four channels of
+/// 20 million float samples is 320 MB).
+pub const MAX_BINARY_BYTES: u64 = 1024 * 1024 * 1024;
+
+/// What a file that is not a regular file is, for messages (`None` for a regular file).
+pub fn special_kind(file_type: std::fs::FileType) -> Option<&'static str> {
+    use std::os::unix::fs::FileTypeExt;
+    if file_type.is_file() {
+        None
+    } else if file_type.is_dir() {
+        Some("a folder")
+    } else if file_type.is_fifo() {
+        Some("a FIFO (named pipe)")
+    } else if file_type.is_char_device() {
+        Some("a character device")
+    } else if file_type.is_block_device() {
+        Some("a block device")
+    } else if file_type.is_socket() {
+        Some("a socket")
+    } else {
+        Some("not a regular file")
+    }
+}
+
+/// Refuses `path` unless it is a regular file (following links): a FIFO would block the
+/// read, a device (`/dev/zero`) never end it.
+pub fn check_regular(path: &Path) -> std::io::Result<std::fs::Metadata> {
+    let meta = std::fs::metadata(path)?;
+    match special_kind(meta.file_type()) {
+        None => Ok(meta),
+        Some(kind) => Err(std::io::Error::other(format!(
+            "it is {kind}, not a regular file: inputs are read from regular files"
+        ))),
+    }
+}
+
+/// Reads a regular file whole, refusing one larger than `max_bytes` before it is read
+/// (and reading no more than that, should it grow meanwhile). Opened without blocking, so
+/// that a FIFO put in its place between the check and the open cannot hang the read.
+pub fn read_bytes(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    use std::os::unix::fs::OpenOptionsExt;
+    check_regular(path)?;
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)?;
+    let meta = file.metadata()?;
+    if let Some(kind) = special_kind(meta.file_type()) {
+        return Err(std::io::Error::other(format!(
+            "it is {kind}, not a regular file: inputs are read from regular files"
+        )));
+    }
+    let too_large = |n: u64| {
+        std::io::Error::other(format!(
+            "{n} bytes is more than the {max_bytes} bytes such an input file may have"
+        ))
+    };
+    if meta.len() > max_bytes {
+        return Err(too_large(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max_bytes + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
 /// Reads `path` as UTF-8 text; a byte that is not UTF-8 is reported with its line and
-/// column, a file larger than [`MAX_TEXT_BYTES`] is refused before it is read.
+/// column, a file larger than [`MAX_TEXT_BYTES`] or one that is not a regular file is
+/// refused before it is read.
 pub fn read_text(path: &Path) -> Result<String, SourceError> {
+    read_text_up_to(path, MAX_TEXT_BYTES)
+}
+
+/// As [`read_text`], for a kind of file with a larger limit of its own (a study's part).
+pub fn read_text_up_to(path: &Path, max_bytes: u64) -> Result<String, SourceError> {
     let io = |source| SourceError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if meta.is_dir() {
-        return Err(io(std::io::Error::other("it is a folder, not a file")));
-    }
-    if meta.is_file() && meta.len() > MAX_TEXT_BYTES {
-        return Err(io(std::io::Error::other(format!(
-            "{} bytes is more than the {MAX_TEXT_BYTES} bytes an input text file may have",
-            meta.len()
-        ))));
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
+    let bytes = read_bytes(path, max_bytes).map_err(io)?;
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let valid = std::str::from_utf8(&e.as_bytes()[..at]).unwrap_or_default();

@@ -101,6 +101,9 @@ impl Table {
     /// Opens `path` and reads its header row (cells trimmed).
     pub fn open(path: &Path) -> Result<Self, TableError> {
         let error = |line, problem| TableError::new(path, line, None, problem);
+        // Streamed, so any size of regular file; a FIFO or a device is refused (it would
+        // block, or never end).
+        crate::source::check_regular(path).map_err(|e| error(None, format!("cannot read: {e}")))?;
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_path(path)

@@ -163,8 +163,8 @@ fn a_full_disk_is_reported_and_leaves_nothing() {
 }
 
 /// Standard output that is full (`> /dev/full`) is an error with exit code 2; one that is
-/// closed early (`| head`) ends the program quietly, by SIGPIPE as Unix tools end, after
-/// the output files are complete.
+/// closed early (`| head`) ends the program quietly, by SIGPIPE as Unix tools end. Either
+/// way no output file is written: standard output is committed with them.
 #[test]
 fn full_and_closed_standard_output() {
     let dir = setup("stdout");
@@ -193,7 +193,75 @@ fn full_and_closed_standard_output() {
     assert!(err.is_empty(), "a closed pipe is no error message: {err}");
     use std::os::unix::process::ExitStatusExt;
     assert_eq!(out.status.signal(), Some(13), "{:?}", out.status);
-    assert!(dir.join("out/frf.csv").is_file());
+    // Standard output is committed with the files: a run whose output could not be
+    // printed leaves none of them.
+    assert!(!dir.join("out/frf.csv").exists());
+    assert_no_partial(&dir);
+
+    // A full disk behind standard output after everything was staged: no file either.
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    std::fs::copy(
+        common::scene_path("bump-small-symmetric.toml"),
+        dir.join("scenes/bump-10kmh.toml"),
+    )
+    .unwrap();
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = truckride(&dir)
+        .args(["run", "--csv", "out/run.csv", "--rrd", "out/run.rrd"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("standard output") && err.contains("no output file"),
+        "{err}"
+    );
+    for f in ["out/run.csv", "out/run.rrd"] {
+        assert!(!dir.join(f).exists(), "{f}");
+    }
+    // And one output that fails (a device that is full) keeps the others out too.
+    let out = truckride(&dir)
+        .args([
+            "run",
+            "--csv",
+            "out/run.csv",
+            "--rrd",
+            "out/run.rrd",
+            "--drive-out",
+            "/dev/full",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("/dev/full"), "{err}");
+    for f in ["out/run.csv", "out/run.rrd"] {
+        assert!(!dir.join(f).exists(), "{f}");
+    }
+    assert_no_partial(&dir);
+}
+
+/// No temporary output file is left in `dir` (recursively).
+fn assert_no_partial(dir: &std::path::Path) {
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                assert!(
+                    !p.to_string_lossy().contains(".partial"),
+                    "{} left behind",
+                    p.display()
+                );
+            }
+        }
+    }
 }
 
 /// Runs that write into the same missing folder at once all succeed (the folder is made

@@ -724,13 +724,14 @@ fn the_scenarios_set_the_cab_and_the_modes_name_the_frames_torsion() {
     );
     assert!(common::relative_error(p.c_n_s_m[5], sc.c6) < 1e-12);
     let model = MultibodyModel::from_truck(&t, NonlinearEffects::default()).unwrap();
-    let torsion: Vec<f64> = model
-        .modes()
-        .unwrap()
+    let modes = model.modes().unwrap();
+    let names = truckride::report::mode_names::names(&modes);
+    let torsion: Vec<f64> = modes
         .modes
         .iter()
-        .filter(|m| m.name == "frame torsion")
-        .map(|m| m.undamped_hz)
+        .zip(&names)
+        .filter(|(_, n)| *n == "frame torsion")
+        .map(|(m, _)| m.undamped_hz)
         .collect();
     assert_eq!(torsion.len(), 1, "{torsion:?}");
     assert!((3.0..10.0).contains(&torsion[0]), "{torsion:?}");

@@ -190,8 +190,7 @@ fn the_linearised_resonances_are_at_the_simulated_peaks() {
                 .unwrap();
             assert!(
                 (mode.damped_hz / p - 1.0).abs() < 0.15,
-                "{output}: peak at {p:.3} Hz, nearest mode {} at {:.3} Hz",
-                mode.name,
+                "{output}: peak at {p:.3} Hz, nearest mode at {:.3} Hz",
                 mode.damped_hz
             );
             checked += 1;

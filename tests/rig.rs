@@ -51,6 +51,7 @@ fn one_servo(limits: ActuatorLimits) -> Rig {
         mode: RigMode::Servo,
         on_limit: OnLimit::Warn,
         actuators: Plate::ALL.map(actuator),
+        warnings: Vec::new(),
     }
 }
 

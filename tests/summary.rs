@@ -281,15 +281,17 @@ fn overdamped_one_mass_has_two_time_constants() {
         assert!((t - e).abs() < 1e-9 * e, "tau {t} s against {e} s");
     }
     // Shown as overdamped with its time constant, not as 0 Hz.
+    let names = truckride::report::mode_names::names(&modes);
     let rows: Vec<_> = modes
         .modes
         .iter()
-        .map(|m| truckride::report::modes::ModeRow {
+        .zip(&names)
+        .map(|(m, name)| truckride::report::modes::ModeRow {
             damped_hz: m.damped_hz,
             undamped_hz: m.undamped_hz,
             damping_ratio: m.damping_ratio,
             time_constant_s: m.time_constant_s,
-            detail: m.name.clone(),
+            detail: name.clone(),
             seat: false,
         })
         .collect();

@@ -199,45 +199,46 @@ fn run_rig(a: &FrfArgs) -> Result<()> {
             .collect();
         truckride::output::columns_csv(&refs)
     })?;
-    set.commit()?;
-    if a.out.json {
-        let mut v = serde_json::to_value(&frf)?;
-        v["scene"] = json!(scene.path.display().to_string());
-        v["warnings"] = json!(description.warnings());
-        return print_json(&v);
-    }
-    outln!(
-        "Servo rig, command to plate displacement, truck on the rig ({}): {} m r.m.s. multisine, {}-{} Hz every {} Hz, step {} s",
-        scene.path.display(),
-        frf.amplitude_m,
-        frf.frequency_hz[0],
-        frf.frequency_hz[frf.frequency_hz.len() - 1],
-        1.0 / a.period_s,
-        frf.time_step_s
-    );
-    let show = |v: Option<f64>, unit: &str| {
-        v.map(|x| format!("{x:.2} {unit}"))
-            .unwrap_or_else(|| "beyond the band".into())
-    };
-    outln!(
-        "  {:<12} {:>18} {:>18} {:>18} {:>18}",
-        "plate",
-        "-3 dB bandwidth",
-        "(model)",
-        "lag at 10 Hz",
-        "(model)"
-    );
-    for p in &frf.plates {
+    super::commit_with(set, || {
+        if a.out.json {
+            let mut v = serde_json::to_value(&frf)?;
+            v["scene"] = json!(scene.path.display().to_string());
+            v["warnings"] = json!(description.warnings());
+            return print_json(&v);
+        }
+        outln!(
+            "Servo rig, command to plate displacement, truck on the rig ({}): {} m r.m.s. multisine, {}-{} Hz every {} Hz, step {} s",
+            scene.path.display(),
+            frf.amplitude_m,
+            frf.frequency_hz[0],
+            frf.frequency_hz[frf.frequency_hz.len() - 1],
+            1.0 / a.period_s,
+            frf.time_step_s
+        );
+        let show = |v: Option<f64>, unit: &str| {
+            v.map(|x| format!("{x:.2} {unit}"))
+                .unwrap_or_else(|| "beyond the band".into())
+        };
         outln!(
             "  {:<12} {:>18} {:>18} {:>18} {:>18}",
-            p.plate,
-            show(p.bandwidth_hz, "Hz"),
-            show(p.analytic_bandwidth_hz, "Hz"),
-            show(p.phase_lag_at_10_hz_deg, "deg"),
-            show(p.analytic_phase_lag_at_10_hz_deg, "deg")
+            "plate",
+            "-3 dB bandwidth",
+            "(model)",
+            "lag at 10 Hz",
+            "(model)"
         );
-    }
-    Ok(())
+        for p in &frf.plates {
+            outln!(
+                "  {:<12} {:>18} {:>18} {:>18} {:>18}",
+                p.plate,
+                show(p.bandwidth_hz, "Hz"),
+                show(p.analytic_bandwidth_hz, "Hz"),
+                show(p.phase_lag_at_10_hz_deg, "deg"),
+                show(p.analytic_phase_lag_at_10_hz_deg, "deg")
+            );
+        }
+        Ok(())
+    })
 }
 
 /// The 3D truck's input: the plates that move.
@@ -418,34 +419,35 @@ pub fn run(a: FrfArgs) -> Result<()> {
             ("phase_deg", phase_deg),
         ])
     })?;
-    set.commit()?;
-    if a.out.json {
-        return print_json(&to_json(&a, &c));
-    }
-    let (ipk, pk) =
-        magnitude.iter().enumerate().fold(
-            (0, 0.0),
-            |acc, (i, m)| if *m > acc.1 { (i, *m) } else { acc },
-        );
-    outln!(
-        "FRF {} {} per unit road displacement ({unit}), input {}{}",
-        output,
-        format!("{:?}", a.quantity).to_lowercase(),
-        a.input,
-        a.speed_kmh
-            .map(|v| format!(" at {v} km/h"))
-            .unwrap_or_default()
-    );
-    outln!("  peak {:.4} at {:.3} Hz", pk, f[ipk]);
-    let stride = (f.len() / 20).max(1);
-    outln!("  {:>10} {:>12} {:>10}", "f Hz", "magnitude", "phase deg");
-    for i in (0..f.len()).step_by(stride) {
+    super::commit_with(set, || {
+        if a.out.json {
+            return print_json(&to_json(&a, &c));
+        }
+        let (ipk, pk) =
+            magnitude.iter().enumerate().fold(
+                (0, 0.0),
+                |acc, (i, m)| if *m > acc.1 { (i, *m) } else { acc },
+            );
         outln!(
-            "  {:>10.3} {:>12.5} {:>10.1}",
-            f[i],
-            magnitude[i],
-            phase_deg[i]
+            "FRF {} {} per unit road displacement ({unit}), input {}{}",
+            output,
+            format!("{:?}", a.quantity).to_lowercase(),
+            a.input,
+            a.speed_kmh
+                .map(|v| format!(" at {v} km/h"))
+                .unwrap_or_default()
         );
-    }
-    Ok(())
+        outln!("  peak {:.4} at {:.3} Hz", pk, f[ipk]);
+        let stride = (f.len() / 20).max(1);
+        outln!("  {:>10} {:>12} {:>10}", "f Hz", "magnitude", "phase deg");
+        for i in (0..f.len()).step_by(stride) {
+            outln!(
+                "  {:>10.3} {:>12.5} {:>10.1}",
+                f[i],
+                magnitude[i],
+                phase_deg[i]
+            );
+        }
+        Ok(())
+    })
 }

@@ -180,8 +180,12 @@ pub fn run(a: IterateArgs) -> Result<()> {
         animation_rate_hz: scene_run.animation_rate_hz(),
         name: format!("{} (drive iteration)", scene.name()),
         recording_id: recording::recording_id_for(&[
-            std::fs::read(&a.target).unwrap_or_default().as_slice(),
-            std::fs::read(&scene.path).unwrap_or_default().as_slice(),
+            truckride::source::read_bytes(&a.target, truckride::source::MAX_BINARY_BYTES)
+                .unwrap_or_default()
+                .as_slice(),
+            truckride::source::read_bytes(&scene.path, truckride::source::MAX_BINARY_BYTES)
+                .unwrap_or_default()
+                .as_slice(),
         ]),
     };
     let mut session: Option<recording::Session> = None;
@@ -278,69 +282,70 @@ pub fn run(a: IterateArgs) -> Result<()> {
             set.stage(&c.path, &c.bytes)?;
         }
     }
-    set.commit()?;
-    if a.json {
-        let mut v = serde_json::to_value(report)?;
-        v["drive_file"] = json!(drive_out.display().to_string());
-        v["drive_csv"] = json!(drive_csv.display().to_string());
-        v["recording"] = json!({"path": rrd.display().to_string(), "frames": recording.frames});
-        v["plots"] = json!(
-            charts
-                .iter()
-                .map(|c| c.path.display().to_string())
-                .collect::<Vec<_>>()
-        );
-        v["warnings"] = json!(summary.warnings);
-        return print_json(&v);
-    }
-    super::warn(&summary.warnings);
-    outln!(
-        "Drive-file iteration of {} on {} ({} channels; identification {} m r.m.s., {}-{} Hz, coherence at least {:.3})",
-        a.target.display(),
-        scene.path.display(),
-        target.channels.len(),
-        report.identification.amplitude_m,
-        report.identification.band_hz[0],
-        report.identification.band_hz[1],
-        report.identification.coherence_min
-    );
-    let names: Vec<&String> = target.channels.iter().map(|c| &c.0).collect();
-    let mut header = format!("  {:>9}", "iteration");
-    for n in &names {
-        header += &format!(" {:>24}", truncate(n, 24));
-    }
-    outln!("{header}");
-    outln!("  {:>9} {}", "", "r.m.s. error % (peak error)");
-    for it in &report.iterations {
-        let mut row = format!("  {:>9}", it.iteration);
-        for n in &names {
-            let e = &it.channels[*n];
-            row += &format!(
-                " {:>24}",
-                format!("{:.2} ({:.3})", 100.0 * e.rms_error_ratio, e.peak_error)
+    super::commit_with(set, || {
+        if a.json {
+            let mut v = serde_json::to_value(report)?;
+            v["drive_file"] = json!(drive_out.display().to_string());
+            v["drive_csv"] = json!(drive_csv.display().to_string());
+            v["recording"] = json!({"path": rrd.display().to_string(), "frames": recording.frames});
+            v["plots"] = json!(
+                charts
+                    .iter()
+                    .map(|c| c.path.display().to_string())
+                    .collect::<Vec<_>>()
             );
+            v["warnings"] = json!(summary.warnings);
+            return print_json(&v);
         }
-        outln!("{row}");
-    }
-    outln!(
-        "{}: {}",
-        if report.converged {
-            "converged"
-        } else {
-            "not converged"
-        },
-        report.stop_reason
-    );
-    outln!(
-        "drive {} and {}; recording {} (target and achieved side by side)",
-        drive_out.display(),
-        drive_csv.display(),
-        rrd.display()
-    );
-    for c in &charts {
-        outln!("chart {}", c.path.display());
-    }
-    Ok(())
+        super::warn(&summary.warnings);
+        outln!(
+            "Drive-file iteration of {} on {} ({} channels; identification {} m r.m.s., {}-{} Hz, coherence at least {:.3})",
+            a.target.display(),
+            scene.path.display(),
+            target.channels.len(),
+            report.identification.amplitude_m,
+            report.identification.band_hz[0],
+            report.identification.band_hz[1],
+            report.identification.coherence_min
+        );
+        let names: Vec<&String> = target.channels.iter().map(|c| &c.0).collect();
+        let mut header = format!("  {:>9}", "iteration");
+        for n in &names {
+            header += &format!(" {:>24}", truncate(n, 24));
+        }
+        outln!("{header}");
+        outln!("  {:>9} {}", "", "r.m.s. error % (peak error)");
+        for it in &report.iterations {
+            let mut row = format!("  {:>9}", it.iteration);
+            for n in &names {
+                let e = &it.channels[*n];
+                row += &format!(
+                    " {:>24}",
+                    format!("{:.2} ({:.3})", 100.0 * e.rms_error_ratio, e.peak_error)
+                );
+            }
+            outln!("{row}");
+        }
+        outln!(
+            "{}: {}",
+            if report.converged {
+                "converged"
+            } else {
+                "not converged"
+            },
+            report.stop_reason
+        );
+        outln!(
+            "drive {} and {}; recording {} (target and achieved side by side)",
+            drive_out.display(),
+            drive_csv.display(),
+            rrd.display()
+        );
+        for c in &charts {
+            outln!("chart {}", c.path.display());
+        }
+        Ok(())
+    })
 }
 
 fn truncate(s: &str, n: usize) -> String {

@@ -34,9 +34,42 @@ use truckride::vehicle::{DEFAULT_PRESET, Description, Override, Truck, Variant};
 #[error("cannot write to standard output: {0}")]
 pub struct StdoutError(pub std::io::Error);
 
-/// Writes `text` to standard output.
+thread_local! {
+    /// What [`emit`] holds back while a command's printing is captured.
+    static CAPTURED: std::cell::RefCell<Option<Vec<u8>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `print` with [`emit`] (and `outln!`) collecting into a buffer instead of standard
+/// output, and returns what it printed: to be staged with the command's files
+/// ([`OutputSet::stage_stdout`]) so that both are committed together.
+pub fn capture(print: impl FnOnce() -> Result<()>) -> Result<Vec<u8>> {
+    CAPTURED.with(|c| *c.borrow_mut() = Some(Vec::new()));
+    let printed = print();
+    let bytes = CAPTURED.with(|c| c.borrow_mut().take()).unwrap_or_default();
+    printed.map(|()| bytes)
+}
+
+/// Commits `set` with what `print` prints: standard output and the files together (see
+/// [`OutputSet::commit`]).
+pub fn commit_with(mut set: OutputSet, print: impl FnOnce() -> Result<()>) -> Result<()> {
+    let printed = capture(print)?;
+    set.stage_stdout(printed);
+    set.commit()?;
+    Ok(())
+}
+
+/// Writes `text` to standard output (or to the capture, see [`capture`]).
 pub fn emit(text: &str) -> Result<()> {
     use std::io::Write;
+    let captured = CAPTURED.with(|c| {
+        c.borrow_mut()
+            .as_mut()
+            .map(|buffer| buffer.extend_from_slice(text.as_bytes()))
+            .is_some()
+    });
+    if captured {
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
@@ -290,17 +323,18 @@ impl StudyOutputArgs {
                 plots.push(c.path);
             }
         }
-        set.commit()?;
-        if self.out.json {
-            json["plots"] = serde_json::json!(plots);
-            print_json(&json)
-        } else {
-            emit(&text())?;
-            for p in plots {
-                outln!("chart {}", p.display());
+        commit_with(set, || {
+            if self.out.json {
+                json["plots"] = serde_json::json!(plots);
+                print_json(&json)
+            } else {
+                emit(&text())?;
+                for p in plots {
+                    outln!("chart {}", p.display());
+                }
+                Ok(())
             }
-            Ok(())
-        }
+        })
     }
 }
 

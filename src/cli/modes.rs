@@ -138,13 +138,15 @@ fn multibody_json(
     description: &truckride::vehicle::Description,
 ) -> Result<serde_json::Value> {
     let modes = multibody_modes(truck)?;
+    let names = truckride::report::mode_names::names(&modes);
     {
         let list: Vec<_> = modes
             .modes
             .iter()
-            .map(|m| {
+            .zip(&names)
+            .map(|(m, name)| {
                 json!({
-                    "name": m.name,
+                    "name": name,
                     "damped_hz": m.damped_hz,
                     "undamped_hz": m.undamped_hz,
                     "damping_ratio": m.damping_ratio,
@@ -169,6 +171,7 @@ fn multibody_json(
 /// The modes of the linearised 3D truck: every mode with a name from its dominant motion.
 fn multibody(truck: &truckride::vehicle::Truck) -> Result<()> {
     let modes = multibody_modes(truck)?;
+    let names = truckride::report::mode_names::names(&modes);
     outln!(
         "Modes of the linearised 3D truck (preset {}{})",
         truck.variant.preset,
@@ -187,7 +190,7 @@ fn multibody(truck: &truckride::vehicle::Truck) -> Result<()> {
             undamped_hz: m.undamped_hz,
             damping_ratio: m.damping_ratio,
             time_constant_s: m.time_constant_s,
-            detail: m.name.clone(),
+            detail: names[i].clone(),
             seat: Some(i) == modes.seat,
         })
         .collect();

@@ -9,7 +9,7 @@ use truckride::recording::{self, RecordingOptions};
 use truckride::run::run_scene_with;
 use truckride::scene::ModelKind;
 
-use super::{OutputArgs, TruckArgs, print_json};
+use super::{OutputArgs, TruckArgs};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum ModelArg {
@@ -189,11 +189,9 @@ pub fn run(a: RunArgs) -> Result<()> {
         None => recording::record(&result, &summary, &options)?,
     };
     set.stage(&rrd_path, &recording.bytes)?;
-    set.commit()?;
-    if a.spawn {
-        spawn_viewer(&rrd_path);
-    }
-    if a.out.json {
+    // What the run prints is committed with its files: a standard output that cannot take
+    // it leaves none of them.
+    let printed = if a.out.json {
         let mut v = serde_json::to_value(&summary)?;
         v["recording"] = serde_json::json!({
             "path": rrd_path.display().to_string(),
@@ -203,20 +201,20 @@ pub fn run(a: RunArgs) -> Result<()> {
         if let Some(e) = &explain {
             v["explain"] = serde_json::to_value(e)?;
         }
-        print_json(&v)
+        format!("{}\n", serde_json::to_string_pretty(&v)?)
     } else {
         let options = truckride::report::TextOptions {
             all_members: matches!(a.elements, ElementsArg::All),
         };
-        super::emit(&summary.to_text_with(options))?;
+        let mut text = summary.to_text_with(options);
         if let Some(e) = explain.as_ref().filter(|e| e.total_percent.is_nan()) {
-            outln!(
-                "\nwhy the models differ: the half truck does not respond to this input (seat r.m.s. {:.3e} m/s^2), so the difference has no share of it",
+            text += &format!(
+                "\nwhy the models differ: the half truck does not respond to this input (seat r.m.s. {:.3e} m/s^2), so the difference has no share of it\n",
                 e.seat_rms_m_s2["linear"]
             );
         } else if let Some(e) = &explain {
-            outln!(
-                "\nwhy the 3D truck's seat r.m.s. differs from the half truck's, % of the half truck's: total {:+.2} = structure {:+.2}{} + interaction {:+.2}",
+            text += &format!(
+                "\nwhy the 3D truck's seat r.m.s. differs from the half truck's, % of the half truck's: total {:+.2} = structure {:+.2}{} + interaction {:+.2}\n",
                 e.total_percent,
                 e.structure_percent,
                 e.effects
@@ -226,15 +224,21 @@ pub fn run(a: RunArgs) -> Result<()> {
                 e.interaction_percent
             );
         }
-        outln!(
-            "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`",
+        text += &format!(
+            "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`\n",
             rrd_path.display(),
             recording.bytes.len() as f64 / (1024.0 * 1024.0),
             recording.frames,
             rrd_path.display()
         );
-        Ok(())
+        text
+    };
+    set.stage_stdout(printed);
+    set.commit()?;
+    if a.spawn {
+        spawn_viewer(&rrd_path);
     }
+    Ok(())
 }
 
 /// The recording id of a run: a hash of everything that decides what it records (the
@@ -246,11 +250,16 @@ pub(super) fn default_recording_id(
     models: &[ModelKind],
 ) -> Result<String> {
     let mut parts: Vec<Vec<u8>> = Vec::new();
+    // Regular files only, bounded: a replay that is a FIFO or a device is refused by the
+    // run itself, and must not block or exhaust memory here first.
+    let read = |p: &std::path::Path| {
+        truckride::source::read_bytes(p, truckride::source::MAX_BINARY_BYTES).unwrap_or_default()
+    };
     for (p, _) in scene.files() {
-        parts.push(std::fs::read(&p).unwrap_or_default());
+        parts.push(read(&p));
     }
     for (p, _) in description.files() {
-        parts.push(std::fs::read(p).unwrap_or_default());
+        parts.push(read(p));
     }
     parts.push(format!("{:?} {:?}", scene.variant, models).into_bytes());
     let refs: Vec<&[u8]> = parts.iter().map(|v| v.as_slice()).collect();

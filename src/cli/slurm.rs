@@ -42,6 +42,9 @@ struct Cluster {
     cpus_per_task: Option<usize>,
     binary: Option<PathBuf>,
     json: bool,
+    /// The study's --csv and --plot: the merge job's outputs (the array tasks write parts).
+    csv: Option<PathBuf>,
+    plot: Option<PathBuf>,
 }
 
 fn split(args: &[String]) -> Result<(Cluster, Vec<String>)> {
@@ -65,13 +68,18 @@ fn split(args: &[String]) -> Result<(Cluster, Vec<String>)> {
         match key {
             "--shards" => {
                 let v = value("--shards")?;
-                c.shards = Some(v.parse().ok().filter(|n| *n >= 1).with_context(|| {
+                let n: usize = v.parse().ok().filter(|n| *n >= 1).with_context(|| {
                     format!("--shards '{v}': a whole number of array tasks, at least 1")
-                })?);
+                })?;
+                design::Shard::check_count(n)
+                    .map_err(|why| anyhow::anyhow!("--shards {v}: {why}"))?;
+                c.shards = Some(n);
             }
+            "--csv" => c.csv = Some(PathBuf::from(value("--csv")?)),
+            "--plot" => c.plot = Some(PathBuf::from(value("--plot")?)),
             "--out" => c.out = Some(PathBuf::from(value("--out")?)),
-            "--partition" => c.partition = Some(value("--partition")?),
-            "--time" => c.time = Some(value("--time")?),
+            "--partition" => c.partition = Some(partition(&value("--partition")?)?),
+            "--time" => c.time = Some(time_limit(&value("--time")?)?),
             "--cpus-per-task" => {
                 let v = value("--cpus-per-task")?;
                 c.cpus_per_task = Some(v.parse().ok().filter(|n| *n >= 1).with_context(|| {
@@ -94,6 +102,73 @@ fn quote(word: &str) -> String {
     format!("'{}'", word.replace('\'', r"'\''"))
 }
 
+/// Refuses a value with a control character (a newline would end its script line and
+/// start a command of its own).
+fn no_control(what: &str, value: &str) -> Result<()> {
+    if let Some(c) = value.chars().find(|c| c.is_control()) {
+        anyhow::bail!(
+            "{what} {value:?}: holds the control character {c:?}; a value written into a script may not"
+        );
+    }
+    Ok(())
+}
+
+/// A Slurm partition (or a comma-separated list of them), as Slurm names them.
+fn partition(value: &str) -> Result<String> {
+    no_control("--partition", value)?;
+    let ok = !value.is_empty()
+        && value.split(',').all(|p| {
+            !p.is_empty()
+                && p.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        });
+    if !ok {
+        anyhow::bail!(
+            "--partition {value:?}: a partition name (letters, digits, '_', '-', '.'), or several separated by commas"
+        );
+    }
+    Ok(value.to_string())
+}
+
+/// A Slurm time limit in one of the forms `sbatch --time` accepts: `M`, `M:S`, `H:M:S`,
+/// `D-H`, `D-H:M`, `D-H:M:S`, or `UNLIMITED` / `INFINITE`.
+fn time_limit(value: &str) -> Result<String> {
+    no_control("--time", value)?;
+    let digits = |s: &str| !s.is_empty() && s.len() <= 9 && s.chars().all(|c| c.is_ascii_digit());
+    let clock = |s: &str, max: usize| {
+        let parts: Vec<&str> = s.split(':').collect();
+        parts.len() <= max && parts.iter().all(|p| digits(p))
+    };
+    let ok = matches!(
+        value.to_ascii_uppercase().as_str(),
+        "UNLIMITED" | "INFINITE"
+    ) || match value.split_once('-') {
+        Some((days, rest)) => digits(days) && clock(rest, 3),
+        None => clock(value, 3),
+    };
+    if !ok {
+        anyhow::bail!(
+            "--time {value:?}: Slurm's time limit, one of M, M:S, H:M:S, D-H, D-H:M, D-H:M:S, UNLIMITED"
+        );
+    }
+    Ok(value.to_string())
+}
+
+/// A path for an `#SBATCH` line, which sbatch reads without a shell: no whitespace,
+/// quotes or control characters.
+fn sbatch_path(what: &str, p: &Path) -> Result<String> {
+    let text = p.display().to_string();
+    if let Some(c) = text
+        .chars()
+        .find(|c| c.is_whitespace() || c.is_control() || matches!(c, '"' | '\'' | '\\'))
+    {
+        anyhow::bail!(
+            "{what} {text:?}: holds {c:?}, which an #SBATCH line cannot carry; choose a folder without whitespace or quotes"
+        );
+    }
+    Ok(text)
+}
+
 fn absolute(p: &Path) -> Result<PathBuf> {
     Ok(if p.is_absolute() {
         p.to_path_buf()
@@ -110,6 +185,9 @@ pub fn run(a: SlurmArgs) -> Result<()> {
         );
     }
     let (cluster, args) = split(&a.args)?;
+    for a in &args {
+        no_control("the study's argument", a)?;
+    }
     let shards = cluster
         .shards
         .context("--shards N: how many array tasks (shards) the study is cut into")?;
@@ -146,9 +224,26 @@ pub fn run(a: SlurmArgs) -> Result<()> {
         Some(b) => absolute(&b)?,
         None => std::env::current_exe().context("the path of this truckride")?,
     };
+    no_control("--binary", &binary.display().to_string())?;
     let cwd = std::env::current_dir()?;
     let logs = out.join("logs");
-    std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
+    let cwd_line = sbatch_path("the current folder", &cwd)?;
+    sbatch_path("--out", &out)?;
+    // The merge job's outputs, checked now against every input and each other: an output
+    // that is an input would fail the merge after every array task has run.
+    let merge_csv = cluster
+        .csv
+        .clone()
+        .unwrap_or_else(|| out.join("result.csv"));
+    {
+        let mut check = OutputSet::new();
+        super::register_inputs(&mut check, &description, Some(&scene));
+        check.declare(&merge_csv, "--csv (the merge's CSV)")?;
+        check.declare(&out.join("result.json"), "the merged result")?;
+        if let Some(d) = &cluster.plot {
+            check.declare_folder(d, "--plot (the merge's charts)")?;
+        }
+    }
     let part = |i: &str| out.join(format!("part-{i}-of-{shards}.json"));
     let disp = |p: &Path| quote(&p.display().to_string());
     let study_args: Vec<String> = args.iter().map(|s| quote(s)).collect();
@@ -177,7 +272,7 @@ pub fn run(a: SlurmArgs) -> Result<()> {
         total = prepared.header.designs_total,
         hash = prepared.hash(),
         last = shards - 1,
-        cwd = cwd.display(),
+        cwd = cwd_line,
         log = logs.join("shard-%a.out").display(),
         bin = disp(&binary),
         args = study_args.join(" "),
@@ -194,13 +289,17 @@ pub fn run(a: SlurmArgs) -> Result<()> {
          #SBATCH --output={log}\n\
          {head}\
          set -euo pipefail\n\
-         {bin} merge {parts} --json --csv {csv} > {tmp}\n\
+         {bin} merge {parts} --json --csv {csv}{plot} > {tmp}\n\
          mv {tmp} {result}\n",
-        cwd = cwd.display(),
+        cwd = cwd_line,
         log = logs.join("merge.out").display(),
         bin = disp(&binary),
         parts = parts.join(" "),
-        csv = disp(&out.join("result.csv")),
+        csv = disp(&absolute(&merge_csv)?),
+        plot = match &cluster.plot {
+            Some(d) => format!(" --plot {}", disp(&absolute(d)?)),
+            None => String::new(),
+        },
         tmp = disp(&out.join(".result.json.partial")),
         result = disp(&result),
     );
@@ -213,8 +312,8 @@ pub fn run(a: SlurmArgs) -> Result<()> {
          array=${{array%%;*}}\n\
          merge=$(sbatch --parsable --dependency=afterok:\"$array\" merge.sbatch)\n\
          merge=${{merge%%;*}}\n\
-         echo \"array job $array ({shards} shards), merge job $merge: the result will be {result}\"\n",
-        result = result.display(),
+         echo \"array job $array ({shards} shards), merge job $merge: the result will be \"{result}\n",
+        result = disp(&result),
     );
     let mut set = OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
@@ -230,6 +329,7 @@ pub fn run(a: SlurmArgs) -> Result<()> {
         set.stage(p, text.as_bytes())?;
     }
     set.commit()?;
+    std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
     {
         use std::os::unix::fs::PermissionsExt;
         let submit = out.join("submit.sh");

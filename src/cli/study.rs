@@ -142,6 +142,15 @@ pub fn sweep(
     super::register_inputs(&mut set, &description, Some(&scene));
     out.declare(&mut set)?;
     if let Some(p) = &a.part_out {
+        // A part is read back to resume: it must be a file, not a stream.
+        if let Ok(meta) = std::fs::metadata(p)
+            && let Some(kind) = truckride::source::special_kind(meta.file_type())
+        {
+            anyhow::bail!(
+                "--part-out {}: it is {kind}; a part must be a regular file (it is read back to resume the shard)",
+                p.display()
+            );
+        }
         set.declare(p, "--part-out")?;
     }
     let prepared = design::prepare(&scene, &description, &spec)?;
@@ -149,7 +158,11 @@ pub fn sweep(
     let shard = shard.unwrap_or(Shard::WHOLE);
     if let Some(path) = &a.part_out {
         let hash = prepared.hash();
-        if let Ok(text) = std::fs::read_to_string(path) {
+        // Only a regular file that is there is read for a resume (the output check has
+        // refused anything else).
+        if let Ok(text) =
+            truckride::source::read_text_up_to(path, truckride::study::design::MAX_PART_BYTES)
+        {
             match Part::parse(&text, &path.display().to_string()) {
                 Ok(p) if p.study_hash == hash && p.shard == shard => {
                     super::note(&format!(
@@ -171,8 +184,7 @@ pub fn sweep(
         let designs = prepared.run(shard);
         let part = Part::new(prepared.header.clone(), shard, designs);
         set.stage(path, &part.to_json()?)?;
-        set.commit()?;
-        return part_summary(out, path, &part);
+        return super::commit_with(set, || part_summary(out, path, &part));
     }
     let designs = prepared.run(shard);
     let result = design::assemble(prepared.header, designs)?;
@@ -226,8 +238,8 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     for p in &a.parts {
         set.input(p, "a part file");
         let name = p.display().to_string();
-        let text =
-            std::fs::read_to_string(p).with_context(|| format!("{name}: cannot read the part"))?;
+        let text = truckride::source::read_text_up_to(p, truckride::study::design::MAX_PART_BYTES)
+            .with_context(|| format!("{name}: cannot read the part"))?;
         parts.push((name.clone(), Part::parse(&text, &name)?));
     }
     a.out.declare(&mut set)?;

@@ -55,11 +55,13 @@ pub struct Tyre {
 
 pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
     let v = p.read(&SPECS)?;
-    Ok(Box::new(Tyre {
+    let tyre = Tyre {
         stiffness_n_m: [v[4], v[2], v[0]],
         damping_n_s_m: [v[5], v[3], v[1]],
         friction_coefficient: v[6],
-    }))
+    };
+    tyre.check()?;
+    Ok(Box::new(tyre))
 }
 
 impl ForceLaw for Tyre {
@@ -69,6 +71,16 @@ impl ForceLaw for Tyre {
 
     fn specs(&self) -> &'static [Spec] {
         &SPECS
+    }
+
+    fn check(&self) -> Result<(), String> {
+        if self.friction_coefficient <= 0.0 {
+            return Err(format!(
+                "friction_coefficient = {}: a tyre without grip holds nothing on its plate; a truck tyre on a rig's steel plate has 0.6 to 0.9",
+                self.friction_coefficient
+            ));
+        }
+        Ok(())
     }
 
     fn parameter_values(&self) -> Vec<f64> {

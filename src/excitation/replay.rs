@@ -197,11 +197,18 @@ impl Replay {
     }
 
     /// Smallest interval between rows, s.
+    ///
+    /// The times carry round-off of their own size (a row at 40 000 s on a 2 ms grid is
+    /// off by about 1e-12 s), so each difference is taken up to that round-off: an exact
+    /// grid gives its own interval, not one a hair below it.
     pub fn min_interval_s(&self) -> f64 {
+        let magnitude = self.time_s.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+        let round_off = 4.0 * f64::EPSILON * magnitude;
         self.time_s
             .windows(2)
             .map(|w| w[1] - w[0])
             .fold(f64::INFINITY, f64::min)
+            + round_off
     }
 }
 

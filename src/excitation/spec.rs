@@ -357,6 +357,18 @@ pub(super) fn check_timing(
                     100.0 * ((ctx.duration_s - first) / (last - first)).clamp(0.0, 1.0)
                 ));
             }
+            // A replay that ends early leaves the plates where its last row put them.
+            let tolerance = 1e-9 * ctx.duration_s.abs().max(1.0);
+            if last + tolerance < ctx.duration_s {
+                let held = r.displacement_m[r.displacement_m.len() - 1];
+                warnings.push(format!(
+                    "excitation {index} (replay) {}: it ends at {last} s, before the run does at {} s: the plates hold its last row ({} m) for the last {:.3} s",
+                    r.path.display(),
+                    ctx.duration_s,
+                    held.map(|z| format!("{z:.4}")).join(", "),
+                    ctx.duration_s - last
+                ));
+            }
             if let Some((k, z)) = r.displacement_m[0]
                 .iter()
                 .enumerate()
@@ -649,6 +661,18 @@ impl ExcitationSpec {
                 let period = positive("period_s", s.period_s)?;
                 let start_hz = positive("start_hz", s.start_hz)?;
                 let end_hz = positive("end_hz", s.end_hz)?;
+                // The lines are counted before they are made: a long period over a wide
+                // band is millions of sines at every step.
+                let lines = (end_hz * period).floor() - (start_hz * period).ceil().max(1.0) + 1.0;
+                if lines > crate::limits::MAX_MULTISINE_LINES {
+                    return Err(bad(
+                        "period_s",
+                        format!(
+                            "{period} s over {start_hz}-{end_hz} Hz is {lines:.3e} lines (one every 1 / period_s), more than the {} a multisine may have: shorten the period or narrow the band",
+                            crate::limits::MAX_MULTISINE_LINES
+                        ),
+                    ));
+                }
                 if end_hz < start_hz || (end_hz * period).floor() < (start_hz * period).ceil() {
                     return Err(bad(
                         "end_hz",
@@ -695,10 +719,19 @@ impl ExcitationSpec {
                     Replay::read(&path)?
                 };
                 let dt = r.min_interval_s();
+                let what = format!(
+                    "the rows of the replay file {} (every {dt:.4e} s{})",
+                    path.display(),
+                    if rpc3 {
+                        ", its DELTA_T"
+                    } else {
+                        " at the closest"
+                    }
+                );
                 (
                     PlateSelection::all(),
                     Signal::Replay(r),
-                    Some((dt * 10.0, "the replay file's row interval".into())),
+                    Some((dt * 10.0, what)),
                 )
             }
         })

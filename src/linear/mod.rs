@@ -198,11 +198,13 @@ pub enum LinearError {
         /// The element.
         element: String,
     },
-    /// The truck cannot stand: the stiffness matrix is singular.
-    #[error(
-        "the half truck has no static equilibrium: its stiffness matrix is singular (is a rate zero?)"
-    )]
-    NoEquilibrium,
+    /// The truck cannot stand: the stiffness matrix is singular (or its load-dependent
+    /// rates do not settle): where.
+    #[error("the half truck has no static equilibrium: {free}")]
+    NoEquilibrium {
+        /// The coordinate nothing holds and the element groups on it.
+        free: String,
+    },
     /// A frequency, speed or step is out of range.
     #[error("{0}")]
     BadArgument(String),
@@ -443,7 +445,9 @@ impl HalfTruck {
                 .lu()
                 .solve(&weight)
                 .filter(|v| v.iter().all(|x| x.is_finite()))
-                .ok_or(LinearError::NoEquilibrium)?;
+                .ok_or_else(|| LinearError::NoEquilibrium {
+                    free: free_coordinate(&stiffness, &carrying),
+                })?;
             let static_force_n: Vec<f64> = elements
                 .iter()
                 .zip(&carries)
@@ -473,7 +477,12 @@ impl HalfTruck {
             if change <= 1e-12 || pass >= STATIC_PASSES {
                 let (stiffness, damping, road_stiffness, road_damping) = assemble(&elements);
                 if change > 1e-12 {
-                    return Err(LinearError::NoEquilibrium);
+                    return Err(LinearError::NoEquilibrium {
+                        free: format!(
+                            "the load-dependent rates did not settle in {STATIC_PASSES} passes (they changed by {:.1e} in the last): is an air spring's or a leaf spring's load beyond its range?",
+                            change
+                        ),
+                    });
                 }
                 break (
                     stiffness,
@@ -560,4 +569,37 @@ impl HalfTruck {
 fn mean_x(truck: &Truck, group: &str) -> f64 {
     let xs: Vec<f64> = truck.group(group).map(|e| e.child_point_m.x).collect();
     xs.iter().sum::<f64>() / xs.len().max(1) as f64
+}
+
+/// What a singular stiffness leaves free in the half truck: the coordinate that holds most
+/// of its null vector, and the element groups that act on it with their rates.
+fn free_coordinate(stiffness: &SMatrix<f64, N_DOF, N_DOF>, elements: &[HalfElement]) -> String {
+    let eig = stiffness.symmetric_eigen();
+    let smallest = (0..N_DOF)
+        .min_by(|a, b| {
+            eig.eigenvalues[*a]
+                .abs()
+                .total_cmp(&eig.eigenvalues[*b].abs())
+        })
+        .unwrap_or(0);
+    let v = eig.eigenvectors.column(smallest);
+    let dof = (0..N_DOF)
+        .max_by(|a, b| v[*a].abs().total_cmp(&v[*b].abs()))
+        .unwrap_or(0);
+    let d = HalfTruckDof::ALL[dof];
+    let on: Vec<String> = elements
+        .iter()
+        .filter(|e| e.b[dof] != 0.0)
+        .map(|e| format!("{} (k = {} N/m)", e.name, e.stiffness_n_m))
+        .collect();
+    format!(
+        "its stiffness is singular: nothing holds {} ({}); the element groups on it are {}: is a rate zero?",
+        d.symbol(),
+        d.name(),
+        if on.is_empty() {
+            "none".to_string()
+        } else {
+            on.join(", ")
+        }
+    )
 }

@@ -572,36 +572,43 @@ impl Linearised {
             .into_iter()
             .map(|p| {
                 let body = complex(&self.basis) * &p.shape;
-                self.describe(bodies, p, body, &seats)
+                self.describe(p, body, &seats)
             })
             .collect();
         let seat = modal::seat_mode(modes.iter().map(|m| m.seat_facts));
-        Some(LinearisedModes { modes, seat })
+        Some(LinearisedModes {
+            modes,
+            seat,
+            bodies: self
+                .dynamic
+                .iter()
+                .map(|&b| ModeBody {
+                    name: bodies[b].name.clone(),
+                    role: bodies[b].role,
+                    mass_kg: bodies[b].mass_kg,
+                    cg_m: [bodies[b].cg.x, bodies[b].cg.y, bodies[b].cg.z],
+                })
+                .collect(),
+            torsion_pairs: self.torsion_pairs.clone(),
+        })
     }
 
     fn describe(
         &self,
-        bodies: &[BodyModel],
         pair: ModalPair,
         body_shape: DVector<C64>,
         seats: &[usize],
     ) -> LinearisedMode {
         // Kinetic energy per body and motion (x, y, z, roll, pitch, yaw), vehicle axes.
-        let mut parts = Vec::new();
-        let mut total = 0.0;
-        for (k, &b) in self.dynamic.iter().enumerate() {
-            for i in 0..6 {
-                let m = self.body_mass[(6 * k + i, 6 * k + i)];
-                let e = m * body_shape[6 * k + i].norm_sqr();
-                total += e;
-                parts.push((k, b, i, e));
-            }
-        }
-        let seat_energy: f64 = parts
-            .iter()
-            .filter(|(k, _, _, _)| seats.contains(k))
-            .map(|p| p.3)
-            .sum();
+        let energy_j: Vec<[f64; 6]> = (0..self.dynamic.len())
+            .map(|k| {
+                std::array::from_fn(|i| {
+                    self.body_mass[(6 * k + i, 6 * k + i)] * body_shape[6 * k + i].norm_sqr()
+                })
+            })
+            .collect();
+        let total: f64 = energy_j.iter().flatten().sum();
+        let seat_energy: f64 = seats.iter().map(|&k| energy_j[k].iter().sum::<f64>()).sum();
         let seats_in_phase = match seats {
             [a, b, ..] => {
                 let (za, zb) = (body_shape[6 * a + 2], body_shape[6 * b + 2]);
@@ -609,38 +616,12 @@ impl Linearised {
             }
             _ => true,
         };
-        let (k, b, i, _) = parts
-            .iter()
-            .copied()
-            .max_by(|x, y| x.3.total_cmp(&y.3))
-            .unwrap_or((0, 0, 2, 0.0));
-        // The frame's torsion: the dominant motion is a body that a frame-torsion element
-        // joins to another, and the two roll mostly against each other (their twist more
-        // than twice their common roll).
-        let twists = self.torsion_pairs.iter().any(|&(p, c)| {
-            (p == k || c == k) && {
-                let (rp, rc) = (body_shape[6 * p + 3], body_shape[6 * c + 3]);
-                (rc - rp).norm() > (rc + rp).norm()
-            }
-        });
-        let name = if twists {
-            "frame torsion".to_string()
-        } else {
-            mode_name(
-                bodies,
-                b,
-                i,
-                seats.contains(&k) && seats.len() > 1,
-                seats_in_phase,
-            )
-        };
         LinearisedMode {
             damped_hz: pair.damped_hz(),
             undamped_hz: pair.undamped_hz(),
             damping_ratio: pair.damping_ratio(),
             overdamped: pair.overdamped,
             time_constant_s: pair.time_constant_s(),
-            name,
             seat_facts: SeatModeFacts {
                 damping_ratio: pair.damping_ratio(),
                 overdamped: pair.overdamped,
@@ -653,51 +634,22 @@ impl Linearised {
             },
             eigenvalue: pair.eigenvalue,
             body_shape,
+            energy_j,
         }
     }
 }
 
-/// A mode's name from its dominant motion: the body and the motion that hold most of its
-/// kinetic energy ("cabin pitch", "front axle tramp", "seats heave in phase").
-fn mode_name(
-    bodies: &[BodyModel],
-    b: usize,
-    motion: usize,
-    seat_pair: bool,
-    in_phase: bool,
-) -> String {
-    let role = bodies[b].role;
-    let label = match role {
-        BodyRole::Chassis => "chassis".to_string(),
-        BodyRole::Cabin => "cabin".to_string(),
-        BodyRole::FrontAxle => "front axle".to_string(),
-        BodyRole::RearAxle => "rear axle".to_string(),
-        BodyRole::DriverSeat => "driver seat".to_string(),
-        BodyRole::CodriverSeat => "co-driver seat".to_string(),
-        _ => bodies[b].name.replace('_', " "),
-    };
-    let axle = matches!(role, BodyRole::FrontAxle | BodyRole::RearAxle);
-    let seat = matches!(role, BodyRole::DriverSeat | BodyRole::CodriverSeat);
-    let word = match (motion, axle, seat) {
-        (0, _, _) => "fore-aft",
-        (1, _, _) => "lateral",
-        (2, true, _) => "hop",
-        (2, _, true) => "heave",
-        (2, _, _) => "bounce",
-        (3, true, _) => "tramp",
-        (3, _, _) => "roll",
-        (4, true, _) => "wind-up",
-        (4, _, _) => "pitch",
-        _ => "yaw",
-    };
-    if seat_pair && motion == 2 {
-        format!(
-            "seats heave {}",
-            if in_phase { "in phase" } else { "in antiphase" }
-        )
-    } else {
-        format!("{label} {word}")
-    }
+/// A moving body of the linearised truck, as its modes' shapes list them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeBody {
+    /// The link's name.
+    pub name: String,
+    /// Its role.
+    pub role: BodyRole,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of gravity at the design pose, vehicle frame, m.
+    pub cg_m: [f64; 3],
 }
 
 /// One mode of the linearised 3D truck.
@@ -713,14 +665,15 @@ pub struct LinearisedMode {
     pub overdamped: bool,
     /// An overdamped mode's time constant `-1 / lambda`, s (`None` when it oscillates).
     pub time_constant_s: Option<f64>,
-    /// A name from its dominant motion.
-    pub name: String,
     /// What the seat-mode rule reads.
     pub seat_facts: SeatModeFacts,
     /// Eigenvalue, 1/s.
     pub eigenvalue: C64,
     /// Shape in body coordinates (6 per dynamic body: x, y, z, roll, pitch, yaw).
     pub body_shape: DVector<C64>,
+    /// Kinetic energy of each moving body per motion (x, y, z, roll, pitch, yaw) in the
+    /// shape as scaled, J: what the mode's name and the seat's share are read from.
+    pub energy_j: Vec<[f64; 6]>,
 }
 
 /// The modes of the linearised 3D truck.
@@ -730,6 +683,11 @@ pub struct LinearisedModes {
     pub modes: Vec<LinearisedMode>,
     /// The seat mode.
     pub seat: Option<usize>,
+    /// The moving bodies, in the order of the shapes' coordinates.
+    pub bodies: Vec<ModeBody>,
+    /// The pairs of moving bodies (indices into `bodies`) that a frame-torsion element
+    /// joins.
+    pub torsion_pairs: Vec<(usize, usize)>,
 }
 
 impl LinearisedModes {

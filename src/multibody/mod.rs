@@ -29,7 +29,7 @@ mod simulation;
 mod world;
 
 pub use energy::{DivergenceMonitor, EnergyAccount};
-pub use linearised::{Linearised, LinearisedMode, LinearisedModes};
+pub use linearised::{Linearised, LinearisedMode, LinearisedModes, ModeBody};
 pub use mechanism::{GuideSpec, Mechanism, MechanismBody, MechanismElement};
 pub use model::MultibodyModel;
 pub use response::{FrfInput, LinearisedRun};
@@ -162,11 +162,15 @@ pub enum MultibodyError {
         /// What is wrong.
         problem: String,
     },
-    /// The truck has no static equilibrium (a singular stiffness).
+    /// The truck has no static equilibrium (a singular stiffness): what moves freely and
+    /// the elements on it.
     #[error(
-        "multibody model: the truck has no static equilibrium on the rig (its linearised stiffness is singular: is a rate zero?)"
+        "multibody model: the truck has no static equilibrium on the rig (its linearised stiffness is singular): {free}"
     )]
-    NoEquilibrium,
+    NoEquilibrium {
+        /// The body and motion nothing holds, and the elements that act on it.
+        free: String,
+    },
     /// The step is too large for the stiffest mode.
     #[error(
         "time step {step_s} s is too large for the multibody model: its fastest mode ({rate_1_s:.0} 1/s, mostly body '{body}' on element '{element}') needs time_step_s <= {limit_s:.5} s"

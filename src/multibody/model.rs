@@ -165,7 +165,9 @@ impl MultibodyModel {
             mechanism.gravity_m_s2,
             &effects,
         )
-        .ok_or(MultibodyError::NoEquilibrium)?;
+        .ok_or_else(|| MultibodyError::NoEquilibrium {
+            free: "the linearised truck's equations have no solution".into(),
+        })?;
         // A statically unstable equilibrium (a weight toppling off too soft a support)
         // has a real eigenvalue in the right half plane.
         let worst = lin
@@ -278,6 +280,49 @@ impl MultibodyModel {
     }
 }
 
+/// What a singular stiffness leaves free: the body and motion that hold most of the
+/// null vector of `k` (the reduced coordinates through `basis`), and the load-carrying
+/// elements that act on that body, for a message that names where to look.
+fn free_motion(
+    bodies: &[BodyModel],
+    dynamic: &[usize],
+    carrying: &[ElementModel],
+    basis: &nalgebra::DMatrix<f64>,
+    k: &nalgebra::DMatrix<f64>,
+) -> String {
+    const MOTIONS: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+    let eig = k.clone().symmetric_eigen();
+    let Some(smallest) = (0..eig.eigenvalues.len()).min_by(|a, b| {
+        eig.eigenvalues[*a]
+            .abs()
+            .total_cmp(&eig.eigenvalues[*b].abs())
+    }) else {
+        return "the truck has no coordinate".into();
+    };
+    let body_motion = basis * eig.eigenvectors.column(smallest);
+    let Some(j) = (0..body_motion.len())
+        .max_by(|a, b| body_motion[*a].abs().total_cmp(&body_motion[*b].abs()))
+    else {
+        return "the truck has no coordinate".into();
+    };
+    let b = dynamic[j / 6];
+    let on: Vec<String> = carrying
+        .iter()
+        .filter(|e| e.parent == b || e.child == b)
+        .map(|e| e.name.clone())
+        .collect();
+    format!(
+        "body '{}' is free in {} (nothing holds it there); the load-carrying elements on it are {}: is a rate zero, or an element missing?",
+        bodies[b].name,
+        MOTIONS[j % 6],
+        if on.is_empty() {
+            "none".to_string()
+        } else {
+            on.join(", ")
+        }
+    )
+}
+
 /// Finds each element's preload: the force it carries in the static deflection of the
 /// linearised truck under gravity, which balances gravity at the design geometry. For laws
 /// whose tangent depends on their load the solve is repeated until the loads settle.
@@ -308,10 +353,13 @@ fn static_preloads(
             .collect();
         let (_, k, _, _, _, _) = Linearised::material(bodies, dynamic, &carrying, &basis);
         let q = k
+            .clone()
             .lu()
             .solve(&load)
             .filter(|q| q.iter().all(|v| v.is_finite()))
-            .ok_or(MultibodyError::NoEquilibrium)?;
+            .ok_or_else(|| MultibodyError::NoEquilibrium {
+                free: free_motion(bodies, dynamic, &carrying, &basis, &k),
+            })?;
         let body = &basis * q;
         let mut change = 0.0f64;
         let mut scale = 0.0f64;

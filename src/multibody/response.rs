@@ -163,7 +163,10 @@ impl MultibodyModel {
             .mass
             .clone()
             .try_inverse()
-            .ok_or(MultibodyError::NoEquilibrium)?;
+            .ok_or_else(|| MultibodyError::NoEquilibrium {
+                free: "the linearised truck's stiffness cannot be solved for its static response"
+                    .into(),
+            })?;
         let acc_x = {
             let mut m = DMatrix::<f64>::zeros(n, nx);
             m.view_mut((0, 0), (n, n))

@@ -44,6 +44,10 @@ pub enum OutputError {
         /// Why not.
         problem: String,
     },
+    /// Standard output could not be written (a full disk behind `> FILE`, a closed pipe):
+    /// nothing of the command's outputs was committed.
+    #[error("cannot write to standard output: {}; no output file was written", describe_io(.0))]
+    Stdout(std::io::Error),
 }
 
 impl OutputError {

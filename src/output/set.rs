@@ -129,6 +129,8 @@ pub struct OutputSet {
     targets: Vec<Target>,
     staged: Vec<Staged>,
     created_dirs: Vec<PathBuf>,
+    /// What the command prints, written with the outputs (see [`OutputSet::commit`]).
+    stdout: Option<Vec<u8>>,
 }
 
 impl OutputSet {
@@ -343,8 +345,19 @@ impl OutputSet {
         Ok(())
     }
 
-    /// Moves every staged file into place (devices and FIFOs are written now). Returns
-    /// the final paths.
+    /// Stages what the command prints on standard output: it is written by
+    /// [`OutputSet::commit`], with the files, so that a standard output that cannot take
+    /// it (a full disk behind `> FILE`) leaves no output file either.
+    pub fn stage_stdout(&mut self, bytes: impl Into<Vec<u8>>) {
+        self.stdout
+            .get_or_insert_with(Vec::new)
+            .extend_from_slice(&bytes.into());
+    }
+
+    /// Commits the outputs: first what cannot be taken back (devices and FIFOs, then
+    /// standard output), then every staged file renamed into place. Any failure before the
+    /// renames leaves no file (the temporaries are removed when the set is dropped).
+    /// Returns the final paths.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
         // For fault tests: hold the staged files this many seconds before committing, so
         // that a test can signal the process while its temporaries exist.
@@ -355,27 +368,38 @@ impl OutputSet {
             std::thread::sleep(std::time::Duration::from_secs_f64(s.min(60.0)));
         }
         let mut done = Vec::new();
+        let (streams, files): (Vec<Staged>, Vec<Staged>) = std::mem::take(&mut self.staged)
+            .into_iter()
+            .partition(|s| matches!(s, Staged::Stream { .. }));
+        // Files stay staged (and are removed on failure) until the streams are written.
+        self.staged = files;
+        for s in streams {
+            if let Staged::Stream { target, bytes } = s {
+                let mut f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&target)
+                    .map_err(|e| OutputError::io(&target, e))?;
+                f.write_all(&bytes)
+                    .and_then(|()| f.flush())
+                    .map_err(|e| OutputError::io(&target, e))?;
+                done.push(target);
+            }
+        }
+        if let Some(bytes) = self.stdout.take() {
+            let mut out = std::io::stdout().lock();
+            out.write_all(&bytes)
+                .and_then(|()| out.flush())
+                .map_err(OutputError::Stdout)?;
+        }
         for s in std::mem::take(&mut self.staged) {
-            match s {
-                Staged::File { temp, target } => {
-                    let renamed = std::fs::rename(&temp, &target);
-                    forget(&temp);
-                    if let Err(e) = renamed {
-                        let _ = std::fs::remove_file(&temp);
-                        return Err(OutputError::io(&target, e));
-                    }
-                    done.push(target);
+            if let Staged::File { temp, target } = s {
+                let renamed = std::fs::rename(&temp, &target);
+                forget(&temp);
+                if let Err(e) = renamed {
+                    let _ = std::fs::remove_file(&temp);
+                    return Err(OutputError::io(&target, e));
                 }
-                Staged::Stream { target, bytes } => {
-                    let mut f = std::fs::OpenOptions::new()
-                        .write(true)
-                        .open(&target)
-                        .map_err(|e| OutputError::io(&target, e))?;
-                    f.write_all(&bytes)
-                        .and_then(|()| f.flush())
-                        .map_err(|e| OutputError::io(&target, e))?;
-                    done.push(target);
-                }
+                done.push(target);
             }
         }
         self.created_dirs.clear();

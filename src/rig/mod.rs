@@ -200,6 +200,33 @@ pub struct Rig {
     pub on_limit: OnLimit,
     /// The actuators.
     pub actuators: [Actuator; 4],
+    /// What is legal but implausible in the rig's description (its file, the scene's
+    /// overrides).
+    pub warnings: Vec<String>,
+}
+
+/// The highest supply pressure of hydraulic test rigs, Pa (they run at 21 to 35 MPa).
+pub const PLAUSIBLE_SUPPLY_PRESSURE_PA: f64 = 50.0e6;
+
+/// Warnings on the rig as described: overrides that the mode ignores, parameters beyond
+/// what any rig has.
+fn rig_warnings(spec: &RigSpec, servo: Option<&ServoParameters>) -> Vec<String> {
+    let mut out = Vec::new();
+    if spec.mode == RigMode::Ideal && !spec.servo.is_empty() {
+        out.push(format!(
+            "[rig.servo] ({}) is ignored: the rig is ideal (mode = \"servo\" uses it)",
+            spec.servo.keys().cloned().collect::<Vec<_>>().join(", ")
+        ));
+    }
+    if let Some(p) = servo
+        && p.supply_pressure_pa > PLAUSIBLE_SUPPLY_PRESSURE_PA
+    {
+        out.push(format!(
+            "servo.supply_pressure_pa = {:e} Pa is beyond any hydraulic rig's (21 to 35 MPa, at most {:e}): is it in Pa?",
+            p.supply_pressure_pa, PLAUSIBLE_SUPPLY_PRESSURE_PA
+        ));
+    }
+    out
 }
 
 impl Rig {
@@ -309,6 +336,7 @@ impl Rig {
         Ok(Rig {
             mode: spec.mode,
             on_limit: spec.on_limit,
+            warnings: rig_warnings(spec, servo.as_ref()),
             actuators: [
                 actuator(Plate::ALL[0])?,
                 actuator(Plate::ALL[1])?,
@@ -333,6 +361,7 @@ impl Rig {
             mode: RigMode::Ideal,
             on_limit: OnLimit::Warn,
             actuators: Plate::ALL.map(actuator),
+            warnings: Vec::new(),
         }
     }
 

@@ -477,6 +477,21 @@ impl Scene {
         if let Some((feature_s, what)) = ex.shortest_feature_s()
             && step_s > feature_s / 10.0 * (1.0 + 1e-9)
         {
+            // A feature so short that no output rate a run may have resolves it is the
+            // input's doing (a replay's DELTA_T in the wrong unit), not the rate's.
+            let needed = 10.0 / feature_s * self.duration_s;
+            if needed > crate::limits::MAX_OUTPUT_SAMPLES {
+                return Err(SceneError::Invalid {
+                    path: self.path.clone(),
+                    key: "excitation".into(),
+                    problem: format!(
+                        "{what} needs an output step of {:.3e} s to be resolved: {needed:.3e} samples over {} s, more than a run may have ({:.0e}); is the input's time step right (in s)?",
+                        feature_s / 10.0,
+                        self.duration_s,
+                        crate::limits::MAX_OUTPUT_SAMPLES
+                    ),
+                });
+            }
             return Err(SceneError::Invalid {
                 path: self.path.clone(),
                 key: "output_rate_hz".into(),

@@ -198,6 +198,50 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
                 });
             }
             let moving = matches!(kind, JointKind::Prismatic | JointKind::Revolute);
+            // A plate's joint is its actuator: its <limit> is the rig's stroke, velocity and
+            // force, so one that is missing or makes no sense is refused, not dropped.
+            if let Some(plate) = crate::vehicle::Plate::ALL
+                .iter()
+                .find(|p| p.link() == j.child.link)
+            {
+                let bad = |problem: String| ModelError::BadJoint {
+                    path: path.to_path_buf(),
+                    line: joint_line(&j.name),
+                    joint: j.name.clone(),
+                    problem: format!("plate '{}' (its actuator): {problem}", plate.as_str()),
+                };
+                let element = text
+                    .find(&format!("<joint name=\"{}\"", j.name))
+                    .map(|at| {
+                        let rest = &text[at..];
+                        &rest[..rest.find("</joint>").unwrap_or(rest.len())]
+                    })
+                    .unwrap_or_default();
+                let l = &j.limit;
+                if !element.contains("<limit") {
+                    return Err(bad(
+                        "no <limit>: a plate's actuator has a stroke (lower, upper, m), a velocity (m/s) and a force (effort, N); URDF requires <limit> on a prismatic joint".into(),
+                    ));
+                }
+                if l.lower > l.upper {
+                    return Err(bad(format!(
+                        "<limit> lower {} m is above upper {} m",
+                        l.lower, l.upper
+                    )));
+                }
+                if l.velocity <= 0.0 {
+                    return Err(bad(format!(
+                        "<limit> velocity {} m/s: an actuator's velocity limit must be positive",
+                        l.velocity
+                    )));
+                }
+                if l.effort <= 0.0 {
+                    return Err(bad(format!(
+                        "<limit> effort {} N: an actuator's force limit must be positive",
+                        l.effort
+                    )));
+                }
+            }
             let limits = moving
                 .then_some((j.limit.lower, j.limit.upper))
                 .filter(|(lo, hi)| lo < hi);

@@ -15,6 +15,28 @@ const EARTH_GRAVITY_M_S2: (f64, f64) = (9.76, 9.84);
 /// Legal but implausible values of a truck description.
 pub(crate) fn warnings(t: &Truck) -> Vec<String> {
     let mut out = Vec::new();
+    // An element whose law gives no force at all.
+    for e in &t.elements {
+        let zero = |fields: &[&str]| fields.iter().all(|f| e.law.get(f) == Some(0.0));
+        let idle = match e.law.name() {
+            "friction" => zero(&["friction_n"]),
+            "torsion_bar" => zero(&["k_roll", "c_roll"]),
+            _ => false,
+        };
+        if idle {
+            out.push(format!(
+                "{}: element '{}' ({}) gives no force: its {} is zero",
+                t.truck_file.display(),
+                e.name,
+                e.law.name(),
+                if e.law.name() == "friction" {
+                    "friction_n"
+                } else {
+                    "rate k_roll and damping c_roll"
+                }
+            ));
+        }
+    }
     let g = t.gravity_m_s2;
     if g < EARTH_GRAVITY_M_S2.0 || g > EARTH_GRAVITY_M_S2.1 {
         out.push(format!(
@@ -133,6 +155,11 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
         }
         if e.parent == e.child {
             return Err(bad(format!("connects link '{}' to itself", e.parent)));
+        }
+        if e.role == ElementRole::FrameTorsion && e.law.get("k_roll") == Some(0.0) {
+            return Err(bad(
+                "k_roll = 0: a frame of two parts with no torsion rate between them falls apart in roll; give the frame's torsion rate (N m/rad)".into(),
+            ));
         }
         if !(e.parent_point_m.iter().chain(e.child_point_m.iter())).all(|v| v.is_finite()) {
             return Err(bad("an attachment point is not finite".into()));

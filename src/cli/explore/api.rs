@@ -526,25 +526,52 @@ pub async fn load(
     .await
 }
 
-/// The fields the page edits: `NAME.FIELD`, what it is, its unit.
-pub const FIELDS: [(&str, &str, &str); 16] = [
-    ("tyre_front.k", "front tyre rate", "N/m"),
-    ("tyre_front.c", "front tyre damping", "N s/m"),
-    ("tyre_rear.k", "rear tyre rate", "N/m"),
-    ("tyre_rear.c", "rear tyre damping", "N s/m"),
-    ("suspension_front.k", "front suspension rate", "N/m"),
-    ("suspension_front.c", "front suspension damping", "N s/m"),
-    ("suspension_rear.k", "rear suspension rate", "N/m"),
-    ("suspension_rear.c", "rear suspension damping", "N s/m"),
-    ("cabin_mount_front.k", "front cab-mount rate", "N/m"),
-    ("cabin_mount_front.c", "front cab-mount damping", "N s/m"),
-    ("cabin_mount_rear.k", "rear cab-mount rate", "N/m"),
-    ("cabin_mount_rear.c", "rear cab-mount damping", "N s/m"),
-    ("seat.k", "seat rate", "N/m"),
-    ("seat.c", "seat damping", "N s/m"),
-    ("cabin.mass", "cab mass", "kg"),
-    ("driver_seat.mass", "driver seat and driver mass", "kg"),
-];
+/// A field the page edits: `NAME.FIELD`, what it is, its unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EditableField {
+    /// `GROUP.FIELD` or `LINK.mass`, as `--set` takes it.
+    pub key: String,
+    /// What it is, for a person.
+    pub label: String,
+    /// Its unit.
+    pub unit: String,
+}
+
+/// The fields the page edits, from the truck loaded (not a fixed list, so that each truck
+/// offers its own elements): every parameter of the laws of the groups the half truck has
+/// (its k1..k7 and their dampers, friction and stops), then the masses of the bodies the
+/// half truck moves.
+pub fn editable_fields(truck: &truckride::vehicle::Truck) -> Vec<EditableField> {
+    let mut out = Vec::new();
+    for g in truck.half_truck_groups() {
+        let Some(e) = truck.group(g).next() else {
+            continue;
+        };
+        for f in e.law.fields() {
+            let (what, unit) = f.meaning.rsplit_once(", ").unwrap_or((f.meaning, ""));
+            out.push(EditableField {
+                key: format!("{g}.{}", f.name),
+                label: format!("{} ({}): {what}", g.replace('_', " "), e.law.name()),
+                unit: unit.to_string(),
+            });
+        }
+    }
+    let mut bodies: Vec<&str> = Vec::new();
+    for b in &truck.bodies {
+        let lumped = truck.half_truck_body(&b.name);
+        if b.role.is_dynamic() && lumped == b.name && !bodies.contains(&b.name.as_str()) {
+            bodies.push(&b.name);
+        }
+    }
+    for b in bodies {
+        out.push(EditableField {
+            key: format!("{b}.mass"),
+            label: format!("{} mass", b.replace('_', " ")),
+            unit: "kg".into(),
+        });
+    }
+    out
+}
 
 fn field_value(truck: &truckride::vehicle::Truck, key: &str) -> Option<f64> {
     let (target, field) = key.rsplit_once('.')?;
@@ -572,20 +599,22 @@ pub async fn fields(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) ->
         };
         let (base, _) = base_args.build_with_description()?;
         let limits = Constraints::for_truck(&truck);
+        let (_, description) = a.truck.build_with_description()?;
         Ok(Json(json!({
             "preset": truck.variant.preset,
             "scenario": truck.variant.scenario,
-            "fields": FIELDS.iter().map(|(key, label, unit)| json!({
-                "key": key,
-                "label": label,
-                "unit": unit,
-                "value": field_value(&truck, key),
-                "base": field_value(&base, key),
+            "fields": editable_fields(&base).iter().map(|f| json!({
+                "key": f.key,
+                "label": f.label,
+                "unit": f.unit,
+                "value": field_value(&truck, &f.key),
+                "base": field_value(&base, &f.key),
             })).collect::<Vec<_>>(),
             "rattle_space_m": limits.max_travel_m,
             "min_seat_hz": limits.min_seat_hz,
-            "presets": ["table-4.2", "matlab-listing"],
-            "scenarios": (1..=12).collect::<Vec<u32>>(),
+            // The loaded description's own presets and design scenarios.
+            "presets": description.presets().iter().map(|p| p.name.clone()).collect::<Vec<_>>(),
+            "scenarios": description.scenarios().iter().map(|s| s.number).collect::<Vec<u32>>(),
         })))
     })
     .await

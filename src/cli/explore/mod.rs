@@ -7,6 +7,7 @@
 
 mod api;
 mod jobs;
+mod listener;
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -71,6 +72,24 @@ pub fn run(a: ExploreArgs) -> Result<()> {
             a.scenes.display()
         );
     }
+    if listed
+        .iter()
+        .all(|(_, d)| d.starts_with(api::DOES_NOT_LOAD))
+    {
+        anyhow::bail!(
+            "--scenes {}: none of its scene files loads: {}",
+            a.scenes.display(),
+            listed
+                .iter()
+                .map(|(n, d)| format!(
+                    "{n} {}",
+                    d.trim_start_matches(api::DOES_NOT_LOAD)
+                        .trim_end_matches(')')
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    }
     let scratch = std::env::temp_dir().join(format!("truckride-explore-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).with_context(|| {
         format!(
@@ -105,6 +124,7 @@ async fn serve(state: Arc<State>, host: &str, port: u16) -> Result<()> {
         .await
         .with_context(|| format!("cannot listen on {host}:{port}"))?;
     let addr: SocketAddr = listener.local_addr()?;
+    let listener = listener::JsonErrorListener(listener);
     super::emit(&format!("listening on http://{addr}\n"))?;
     if !addr.ip().is_loopback() {
         super::warn(&[format!(
@@ -130,7 +150,9 @@ async fn serve(state: Arc<State>, host: &str, port: u16) -> Result<()> {
         .route("/api/jobs/{id}/rrd", get(jobs::rrd))
         .route("/api/jobs/{id}/open", post(jobs::open))
         .fallback(not_found)
+        .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
+        .layer(axum::middleware::from_fn(guard))
         .with_state(state);
     axum::serve(listener, app)
         .with_graceful_shutdown(shutdown())
@@ -180,6 +202,68 @@ async fn script() -> Response {
 
 async fn style() -> Response {
     ([(header::CONTENT_TYPE, "text/css; charset=utf-8")], STYLE).into_response()
+}
+
+/// How long a request's body may take to arrive whole.
+pub const BODY_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// Every request, before its handler: a request with both `Content-Length` and
+/// `Transfer-Encoding` is refused (RFC 9112, 6.1: a sign of request smuggling), and its
+/// body must arrive whole within [`BODY_TIMEOUT`] and [`MAX_BODY_BYTES`], or the
+/// connection is answered and closed (a body that never arrives holds nothing).
+async fn guard(request: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let headers = request.headers();
+    if headers.contains_key(header::CONTENT_LENGTH)
+        && headers.contains_key(header::TRANSFER_ENCODING)
+    {
+        return api::ApiError::bad(
+            "the request has both Content-Length and Transfer-Encoding: give one (RFC 9112, 6.1)",
+        )
+        .into_response();
+    }
+    let (parts, body) = request.into_parts();
+    let read = tokio::time::timeout(BODY_TIMEOUT, axum::body::to_bytes(body, MAX_BODY_BYTES));
+    let bytes = match read.await {
+        Ok(Ok(b)) => b,
+        Ok(Err(e)) => {
+            return api::ApiError::new(
+                StatusCode::PAYLOAD_TOO_LARGE,
+                format!("the request body: {e} (at most {MAX_BODY_BYTES} bytes)"),
+            )
+            .into_response();
+        }
+        Err(_) => {
+            let mut r = api::ApiError::new(
+                StatusCode::REQUEST_TIMEOUT,
+                format!(
+                    "the request body did not arrive within {} s",
+                    BODY_TIMEOUT.as_secs()
+                ),
+            )
+            .into_response();
+            r.headers_mut().insert(
+                header::CONNECTION,
+                header::HeaderValue::from_static("close"),
+            );
+            return r;
+        }
+    };
+    next.run(axum::extract::Request::from_parts(
+        parts,
+        axum::body::Body::from(bytes),
+    ))
+    .await
+}
+
+async fn method_not_allowed(method: axum::http::Method, uri: axum::http::Uri) -> Response {
+    api::ApiError::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        format!(
+            "{method} {}: this endpoint does not take {method}",
+            uri.path()
+        ),
+    )
+    .into_response()
 }
 
 async fn not_found() -> Response {

@@ -178,6 +178,29 @@ pub fn check_available(
             .collect::<Vec<_>>()
             .join(", ")
     };
+    // Bounds on one metric that no value can meet together.
+    for (i, a) in constraints.iter().enumerate() {
+        for b in &constraints[i + 1..] {
+            if a.metric != b.metric {
+                continue;
+            }
+            let (lower, upper) = match (a.bound, b.bound) {
+                (Bound::AtLeast, Bound::AtMost) => (a, b),
+                (Bound::AtMost, Bound::AtLeast) => (b, a),
+                _ => continue,
+            };
+            if lower.limit > upper.limit {
+                return Err(StudyError::Argument(format!(
+                    "--constraint '{}' and '{}': no design can meet both ({} cannot be at least {} and at most {})",
+                    lower.text(),
+                    upper.text(),
+                    lower.metric,
+                    lower.limit,
+                    upper.limit
+                )));
+            }
+        }
+    }
     for (what, m) in std::iter::once(("--objective", objective)).chain(
         constraints
             .iter()

@@ -24,7 +24,7 @@ pub use evaluate::Evaluator;
 pub use metric::{Bound, Constraint, DEFAULT_OBJECTIVE, Metrics, Verdict, judge};
 pub use parameter::Parameter;
 pub use sampling::Sampling;
-pub use shard::{Part, Shard, merge};
+pub use shard::{MAX_PART_BYTES, MAX_SHARDS, Part, Shard, merge};
 
 use super::StudyError;
 use super::sweep::{Road, SweepModel};
@@ -198,7 +198,24 @@ pub fn prepare<'a>(
             metrics: base_metrics,
             verdict,
         },
-        warnings: description.warnings().to_vec(),
+        warnings: description
+            .warnings()
+            .iter()
+            .cloned()
+            .chain(
+                spec.parameters
+                    .iter()
+                    .filter(|p| p.points.is_some() && spec.sampling != Sampling::Grid)
+                    .map(|p| {
+                        format!(
+                            "--param '{}': its N ({} points) is used only by a grid (--design grid); this study chooses its designs otherwise ({}, or the optimiser), so N is ignored",
+                            p.name,
+                            p.points.unwrap_or_default(),
+                            spec.sampling.name()
+                        )
+                    }),
+            )
+            .collect(),
     };
     Ok(Prepared {
         header,

@@ -54,6 +54,13 @@ impl Parameter {
                 if n == 0 {
                     return Err(bad("the range is empty (N = 0)".into()));
                 }
+                // Checked before a grid of N values is made.
+                if n > super::sampling::MAX_DESIGNS {
+                    return Err(bad(format!(
+                        "{n} points are more than the {} designs a study may have",
+                        super::sampling::MAX_DESIGNS
+                    )));
+                }
                 (num(a)?, num(b)?, Some(n))
             }
             _ => return Err(bad("expected FROM:TO or FROM:TO:N after '='".into())),
@@ -107,6 +114,36 @@ pub fn check(parameters: &[Parameter], truck: &Truck) -> Result<(), StudyError> 
         ));
     }
     for (i, p) in parameters.iter().enumerate() {
+        if let Some((_, k)) = p
+            .keys
+            .iter()
+            .enumerate()
+            .find(|(j, k)| p.keys[..*j].contains(k))
+        {
+            return Err(StudyError::Argument(format!(
+                "--param '{}': '{k}' is named twice",
+                p.name
+            )));
+        }
+        // A group and one of its members (or a link and an element) that set one field:
+        // the later would silently win.
+        for k in &p.keys {
+            for q in &parameters[..=i] {
+                for other in &q.keys {
+                    if k == other {
+                        continue;
+                    }
+                    if overlap(truck, k, other) {
+                        return Err(StudyError::Argument(format!(
+                            "--param '{}' and '{}' both set the field of '{}' ('{k}' and '{other}')",
+                            q.name,
+                            p.name,
+                            shared_member(truck, k, other).unwrap_or_default()
+                        )));
+                    }
+                }
+            }
+        }
         if let Some(q) = parameters[..i]
             .iter()
             .find(|q| q.keys.iter().any(|k| p.keys.contains(k)))
@@ -124,6 +161,30 @@ pub fn check(parameters: &[Parameter], truck: &Truck) -> Result<(), StudyError> 
         }
     }
     Ok(())
+}
+
+/// The elements `NAME.FIELD` reaches on `truck`: a group's members, or an element itself.
+fn members<'a>(truck: &'a Truck, key: &'a str) -> (Vec<&'a str>, &'a str) {
+    let (name, field) = key.rsplit_once('.').unwrap_or((key, ""));
+    let mut m: Vec<&str> = truck.group(name).map(|e| e.name.as_str()).collect();
+    if m.is_empty() {
+        m.push(name);
+    }
+    (m, field)
+}
+
+/// An element that both keys set the same field of.
+fn shared_member(truck: &Truck, a: &str, b: &str) -> Option<String> {
+    let (ma, fa) = members(truck, a);
+    let (mb, fb) = members(truck, b);
+    if fa != fb {
+        return None;
+    }
+    ma.into_iter().find(|x| mb.contains(x)).map(String::from)
+}
+
+fn overlap(truck: &Truck, a: &str, b: &str) -> bool {
+    shared_member(truck, a, b).is_some()
 }
 
 /// The overrides of one design (`values[i]` for `parameters[i]`).

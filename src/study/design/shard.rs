@@ -12,6 +12,13 @@ use crate::study::StudyError;
 /// The version of the part format.
 pub const PART_FORMAT: u32 = 1;
 
+/// Most shards a study may be cut into (a Slurm job array of this many tasks; beyond it
+/// the merge job's command line of every part would pass the system's ARG_MAX).
+pub const MAX_SHARDS: usize = 10_000;
+
+/// Largest part file read, bytes (ten million designs' metrics).
+pub const MAX_PART_BYTES: u64 = crate::source::MAX_BINARY_BYTES;
+
 /// One slice of a study: shard `index` of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
@@ -40,7 +47,18 @@ impl Shard {
         if count == 0 || index >= count {
             return Err(bad("needs N >= 1 and 0 <= I < N"));
         }
+        Self::check_count(count).map_err(|why| bad(&why))?;
         Ok(Shard { index, count })
+    }
+
+    /// Refuses a number of shards beyond [`MAX_SHARDS`].
+    pub fn check_count(count: usize) -> Result<(), String> {
+        if count > MAX_SHARDS {
+            return Err(format!(
+                "{count} shards are more than the {MAX_SHARDS} a study may be cut into"
+            ));
+        }
+        Ok(())
     }
 
     /// Whether design `i` belongs to this shard.
@@ -92,6 +110,26 @@ impl Part {
             return Err(StudyError::Argument(format!(
                 "{name}: part format {} (this truckride reads {PART_FORMAT})",
                 p.truckride_part
+            )));
+        }
+        // The counts a part carries, checked before anything is sized by them.
+        if p.shard.count == 0 || p.shard.index >= p.shard.count {
+            return Err(StudyError::Argument(format!(
+                "{name}: shard {}: needs N >= 1 and 0 <= I < N",
+                p.shard.text()
+            )));
+        }
+        if let Err(why) = Shard::check_count(p.shard.count) {
+            return Err(StudyError::Argument(format!(
+                "{name}: shard {}: {why}",
+                p.shard.text()
+            )));
+        }
+        if p.header.designs_total > super::sampling::MAX_DESIGNS {
+            return Err(StudyError::Argument(format!(
+                "{name}: designs_total {} is more than the {} designs a study may have",
+                p.header.designs_total,
+                super::sampling::MAX_DESIGNS
             )));
         }
         if study_hash(&p.header) != p.study_hash {
@@ -169,6 +207,26 @@ pub fn merge(parts: Vec<(String, Part)>) -> Result<StudyResult, StudyError> {
             )));
         }
         seen[p.shard.index] = Some(name);
+        // Every design of its shard, once: a part cut short or edited is named here, not
+        // found missing in the merged whole.
+        let total = p.header.designs_total;
+        let (i, n) = (p.shard.index, p.shard.count);
+        let holds = if i < total {
+            (total - i).div_ceil(n)
+        } else {
+            0
+        };
+        let mut indices: Vec<usize> = p.designs.iter().map(|d| d.index).collect();
+        indices.sort_unstable();
+        indices.dedup();
+        if indices.len() != p.designs.len() || p.designs.len() != holds {
+            return Err(StudyError::Argument(format!(
+                "{name}: shard {} holds {holds} of the study's {total} designs, the part has {} ({} distinct): is it complete?",
+                p.shard.text(),
+                p.designs.len(),
+                indices.len()
+            )));
+        }
     }
     let missing: Vec<String> = seen
         .iter()

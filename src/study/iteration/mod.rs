@@ -204,6 +204,13 @@ pub fn iterate(
         )));
     }
     let step = target.step_s;
+    let nyquist_hz = 0.5 / step;
+    let (lo, hi) = spec.identification.band_hz;
+    if hi > nyquist_hz {
+        return Err(StudyError::Argument(format!(
+            "--band-hz {lo}:{hi}: the band reaches above the target's Nyquist frequency of {nyquist_hz} Hz (samples every {step} s): lower its upper end to at most {nyquist_hz} Hz"
+        )));
+    }
     let every = step / scene.time_step_s;
     if (every - every.round()).abs() > 1e-6 || every < 0.5 {
         return Err(StudyError::Argument(format!(

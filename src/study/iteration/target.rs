@@ -76,6 +76,14 @@ impl Target {
                 path.display()
             )));
         }
+        // A channel that is zero throughout is no target: any drive would "converge" to
+        // it with an error of 0 / 0.
+        if let Some((name, _)) = t.channels.iter().find(|(_, v)| v.iter().all(|x| *x == 0.0)) {
+            return Err(StudyError::Argument(format!(
+                "{}: target channel '{name}' is zero throughout: there is nothing to iterate to (leave it out with --channels)",
+                path.display()
+            )));
+        }
         Ok(t)
     }
 
