@@ -537,9 +537,21 @@ pub struct EditableField {
     pub unit: String,
 }
 
+/// The parameters of a law that set the ride: its vertical (or torsional) rate, damping
+/// and friction, the half truck's k and c; not its bushing rates, stops or grip.
+const RIDE_PARAMETERS: [&str; 7] = [
+    "k",
+    "c",
+    "c_rebound",
+    "c_compression",
+    "friction_n",
+    "k_roll",
+    "c_roll",
+];
+
 /// The fields the page edits, from the truck loaded (not a fixed list, so that each truck
-/// offers its own elements): every parameter of the laws of the groups the half truck has
-/// (its k1..k7 and their dampers, friction and stops), then the masses of the bodies the
+/// offers its own elements): the ride parameters of the groups the half truck has (its
+/// k1..k7 and the dampers and friction beside them), then the masses of the bodies the
 /// half truck moves.
 pub fn editable_fields(truck: &truckride::vehicle::Truck) -> Vec<EditableField> {
     let mut out = Vec::new();
@@ -547,12 +559,17 @@ pub fn editable_fields(truck: &truckride::vehicle::Truck) -> Vec<EditableField> 
         let Some(e) = truck.group(g).next() else {
             continue;
         };
-        for f in e.law.fields() {
+        for f in e
+            .law
+            .fields()
+            .into_iter()
+            .filter(|f| RIDE_PARAMETERS.contains(&f.name) && f.value.is_finite())
+        {
             let (what, unit) = f.meaning.rsplit_once(", ").unwrap_or((f.meaning, ""));
             out.push(EditableField {
                 key: format!("{g}.{}", f.name),
-                label: format!("{} ({}): {what}", g.replace('_', " "), e.law.name()),
-                unit: unit.to_string(),
+                label: format!("{}: {what}", g.replace('_', " ")),
+                unit: unit.split(" (").next().unwrap_or(unit).to_string(),
             });
         }
     }
