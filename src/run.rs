@@ -213,15 +213,15 @@ pub fn run_scene_driven(
 ) -> Result<RunOutput, RunError> {
     let truck = scene.truck(description)?;
     let rig = scene.rig(&truck, description)?;
-    let mut warnings: Vec<String> = description.warnings().to_vec();
-    warnings.extend(
-        rig.warnings
-            .iter()
-            .map(|w| format!("{}: rig: {w}", scene.path.display())),
-    );
-    // The warnings that could explain a divergence: the truck's sag and the plates'
-    // motion.
-    let mut causes: Vec<String> = static_checks(&truck)?;
+    let mut warnings: Vec<String> = truck.warnings.clone();
+    // The warnings that could explain a divergence: the rig's, the truck's sag and the
+    // plates' motion.
+    let mut causes: Vec<String> = rig
+        .warnings
+        .iter()
+        .map(|w| format!("{}: rig: {w}", scene.path.display()))
+        .collect();
+    causes.extend(static_checks(&truck)?);
     warnings.extend(causes.iter().cloned());
     let step = scene.output_step_s();
     let excitation = match drive {

@@ -409,3 +409,168 @@ fn in_a_real_browser_the_page_follows_a_design_picks_scenarios_and_runs_3d() {
     std::fs::write(&shot, &png).unwrap();
     eprintln!("screenshot of the page: {}", shot.display());
 }
+
+/// Sends raw bytes on a connection of its own; the answer's status and JSON body, and how
+/// long it took.
+fn raw(url: &str, request: &[u8], wait: Duration) -> (u16, Value, Duration) {
+    use std::io::{Read, Write};
+    let addr = url.trim_start_matches("http://");
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(wait)).unwrap();
+    let started = std::time::Instant::now();
+    s.write_all(request).unwrap();
+    let mut answer = Vec::new();
+    let _ = s.read_to_end(&mut answer);
+    let took = started.elapsed();
+    let text = String::from_utf8_lossy(&answer).into_owned();
+    let status = text
+        .split(' ')
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0);
+    let body = text.split("\r\n\r\n").nth(1).unwrap_or_default();
+    (
+        status,
+        serde_json::from_str(body).unwrap_or(Value::String(body.into())),
+        took,
+    )
+}
+
+/// What the HTTP layer refuses before a handler sees it is answered in JSON too (a wrong
+/// method, a query or headers too long, a request that is not HTTP, both Content-Length
+/// and Transfer-Encoding); a body that never arrives is answered 408 within the body
+/// timeout, and the server answers other requests meanwhile.
+#[test]
+fn the_http_layer_answers_in_json_and_a_body_that_never_arrives_times_out() {
+    let server = Explorer::start(binary(), &common::root());
+    let u = &server.url;
+    let long = Duration::from_secs(30);
+    let cases: Vec<(Vec<u8>, u16, &str)> = vec![
+        (b"DELETE /api/modes HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n".to_vec(), 405, "DELETE"),
+        (
+            b"PUT /api/load HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\nConnection: close\r\n\r\n".to_vec(),
+            405,
+            "PUT",
+        ),
+        (
+            [b"GET /api/modes?set=".as_slice(), &vec![b'x'; 200_000], b" HTTP/1.1\r\nHost: x\r\n\r\n"].concat(),
+            414,
+            "too long",
+        ),
+        (
+            [b"GET /api/modes HTTP/1.1\r\nHost: x\r\nX-A: ".as_slice(), &vec![b'y'; 600_000], b"\r\n\r\n"].concat(),
+            431,
+            "headers",
+        ),
+        (b"NOT HTTP\r\n\r\n".to_vec(), 400, "HTTP"),
+        (
+            b"POST /api/load HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n".to_vec(),
+            400,
+            "Transfer-Encoding",
+        ),
+    ];
+    for (request, status, needle) in cases {
+        let (s, body, _) = raw(u, &request, long);
+        assert_eq!(s, status, "{body}");
+        let msg = body["error"]
+            .as_str()
+            .unwrap_or_else(|| panic!("no JSON error: {body}"));
+        assert!(msg.contains(needle), "{msg}");
+    }
+    // A body announced and never sent: 408 after the body timeout, while a second
+    // request on another connection is answered at once.
+    let slow = {
+        let u = u.clone();
+        std::thread::spawn(move || {
+            raw(
+                &u,
+                b"POST /api/load HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\nabc",
+                Duration::from_secs(60),
+            )
+        })
+    };
+    std::thread::sleep(Duration::from_millis(300));
+    let (s, _, took) = raw(
+        u,
+        b"GET /api/info HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+        long,
+    );
+    assert_eq!(s, 200);
+    assert!(took < Duration::from_secs(5), "{took:?}");
+    let (s, body, took) = slow.join().unwrap();
+    assert_eq!(s, 408, "{body}");
+    assert!(
+        body["error"].as_str().unwrap().contains("did not arrive"),
+        "{body}"
+    );
+    assert!(
+        took >= Duration::from_secs(9) && took < Duration::from_secs(30),
+        "{took:?}"
+    );
+    assert!(server.interrupt().success());
+}
+
+/// The page's fields, presets and scenarios are the loaded truck's own: on the full truck
+/// its presets file's names, its dampers' rebound and compression dampings beside its
+/// leaf springs' rates (not a damping on the leaf spring under the damper's name).
+#[test]
+fn the_fields_are_the_loaded_trucks() {
+    let truck = common::root().join("models/full-truck/truck.toml");
+    let mut child = std::process::Command::new(binary())
+        .args([
+            "explore",
+            "--port",
+            "0",
+            "--scenes",
+            "scenes/full-truck",
+            "--truck",
+        ])
+        .arg(&truck)
+        .current_dir(common::root())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stdout.take().unwrap()),
+        &mut line,
+    )
+    .unwrap();
+    let url = line.trim().trim_start_matches("listening on ").to_string();
+    let (s, v) = get(&format!("{url}/api/fields"));
+    let _ = child.kill();
+    let _ = child.wait();
+    assert_eq!(s, 200, "{v}");
+    let presets: Vec<&str> = v["presets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_str().unwrap())
+        .collect();
+    let d = truckride::vehicle::Description::load(&truck).unwrap();
+    let own: Vec<&str> = d.presets().iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(presets, own);
+    assert!(!presets.contains(&"matlab-listing"), "{presets:?}");
+    let keys: Vec<&str> = v["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["key"].as_str().unwrap())
+        .collect();
+    for k in [
+        "damper_front.c_rebound",
+        "damper_front.c_compression",
+        "suspension_front.k",
+        "cabin.mass",
+    ] {
+        assert!(keys.contains(&k), "{k} not in {keys:?}");
+    }
+    // Every field is one that --set takes on this truck, with its value.
+    for f in v["fields"].as_array().unwrap() {
+        let key = f["key"].as_str().unwrap();
+        let value = f["value"].as_f64().unwrap_or_else(|| panic!("{key}: {f}"));
+        let o = truckride::vehicle::Override::parse(&format!("{key}={value}"), "test").unwrap();
+        let mut t = d.base().clone();
+        o.apply(&mut t).unwrap_or_else(|e| panic!("{key}: {e}"));
+    }
+}

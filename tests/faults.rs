@@ -294,3 +294,57 @@ fn parallel_runs_into_one_new_folder_all_succeed() {
         }
     }
 }
+
+/// A FIFO with no writer and a device that never ends, as every kind of input: refused at
+/// once as not a regular file, nothing read (a read of the FIFO would block for ever, one of
+/// /dev/zero would never end), no file written.
+#[test]
+fn fifos_and_devices_as_inputs_are_refused_without_reading() {
+    let dir = setup("fifos");
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    let fifo = dir.join("scenes/fifo");
+    let c = std::ffi::CString::new(fifo.to_string_lossy().as_bytes()).unwrap();
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
+    for (name, input) in [("fifo", "fifo"), ("zero", "/dev/zero")] {
+        let scene = dir.join(format!("scenes/replay-{name}.toml"));
+        std::fs::write(
+            &scene,
+            format!(
+                "duration_s = 2.0\ntime_step_s = 0.002\noutput_rate_hz = 500.0\n[[excitation]]\ntype = \"replay\"\nfile = \"{input}\"\n"
+            ),
+        )
+        .unwrap();
+        let input_path = if name == "fifo" { "scenes/fifo" } else { input };
+        let scene_arg = format!("scenes/replay-{name}.toml");
+        for args in [
+            vec!["run", scene_arg.as_str(), "--rrd", "out/r.rrd"],
+            vec!["merge", input_path],
+            vec!["comfort", input_path, "--rate", "500"],
+            vec!["modes", "--truck", input_path],
+            vec!["run", input_path],
+        ] {
+            let started = std::time::Instant::now();
+            let mut child = truckride(&dir)
+                .args(&args)
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap();
+            let status = loop {
+                if let Some(s) = child.try_wait().unwrap() {
+                    break s;
+                }
+                if started.elapsed() > std::time::Duration::from_secs(10) {
+                    let _ = child.kill();
+                    panic!("{args:?}: still reading after 10 s");
+                }
+                std::thread::sleep(std::time::Duration::from_millis(10));
+            };
+            let mut err = String::new();
+            std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+            assert_eq!(status.code(), Some(2), "{args:?}: {err}");
+            assert!(err.contains("not a regular file"), "{args:?}: {err}");
+        }
+    }
+    assert_eq!(files(&dir.join("out")), Vec::<String>::new());
+}

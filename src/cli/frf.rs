@@ -203,7 +203,7 @@ fn run_rig(a: &FrfArgs) -> Result<()> {
         if a.out.json {
             let mut v = serde_json::to_value(&frf)?;
             v["scene"] = json!(scene.path.display().to_string());
-            v["warnings"] = json!(description.warnings());
+            v["warnings"] = json!(truck.warnings);
             return print_json(&v);
         }
         outln!(
@@ -289,6 +289,8 @@ struct Computed {
     unit: String,
     output: String,
     description: truckride::vehicle::Description,
+    /// The truck's warnings (its description's and its variant's).
+    warnings: Vec<String>,
 }
 
 fn compute(a: &FrfArgs) -> Result<Computed> {
@@ -369,6 +371,7 @@ fn compute(a: &FrfArgs) -> Result<Computed> {
         phase_deg,
         unit,
         output,
+        warnings: truck.warnings.clone(),
         description,
     })
 }
@@ -392,7 +395,7 @@ fn to_json(a: &FrfArgs, c: &Computed) -> serde_json::Value {
         "frequency_hz": c.f,
         "magnitude": c.magnitude,
         "phase_deg": c.phase_deg,
-        "warnings": c.description.warnings(),
+        "warnings": c.warnings,
     })
 }
 
@@ -408,6 +411,7 @@ pub fn run(a: FrfArgs) -> Result<()> {
         unit,
         output,
         description,
+        ..
     } = &c;
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, description, None);

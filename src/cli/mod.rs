@@ -243,7 +243,7 @@ impl TruckArgs {
             overrides: self.overrides()?,
         };
         let truck = description.truck(&variant)?;
-        warn(description.warnings());
+        warn(&truck.warnings);
         Ok((truck, description))
     }
 }

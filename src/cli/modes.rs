@@ -31,9 +31,9 @@ pub struct ModesArgs {
 
 /// Exactly what `truckride modes --json` prints.
 pub fn json(a: &ModesArgs) -> Result<serde_json::Value> {
-    let (truck, description) = a.truck.build_with_description()?;
+    let (truck, _) = a.truck.build_with_description()?;
     if let ModelArg::Multibody = a.model {
-        return multibody_json(&truck, &description);
+        return multibody_json(&truck);
     }
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
@@ -62,7 +62,7 @@ pub fn json(a: &ModesArgs) -> Result<serde_json::Value> {
             "seat_mode": modes.seat,
             "dofs": HalfTruckDof::ALL.iter().map(|d| d.symbol()).collect::<Vec<_>>(),
             "modes": list,
-            "warnings": description.warnings(),
+            "warnings": truck.warnings,
         }))
     }
 }
@@ -133,10 +133,7 @@ fn multibody_modes(
 }
 
 /// The modes of the linearised 3D truck as JSON.
-fn multibody_json(
-    truck: &truckride::vehicle::Truck,
-    description: &truckride::vehicle::Description,
-) -> Result<serde_json::Value> {
+fn multibody_json(truck: &truckride::vehicle::Truck) -> Result<serde_json::Value> {
     let modes = multibody_modes(truck)?;
     let names = truckride::report::mode_names::names(&modes);
     {
@@ -163,7 +160,7 @@ fn multibody_json(
             "seat_damped_hz": modes.seat_damped_hz(),
             "seat_mode": modes.seat,
             "modes": list,
-            "warnings": description.warnings(),
+            "warnings": truck.warnings,
         }))
     }
 }

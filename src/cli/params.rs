@@ -18,7 +18,7 @@ pub struct ParamsArgs {
 
 /// Exactly what `truckride params --json` prints.
 pub fn json(a: &ParamsArgs) -> Result<serde_json::Value> {
-    let (truck, description) = a.truck.build_with_description()?;
+    let (truck, _) = a.truck.build_with_description()?;
     let model = HalfTruck::from_truck(&truck)?;
     Ok(json!({
         "preset": truck.variant.preset,
@@ -36,7 +36,7 @@ pub fn json(a: &ParamsArgs) -> Result<serde_json::Value> {
             }))
             .collect::<Vec<_>>(),
         "lumps": truck.lumps,
-        "warnings": description.warnings(),
+        "warnings": truck.warnings,
     }))
 }
 

@@ -207,6 +207,9 @@ pub struct Truck {
     pub lumps: Vec<Lump>,
     /// The preset, scenario and overrides that made this truck.
     pub variant: Variant,
+    /// What is legal but implausible in this truck: its description's and its variant's
+    /// (an override that leaves a law with no force).
+    pub warnings: Vec<String>,
 }
 
 impl Truck {
@@ -508,6 +511,7 @@ impl Description {
                 })
                 .collect(),
             variant: Variant::default(),
+            warnings: Vec::new(),
         };
         validate::truck(&base)?;
         let mut files = vec![
@@ -630,6 +634,12 @@ impl Description {
         }
         validate::truck(&truck)?;
         truck.variant = variant.clone();
+        truck.warnings = self.warnings.clone();
+        for w in validate::warnings(&truck) {
+            if !truck.warnings.contains(&w) {
+                truck.warnings.push(w);
+            }
+        }
         Ok(truck)
     }
 }

@@ -207,20 +207,11 @@ async fn style() -> Response {
 /// How long a request's body may take to arrive whole.
 pub const BODY_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
 
-/// Every request, before its handler: a request with both `Content-Length` and
-/// `Transfer-Encoding` is refused (RFC 9112, 6.1: a sign of request smuggling), and its
-/// body must arrive whole within [`BODY_TIMEOUT`] and [`MAX_BODY_BYTES`], or the
-/// connection is answered and closed (a body that never arrives holds nothing).
+/// Every request, before its handler: its body must arrive whole within
+/// [`BODY_TIMEOUT`] and [`MAX_BODY_BYTES`], or the connection is answered and closed (a
+/// body that never arrives holds nothing). A request with both `Content-Length` and
+/// `Transfer-Encoding` never gets here: the listener refuses it (`listener.rs`).
 async fn guard(request: axum::extract::Request, next: axum::middleware::Next) -> Response {
-    let headers = request.headers();
-    if headers.contains_key(header::CONTENT_LENGTH)
-        && headers.contains_key(header::TRANSFER_ENCODING)
-    {
-        return api::ApiError::bad(
-            "the request has both Content-Length and Transfer-Encoding: give one (RFC 9112, 6.1)",
-        )
-        .into_response();
-    }
     let (parts, body) = request.into_parts();
     let read = tokio::time::timeout(BODY_TIMEOUT, axum::body::to_bytes(body, MAX_BODY_BYTES));
     let bytes = match read.await {

@@ -198,8 +198,8 @@ pub fn prepare<'a>(
             metrics: base_metrics,
             verdict,
         },
-        warnings: description
-            .warnings()
+        warnings: truck
+            .warnings
             .iter()
             .cloned()
             .chain(
