@@ -1079,3 +1079,26 @@ fn a_tyre_holds_by_its_grip_and_takes_hold_where_it_lands() {
         last = e;
     }
 }
+
+/// A body that nothing holds in one of its motions has no static equilibrium: the error
+/// names the body, the motion and the load-carrying elements on it (here a mass on a
+/// spring with no vertical rate, whose horizontal rates hold it only sideways).
+#[test]
+fn a_body_held_by_nothing_is_named() {
+    let mut spring = SpringDamper::vertical(0.0, 100.0);
+    spring.stiffness_n_m = [K, K, 0.0];
+    let mut mech = one_mass(Law::new(spring), ElementRole::SeatSuspension, G);
+    mech.bodies[2].guide = Some(GuideSpec {
+        parent: "world".into(),
+        free_translations: vec![Vector3::x(), Vector3::y(), Vector3::z()],
+        free_rotations: vec![],
+    });
+    let e = MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("no static equilibrium")
+            && msg.contains("body 'mass' is free in z")
+            && msg.contains("spring"),
+        "{msg}"
+    );
+}
