@@ -124,12 +124,16 @@ fn a_stop_too_stiff_for_the_step_is_caught_with_the_element_named() {
     assert!(matches!(err, MultibodyError::StopTooStiff { .. }), "{msg}");
     assert!(msg.contains("cabin_mount_rear_left"), "{msg}");
 
+    // Stable at its initial rate (dt omega = 0.8), but ten times as progressive as the
+    // shipped stops: 2 mm into its travel its rate is three times the initial one.
     let stiff = common::truck(
         "table-4.2",
         Some(1),
         &[
-            "cabin_mount_front.stop_k=5e8",
-            "cabin_mount_rear.stop_k=5e8",
+            "cabin_mount_front.stop_k=1e8",
+            "cabin_mount_rear.stop_k=1e8",
+            "cabin_mount_front.stop_progression_m=0.001",
+            "cabin_mount_rear.stop_progression_m=0.001",
         ],
     );
     let model = MultibodyModel::from_truck(&stiff, NonlinearEffects::default()).unwrap();
@@ -145,7 +149,7 @@ fn a_stop_too_stiff_for_the_step_is_caught_with_the_element_named() {
             && msg.contains("into its bump stop"),
         "{msg}"
     );
-    // Just below the limit it runs: the same progressive stop at a fifth of the rate.
+    // The same initial rate with the shipped progression runs.
     let ok = common::truck(
         "table-4.2",
         Some(1),

@@ -167,6 +167,13 @@ impl ForceLaw for EndStop {
         Some(self.travel_bump_m.min(self.travel_rebound_m))
     }
 
+    fn stop(&self) -> Option<ProgressiveStop> {
+        (self.stop_k_n_m > 0.0).then_some(ProgressiveStop {
+            travel_m: self.travel_bump_m.min(self.travel_rebound_m),
+            ..self.bump()
+        })
+    }
+
     fn carries_load(&self) -> bool {
         false
     }

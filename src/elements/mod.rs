@@ -178,6 +178,11 @@ pub trait ForceLaw: fmt::Debug + Send + Sync + CloneLaw {
     fn travel_m(&self) -> Option<f64> {
         None
     }
+    /// The bump stop along the extension, if the law has one that acts (its travel, its
+    /// initial rate and progression): what the step's stability is judged by.
+    fn stop(&self) -> Option<ProgressiveStop> {
+        None
+    }
     /// Whether it can carry a static load (a spring can; a damper cannot, so a group of
     /// dampers alone is no load path).
     fn carries_load(&self) -> bool {

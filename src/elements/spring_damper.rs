@@ -166,4 +166,8 @@ impl ForceLaw for SpringDamper {
     fn travel_m(&self) -> Option<f64> {
         self.stop.travel_m.is_finite().then_some(self.stop.travel_m)
     }
+
+    fn stop(&self) -> Option<ProgressiveStop> {
+        self.has_stop().then_some(self.stop)
+    }
 }

@@ -20,49 +20,8 @@ use rapier3d_f64::prelude::Vector;
 
 use super::kinematics::{self, BodyNow, Design, ElementGeometry, na, vec};
 use super::model::MultibodyModel;
+use super::state::ElementNow;
 use crate::elements::{LawInput, Motion, preload_geometric_forces};
-
-/// What one element does at one instant.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct ElementNow {
-    /// Extension from the design length, m (twist, rad).
-    pub extension_m: f64,
-    /// Total force along the element (compression positive), N (torque, N m).
-    pub compression_n: f64,
-    /// Its static part, N.
-    pub static_n: f64,
-    /// Whether it carries load (a tyre on its plate).
-    pub contact: bool,
-    /// Elastic energy of the deflection from the static state (without the preload's
-    /// part), J.
-    pub elastic_j: f64,
-    /// Stored energy with the preload's part, J.
-    pub stored_j: f64,
-    /// Deflection in its own axes (law axes).
-    pub delta: Vector,
-    /// The deflection the preload works through, own axes.
-    pub preload_delta: Vector,
-    /// Its law's force less the preload, own axes.
-    pub working_force: Vector,
-    /// Vertical force on the truck from a plate through it, N (0 unless on a plate).
-    pub plate_force_n: f64,
-    /// The plate's displacement, m.
-    pub plate_z_m: f64,
-}
-
-impl ElementNow {
-    /// Energy dissipated from `was` to `self` (see the module documentation), J.
-    pub fn dissipated_since(&self, was: &ElementNow, preload: Vector) -> f64 {
-        -0.5 * (self.working_force + was.working_force).dot(self.delta - was.delta)
-            - preload.dot(self.preload_delta - was.preload_delta)
-            - (self.stored_j - was.stored_j)
-    }
-
-    /// Work the plate did through this element from `was` to `self`, J.
-    pub fn plate_work_since(&self, was: &ElementNow) -> f64 {
-        0.5 * (self.plate_force_n + was.plate_force_n) * (self.plate_z_m - was.plate_z_m)
-    }
-}
 
 /// Evaluates every element on the bodies' states and sums their forces and torques on
 /// each body (world axes, torques about the CGs).

@@ -15,26 +15,35 @@
 //! (rapier's sets), as MuJoCo keeps its model apart from its data. Nothing rapier-specific
 //! leaves this module.
 
+mod driver;
 mod energy;
 mod forces;
 mod gyroscopic;
+mod integrator;
 mod kinematics;
 mod linearised;
 mod mechanism;
 mod model;
+mod monitor;
 mod parts;
+mod recorder;
 mod response;
+mod rig_coupling;
 mod sensors;
 mod simulation;
+mod state;
 mod world;
 
 pub use energy::{DivergenceMonitor, EnergyAccount};
 pub use linearised::{Linearised, LinearisedMode, LinearisedModes, ModeBody};
 pub use mechanism::{GuideSpec, Mechanism, MechanismBody, MechanismElement};
 pub use model::MultibodyModel;
+pub use monitor::{check_plates, stable_step_s};
+pub use recorder::PlateSample;
 pub use response::{FrfInput, LinearisedRun};
 pub use sensors::{Angle, Quantity, Sensor};
-pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, RigRun, Simulation};
+pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Observation, RigRun, Simulation};
+pub use state::State;
 
 /// The effects of the 3D truck that the 7-DOF model lacks, each switchable (all on by
 /// default). With all off (or at small amplitude with `preload_geometry` off) and

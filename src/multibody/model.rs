@@ -255,29 +255,6 @@ impl MultibodyModel {
         };
         1.0 / (inverse(e.parent) + inverse(e.child)).max(1e-300)
     }
-
-    /// The first element whose bump stop, at its initial rate, is unstable with the
-    /// explicit integrator at step `dt_s` (`dt omega < 2`, with omega from the element's
-    /// rate and stop rate on the reduced mass of its bodies).
-    pub(crate) fn stiffest_stop(&self, dt_s: f64) -> Option<MultibodyError> {
-        if !self.effects.bump_stops {
-            return None;
-        }
-        self.elements.iter().find_map(|e| {
-            let travel = e.law.travel_m()?;
-            let stop_k = e.law.get("stop_k").filter(|k| *k > 0.0)?;
-            let k = e.law.vertical_tangent(e.preload.z).0;
-            let omega = ((k + stop_k) / self.reduced_mass_kg(e)).sqrt();
-            let limit = 2.0 / omega;
-            let _ = travel;
-            (dt_s >= limit).then(|| MultibodyError::StopTooStiff {
-                element: e.name.clone(),
-                stop_k_n_m: stop_k,
-                step_s: dt_s,
-                limit_s: limit,
-            })
-        })
-    }
 }
 
 /// What a singular stiffness leaves free: the body and motion that hold most of the

@@ -10,10 +10,10 @@
 use rapier3d_f64::prelude::{Matrix, Vector};
 
 use super::energy::EnergyAccount;
-use super::forces::ElementNow;
 use super::kinematics::{BodyNow, Design, vec};
 use super::linearised::{Linearised, OutputRow, point_rows, rotation_rows};
 use super::parts::{BodyModel, ElementModel};
+use super::state::ElementNow;
 use crate::elements::Motion;
 use crate::excitation::PlateMotion;
 use crate::series::names;
