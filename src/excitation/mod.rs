@@ -8,7 +8,8 @@ mod iso8608;
 mod replay;
 mod road;
 mod signal;
-mod spec;
+mod source;
+mod timing;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -17,12 +18,13 @@ pub use envelope::{DiscContact, EnvelopedTrack, RoadSurface, TyreEnvelope, TyreG
 pub use iso8608::{
     RoadClass, TrackCoherence, gd_n0_m3, generate as generate_random_road, reference_psd_m3,
 };
-pub use replay::Replay;
+pub use replay::{ChannelRef, Replay};
 pub use road::{RandomProfile, RoadProfile};
 pub use signal::{SweepLaw, TimeSignal, multisine_components};
-pub use spec::{
-    BumpSpec, ChannelRef, ExcitationSpec, Iso8608Spec, MultisineSpec, PlateSelection, ReplayFormat,
-    ReplaySpec,
+pub use source::{
+    BuiltSource, BumpSpec, Check, CleatSpec, ExcitationSpec, Iso8608Spec, KINDS, MultisineSpec,
+    PlateSelection, PotholeSpec, ReplayFormat, ReplaySpec, RoadSineSpec, SineSpec, SourceSpec,
+    SweepSpec,
 };
 
 use crate::vehicle::Plate;
@@ -79,7 +81,7 @@ pub enum ExcitationError {
 
 /// What one source does.
 #[derive(Debug, Clone)]
-enum Signal {
+pub(crate) enum Signal {
     /// A road profile driven over at a speed: the front plates meet distance 0 at
     /// `start_s`, the rear plates one wheelbase later. With a disc envelope, each plate
     /// follows its tyre's enveloped track instead of the road under the contact point.
@@ -162,9 +164,13 @@ impl Excitation {
     pub fn build(specs: &[ExcitationSpec], ctx: BuildContext<'_>) -> Result<Self, ExcitationError> {
         let mut ex = Excitation::default();
         for (i, s) in specs.iter().enumerate() {
-            let (plates, mut signal, mut feature) = s.build(i + 1, ctx)?;
+            let BuiltSource {
+                plates,
+                mut signal,
+                shortest_feature: mut feature,
+            } = s.build(i + 1, ctx)?;
             ex.warnings
-                .extend(spec::check_timing(i + 1, s, &signal, ctx)?);
+                .extend(timing::check_timing(i + 1, s.kind(), &signal, ctx)?);
             if let Signal::Road {
                 profile,
                 speed_m_s,

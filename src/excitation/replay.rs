@@ -11,6 +11,16 @@ use super::{ExcitationError, PlateMotion};
 use crate::table::Table;
 use crate::vehicle::Plate;
 
+/// A channel of an RPC III file, by description or by number (from 1).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Deserialize)]
+#[serde(untagged)]
+pub enum ChannelRef {
+    /// The channel's description (`DESC.CHAN_n`).
+    Name(String),
+    /// Its number, from 1.
+    Number(usize),
+}
+
 /// A table of plate displacements over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Replay {
@@ -91,9 +101,8 @@ impl Replay {
     /// description is the plate's name), in a length unit (m, mm, cm, in).
     pub fn read_rpc3(
         path: &Path,
-        map: &std::collections::BTreeMap<Plate, super::spec::ChannelRef>,
+        map: &std::collections::BTreeMap<Plate, ChannelRef>,
     ) -> Result<Self, ExcitationError> {
-        use super::spec::ChannelRef;
         let file = crate::rpc3::Rpc3::read(path)?;
         let bad = |problem: String| ExcitationError::Rpc3Mapping {
             path: path.to_path_buf(),

@@ -305,10 +305,10 @@ impl Scene {
             out.push((dir.join(f), "the scene's rig file".to_string()));
         }
         for (i, e) in self.excitation.iter().enumerate() {
-            if let ExcitationSpec::Replay(r) = e {
+            if let Some(f) = e.source().file() {
                 out.push((
-                    dir.join(&r.file),
-                    format!("the replay file of excitation {}", i + 1),
+                    dir.join(f),
+                    format!("the {} file of excitation {}", e.kind(), i + 1),
                 ));
             }
         }

@@ -1,0 +1,45 @@
+//! A cosine pothole: a bump of negative height (Section 2.3.1).
+
+use serde::Deserialize;
+
+use super::{BuildContext, BuiltSource, Check, ExcitationError, PlateSelection, TyreEnvelope};
+use crate::excitation::{KMH_TO_M_S, RoadProfile};
+
+/// Cosine pothole: a bump of negative height (Section 2.3.1).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PotholeSpec {
+    /// Depth, m (positive).
+    pub depth_m: f64,
+    /// Length L, m.
+    pub length_m: f64,
+    /// Driving speed, km/h.
+    pub speed_kmh: f64,
+    /// When the front plates meet it, s.
+    #[serde(default)]
+    pub start_s: f64,
+    /// How the plate input is made from the road: `point` or `disc` (default: the
+    /// scene's `tyre_envelope`).
+    #[serde(default)]
+    pub tyre_envelope: Option<TyreEnvelope>,
+    /// Plates that see it.
+    #[serde(default)]
+    pub plates: PlateSelection,
+}
+
+impl PotholeSpec {
+    fn build_road(&self, c: &Check, ctx: &BuildContext<'_>) -> Result<BuiltSource, ExcitationError> {
+        let profile = RoadProfile::Bump {
+            height_m: -c.non_negative("depth_m", self.depth_m)?,
+            length_m: c.positive("length_m", self.length_m)?,
+        };
+        let v = self.speed_kmh * KMH_TO_M_S;
+        Ok(BuiltSource {
+            plates: c.plates(&self.plates)?,
+            signal: c.road(profile, self.speed_kmh, self.start_s, ctx)?,
+            shortest_feature: Some((self.length_m / v, "the pothole".into())),
+        })
+    }
+}
+
+road_source!(PotholeSpec, "pothole");
