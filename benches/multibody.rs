@@ -82,7 +82,7 @@ fn bench(c: &mut Criterion) {
                     session = Some(truckride::recording::Session::start(&options, truck)?);
                 }
                 session.as_mut().unwrap().log_model(truck, model)?;
-                Ok(())
+                Ok::<(), Box<dyn std::error::Error>>(())
             },
         )
         .unwrap();

@@ -201,7 +201,7 @@ pub fn run(a: IterateArgs) -> Result<()> {
             if let Some(s) = session.as_mut() {
                 s.log_model(truck, model)?;
             }
-            Ok(())
+            Ok::<(), anyhow::Error>(())
         },
     )?;
     let summary = result.summary();

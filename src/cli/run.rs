@@ -140,7 +140,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         if let Some(s) = session.as_mut() {
             s.log_model(truck, model)?;
         }
-        Ok(())
+        Ok::<(), anyhow::Error>(())
     })?;
     let summary = result.summary();
     super::warn(&summary.warnings);

@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 pub mod comparison;
+pub mod facts;
 pub mod mode_names;
 pub mod modes;
 

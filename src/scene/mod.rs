@@ -439,8 +439,19 @@ impl Scene {
     /// Builds the excitation for a truck, and checks that `step_s` resolves it (at least
     /// ten samples over its shortest feature).
     pub fn excitation(&self, truck: &Truck, step_s: f64) -> Result<Excitation, SceneError> {
-        let dir = self.path.parent().unwrap_or(Path::new("."));
         let half = crate::linear::HalfTruck::from_truck(truck).ok();
+        self.excitation_with(truck, half.as_ref(), step_s)
+    }
+
+    /// As [`Scene::excitation`], with the truck's half truck already built (the tyres'
+    /// static loads set their contact length), when there is one.
+    pub fn excitation_with(
+        &self,
+        truck: &Truck,
+        half: Option<&crate::linear::HalfTruck>,
+        step_s: f64,
+    ) -> Result<Excitation, SceneError> {
+        let dir = self.path.parent().unwrap_or(Path::new("."));
         let tyres = crate::vehicle::Plate::ALL.map(|p| {
             let Some((name, geometry)) = truck.tyre_on(p) else {
                 return crate::vehicle::TyreGeometry {
@@ -451,7 +462,7 @@ impl Scene {
             };
             // The contact length under the tyre's static load (its group's per side).
             let element = truck.elements.iter().find(|e| e.name == name);
-            let load = half.as_ref().zip(element).and_then(|(h, e)| {
+            let load = half.zip(element).and_then(|(h, e)| {
                 let i = h.elements.iter().position(|g| g.name == e.group)?;
                 Some((h.static_force_n[i], e.vertical_rates().0))
             });

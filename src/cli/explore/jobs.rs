@@ -209,9 +209,9 @@ fn run(
                 j.progress = 0.15;
             });
         }
-        Ok(())
+        Ok::<(), anyhow::Error>(())
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| crate::cli::message(&e))?;
     Jobs::update(table, id, |j| {
         j.stage = "writing the recording".into();
         j.progress = 0.95;

@@ -1,0 +1,68 @@
+//! The checks of a run's inputs against the truck: its static state (an element that
+//! sags beyond its length is an error, one that sags more than any truck's a warning) and
+//! plate motions that look like a unit mistake.
+
+use super::RunError;
+use crate::linear::HalfTruck;
+use crate::vehicle::{Plate, Truck};
+
+/// Checks the truck's static state: an element compressed beyond its own length by the
+/// truck's weight is an error, one that sags more than
+/// [`crate::limits::PLAUSIBLE_STATIC_DEFLECTION_M`] a warning.
+pub fn static_checks(truck: &Truck, half: Option<&HalfTruck>) -> Result<Vec<String>, RunError> {
+    let Some(half) = half else {
+        return Ok(Vec::new());
+    };
+    let mut warnings = Vec::new();
+    for (i, e) in half.elements.iter().enumerate() {
+        if e.stiffness_n_m <= 0.0 {
+            continue;
+        }
+        let deflection_m = half.static_force_n[i] / e.stiffness_n_m;
+        let length_m = truck
+            .group(&e.name)
+            .map(|m| (m.child_point_m.z - m.parent_point_m.z).abs())
+            .fold(f64::INFINITY, f64::min);
+        if deflection_m >= length_m {
+            return Err(RunError::StaticDeflection {
+                file: truck.truck_file.clone(),
+                group: e.name.clone(),
+                deflection_m,
+                length_m,
+            });
+        }
+        if deflection_m.abs() > crate::limits::PLAUSIBLE_STATIC_DEFLECTION_M {
+            warnings.push(format!(
+                "{}: element group '{}' sags {deflection_m:.3} m under the truck's weight (more than {} m): is its k right?",
+                truck.truck_file.display(),
+                e.name,
+                crate::limits::PLAUSIBLE_STATIC_DEFLECTION_M
+            ));
+        }
+    }
+    Ok(warnings)
+}
+
+/// Warnings on plate motions that look like a unit mistake: a displacement more than any
+/// rig's stroke (the rig's own limits are checked by [`crate::rig::check_command`]).
+pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {
+    use crate::limits::PLAUSIBLE_PLATE_DISPLACEMENT_M;
+    let mut out = Vec::new();
+    for p in Plate::ALL {
+        let k = p.index();
+        let (i, d) = plates
+            .displacement_m
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (i, v[k].abs()))
+            .fold((0, 0.0f64), |a, b| if b.1 > a.1 { b } else { a });
+        if d > PLAUSIBLE_PLATE_DISPLACEMENT_M {
+            out.push(format!(
+                "the excitation moves plate {} by {d:.3} m (at t = {:.3} s), more than a rig's stroke (about {PLAUSIBLE_PLATE_DISPLACEMENT_M} m at most): are the values in mm?",
+                p.as_str(),
+                i as f64 * plates.step_s
+            ));
+        }
+    }
+    out
+}

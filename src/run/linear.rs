@@ -1,0 +1,59 @@
+//! The half truck driven by the plates: each axle's input the mean of its two plates,
+//! its series in the shape every model's has.
+
+use crate::linear::{HalfTruck, HalfTruckDof, LinearError, LinearResponse, RoadSamples};
+use crate::series::{Series, names};
+use crate::vehicle::Plate;
+
+/// The half truck's inputs from plate samples: each axle's mean.
+pub fn road_samples(plates: &crate::excitation::PlateSamples) -> RoadSamples {
+    RoadSamples {
+        step_s: plates.step_s,
+        displacement_m: plates
+            .displacement_m
+            .iter()
+            .map(HalfTruck::axle_inputs)
+            .collect(),
+        velocity_m_s: plates
+            .velocity_m_s
+            .iter()
+            .map(HalfTruck::axle_inputs)
+            .collect(),
+    }
+}
+
+/// Runs the half truck on sampled plate motions; returns its response and its series.
+pub fn linear_series(
+    model: &HalfTruck,
+    plates: &crate::excitation::PlateSamples,
+) -> Result<(LinearResponse, Series), LinearError> {
+    let response = model.simulate(&road_samples(plates))?;
+    let mut s = Series {
+        time_s: response.time_s(),
+        ..Series::default()
+    };
+    for dof in HalfTruckDof::ALL {
+        let [d, v, a] = names::dof(dof.name(), dof.is_rotation());
+        s.push(d, response.displacement(dof));
+        s.push(v, response.velocity(dof));
+        s.push(a, response.acceleration(dof));
+    }
+    for (i, e) in model.elements.iter().enumerate() {
+        s.push(names::deflection(&e.name), response.deflection(i));
+        let force = response.force(i);
+        if e.is_tyre {
+            let load = force.iter().map(|f| f + model.static_force_n[i]).collect();
+            s.push(names::tyre_load(&e.name), load);
+        }
+        s.push(names::force(&e.name), force);
+        s.static_force_n
+            .insert(e.name.clone(), model.static_force_n[i]);
+    }
+    for p in Plate::ALL {
+        s.push(
+            names::plate(p.as_str()),
+            plates.displacement_m.iter().map(|d| d[p.index()]).collect(),
+        );
+    }
+    Ok((response, s))
+}
