@@ -83,3 +83,83 @@ pub mod groups {
 
 /// Default rate of the body poses in a recording, Hz.
 pub const DEFAULT_ANIMATION_RATE_HZ: f64 = 100.0;
+
+/// What a force element is in the truck: it decides which laws fit it, which parameters
+/// it must give, and which links it may connect.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ElementRole {
+    /// Tyre: plate to axle; it can only push (one-sided in the 3D model), lateral and
+    /// longitudinal rates hold the truck on the rig.
+    Tyre,
+    /// Leaf spring with its damper: axle to chassis.
+    LeafSpring,
+    /// Cabin mount: chassis to cabin, with bushing rates across the mount.
+    CabinMount,
+    /// Seat suspension: cabin floor to seat.
+    SeatSuspension,
+    /// Torsion (anti-roll) bar: a roll rate between two bodies; no vertical rate.
+    AntiRollBar,
+    /// A locator: horizontal rates only (fore-aft and lateral), no vertical rate (a
+    /// Panhard rod, a rig's restraint).
+    Locator,
+    /// A damper beside a spring (an axle's or a seat's): no static load.
+    Damper,
+    /// An engine (and gearbox) mount: frame to powertrain, a rubber mount with rates
+    /// along all three axes.
+    EngineMount,
+    /// The frame's torsion between two frame bodies: a roll rate about the frame's axis.
+    FrameTorsion,
+    /// End stops of a travel (bump stop and rebound strap): no load until engaged.
+    EndStop,
+    /// A seat cushion: seat frame to seat pan, with the occupant on it.
+    SeatCushion,
+}
+
+impl ElementRole {
+    /// Every role.
+    pub const ALL: [ElementRole; 11] = [
+        ElementRole::Tyre,
+        ElementRole::LeafSpring,
+        ElementRole::CabinMount,
+        ElementRole::SeatSuspension,
+        ElementRole::AntiRollBar,
+        ElementRole::Locator,
+        ElementRole::Damper,
+        ElementRole::EngineMount,
+        ElementRole::FrameTorsion,
+        ElementRole::EndStop,
+        ElementRole::SeatCushion,
+    ];
+
+    /// The role as written in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ElementRole::Tyre => "tyre",
+            ElementRole::LeafSpring => "leaf_spring",
+            ElementRole::CabinMount => "cabin_mount",
+            ElementRole::SeatSuspension => "seat_suspension",
+            ElementRole::AntiRollBar => "anti_roll_bar",
+            ElementRole::Locator => "locator",
+            ElementRole::Damper => "damper",
+            ElementRole::EngineMount => "engine_mount",
+            ElementRole::FrameTorsion => "frame_torsion",
+            ElementRole::EndStop => "end_stop",
+            ElementRole::SeatCushion => "seat_cushion",
+        }
+    }
+
+    /// The role of a name as written in the file.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.as_str() == name)
+    }
+
+    /// Whether the element carries vertical load through a translational spring-damper
+    /// (everything but the anti-roll bar and the locators).
+    pub fn is_vertical_spring(self) -> bool {
+        !matches!(
+            self,
+            ElementRole::AntiRollBar | ElementRole::Locator | ElementRole::FrameTorsion
+        )
+    }
+}

@@ -535,7 +535,7 @@ fn a_damper_is_read_from_its_parameters_and_refuses_incomplete_ones() {
             "no parameter 'k'",
         ),
     ] {
-        let e = Law::parse("damper", &table(text)).unwrap_err();
+        let e = Law::parse("damper", &table(text)).unwrap_err().to_string();
         assert!(e.contains(needle), "{text}: {e}");
     }
     let mut law = ok.clone();
@@ -1005,7 +1005,9 @@ fn an_air_spring_given_by_its_rate() {
         ),
         ("effective_area_m2 = 0.005", "neither"),
     ] {
-        let e = Law::parse("air_spring", &table(text)).unwrap_err();
+        let e = Law::parse("air_spring", &table(text))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(why), "{e}");
     }
     let spring = Law::parse(
@@ -1101,4 +1103,83 @@ fn a_body_held_by_nothing_is_named() {
             && msg.contains("spring"),
         "{msg}"
     );
+}
+
+/// The bump rubber, a law added as one file (`src/elements/bump_rubber.rs`) and one line
+/// (its entry in `laws!`): its force and energy by hand, no force before the gap, a
+/// damping that never pulls; its declaration read from a truck file; and on the thesis
+/// truck (two rubbers between chassis and front axle) the energy balance still closes.
+#[test]
+fn a_bump_rubber_added_as_one_file_and_one_line() {
+    use truckride::elements::{BumpRubber, LawOptions};
+    let toml: toml::Table = toml::from_str(
+        "gap_m = 0.03\nforce_ref_n = 20000.0\ncompression_ref_m = 0.02\nexponent = 2.5\nc = 500.0",
+    )
+    .unwrap();
+    let law = Law::parse("bump_rubber", &toml).unwrap();
+    assert_eq!(law.name(), "bump_rubber");
+    let rubber = BumpRubber {
+        gap_m: 0.03,
+        force_ref_n: 20000.0,
+        compression_ref_m: 0.02,
+        exponent: 2.5,
+        damping_n_s_m: 500.0,
+    };
+    let at = |d: f64, v: f64| {
+        law.evaluate(
+            &LawInput {
+                deflection: Vector3::new(0.0, 0.0, d),
+                rate: Vector3::new(0.0, 0.0, v),
+            },
+            &Vector3::zeros(),
+            &LawOptions::default(),
+            &mut [],
+        )
+    };
+    // Before the gap: nothing. At 0.04 m of compression, 0.01 m into it.
+    assert_eq!(at(-0.029, -1.0).force.z, 0.0);
+    let f = at(-0.04, 0.0).force.z;
+    let by_hand = 20000.0 * (0.01f64 / 0.02).powf(2.5);
+    assert!(
+        (f - by_hand).abs() < 1e-9 * by_hand,
+        "{f} against {by_hand}"
+    );
+    // Its force is the energy's gradient (central difference).
+    let h = 1e-7;
+    let grad =
+        -(at(-0.04 + h, 0.0).stored_energy_j - at(-0.04 - h, 0.0).stored_energy_j) / (2.0 * h);
+    assert!((grad - f).abs() < 1e-5 * f, "{grad} against {f}");
+    assert!((rubber.energy_j(0.01) - at(-0.04, 0.0).stored_energy_j).abs() < 1e-12);
+    // Compressing it adds damping; leaving it fast, the damping never pulls.
+    assert!((at(-0.04, -0.2).force.z - (f + 100.0)).abs() < 1e-9);
+    assert_eq!(at(-0.04, 10.0).force.z, 0.0);
+    // A truck file that names it: the thesis truck with two rubbers over the front axle.
+    let dir = common::scratch("bump-rubber");
+    let truck = common::copy_models(&dir);
+    let mut text = std::fs::read_to_string(&truck).unwrap();
+    for (side, y) in [("left", 0.45), ("right", -0.45)] {
+        text += &format!(
+            "\n[[element]]\nname = \"bump_rubber_front_{side}\"\ngroup = \"bump_rubber_front\"\nrole = \"end_stop\"\nlaw = \"bump_rubber\"\nparent = \"chassis\"\nchild = \"front_axle\"\nparent_point = [2.2, {y}, 0.95]\nchild_point = [2.2, {y}, 0.57]\ngap_m = 0.03\nforce_ref_n = 20000.0\ncompression_ref_m = 0.02\nexponent = 2.5\nc = 500.0\n"
+        );
+    }
+    std::fs::write(&truck, text).unwrap();
+    let d = truckride::vehicle::Description::load(&truck).unwrap();
+    let t = d.truck(&truckride::vehicle::Variant::default()).unwrap();
+    let model = MultibodyModel::from_truck(&t, NonlinearEffects::default()).unwrap();
+    let r = run(
+        &model,
+        &Excitation::thesis_bump(t.wheelbase_m()),
+        8.0,
+        0.002,
+    );
+    let force = r
+        .series
+        .get("element.bump_rubber_front_left.force_n")
+        .unwrap();
+    assert!(
+        force.iter().any(|f| f.abs() > 1000.0),
+        "the rubber never touched"
+    );
+    let (residual, flow) = common::energy_balance(&r.series);
+    assert!(residual < 0.01 * flow, "residual {residual} J of {flow} J");
 }

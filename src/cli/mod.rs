@@ -13,6 +13,7 @@ mod compare;
 mod explore;
 pub(crate) mod frf;
 mod iterate;
+mod laws;
 pub(crate) mod modes;
 mod optimise;
 pub(crate) mod params;
@@ -186,6 +187,8 @@ enum Command {
     /// The design explorer: a local web page with the parameters, the modes, the FRFs,
     /// ISO 2631-1 comfort, the design map and 3D runs, live.
     Explore(explore::ExploreArgs),
+    /// The force laws a truck file may name: equations, parameters, roles.
+    Laws(laws::LawsArgs),
 }
 
 /// Which truck: the description file, a preset, a design scenario, overrides.
@@ -345,6 +348,7 @@ pub fn print_json(value: &impl serde::Serialize) -> Result<()> {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Laws(a) => laws::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Frf(a) => frf::run(a),
         Command::Params(a) => params::run(a),

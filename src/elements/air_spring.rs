@@ -30,35 +30,15 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent, set_field};
+use super::{
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, RoleUse, Tangent,
+};
+use crate::kinds::ElementRole;
 
 /// Standard atmosphere, Pa.
 pub const ATMOSPHERE_PA: f64 = 101_325.0;
 /// Smallest gas volume, as a fraction of the design volume.
 const MIN_VOLUME_FRACTION: f64 = 0.05;
-
-const SPECS: [Spec; 8] = [
-    ("effective_area_m2", "effective area, m^2", None),
-    (
-        "volume_m3",
-        "gas volume at the design height, m^3 (0: the one that gives rate k)",
-        Some(0.0),
-    ),
-    (
-        "k",
-        "rate at the design height under the static load, N/m (0: from volume_m3)",
-        Some(0.0),
-    ),
-    ("c", "damping of a damper in the module, N s/m", Some(0.0)),
-    (
-        "polytropic_index",
-        "polytropic index n of p V^n (1 isothermal, 1.4 adiabatic)",
-        Some(1.3),
-    ),
-    ("atmosphere_pa", "ambient pressure, Pa", Some(ATMOSPHERE_PA)),
-    ("k_lateral", "bellows lateral rate, N/m", Some(0.0)),
-    ("k_longitudinal", "bellows fore-aft rate, N/m", Some(0.0)),
-];
 
 /// A levelled air spring (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -136,58 +116,48 @@ impl AirSpring {
     }
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    let law = AirSpring {
-        effective_area_m2: v[0],
-        volume_m3: v[1],
-        design_rate_n_m: v[2],
-        damping_n_s_m: v[3],
-        polytropic_index: v[4],
-        atmosphere_pa: v[5],
-        k_lateral_n_m: v[6],
-        k_longitudinal_n_m: v[7],
-    };
-    law.check()?;
-    Ok(Box::new(law))
-}
+impl Declared for AirSpring {
+    const NAME: &'static str = "air_spring";
+    const SUMMARY: &'static str = "levelled: `p0 = p_atm + P_z / A`, `p = p0 (V0 / (V0 + A d_z))^n`, `F_z = (p - p_atm) A - c v_z`; rate `n p0 A^2 / V0` at its static load (the half truck iterates its equilibrium with it); given its rate `k` instead of its volume (one of the two), `V0 = n p0 A^2 / k` (the spring a supplier would pick; a scenario's k6 sets it); `c` a damper in the module";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![AirSpring;
+        "effective_area_m2" [effective_area_m2] "effective area" "m^2" = None,
+        "volume_m3" [volume_m3] "gas volume at the design height" "m^3" note "(0: the one that gives rate k)" = Some(0.0),
+        "k" [design_rate_n_m] "rate at the design height under the static load" "N/m" note "(0: from volume_m3)" = Some(0.0),
+        "c" [damping_n_s_m] "damping of a damper in the module" "N s/m" = Some(0.0),
+        "polytropic_index" [polytropic_index] "polytropic index n of p V^n (1 isothermal, 1.4 adiabatic)" "" = Some(1.3),
+        "atmosphere_pa" [atmosphere_pa] "ambient pressure" "Pa" = Some(ATMOSPHERE_PA),
+        "k_lateral" [k_lateral_n_m] "bellows lateral rate" "N/m" = Some(0.0),
+        "k_longitudinal" [k_longitudinal_n_m] "bellows fore-aft rate" "N/m" = Some(0.0),
+    ];
+    const ROLES: &'static [RoleUse] = &[
+        RoleUse { role: ElementRole::LeafSpring, requires: &["effective_area_m2"] },
+        RoleUse { role: ElementRole::SeatSuspension, requires: &["effective_area_m2"] },
+        RoleUse { role: ElementRole::CabinMount, requires: &["effective_area_m2"] },
+    ];
 
-impl ForceLaw for AirSpring {
-    fn name(&self) -> &'static str {
-        "air_spring"
+    fn blank() -> Self {
+        AirSpring {
+            effective_area_m2: 0.0,
+            volume_m3: 0.0,
+            design_rate_n_m: 0.0,
+            damping_n_s_m: 0.0,
+            polytropic_index: 1.3,
+            atmosphere_pa: ATMOSPHERE_PA,
+            k_lateral_n_m: 0.0,
+            k_longitudinal_n_m: 0.0,
+        }
     }
 
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
+    /// Setting the rate makes the volume follow it, and the other way round.
+    fn after_set(&mut self, field: &str, value: f64) {
+        match field {
+            "k" if value > 0.0 => self.volume_m3 = 0.0,
+            "volume_m3" if value > 0.0 => self.design_rate_n_m = 0.0,
+            _ => {}
+        }
     }
 
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![
-            self.effective_area_m2,
-            self.volume_m3,
-            self.design_rate_n_m,
-            self.damping_n_s_m,
-            self.polytropic_index,
-            self.atmosphere_pa,
-            self.k_lateral_n_m,
-            self.k_longitudinal_n_m,
-        ]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        vec![
-            &mut self.effective_area_m2,
-            &mut self.volume_m3,
-            &mut self.design_rate_n_m,
-            &mut self.damping_n_s_m,
-            &mut self.polytropic_index,
-            &mut self.atmosphere_pa,
-            &mut self.k_lateral_n_m,
-            &mut self.k_longitudinal_n_m,
-        ]
-    }
-
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), LawError> {
         if self.effective_area_m2 <= 0.0 {
             return Err("an air spring needs a positive effective_area_m2".into());
         }
@@ -196,37 +166,19 @@ impl ForceLaw for AirSpring {
             return Err(format!(
                 "an air spring needs either its gas volume (volume_m3) or its rate (k), not {}",
                 if volume > 0.0 { "both" } else { "neither" }
-            ));
+            ).into());
         }
         let n = self.polytropic_index;
         if !(1.0..=1.4).contains(&n) {
             return Err(format!(
                 "polytropic_index = {n}: between 1 (isothermal) and 1.4 (adiabatic air)"
-            ));
+            ).into());
         }
         Ok(())
     }
+}
 
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        let mut next = self.clone();
-        set_field(
-            "air_spring",
-            &SPECS,
-            &mut next.parameter_slots(),
-            field,
-            value,
-        )?;
-        // Setting the rate makes the volume follow it, and the other way round.
-        match field {
-            "k" if value > 0.0 => next.volume_m3 = 0.0,
-            "volume_m3" if value > 0.0 => next.design_rate_n_m = 0.0,
-            _ => {}
-        }
-        next.check()?;
-        *self = next;
-        Ok(())
-    }
-
+impl ForceLaw for AirSpring {
     fn evaluate(
         &self,
         x: &LawInput,

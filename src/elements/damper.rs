@@ -22,40 +22,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent};
-
-const SPECS: [Spec; 6] = [
-    (
-        "c_rebound",
-        "rebound (extension) damping below blow-off, N s/m",
-        None,
-    ),
-    (
-        "c_compression",
-        "compression damping below blow-off, N s/m",
-        None,
-    ),
-    (
-        "blow_off_rebound_m_s",
-        "rebound speed at which the valve opens, m/s",
-        Some(f64::INFINITY),
-    ),
-    (
-        "blow_off_compression_m_s",
-        "compression speed at which the valve opens, m/s",
-        Some(f64::INFINITY),
-    ),
-    (
-        "c_rebound_blow_off",
-        "rebound damping beyond blow-off, N s/m",
-        Some(0.0),
-    ),
-    (
-        "c_compression_blow_off",
-        "compression damping beyond blow-off, N s/m",
-        Some(0.0),
-    ),
-];
+use super::{
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, RoleUse, Tangent,
+};
+use crate::kinds::ElementRole;
 
 /// A digressive damper with blow-off (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -94,71 +64,64 @@ impl Damper {
     }
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    for (i, j) in [(2, 4), (3, 5)] {
-        if p.has(SPECS[i].0) != p.has(SPECS[j].0) {
-            return Err(format!(
-                "a blow-off needs both '{}' (where the valve opens) and '{}' (the slope beyond)",
-                SPECS[i].0, SPECS[j].0
-            ));
+impl Declared for Damper {
+    const NAME: &'static str = "damper";
+    const SUMMARY: &'static str = "`F_z = P - f(v_z)`, `f` linear in each direction up to its blow-off speed, a lower slope beyond; no static load; tangent `(c_r + c_c) / 2` (the describing function)";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![Damper;
+        "c_rebound" [rebound_n_s_m] "rebound (extension) damping below blow-off" "N s/m" = None,
+        "c_compression" [compression_n_s_m] "compression damping below blow-off" "N s/m" = None,
+        "blow_off_rebound_m_s" [rebound_blow_off_m_s] "rebound speed at which the valve opens" "m/s" = Some(f64::INFINITY),
+        "blow_off_compression_m_s" [compression_blow_off_m_s] "compression speed at which the valve opens" "m/s" = Some(f64::INFINITY),
+        "c_rebound_blow_off" [rebound_after_n_s_m] "rebound damping beyond blow-off" "N s/m" = Some(0.0),
+        "c_compression_blow_off" [compression_after_n_s_m] "compression damping beyond blow-off" "N s/m" = Some(0.0),
+    ];
+    const ROLES: &'static [RoleUse] = &[
+        RoleUse { role: ElementRole::LeafSpring, requires: &["c_rebound", "c_compression"] },
+        RoleUse { role: ElementRole::Damper, requires: &["c_rebound", "c_compression"] },
+        RoleUse { role: ElementRole::SeatSuspension, requires: &["c_rebound", "c_compression"] },
+        RoleUse { role: ElementRole::CabinMount, requires: &["c_rebound", "c_compression"] },
+    ];
+
+    fn blank() -> Self {
+        Damper {
+            rebound_n_s_m: 0.0,
+            compression_n_s_m: 0.0,
+            rebound_blow_off_m_s: f64::INFINITY,
+            compression_blow_off_m_s: f64::INFINITY,
+            rebound_after_n_s_m: 0.0,
+            compression_after_n_s_m: 0.0,
         }
     }
-    let law = Damper {
-        rebound_n_s_m: v[0],
-        compression_n_s_m: v[1],
-        rebound_blow_off_m_s: v[2],
-        compression_blow_off_m_s: v[3],
-        rebound_after_n_s_m: v[4],
-        compression_after_n_s_m: v[5],
-    };
-    law.check()?;
-    Ok(Box::new(law))
-}
 
-impl ForceLaw for Damper {
-    fn name(&self) -> &'static str {
-        "damper"
-    }
-
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
-    }
-
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![
-            self.rebound_n_s_m,
-            self.compression_n_s_m,
-            self.rebound_blow_off_m_s,
-            self.compression_blow_off_m_s,
-            self.rebound_after_n_s_m,
-            self.compression_after_n_s_m,
-        ]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        vec![
-            &mut self.rebound_n_s_m,
-            &mut self.compression_n_s_m,
-            &mut self.rebound_blow_off_m_s,
-            &mut self.compression_blow_off_m_s,
-            &mut self.rebound_after_n_s_m,
-            &mut self.compression_after_n_s_m,
-        ]
-    }
-
-    fn check(&self) -> Result<(), String> {
-        for (field, v) in [
-            ("blow_off_rebound_m_s", self.rebound_blow_off_m_s),
-            ("blow_off_compression_m_s", self.compression_blow_off_m_s),
+    fn check_given(given: &dyn Fn(&str) -> bool) -> Result<(), LawError> {
+        for (speed, slope) in [
+            ("blow_off_rebound_m_s", "c_rebound_blow_off"),
+            ("blow_off_compression_m_s", "c_compression_blow_off"),
         ] {
-            if v == 0.0 {
-                return Err(format!("{field} = 0: a blow-off speed must be positive"));
+            if given(speed) != given(slope) {
+                return Err(format!(
+                    "a blow-off needs both '{speed}' (where the valve opens) and '{slope}' (the slope beyond)"
+                )
+                .into());
             }
         }
         Ok(())
     }
 
+    fn check(&self) -> Result<(), LawError> {
+        for (field, v) in [
+            ("blow_off_rebound_m_s", self.rebound_blow_off_m_s),
+            ("blow_off_compression_m_s", self.compression_blow_off_m_s),
+        ] {
+            if v == 0.0 {
+                return Err(format!("{field} = 0: a blow-off speed must be positive").into());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl ForceLaw for Damper {
     fn evaluate(
         &self,
         x: &LawInput,

@@ -15,27 +15,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, ProgressiveStop, Spec, Tangent};
-
-const SPECS: [Spec; 5] = [
-    (
-        "travel_bump_m",
-        "travel in compression before the bump stop, m",
-        None,
-    ),
-    (
-        "travel_rebound_m",
-        "travel in extension before the rebound strap, m",
-        None,
-    ),
-    ("stop_k", "bump stop's initial rate, N/m", None),
-    (
-        "stop_progression_m",
-        "compression over which the bump stop's rate doubles, m",
-        Some(0.01),
-    ),
-    ("strap_k", "rebound strap's rate, N/m", None),
-];
+use super::{
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, ProgressiveStop,
+    RoleUse, Tangent,
+};
+use crate::kinds::ElementRole;
 
 /// A bump stop and a rebound strap (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -81,49 +65,32 @@ impl EndStop {
     }
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    let s = EndStop {
-        travel_bump_m: v[0],
-        travel_rebound_m: v[1],
-        stop_k_n_m: v[2],
-        stop_progression_m: v[3],
-        strap_k_n_m: v[4],
-    };
-    s.check()?;
-    Ok(Box::new(s))
-}
+impl Declared for EndStop {
+    const NAME: &'static str = "end_stop";
+    const SUMMARY: &'static str = "a progressive bump stop past the bump clearance and a rebound strap past the rebound one; no force between; no static load; zero tangent";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![EndStop;
+        "travel_bump_m" [travel_bump_m] "travel in compression before the bump stop" "m" = None,
+        "travel_rebound_m" [travel_rebound_m] "travel in extension before the rebound strap" "m" = None,
+        "stop_k" [stop_k_n_m] "bump stop's initial rate" "N/m" = None,
+        "stop_progression_m" [stop_progression_m] "compression over which the bump stop's rate doubles" "m" = Some(0.01),
+        "strap_k" [strap_k_n_m] "rebound strap's rate" "N/m" = None,
+    ];
+    const ROLES: &'static [RoleUse] = &[RoleUse {
+        role: ElementRole::EndStop,
+        requires: &[],
+    }];
 
-impl ForceLaw for EndStop {
-    fn name(&self) -> &'static str {
-        "end_stop"
+    fn blank() -> Self {
+        EndStop {
+            travel_bump_m: 0.0,
+            travel_rebound_m: 0.0,
+            stop_k_n_m: 0.0,
+            stop_progression_m: 0.01,
+            strap_k_n_m: 0.0,
+        }
     }
 
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
-    }
-
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![
-            self.travel_bump_m,
-            self.travel_rebound_m,
-            self.stop_k_n_m,
-            self.stop_progression_m,
-            self.strap_k_n_m,
-        ]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        vec![
-            &mut self.travel_bump_m,
-            &mut self.travel_rebound_m,
-            &mut self.stop_k_n_m,
-            &mut self.stop_progression_m,
-            &mut self.strap_k_n_m,
-        ]
-    }
-
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), LawError> {
         if self.travel_bump_m <= 0.0 || self.travel_rebound_m <= 0.0 {
             return Err(
                 "travel_bump_m and travel_rebound_m must be positive: an end stop engaged at the design geometry would carry load".into(),
@@ -134,7 +101,9 @@ impl ForceLaw for EndStop {
         }
         Ok(())
     }
+}
 
+impl ForceLaw for EndStop {
     fn evaluate(
         &self,
         x: &LawInput,

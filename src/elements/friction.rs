@@ -15,16 +15,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent};
-
-const SPECS: [Spec; 2] = [
-    ("friction_n", "friction force once sliding, F_c, N", None),
-    (
-        "beta_m",
-        "slip over which the friction builds (Fancher's beta), m",
-        None,
-    ),
-];
+use super::{
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, RoleUse, Tangent,
+};
+use crate::kinds::ElementRole;
 
 /// The friction force after the extension moved from `d_was` (friction `f_was`) to `d`,
 /// for a friction `friction_n` building over `beta_m`: the exponential approach, shared
@@ -39,9 +33,9 @@ pub fn friction_after(friction_n: f64, beta_m: f64, d_was: f64, f_was: f64, d: f
 }
 
 /// The slip over which a friction builds must be positive (at zero it would be a step).
-pub(super) fn check_beta(beta_m: f64) -> Result<(), String> {
+pub(super) fn check_beta(beta_m: f64) -> Result<(), LawError> {
     if beta_m <= 0.0 {
-        return Err(format!("beta_m = {beta_m}: must be positive"));
+        return Err(format!("beta_m = {beta_m}: must be positive").into());
     }
     Ok(())
 }
@@ -55,36 +49,31 @@ pub struct Friction {
     pub beta_m: f64,
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    check_beta(v[1])?;
-    Ok(Box::new(Friction {
-        friction_n: v[0],
-        beta_m: v[1],
-    }))
+impl Declared for Friction {
+    const NAME: &'static str = "friction";
+    const SUMMARY: &'static str = "dry friction of a mechanism (a scissor seat): Fancher's exponential approach without the spring, `f -> -F_c sign(v)` over `beta`; no static load; tangent `F_c / beta`";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![Friction;
+        "friction_n" [friction_n] "friction force once sliding, F_c" "N" = None,
+        "beta_m" [beta_m] "slip over which the friction builds (Fancher's beta)" "m" = None,
+    ];
+    const ROLES: &'static [RoleUse] = &[RoleUse {
+        role: ElementRole::SeatSuspension,
+        requires: &[],
+    }];
+
+    fn blank() -> Self {
+        Friction {
+            friction_n: 0.0,
+            beta_m: 0.0,
+        }
+    }
+
+    fn check(&self) -> Result<(), LawError> {
+        check_beta(self.beta_m)
+    }
 }
 
 impl ForceLaw for Friction {
-    fn name(&self) -> &'static str {
-        "friction"
-    }
-
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
-    }
-
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![self.friction_n, self.beta_m]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        vec![&mut self.friction_n, &mut self.beta_m]
-    }
-
-    fn check(&self) -> Result<(), String> {
-        check_beta(self.beta_m)
-    }
-
     fn evaluate(
         &self,
         x: &LawInput,

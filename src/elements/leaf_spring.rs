@@ -25,30 +25,11 @@
 
 use nalgebra::Vector3;
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent, diagonal};
-
-const SPECS: [Spec; 8] = [
-    (
-        "k",
-        "vertical rate of the pack (mid-line of the envelopes), N/m",
-        None,
-    ),
-    ("c", "vertical viscous damping, N s/m", Some(0.0)),
-    (
-        "friction_n",
-        "interleaf friction: half the envelopes' spacing F_c, N",
-        None,
-    ),
-    (
-        "beta_m",
-        "deflection over which the friction builds (Fancher's beta), m",
-        None,
-    ),
-    ("k_lateral", "lateral rate, N/m", Some(0.0)),
-    ("c_lateral", "lateral damping, N s/m", Some(0.0)),
-    ("k_longitudinal", "fore-aft (locating) rate, N/m", Some(0.0)),
-    ("c_longitudinal", "fore-aft damping, N s/m", Some(0.0)),
-];
+use super::{
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, RoleUse, Tangent,
+    diagonal,
+};
+use crate::kinds::ElementRole;
 
 /// A leaf spring with interleaf friction (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -70,58 +51,39 @@ impl LeafSpring {
     }
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    super::friction::check_beta(v[3])?;
-    Ok(Box::new(LeafSpring {
-        stiffness_n_m: [v[6], v[4], v[0]],
-        damping_n_s_m: [v[7], v[5], v[1]],
-        friction_n: v[2],
-        beta_m: v[3],
-    }))
+impl Declared for LeafSpring {
+    const NAME: &'static str = "leaf_spring";
+    const SUMMARY: &'static str = "Fancher's interleaf friction: `F_z = P - k d_z - c v_z + f`, `f` approaching `-F_c sign(v)` as `exp(-|d - d_r| / beta)` from the last reversal (state per element); tangent `k + F_c / beta` (the stuck pack)";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![LeafSpring;
+        "k" [stiffness_n_m[2]] "vertical rate of the pack (mid-line of the envelopes)" "N/m" = None,
+        "c" [damping_n_s_m[2]] "vertical viscous damping" "N s/m" = Some(0.0),
+        "friction_n" [friction_n] "interleaf friction: half the envelopes' spacing F_c" "N" = None,
+        "beta_m" [beta_m] "deflection over which the friction builds (Fancher's beta)" "m" = None,
+        "k_lateral" [stiffness_n_m[1]] "lateral rate" "N/m" = Some(0.0),
+        "c_lateral" [damping_n_s_m[1]] "lateral damping" "N s/m" = Some(0.0),
+        "k_longitudinal" [stiffness_n_m[0]] "fore-aft (locating) rate" "N/m" = Some(0.0),
+        "c_longitudinal" [damping_n_s_m[0]] "fore-aft damping" "N s/m" = Some(0.0),
+    ];
+    const ROLES: &'static [RoleUse] = &[RoleUse {
+        role: ElementRole::LeafSpring,
+        requires: &["k", "friction_n", "beta_m"],
+    }];
+
+    fn blank() -> Self {
+        LeafSpring {
+            stiffness_n_m: [0.0; 3],
+            damping_n_s_m: [0.0; 3],
+            friction_n: 0.0,
+            beta_m: 0.0,
+        }
+    }
+
+    fn check(&self) -> Result<(), LawError> {
+        super::friction::check_beta(self.beta_m)
+    }
 }
 
 impl ForceLaw for LeafSpring {
-    fn name(&self) -> &'static str {
-        "leaf_spring"
-    }
-
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
-    }
-
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![
-            self.stiffness_n_m[2],
-            self.damping_n_s_m[2],
-            self.friction_n,
-            self.beta_m,
-            self.stiffness_n_m[1],
-            self.damping_n_s_m[1],
-            self.stiffness_n_m[0],
-            self.damping_n_s_m[0],
-        ]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        let [kx, ky, kz] = &mut self.stiffness_n_m;
-        let [cx, cy, cz] = &mut self.damping_n_s_m;
-        vec![
-            kz,
-            cz,
-            &mut self.friction_n,
-            &mut self.beta_m,
-            ky,
-            cy,
-            kx,
-            cx,
-        ]
-    }
-
-    fn check(&self) -> Result<(), String> {
-        super::friction::check_beta(self.beta_m)
-    }
-
     fn evaluate(
         &self,
         x: &LawInput,

@@ -9,49 +9,70 @@
 //! extension, m. Forces act on the child along these axes (`z` positive pushes the points
 //! apart), N. A torsion law acts about `x` (twist, rad; torque, N m).
 //!
-//! A truck file names each element's `law` and gives its parameters beside it. A new law
-//! is one file here and one line in [`LAWS`].
+//! A truck file names each element's `law` and gives its parameters beside it. Each law
+//! declares itself once (`declare.rs`: its parameters, with meaning, unit, default and
+//! place, and the roles it may take); a new law is one file here and one line in
+//! [`LAWS`].
 
-mod air_spring;
-mod damper;
-mod end_stop;
-mod friction;
-mod leaf_spring;
+mod declare;
 mod preload;
-mod spring_damper;
 mod stop;
-mod torsion_bar;
-mod tyre;
 
 use std::fmt;
 
 use nalgebra::{Matrix3, Vector3};
 
-pub use air_spring::{ATMOSPHERE_PA, AirSpring};
-pub use damper::Damper;
-pub use end_stop::EndStop;
-pub use friction::{Friction, friction_after};
-pub use leaf_spring::LeafSpring;
+pub use air_spring::ATMOSPHERE_PA;
+pub use declare::{
+    Declared, LawEntry, LawError, Parameter, ParameterInfo, Parametrised, RoleUse, describe, entry,
+    markdown_table,
+};
+pub use friction::friction_after;
 pub use preload::{PreloadGeometry, preload_geometric_forces};
-pub use spring_damper::SpringDamper;
 pub use stop::ProgressiveStop;
-pub use torsion_bar::TorsionBar;
-pub use tyre::Tyre;
 
-/// A law's constructor from the parameters of a truck file's element.
-type Parser = fn(&Params) -> Result<Box<dyn ForceLaw>, String>;
+use crate::kinds::ElementRole;
 
-/// Every law, by the name a truck file gives it.
-pub const LAWS: &[(&str, Parser)] = &[
-    ("spring_damper", spring_damper::parse),
-    ("tyre", tyre::parse),
-    ("torsion_bar", torsion_bar::parse),
-    ("damper", damper::parse),
-    ("air_spring", air_spring::parse),
-    ("leaf_spring", leaf_spring::parse),
-    ("friction", friction::parse),
-    ("end_stop", end_stop::parse),
-];
+/// The list of laws: each `module::Law` is a law of its own file, declared there
+/// ([`Declared`]); makes the module, its public law and [`LAWS`].
+macro_rules! laws {
+    ($($module:ident::$law:ident,)*) => {
+        $(mod $module;)*
+        $(pub use $module::$law;)*
+
+        /// Every law, in the order a truck file's messages list them.
+        pub const LAWS: &[LawEntry] = &[$(entry::<$law>(),)*];
+    };
+}
+
+laws! {
+    spring_damper::SpringDamper,
+    tyre::Tyre,
+    torsion_bar::TorsionBar,
+    damper::Damper,
+    air_spring::AirSpring,
+    leaf_spring::LeafSpring,
+    friction::Friction,
+    end_stop::EndStop,
+    bump_rubber::BumpRubber,
+}
+
+/// The laws an element of `role` may have, by name.
+pub fn laws_for(role: ElementRole) -> Vec<&'static str> {
+    LAWS.iter()
+        .filter(|l| l.roles.iter().any(|r| r.role == role))
+        .map(|l| l.name)
+        .collect()
+}
+
+/// The parameters an element of `role` with law `law` must give (it carries its load
+/// through them: a missing one is an error, not a default).
+pub fn required_for(law: &str, role: ElementRole) -> &'static [&'static str] {
+    LAWS.iter()
+        .find(|l| l.name == law)
+        .and_then(|l| l.roles.iter().find(|r| r.role == role))
+        .map_or(&[], |r| r.requires)
+}
 
 /// What a law acts on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,55 +133,42 @@ impl Default for LawOptions {
     }
 }
 
-/// One parameter of a law: its name in the truck file, its value, what it is (with unit).
+/// One parameter of a law: its name in the truck file, its value, what it is, its unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Field {
     /// Name (`k`, `c_lateral`, ...).
     pub name: &'static str,
     /// Value in its unit.
     pub value: f64,
-    /// Meaning and unit.
+    /// What it is.
     pub meaning: &'static str,
+    /// Its unit.
+    pub unit: &'static str,
+    /// A note on its value.
+    pub note: &'static str,
+}
+
+impl Field {
+    /// What it is with its unit and note: `vertical rate, N/m`.
+    pub fn described(&self) -> String {
+        ParameterInfo {
+            name: self.name,
+            meaning: self.meaning,
+            unit: self.unit,
+            note: self.note,
+            default: None,
+        }
+        .described()
+    }
 }
 
 /// A force law. Immutable: a law with an internal state (friction) keeps it in the slice
-/// the simulation owns for it (`state_len` values).
-///
-/// A law lists its parameters once, as [`Spec`]s with their values and their places in
-/// the same order; reading them as fields and changing one (an override) follow from that.
-pub trait ForceLaw: fmt::Debug + Send + Sync + CloneLaw {
-    /// The name a truck file gives it.
-    fn name(&self) -> &'static str;
+/// the simulation owns for it (`state_len` values). Its name and parameters come from its
+/// declaration ([`Declared`]); this trait is its physics.
+pub trait ForceLaw: fmt::Debug + Send + Sync + CloneLaw + Parametrised {
     /// What it acts on (a translation, unless it is a torsion law).
     fn motion(&self) -> Motion {
         Motion::Translation
-    }
-    /// Its parameters' specifications: name, meaning with unit, default.
-    fn specs(&self) -> &'static [Spec];
-    /// Its parameters' values, in the order of [`ForceLaw::specs`].
-    fn parameter_values(&self) -> Vec<f64>;
-    /// Its parameters' places, in the order of [`ForceLaw::specs`].
-    fn parameter_slots(&mut self) -> Vec<&mut f64>;
-    /// Checks the parameters together (a positive length scale, a consistent pair);
-    /// what a single value must be (finite, not negative) is checked for every law.
-    fn check(&self) -> Result<(), String> {
-        Ok(())
-    }
-    /// Its parameters.
-    fn fields(&self) -> Vec<Field> {
-        fields(self.specs(), &self.parameter_values())
-    }
-    /// Changes a parameter (an override); an unknown field, a bad value or one that
-    /// [`ForceLaw::check`] refuses is refused, and the law is left as it was.
-    fn set(&mut self, field: &str, value: f64) -> Result<(), String> {
-        let (name, specs) = (self.name(), self.specs());
-        let Some(i) = specs.iter().position(|(n, _, _)| *n == field) else {
-            return set_field(name, specs, &mut self.parameter_slots(), field, value);
-        };
-        let old = *self.parameter_slots()[i];
-        set_field(name, specs, &mut self.parameter_slots(), field, value)?;
-        self.check()
-            .inspect_err(|_| *self.parameter_slots()[i] = old)
     }
     /// Force, stored energy and engagement at a state, with the element's static preload
     /// (force on the child at the design geometry, element axes).
@@ -250,15 +258,14 @@ impl Law {
 
     /// The law of a name with its parameters from a truck file's element; an unknown law,
     /// an unknown, missing or bad parameter is refused with what is allowed.
-    pub fn parse(name: &str, table: &toml::Table) -> Result<Self, String> {
-        let Some((law, parse)) = LAWS.iter().find(|(n, _)| *n == name) else {
-            return Err(format!(
-                "unknown law '{name}'; the laws are: {}",
-                LAWS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
-            ));
+    pub fn parse(name: &str, table: &toml::Table) -> Result<Self, LawError> {
+        let Some(entry) = LAWS.iter().find(|l| l.name == name) else {
+            return Err(LawError::UnknownLaw {
+                name: name.to_string(),
+                known: LAWS.iter().map(|l| l.name).collect::<Vec<_>>().join(", "),
+            });
         };
-        let params = Params { law, table };
-        Ok(Law(parse(&params)?))
+        (entry.parse)(table)
     }
 
     /// The value of a parameter.
@@ -275,98 +282,6 @@ impl Law {
         let t = self.tangent(&Vector3::new(0.0, 0.0, p));
         (t.stiffness[(2, 2)], t.damping[(2, 2)])
     }
-}
-
-/// A law's parameter specification: name, meaning with unit, default (`None`: required).
-pub type Spec = (&'static str, &'static str, Option<f64>);
-
-/// The parameters of one element in a truck file, read against a law's [`Spec`]s.
-#[derive(Debug)]
-pub struct Params<'a> {
-    law: &'static str,
-    table: &'a toml::Table,
-}
-
-impl Params<'_> {
-    /// Every parameter of `specs`, in order: a given value (a finite number), else the
-    /// default; a parameter the law does not have, or a required one missing, is refused.
-    pub fn read(&self, specs: &[Spec]) -> Result<Vec<f64>, String> {
-        for key in self.table.keys() {
-            if !specs.iter().any(|(n, _, _)| n == key) {
-                return Err(format!(
-                    "the law '{}' has no parameter '{key}'; its parameters are: {}",
-                    self.law,
-                    describe(specs)
-                ));
-            }
-        }
-        specs
-            .iter()
-            .map(|(name, meaning, default)| match self.table.get(*name) {
-                Some(toml::Value::Float(v)) => finite_non_negative(name, *v),
-                Some(toml::Value::Integer(v)) => finite_non_negative(name, *v as f64),
-                Some(other) => Err(format!("{name} = {other}: {meaning} must be a number")),
-                None => default
-                    .ok_or_else(|| format!("the law '{}' needs '{name}' ({meaning})", self.law)),
-            })
-            .collect()
-    }
-
-    /// Whether a parameter is given.
-    pub fn has(&self, name: &str) -> bool {
-        self.table.contains_key(name)
-    }
-}
-
-fn finite_non_negative(name: &str, v: f64) -> Result<f64, String> {
-    if !v.is_finite() {
-        Err(format!("{name} = {v} is not finite"))
-    } else if v < 0.0 {
-        Err(format!("{name} = {v} must not be negative"))
-    } else {
-        Ok(v)
-    }
-}
-
-/// `name (meaning), ...` of specs.
-pub fn describe(specs: &[Spec]) -> String {
-    specs
-        .iter()
-        .map(|(n, m, _)| format!("{n} ({m})"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// Sets field `field` of a law with specs `specs`, whose values are `slots` in the same
-/// order: refused for an unknown field or a negative or non-finite value.
-pub(crate) fn set_field(
-    law: &str,
-    specs: &[Spec],
-    slots: &mut [&mut f64],
-    field: &str,
-    value: f64,
-) -> Result<(), String> {
-    let Some(i) = specs.iter().position(|(n, _, _)| *n == field) else {
-        return Err(format!(
-            "the law '{law}' has no field '{field}'; its fields are: {}",
-            describe(specs)
-        ));
-    };
-    *slots[i] = finite_non_negative(field, value).map_err(|e| format!("{e} ({})", specs[i].1))?;
-    Ok(())
-}
-
-/// Fields of a law from its specs and values.
-pub(crate) fn fields(specs: &[Spec], values: &[f64]) -> Vec<Field> {
-    specs
-        .iter()
-        .zip(values)
-        .map(|((name, meaning, _), v)| Field {
-            name,
-            value: *v,
-            meaning,
-        })
-        .collect()
 }
 
 /// A diagonal matrix of three values.

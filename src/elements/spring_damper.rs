@@ -14,24 +14,10 @@
 use nalgebra::Vector3;
 
 use super::{
-    ForceLaw, LawInput, LawOptions, LawOutput, Params, ProgressiveStop, Spec, Tangent, diagonal,
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, ProgressiveStop,
+    RoleUse, Tangent, diagonal,
 };
-
-const SPECS: [Spec; 9] = [
-    ("k", "vertical rate, N/m", Some(0.0)),
-    ("c", "vertical damping, N s/m", Some(0.0)),
-    ("k_lateral", "lateral rate, N/m", Some(0.0)),
-    ("c_lateral", "lateral damping, N s/m", Some(0.0)),
-    ("k_longitudinal", "longitudinal rate, N/m", Some(0.0)),
-    ("c_longitudinal", "longitudinal damping, N s/m", Some(0.0)),
-    (
-        "travel_m",
-        "travel to the bump stop each way, m",
-        Some(f64::INFINITY),
-    ),
-    ("stop_k", "bump-stop rate, N/m", Some(0.0)),
-    ("stop_progression_m", "bump-stop progression, m", Some(0.01)),
-];
+use crate::kinds::ElementRole;
 
 /// A linear spring-damper with an optional stop (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -63,76 +49,55 @@ impl SpringDamper {
     }
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    if p.has("travel_m") != p.has("stop_k") {
-        return Err(
-            "a bump stop needs both 'travel_m' (where it starts) and 'stop_k' (its rate)".into(),
-        );
-    }
-    let law = SpringDamper {
-        stiffness_n_m: [v[4], v[2], v[0]],
-        damping_n_s_m: [v[5], v[3], v[1]],
-        stop: ProgressiveStop {
-            travel_m: v[6],
-            stiffness_n_m: v[7],
-            progression_m: v[8],
-        },
-    };
-    law.check()?;
-    Ok(Box::new(law))
-}
+impl Declared for SpringDamper {
+    const NAME: &'static str = "spring_damper";
+    const SUMMARY: &'static str = "`F = P - K d - C v + F_stop(d_z)`, the stop `k e (1 + e/progression)` past the travel";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![SpringDamper;
+        "k" [stiffness_n_m[2]] "vertical rate" "N/m" = Some(0.0),
+        "c" [damping_n_s_m[2]] "vertical damping" "N s/m" = Some(0.0),
+        "k_lateral" [stiffness_n_m[1]] "lateral rate" "N/m" = Some(0.0),
+        "c_lateral" [damping_n_s_m[1]] "lateral damping" "N s/m" = Some(0.0),
+        "k_longitudinal" [stiffness_n_m[0]] "longitudinal rate" "N/m" = Some(0.0),
+        "c_longitudinal" [damping_n_s_m[0]] "longitudinal damping" "N s/m" = Some(0.0),
+        "travel_m" [stop.travel_m] "travel to the bump stop each way" "m" = Some(f64::INFINITY),
+        "stop_k" [stop.stiffness_n_m] "bump-stop rate" "N/m" = Some(0.0),
+        "stop_progression_m" [stop.progression_m] "bump-stop progression" "m" = Some(0.01),
+    ];
+    const ROLES: &'static [RoleUse] = &[
+        RoleUse { role: ElementRole::LeafSpring, requires: &["k", "c"] },
+        RoleUse { role: ElementRole::CabinMount, requires: &["k", "c"] },
+        RoleUse { role: ElementRole::SeatSuspension, requires: &["k", "c"] },
+        RoleUse { role: ElementRole::EngineMount, requires: &["k", "c"] },
+        RoleUse { role: ElementRole::SeatCushion, requires: &["k", "c"] },
+        RoleUse { role: ElementRole::Locator, requires: &[] },
+    ];
 
-impl ForceLaw for SpringDamper {
-    fn name(&self) -> &'static str {
-        "spring_damper"
-    }
-
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
+    fn blank() -> Self {
+        SpringDamper::vertical(0.0, 0.0)
     }
 
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![
-            self.stiffness_n_m[2],
-            self.damping_n_s_m[2],
-            self.stiffness_n_m[1],
-            self.damping_n_s_m[1],
-            self.stiffness_n_m[0],
-            self.damping_n_s_m[0],
-            self.stop.travel_m,
-            self.stop.stiffness_n_m,
-            self.stop.progression_m,
-        ]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        let [kx, ky, kz] = &mut self.stiffness_n_m;
-        let [cx, cy, cz] = &mut self.damping_n_s_m;
-        let s = &mut self.stop;
-        vec![
-            kz,
-            cz,
-            ky,
-            cy,
-            kx,
-            cx,
-            &mut s.travel_m,
-            &mut s.stiffness_n_m,
-            &mut s.progression_m,
-        ]
-    }
-
-    fn check(&self) -> Result<(), String> {
-        if self.stop.progression_m <= 0.0 {
-            return Err(format!(
-                "stop_progression_m = {} must be positive",
-                self.stop.progression_m
-            ));
+    fn check_given(given: &dyn Fn(&str) -> bool) -> Result<(), LawError> {
+        if given("travel_m") != given("stop_k") {
+            return Err(
+                "a bump stop needs both 'travel_m' (where it starts) and 'stop_k' (its rate)".into(),
+            );
         }
         Ok(())
     }
 
+    fn check(&self) -> Result<(), LawError> {
+        if self.stop.progression_m <= 0.0 {
+            return Err(format!(
+                "stop_progression_m = {} must be positive",
+                self.stop.progression_m
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+impl ForceLaw for SpringDamper {
     fn evaluate(
         &self,
         x: &LawInput,

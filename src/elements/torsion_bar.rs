@@ -8,12 +8,11 @@
 
 use nalgebra::Vector3;
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Motion, Params, Spec, Tangent, diagonal};
-
-const SPECS: [Spec; 2] = [
-    ("k_roll", "torsional rate, N m/rad", None),
-    ("c_roll", "torsional damping, N m s/rad", Some(0.0)),
-];
+use super::{
+    Declared, ForceLaw, LawInput, LawOptions, LawOutput, Motion, Parameter, RoleUse, Tangent,
+    diagonal,
+};
+use crate::kinds::ElementRole;
 
 /// A torsion bar (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -24,31 +23,27 @@ pub struct TorsionBar {
     pub damping_n_m_s_rad: f64,
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    Ok(Box::new(TorsionBar {
-        stiffness_n_m_rad: v[0],
-        damping_n_m_s_rad: v[1],
-    }))
+impl Declared for TorsionBar {
+    const NAME: &'static str = "torsion_bar";
+    const SUMMARY: &'static str = "`T = P - k phi - c phi'` about the parent's x";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![TorsionBar;
+        "k_roll" [stiffness_n_m_rad] "torsional rate" "N m/rad" = None,
+        "c_roll" [damping_n_m_s_rad] "torsional damping" "N m s/rad" = Some(0.0),
+    ];
+    const ROLES: &'static [RoleUse] = &[
+        RoleUse { role: ElementRole::AntiRollBar, requires: &["k_roll"] },
+        RoleUse { role: ElementRole::FrameTorsion, requires: &["k_roll"] },
+    ];
+
+    fn blank() -> Self {
+        TorsionBar {
+            stiffness_n_m_rad: 0.0,
+            damping_n_m_s_rad: 0.0,
+        }
+    }
 }
 
 impl ForceLaw for TorsionBar {
-    fn name(&self) -> &'static str {
-        "torsion_bar"
-    }
-
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
-    }
-
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![self.stiffness_n_m_rad, self.damping_n_m_s_rad]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        vec![&mut self.stiffness_n_m_rad, &mut self.damping_n_m_s_rad]
-    }
-
     fn motion(&self) -> Motion {
         Motion::Torsion
     }

@@ -22,25 +22,11 @@
 
 use nalgebra::Vector3;
 
-use super::{ForceLaw, LawInput, LawOptions, LawOutput, Params, Spec, Tangent, diagonal};
-
-const SPECS: [Spec; 7] = [
-    ("k", "vertical rate, N/m", None),
-    ("c", "vertical damping, N s/m", None),
-    ("k_lateral", "lateral rate, N/m", Some(0.0)),
-    ("c_lateral", "lateral damping, N s/m", Some(0.0)),
-    (
-        "k_longitudinal",
-        "longitudinal rate (the rig's restraint), N/m",
-        Some(0.0),
-    ),
-    ("c_longitudinal", "longitudinal damping, N s/m", Some(0.0)),
-    (
-        "friction_coefficient",
-        "grip on the plate, mu: the horizontal force is at most mu F_z",
-        Some(0.8),
-    ),
-];
+use super::{
+    Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, RoleUse, Tangent,
+    diagonal,
+};
+use crate::kinds::ElementRole;
 
 /// A one-sided tyre (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -53,54 +39,43 @@ pub struct Tyre {
     pub friction_coefficient: f64,
 }
 
-pub(super) fn parse(p: &Params) -> Result<Box<dyn ForceLaw>, String> {
-    let v = p.read(&SPECS)?;
-    let tyre = Tyre {
-        stiffness_n_m: [v[4], v[2], v[0]],
-        damping_n_s_m: [v[5], v[3], v[1]],
-        friction_coefficient: v[6],
-    };
-    tyre.check()?;
-    Ok(Box::new(tyre))
-}
+impl Declared for Tyre {
+    const NAME: &'static str = "tyre";
+    const SUMMARY: &'static str = "`F_z = max(0, P - k d_z - c v_z)` while the gap is closed; horizontal rates from the contact point, at most `mu F_z` (beyond, the contact slides), so they fade as the wheel unloads and a wheel takes hold where it lands (state per element)";
+    const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![Tyre;
+        "k" [stiffness_n_m[2]] "vertical rate" "N/m" = None,
+        "c" [damping_n_s_m[2]] "vertical damping" "N s/m" = None,
+        "k_lateral" [stiffness_n_m[1]] "lateral rate" "N/m" = Some(0.0),
+        "c_lateral" [damping_n_s_m[1]] "lateral damping" "N s/m" = Some(0.0),
+        "k_longitudinal" [stiffness_n_m[0]] "longitudinal rate (the rig's restraint)" "N/m" = Some(0.0),
+        "c_longitudinal" [damping_n_s_m[0]] "longitudinal damping" "N s/m" = Some(0.0),
+        "friction_coefficient" [friction_coefficient] "grip on the plate, mu: the horizontal force is at most mu F_z" "" = Some(0.8),
+    ];
+    const ROLES: &'static [RoleUse] = &[RoleUse {
+        role: ElementRole::Tyre,
+        requires: &["k", "c"],
+    }];
 
-impl ForceLaw for Tyre {
-    fn name(&self) -> &'static str {
-        "tyre"
+    fn blank() -> Self {
+        Tyre {
+            stiffness_n_m: [0.0; 3],
+            damping_n_s_m: [0.0; 3],
+            friction_coefficient: 0.8,
+        }
     }
 
-    fn specs(&self) -> &'static [Spec] {
-        &SPECS
-    }
-
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), LawError> {
         if self.friction_coefficient <= 0.0 {
             return Err(format!(
                 "friction_coefficient = {}: a tyre without grip holds nothing on its plate; a truck tyre on a rig's steel plate has 0.6 to 0.9",
                 self.friction_coefficient
-            ));
+            ).into());
         }
         Ok(())
     }
+}
 
-    fn parameter_values(&self) -> Vec<f64> {
-        vec![
-            self.stiffness_n_m[2],
-            self.damping_n_s_m[2],
-            self.stiffness_n_m[1],
-            self.damping_n_s_m[1],
-            self.stiffness_n_m[0],
-            self.damping_n_s_m[0],
-            self.friction_coefficient,
-        ]
-    }
-
-    fn parameter_slots(&mut self) -> Vec<&mut f64> {
-        let [kx, ky, kz] = &mut self.stiffness_n_m;
-        let [cx, cy, cz] = &mut self.damping_n_s_m;
-        vec![kz, cz, ky, cy, kx, cx, &mut self.friction_coefficient]
-    }
-
+impl ForceLaw for Tyre {
     fn evaluate(
         &self,
         x: &LawInput,

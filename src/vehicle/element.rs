@@ -8,123 +8,7 @@ use serde::Deserialize;
 
 use crate::elements::Law;
 
-/// What a force element is in the truck: it decides which laws fit it, which parameters
-/// it must give, and which links it may connect.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ElementRole {
-    /// Tyre: plate to axle; it can only push (one-sided in the 3D model), lateral and
-    /// longitudinal rates hold the truck on the rig.
-    Tyre,
-    /// Leaf spring with its damper: axle to chassis.
-    LeafSpring,
-    /// Cabin mount: chassis to cabin, with bushing rates across the mount.
-    CabinMount,
-    /// Seat suspension: cabin floor to seat.
-    SeatSuspension,
-    /// Torsion (anti-roll) bar: a roll rate between two bodies; no vertical rate.
-    AntiRollBar,
-    /// A locator: horizontal rates only (fore-aft and lateral), no vertical rate (a
-    /// Panhard rod, a rig's restraint).
-    Locator,
-    /// A damper beside a spring (an axle's or a seat's): no static load.
-    Damper,
-    /// An engine (and gearbox) mount: frame to powertrain, a rubber mount with rates
-    /// along all three axes.
-    EngineMount,
-    /// The frame's torsion between two frame bodies: a roll rate about the frame's axis.
-    FrameTorsion,
-    /// End stops of a travel (bump stop and rebound strap): no load until engaged.
-    EndStop,
-    /// A seat cushion: seat frame to seat pan, with the occupant on it.
-    SeatCushion,
-}
-
-impl ElementRole {
-    /// Every role.
-    pub const ALL: [ElementRole; 11] = [
-        ElementRole::Tyre,
-        ElementRole::LeafSpring,
-        ElementRole::CabinMount,
-        ElementRole::SeatSuspension,
-        ElementRole::AntiRollBar,
-        ElementRole::Locator,
-        ElementRole::Damper,
-        ElementRole::EngineMount,
-        ElementRole::FrameTorsion,
-        ElementRole::EndStop,
-        ElementRole::SeatCushion,
-    ];
-
-    /// The role as written in the file.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            ElementRole::Tyre => "tyre",
-            ElementRole::LeafSpring => "leaf_spring",
-            ElementRole::CabinMount => "cabin_mount",
-            ElementRole::SeatSuspension => "seat_suspension",
-            ElementRole::AntiRollBar => "anti_roll_bar",
-            ElementRole::Locator => "locator",
-            ElementRole::Damper => "damper",
-            ElementRole::EngineMount => "engine_mount",
-            ElementRole::FrameTorsion => "frame_torsion",
-            ElementRole::EndStop => "end_stop",
-            ElementRole::SeatCushion => "seat_cushion",
-        }
-    }
-
-    /// The role of a name as written in the file.
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|r| r.as_str() == name)
-    }
-
-    /// The force laws an element of this role may have.
-    pub fn laws(self) -> &'static [&'static str] {
-        match self {
-            ElementRole::Tyre => &["tyre"],
-            ElementRole::AntiRollBar | ElementRole::FrameTorsion => &["torsion_bar"],
-            ElementRole::Locator | ElementRole::EngineMount | ElementRole::SeatCushion => {
-                &["spring_damper"]
-            }
-            ElementRole::LeafSpring => &["spring_damper", "leaf_spring", "damper", "air_spring"],
-            ElementRole::Damper => &["damper"],
-            ElementRole::EndStop => &["end_stop"],
-            ElementRole::SeatSuspension => &["spring_damper", "damper", "air_spring", "friction"],
-            ElementRole::CabinMount => &["spring_damper", "damper", "air_spring"],
-        }
-    }
-
-    /// The law parameters an element of this role must give (it carries load through
-    /// them, so a missing one is an error, not a zero).
-    pub fn required_parameters(self, law: &str) -> &'static [&'static str] {
-        match law {
-            "damper" => return &["c_rebound", "c_compression"],
-            "air_spring" => return &["effective_area_m2"],
-            "leaf_spring" => return &["k", "friction_n", "beta_m"],
-            "friction" | "end_stop" => return &[],
-            _ => {}
-        }
-        match self {
-            ElementRole::Tyre
-            | ElementRole::LeafSpring
-            | ElementRole::CabinMount
-            | ElementRole::SeatSuspension
-            | ElementRole::EngineMount
-            | ElementRole::SeatCushion => &["k", "c"],
-            ElementRole::AntiRollBar | ElementRole::FrameTorsion => &["k_roll"],
-            ElementRole::Locator | ElementRole::Damper | ElementRole::EndStop => &[],
-        }
-    }
-
-    /// Whether the element carries vertical load through a translational spring-damper
-    /// (everything but the anti-roll bar and the locators).
-    pub fn is_vertical_spring(self) -> bool {
-        !matches!(
-            self,
-            ElementRole::AntiRollBar | ElementRole::Locator | ElementRole::FrameTorsion
-        )
-    }
-}
+pub use crate::kinds::ElementRole;
 
 /// A force element between two links, at the design geometry: its two attachment points
 /// and its force law (`crate::elements`), which acts in the element's axes (the parent's,
@@ -282,11 +166,12 @@ pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String,
         ))
     })?;
     let law_name = required("law")?;
-    if !role.laws().contains(&law_name.as_str()) {
+    let laws = crate::elements::laws_for(role);
+    if !laws.contains(&law_name.as_str()) {
         return Err(bad(format!(
             "a {} cannot have the law '{law_name}'; its laws are: {}",
             role.as_str(),
-            role.laws().join(", ")
+            laws.join(", ")
         )));
     }
     let params: toml::Table = table
@@ -294,7 +179,7 @@ pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String,
         .filter(|(k, _)| !ELEMENT_KEYS.contains(&k.as_str()))
         .map(|(k, v)| (k.clone(), v.clone()))
         .collect();
-    for key in role.required_parameters(&law_name) {
+    for key in crate::elements::required_for(&law_name, role) {
         if !params.contains_key(*key) {
             return Err(bad(format!("a {} needs '{key}'", role.as_str())));
         }
@@ -314,7 +199,7 @@ pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String,
             )));
         }
     }
-    let law = Law::parse(&law_name, &params).map_err(bad)?;
+    let law = Law::parse(&law_name, &params).map_err(|e| bad(e.to_string()))?;
     Ok(ForceElement {
         group: text("group")?.unwrap_or_else(|| name.clone()),
         role,

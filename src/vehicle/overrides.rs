@@ -105,14 +105,14 @@ impl Override {
                         self.field,
                         fields
                             .iter()
-                            .map(|f| format!("{} ({})", f.name, f.meaning))
+                            .map(|f| format!("{} ({})", f.name, f.described()))
                             .collect::<Vec<_>>()
                             .join(", ")
                     )));
                 }
                 e.law
                     .set(&self.field, self.value)
-                    .map_err(|p| self.error(p))?;
+                    .map_err(|p| self.error(p.to_string()))?;
             }
             return Ok(());
         }

@@ -565,11 +565,10 @@ pub fn editable_fields(truck: &truckride::vehicle::Truck) -> Vec<EditableField> 
             .into_iter()
             .filter(|f| RIDE_PARAMETERS.contains(&f.name) && f.value.is_finite())
         {
-            let (what, unit) = f.meaning.rsplit_once(", ").unwrap_or((f.meaning, ""));
             out.push(EditableField {
                 key: format!("{g}.{}", f.name),
-                label: format!("{}: {what}", g.replace('_', " ")),
-                unit: unit.split(" (").next().unwrap_or(unit).to_string(),
+                label: format!("{}: {}", g.replace('_', " "), f.meaning),
+                unit: f.unit.to_string(),
             });
         }
     }
