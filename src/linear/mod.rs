@@ -15,6 +15,7 @@
 
 mod complex_solve;
 mod frf;
+mod lumping;
 pub mod modal;
 mod modes;
 mod mount_sweep;
