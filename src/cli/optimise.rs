@@ -75,8 +75,8 @@ pub fn run(a: OptimiseArgs) -> Result<()> {
         set,
         serde_json::to_value(&result)?,
         || history_csv(&result),
-        |d| optimise::plot(&result, d),
-        || optimise::text(&result),
+        |d| truckride::report::optimise::plot(&result, d),
+        || truckride::report::optimise::text(&result),
     )
 }
 

@@ -11,6 +11,7 @@ pub mod comparison;
 pub mod facts;
 pub mod mode_names;
 pub mod modes;
+pub mod optimise;
 
 pub use comparison::{Comparison, ComparisonRow};
 
