@@ -8,7 +8,6 @@ use clap::Args;
 use serde_json::json;
 use truckride::excitation::Excitation;
 use truckride::output::OutputSet;
-use truckride::plot::{self, Line};
 use truckride::recording::{self, RecordingOptions};
 use truckride::rpc3::DataType;
 use truckride::scene::ModelKind;
@@ -79,20 +78,8 @@ fn band(text: &str) -> Result<(f64, f64)> {
     }
 }
 
-pub fn run(a: IterateArgs) -> Result<()> {
-    let (scene, description) = a.truck.scene(Some(&a.scene))?;
-    let spec = IterationSpec {
-        tolerance: a.tolerance,
-        max_iterations: a.max_iterations,
-        gain: a.gain,
-        rcond: a.rcond,
-        identification: IdentificationSpec {
-            amplitude_m: a.identification_amplitude_m,
-            band_hz: band(&a.band_hz)?,
-            ..IdentificationSpec::default()
-        },
-        ..IterationSpec::default()
-    };
+/// The iteration the options ask for, each checked.
+fn spec(a: &IterateArgs) -> Result<IterationSpec> {
     if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1.0) {
         bail!("--tolerance {}: a share between 0 and 1", a.tolerance);
     }
@@ -111,53 +98,58 @@ pub fn run(a: IterateArgs) -> Result<()> {
             a.identification_amplitude_m
         );
     }
-    let stem = scene
-        .path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scene".into());
-    let out_dir = PathBuf::from("out");
-    let drive_out = a
-        .drive_out
-        .clone()
-        .unwrap_or_else(|| out_dir.join(format!("{stem}-drive.drv")));
-    let drive_csv = a
-        .drive_csv
-        .clone()
-        .unwrap_or_else(|| out_dir.join(format!("{stem}-drive.csv")));
-    let rrd = a
-        .rrd
-        .clone()
-        .unwrap_or_else(|| out_dir.join(format!("{stem}-iterate.rrd")));
-    let mut set = OutputSet::new();
-    super::register_inputs(&mut set, &description, Some(&scene));
-    set.input(&a.target, "the target file");
-    set.declare(&drive_out, "--drive-out")?;
-    set.declare(&drive_csv, "--drive-csv")?;
-    set.declare(&rrd, "--rrd")?;
-    if let Some(d) = &a.plot {
-        set.declare_folder(d, "--plot")?;
+    Ok(IterationSpec {
+        tolerance: a.tolerance,
+        max_iterations: a.max_iterations,
+        gain: a.gain,
+        rcond: a.rcond,
+        identification: IdentificationSpec {
+            amplitude_m: a.identification_amplitude_m,
+            band_hz: band(&a.band_hz)?,
+            ..IdentificationSpec::default()
+        },
+        ..IterationSpec::default()
+    })
+}
+
+/// Where the drive, its CSV and the recording go (by default `out/<scene>-...`).
+struct Outputs {
+    drive_out: PathBuf,
+    drive_csv: PathBuf,
+    rrd: PathBuf,
+}
+
+impl Outputs {
+    fn of(a: &IterateArgs, scene: &truckride::scene::Scene) -> Self {
+        let stem = scene.name();
+        let out_dir = PathBuf::from("out");
+        let or = |p: &Option<PathBuf>, suffix: &str| {
+            p.clone()
+                .unwrap_or_else(|| out_dir.join(format!("{stem}-{suffix}")))
+        };
+        Outputs {
+            drive_out: or(&a.drive_out, "drive.drv"),
+            drive_csv: or(&a.drive_csv, "drive.csv"),
+            rrd: or(&a.rrd, "iterate.rrd"),
+        }
     }
-    super::warn(description.warnings());
-    let target = Target::read(&a.target, &a.channels)?;
-    let outcome = iteration::iterate(&scene, &description, &target, &spec)?;
-    let report = &outcome.report;
-    // The drive files.
+}
+
+/// Stages the drive as an RPC III drive file and as CSV (a replay file).
+fn stage_drive(set: &mut OutputSet, out: &Outputs, drive: &[[f64; 4]], step_s: f64) -> Result<()> {
     let plates = truckride::excitation::PlateSamples {
-        step_s: report.drive_step_s,
-        displacement_m: outcome.drive.clone(),
-        velocity_m_s: vec![[0.0; 4]; outcome.drive.len()],
+        step_s,
+        displacement_m: drive.to_vec(),
+        velocity_m_s: vec![[0.0; 4]; drive.len()],
     };
-    let drive = truckride::drive::drive_file(&plates);
-    set.stage(&drive_out, &drive.to_bytes(DataType::FloatingPoint)?)?;
-    let t: Vec<f64> = (0..outcome.drive.len())
-        .map(|i| i as f64 * report.drive_step_s)
-        .collect();
-    let columns: Vec<(String, Vec<f64>)> = std::iter::once(("t".to_string(), t.clone()))
+    let file = truckride::drive::drive_file(&plates);
+    set.stage(&out.drive_out, &file.to_bytes(DataType::FloatingPoint)?)?;
+    let t: Vec<f64> = (0..drive.len()).map(|i| i as f64 * step_s).collect();
+    let columns: Vec<(String, Vec<f64>)> = std::iter::once(("t".to_string(), t))
         .chain(truckride::vehicle::Plate::ALL.iter().map(|p| {
             (
                 p.as_str().to_string(),
-                outcome.drive.iter().map(|d| d[p.index()]).collect(),
+                drive.iter().map(|d| d[p.index()]).collect(),
             )
         }))
         .collect();
@@ -165,8 +157,21 @@ pub fn run(a: IterateArgs) -> Result<()> {
         .iter()
         .map(|(n, v)| (n.as_str(), v.as_slice()))
         .collect();
-    set.stage(&drive_csv, &truckride::output::columns_csv(&refs)?)?;
-    // The final run, recorded with the targets beside it.
+    set.stage(&out.drive_csv, &truckride::output::columns_csv(&refs)?)?;
+    Ok(())
+}
+
+/// The final run on the iterated drive, recorded with the targets beside what it
+/// achieved: its summary and the recording.
+fn final_run(
+    a: &IterateArgs,
+    scene: &truckride::scene::Scene,
+    description: &truckride::vehicle::Description,
+    outcome: &iteration::IterationOutcome,
+    target: &Target,
+    rrd: &std::path::Path,
+) -> Result<(truckride::report::RunSummary, recording::Recording)> {
+    let report = &outcome.report;
     let excitation = Excitation::from_samples(
         report.drive_step_s,
         outcome.drive.clone(),
@@ -175,23 +180,22 @@ pub fn run(a: IterateArgs) -> Result<()> {
     let mut scene_run = scene.clone();
     scene_run.duration_s = (outcome.drive.len() - 1) as f64 * report.drive_step_s;
     scene_run.output_rate_hz = 1.0 / report.drive_step_s;
+    let read = |p: &std::path::Path| {
+        truckride::source::read_bytes(p, truckride::source::MAX_BINARY_BYTES).unwrap_or_default()
+    };
     let options = RecordingOptions {
-        path: rrd.clone(),
+        path: rrd.to_path_buf(),
         animation_rate_hz: scene_run.animation_rate_hz(),
         name: format!("{} (drive iteration)", scene.name()),
         recording_id: recording::recording_id_for(&[
-            truckride::source::read_bytes(&a.target, truckride::source::MAX_BINARY_BYTES)
-                .unwrap_or_default()
-                .as_slice(),
-            truckride::source::read_bytes(&scene.path, truckride::source::MAX_BINARY_BYTES)
-                .unwrap_or_default()
-                .as_slice(),
+            read(&a.target).as_slice(),
+            read(&scene.path).as_slice(),
         ]),
     };
     let mut session: Option<recording::Session> = None;
     let result = truckride::run::run_scene_driven(
         &scene_run,
-        &description,
+        description,
         &[ModelKind::Multibody],
         Some(&excitation),
         |truck, model| {
@@ -208,86 +212,43 @@ pub fn run(a: IterateArgs) -> Result<()> {
     let mut session = session.expect("the multibody model ran");
     session.log_targets(target.step_s, &target.channels, &result.models[0].series)?;
     let recording = session.finish(&result, &summary)?;
-    set.stage(&rrd, &recording.bytes)?;
-    let mut charts = Vec::new();
-    if let Some(dir) = &a.plot {
-        let lines: Vec<Line> = target
-            .channels
-            .iter()
-            .enumerate()
-            .map(|(k, (name, _))| Line {
-                label: name.clone(),
-                points: report
-                    .iterations
-                    .iter()
-                    .map(|it| {
-                        (
-                            it.iteration as f64,
-                            100.0 * it.channels[name].rms_error_ratio,
-                        )
-                    })
-                    .collect(),
-                color: k,
-                dashed: false,
-            })
-            .chain(std::iter::once(Line {
-                label: format!("tolerance {:.1} %", 100.0 * report.tolerance),
-                points: vec![
-                    (1.0, 100.0 * report.tolerance),
-                    (
-                        report.iterations.len().max(2) as f64,
-                        100.0 * report.tolerance,
-                    ),
-                ],
-                color: 7,
-                dashed: true,
-            }))
-            .collect();
-        charts.extend(plot::lines(
-            &dir.join("iteration_error"),
-            "Drive-file iteration: r.m.s. error per channel",
-            "iteration",
-            "r.m.s. error, % of the target's",
-            false,
-            &lines,
-            &[],
-        )?);
-        let achieved = &outcome.series;
-        for (k, (name, values)) in target.channels.iter().enumerate() {
-            let Some(r) = achieved.get(name) else {
-                continue;
-            };
-            // Two seconds from the record's middle: readable.
-            let width = ((2.0 / target.step_s) as usize).min(values.len());
-            let first = (values.len() - width) / 2;
-            let line = |label: &str, v: &[f64], color: usize| Line {
-                label: label.to_string(),
-                points: (first..first + width)
-                    .map(|i| (i as f64 * target.step_s, v[i]))
-                    .collect(),
-                color,
-                dashed: false,
-            };
-            charts.extend(plot::lines(
-                &dir.join(format!("target_{}", name.replace('.', "_"))),
-                &format!("{name}: target against achieved"),
-                "time, s",
-                &format!("{name} ({})", truckride::series::unit_of(name)),
-                false,
-                &[line("target", values, 7), line("achieved", r, k % 7)],
-                &[],
-            )?);
-        }
-        for c in &charts {
-            set.stage(&c.path, &c.bytes)?;
-        }
+    Ok((summary, recording))
+}
+
+pub fn run(a: IterateArgs) -> Result<()> {
+    let (scene, description) = a.truck.scene(Some(&a.scene))?;
+    let spec = spec(&a)?;
+    let out = Outputs::of(&a, &scene);
+    let mut set = OutputSet::new();
+    super::register_inputs(&mut set, &description, Some(&scene));
+    set.input(&a.target, "the target file");
+    set.declare(&out.drive_out, "--drive-out")?;
+    set.declare(&out.drive_csv, "--drive-csv")?;
+    set.declare(&out.rrd, "--rrd")?;
+    if let Some(d) = &a.plot {
+        set.declare_folder(d, "--plot")?;
+    }
+    super::warn(description.warnings());
+    let target = Target::read(&a.target, &a.channels)?;
+    let outcome = iteration::iterate(&scene, &description, &target, &spec)?;
+    let report = &outcome.report;
+    stage_drive(&mut set, &out, &outcome.drive, report.drive_step_s)?;
+    let (summary, recording) = final_run(&a, &scene, &description, &outcome, &target, &out.rrd)?;
+    set.stage(&out.rrd, &recording.bytes)?;
+    let charts = match &a.plot {
+        Some(dir) => truckride::report::iteration::charts(dir, report, &target, &outcome.series)?,
+        None => Vec::new(),
+    };
+    for c in &charts {
+        set.stage(&c.path, &c.bytes)?;
     }
     super::commit_with(set, || {
         if a.json {
             let mut v = serde_json::to_value(report)?;
-            v["drive_file"] = json!(drive_out.display().to_string());
-            v["drive_csv"] = json!(drive_csv.display().to_string());
-            v["recording"] = json!({"path": rrd.display().to_string(), "frames": recording.frames});
+            v["drive_file"] = json!(out.drive_out.display().to_string());
+            v["drive_csv"] = json!(out.drive_csv.display().to_string());
+            v["recording"] =
+                json!({"path": out.rrd.display().to_string(), "frames": recording.frames});
             v["plots"] = json!(
                 charts
                     .iter()
@@ -308,50 +269,16 @@ pub fn run(a: IterateArgs) -> Result<()> {
             report.identification.band_hz[1],
             report.identification.coherence_min
         );
-        let names: Vec<&String> = target.channels.iter().map(|c| &c.0).collect();
-        let mut header = format!("  {:>9}", "iteration");
-        for n in &names {
-            header += &format!(" {:>24}", truncate(n, 24));
-        }
-        outln!("{header}");
-        outln!("  {:>9} {}", "", "r.m.s. error % (peak error)");
-        for it in &report.iterations {
-            let mut row = format!("  {:>9}", it.iteration);
-            for n in &names {
-                let e = &it.channels[*n];
-                row += &format!(
-                    " {:>24}",
-                    format!("{:.2} ({:.3})", 100.0 * e.rms_error_ratio, e.peak_error)
-                );
-            }
-            outln!("{row}");
-        }
-        outln!(
-            "{}: {}",
-            if report.converged {
-                "converged"
-            } else {
-                "not converged"
-            },
-            report.stop_reason
-        );
+        super::emit(&truckride::report::iteration::table(report, &target))?;
         outln!(
             "drive {} and {}; recording {} (target and achieved side by side)",
-            drive_out.display(),
-            drive_csv.display(),
-            rrd.display()
+            out.drive_out.display(),
+            out.drive_csv.display(),
+            out.rrd.display()
         );
         for c in &charts {
             outln!("chart {}", c.path.display());
         }
         Ok(())
     })
-}
-
-fn truncate(s: &str, n: usize) -> String {
-    if s.len() <= n {
-        s.to_string()
-    } else {
-        format!("..{}", &s[s.len() - (n - 2)..])
-    }
 }
