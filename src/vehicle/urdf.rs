@@ -44,127 +44,162 @@ pub(crate) fn read(path: &Path) -> Result<UrdfModel, ModelError> {
     parse(&text, path)
 }
 
-pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
-    let warnings = super::urdf_schema::check(text, path)?;
-    let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Syntax {
-        path: path.to_path_buf(),
-        message: format!("not a valid URDF: {e}"),
-    })?;
-    let link_line = |name: &str| line_of(text, &format!("<link name=\"{name}\""));
-    let joint_line = |name: &str| line_of(text, &format!("<joint name=\"{name}\""));
+/// A URDF being read: its text (for the lines of messages), its path, what urdf-rs made
+/// of it.
+struct Reader<'a> {
+    text: &'a str,
+    path: &'a Path,
+    robot: urdf_rs::Robot,
+}
 
-    let mut names = HashMap::new();
-    for (i, l) in robot.links.iter().enumerate() {
-        if names.insert(l.name.as_str(), i).is_some() {
-            return Err(ModelError::BadLink {
-                path: path.to_path_buf(),
-                line: link_line(&l.name),
-                link: l.name.clone(),
-                problem: "declared twice".into(),
-            });
-        }
+impl Reader<'_> {
+    fn link_line(&self, name: &str) -> Option<usize> {
+        line_of(self.text, &format!("<link name=\"{name}\""))
     }
-    // Parent of each link, through its joint.
-    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
-    for j in &robot.joints {
-        for end in [&j.parent.link, &j.child.link] {
-            if !names.contains_key(end.as_str()) {
-                return Err(ModelError::BadJoint {
-                    path: path.to_path_buf(),
-                    line: joint_line(&j.name),
-                    joint: j.name.clone(),
-                    problem: format!("refers to link '{end}', which the URDF does not declare"),
+
+    fn joint_line(&self, name: &str) -> Option<usize> {
+        line_of(self.text, &format!("<joint name=\"{name}\""))
+    }
+
+    /// Each link declared once, each joint between declared links, each link with one
+    /// parent joint at most: the parent joint of each child link.
+    fn parent_joints(&self) -> Result<HashMap<&str, &urdf_rs::Joint>, ModelError> {
+        let mut names = HashMap::new();
+        for (i, l) in self.robot.links.iter().enumerate() {
+            if names.insert(l.name.as_str(), i).is_some() {
+                return Err(ModelError::BadLink {
+                    path: self.path.to_path_buf(),
+                    line: self.link_line(&l.name),
+                    link: l.name.clone(),
+                    problem: "declared twice".into(),
                 });
             }
         }
-        if parent_joint.insert(j.child.link.as_str(), j).is_some() {
-            return Err(ModelError::BadJoint {
-                path: path.to_path_buf(),
-                line: joint_line(&j.name),
-                joint: j.name.clone(),
-                problem: format!("link '{}' has a second parent joint", j.child.link),
-            });
-        }
-    }
-
-    // Design pose of each link: the chain of joint origins from the root.
-    let mut vehicle_from_link: HashMap<&str, Isometry3<f64>> = HashMap::new();
-    for l in &robot.links {
-        let mut chain = Vec::new();
-        let mut at = l.name.as_str();
-        while let Some(j) = parent_joint.get(at) {
-            if chain.len() > robot.links.len() {
+        // Parent of each link, through its joint.
+        let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+        for j in &self.robot.joints {
+            for end in [&j.parent.link, &j.child.link] {
+                if !names.contains_key(end.as_str()) {
+                    return Err(ModelError::BadJoint {
+                        path: self.path.to_path_buf(),
+                        line: self.joint_line(&j.name),
+                        joint: j.name.clone(),
+                        problem: format!("refers to link '{end}', which the URDF does not declare"),
+                    });
+                }
+            }
+            if parent_joint.insert(j.child.link.as_str(), j).is_some() {
                 return Err(ModelError::BadJoint {
-                    path: path.to_path_buf(),
-                    line: joint_line(&j.name),
+                    path: self.path.to_path_buf(),
+                    line: self.joint_line(&j.name),
                     joint: j.name.clone(),
-                    problem: "the joints form a loop".into(),
+                    problem: format!("link '{}' has a second parent joint", j.child.link),
                 });
             }
-            chain.push(pose(&j.origin));
-            at = j.parent.link.as_str();
         }
-        let mut iso = Isometry3::identity();
-        for p in chain.iter().rev() {
-            iso *= p;
-        }
-        vehicle_from_link.insert(l.name.as_str(), iso);
+
+        Ok(parent_joint)
     }
 
-    let materials: HashMap<&str, [f32; 4]> = robot
-        .materials
-        .iter()
-        .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(&c.rgba.0))))
-        .collect();
+    /// The design pose of each link in the vehicle frame: the chain of joint origins from
+    /// the root.
+    fn poses(
+        &self,
+        parent_joint: &HashMap<&str, &urdf_rs::Joint>,
+    ) -> Result<HashMap<&str, Isometry3<f64>>, ModelError> {
+        let mut vehicle_from_link: HashMap<&str, Isometry3<f64>> = HashMap::new();
+        for l in &self.robot.links {
+            let mut chain = Vec::new();
+            let mut at = l.name.as_str();
+            while let Some(j) = parent_joint.get(at) {
+                if chain.len() > self.robot.links.len() {
+                    return Err(ModelError::BadJoint {
+                        path: self.path.to_path_buf(),
+                        line: self.joint_line(&j.name),
+                        joint: j.name.clone(),
+                        problem: "the joints form a loop".into(),
+                    });
+                }
+                chain.push(pose(&j.origin));
+                at = j.parent.link.as_str();
+            }
+            let mut iso = Isometry3::identity();
+            for p in chain.iter().rev() {
+                iso *= p;
+            }
+            vehicle_from_link.insert(l.name.as_str(), iso);
+        }
 
-    let mut bodies = Vec::with_capacity(robot.links.len());
-    for l in &robot.links {
-        // A link the models do not know by name (an engine, a frame part, a seat's frame)
-        // is another body that moves under its elements' forces.
-        let role = links::role_of(&l.name).unwrap_or(BodyRole::Other);
-        let frame = vehicle_from_link[l.name.as_str()];
-        let inertial_frame = frame * pose(&l.inertial.origin);
-        let i = &l.inertial.inertia;
-        let local = Matrix3::new(
-            i.ixx, i.ixy, i.ixz, //
-            i.ixy, i.iyy, i.iyz, //
-            i.ixz, i.iyz, i.izz,
-        );
-        let r = inertial_frame.rotation.to_rotation_matrix();
-        let inertia = r.matrix() * local * r.matrix().transpose();
-        let visuals = l
-            .visual
+        Ok(vehicle_from_link)
+    }
+
+    /// Every link as a body at its design pose, its inertia in the vehicle frame, its
+    /// visuals.
+    fn bodies(&self, vehicle_from_link: &HashMap<&str, Isometry3<f64>>) -> Vec<Body> {
+        let materials: HashMap<&str, [f32; 4]> = self
+            .robot
+            .materials
             .iter()
-            .enumerate()
-            .map(|(k, v)| Visual {
-                name: v.name.clone().unwrap_or_else(|| format!("{}_{k}", l.name)),
-                shape: shape(&v.geometry),
-                link_from_visual: pose(&v.origin),
-                rgba: v
-                    .material
-                    .as_ref()
-                    .and_then(|m| {
-                        m.color
-                            .as_ref()
-                            .map(|c| rgba(&c.rgba.0))
-                            .or_else(|| materials.get(m.name.as_str()).copied())
-                    })
-                    .unwrap_or([0.6, 0.6, 0.6, 1.0]),
-            })
+            .filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), rgba(&c.rgba.0))))
             .collect();
-        bodies.push(Body {
-            name: l.name.clone(),
-            role,
-            mass_kg: l.inertial.mass.value,
-            inertia_kg_m2: inertia,
-            cg_m: Point3::from(inertial_frame.translation.vector),
-            vehicle_from_link: frame,
-            visuals,
-            urdf_line: link_line(&l.name),
-        });
+
+        let mut bodies = Vec::with_capacity(self.robot.links.len());
+        for l in &self.robot.links {
+            // A link the models do not know by name (an engine, a frame part, a seat's frame)
+            // is another body that moves under its elements' forces.
+            let role = links::role_of(&l.name).unwrap_or(BodyRole::Other);
+            let frame = vehicle_from_link[l.name.as_str()];
+            let inertial_frame = frame * pose(&l.inertial.origin);
+            let i = &l.inertial.inertia;
+            let local = Matrix3::new(
+                i.ixx, i.ixy, i.ixz, //
+                i.ixy, i.iyy, i.iyz, //
+                i.ixz, i.iyz, i.izz,
+            );
+            let r = inertial_frame.rotation.to_rotation_matrix();
+            let inertia = r.matrix() * local * r.matrix().transpose();
+            let visuals = l
+                .visual
+                .iter()
+                .enumerate()
+                .map(|(k, v)| Visual {
+                    name: v.name.clone().unwrap_or_else(|| format!("{}_{k}", l.name)),
+                    shape: shape(&v.geometry),
+                    link_from_visual: pose(&v.origin),
+                    rgba: v
+                        .material
+                        .as_ref()
+                        .and_then(|m| {
+                            m.color
+                                .as_ref()
+                                .map(|c| rgba(&c.rgba.0))
+                                .or_else(|| materials.get(m.name.as_str()).copied())
+                        })
+                        .unwrap_or([0.6, 0.6, 0.6, 1.0]),
+                })
+                .collect();
+            bodies.push(Body {
+                name: l.name.clone(),
+                role,
+                mass_kg: l.inertial.mass.value,
+                inertia_kg_m2: inertia,
+                cg_m: Point3::from(inertial_frame.translation.vector),
+                vehicle_from_link: frame,
+                visuals,
+                urdf_line: self.link_line(&l.name),
+            });
+        }
+
+        bodies
     }
 
-    let joints = robot
+    /// Every joint, its axis in the vehicle frame; a plate's joint (its actuator) with a
+    /// `<limit>` that makes sense.
+    fn joints(
+        &self,
+        vehicle_from_link: &HashMap<&str, Isometry3<f64>>,
+    ) -> Result<Vec<Joint>, ModelError> {
+        self.robot
         .joints
         .iter()
         .map(|j| {
@@ -178,8 +213,8 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
                 urdf_rs::JointType::Planar => JointKind::Planar,
                 urdf_rs::JointType::Spherical => {
                     return Err(ModelError::BadJoint {
-                        path: path.to_path_buf(),
-                        line: joint_line(&j.name),
+                        path: self.path.to_path_buf(),
+                        line: self.joint_line(&j.name),
                         joint: j.name.clone(),
                         problem: "spherical joints are not supported".into(),
                     });
@@ -191,8 +226,8 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
             let norm = axis.norm();
             if !(norm.is_finite() && norm > 0.0) {
                 return Err(ModelError::BadJoint {
-                    path: path.to_path_buf(),
-                    line: joint_line(&j.name),
+                    path: self.path.to_path_buf(),
+                    line: self.joint_line(&j.name),
                     joint: j.name.clone(),
                     problem: "its axis is zero or not finite".into(),
                 });
@@ -205,15 +240,15 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
                 .find(|p| p.link() == j.child.link)
             {
                 let bad = |problem: String| ModelError::BadJoint {
-                    path: path.to_path_buf(),
-                    line: joint_line(&j.name),
+                    path: self.path.to_path_buf(),
+                    line: self.joint_line(&j.name),
                     joint: j.name.clone(),
                     problem: format!("plate '{}' (its actuator): {problem}", plate.as_str()),
                 };
-                let element = text
+                let element = self.text
                     .find(&format!("<joint name=\"{}\"", j.name))
                     .map(|at| {
-                        let rest = &text[at..];
+                        let rest = &self.text[at..];
                         &rest[..rest.find("</joint>").unwrap_or(rest.len())]
                     })
                     .unwrap_or_default();
@@ -257,44 +292,62 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
                 velocity_limit: positive(j.limit.velocity),
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+    }
 
-    // Mesh files, relative to the URDF (or `file://` and absolute): they must exist now,
-    // not when a recording is written.
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let mut meshes = Vec::new();
-    for b in &bodies {
-        for v in &b.visuals {
-            if let Shape::Mesh { filename, .. } = &v.shape {
-                let file = filename.strip_prefix("file://").unwrap_or(filename);
-                if file.starts_with("package://") {
-                    return Err(ModelError::BadLink {
-                        path: path.to_path_buf(),
-                        line: line_of(text, filename),
-                        link: b.name.clone(),
-                        problem: format!(
-                            "mesh '{filename}': package:// paths need a ROS package search path; give the file relative to the URDF"
-                        ),
-                    });
+    /// The mesh files of the visuals, relative to the URDF (or `file://` and absolute):
+    /// they must exist now, not when a recording is written.
+    fn meshes(&self, bodies: &[Body]) -> Result<Vec<std::path::PathBuf>, ModelError> {
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        let mut meshes = Vec::new();
+        for b in bodies {
+            for v in &b.visuals {
+                if let Shape::Mesh { filename, .. } = &v.shape {
+                    let file = filename.strip_prefix("file://").unwrap_or(filename);
+                    if file.starts_with("package://") {
+                        return Err(ModelError::BadLink {
+                            path: self.path.to_path_buf(),
+                            line: line_of(self.text, filename),
+                            link: b.name.clone(),
+                            problem: format!(
+                                "mesh '{filename}': package:// paths need a ROS package search path; give the file relative to the URDF"
+                            ),
+                        });
+                    }
+                    let resolved = dir.join(file);
+                    if !resolved.is_file() {
+                        return Err(ModelError::BadLink {
+                            path: self.path.to_path_buf(),
+                            line: line_of(self.text, filename),
+                            link: b.name.clone(),
+                            problem: format!(
+                                "mesh file '{filename}' does not exist ({})",
+                                resolved.display()
+                            ),
+                        });
+                    }
+                    meshes.push(resolved);
                 }
-                let resolved = dir.join(file);
-                if !resolved.is_file() {
-                    return Err(ModelError::BadLink {
-                        path: path.to_path_buf(),
-                        line: line_of(text, filename),
-                        link: b.name.clone(),
-                        problem: format!(
-                            "mesh file '{filename}' does not exist ({})",
-                            resolved.display()
-                        ),
-                    });
-                }
-                meshes.push(resolved);
             }
         }
+        Ok(meshes)
     }
+}
+
+pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
+    let warnings = super::urdf_schema::check(text, path)?;
+    let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Syntax {
+        path: path.to_path_buf(),
+        message: format!("not a valid URDF: {e}"),
+    })?;
+    let r = Reader { text, path, robot };
+    let parent_joint = r.parent_joints()?;
+    let vehicle_from_link = r.poses(&parent_joint)?;
+    let bodies = r.bodies(&vehicle_from_link);
+    let joints = r.joints(&vehicle_from_link)?;
+    let meshes = r.meshes(&bodies)?;
     Ok(UrdfModel {
-        robot_name: robot.name.clone(),
+        robot_name: r.robot.name.clone(),
         bodies,
         joints,
         meshes,
