@@ -50,7 +50,19 @@ pub(crate) fn warnings(t: &Truck) -> Vec<String> {
 }
 
 pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
-    let urdf = &t.urdf_file;
+    gravity(t)?;
+    links_present(t)?;
+    bodies(t)?;
+    elements(t)?;
+    groups_carry_load(t)?;
+    others_held(t)?;
+    lumps(t)?;
+    constraints(t)?;
+    Ok(())
+}
+
+/// The gravity the truck stands under.
+fn gravity(t: &Truck) -> Result<(), ModelError> {
     let file = &t.truck_file;
     if !(t.gravity_m_s2.is_finite() && t.gravity_m_s2 > 0.0) {
         return Err(ModelError::Syntax {
@@ -61,6 +73,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             ),
         });
     }
+    Ok(())
+}
+
+/// Every link the models need, by name.
+fn links_present(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
     for name in links::ALL {
         if t.body(name).is_none() {
             return Err(ModelError::MissingLink {
@@ -72,6 +90,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             });
         }
     }
+    Ok(())
+}
+
+/// Every body: a finite pose, a physical mass and inertia.
+fn bodies(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
     for b in &t.bodies {
         let bad = |problem: String| ModelError::BadLink {
             path: urdf.clone(),
@@ -133,7 +157,13 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             )));
         }
     }
+    Ok(())
+}
 
+/// Every element: declared once, between two existing, distinct links, as its role connects them.
+fn elements(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
+    let file = &t.truck_file;
     let mut seen = HashSet::new();
     for e in &t.elements {
         let bad = |problem: String| ModelError::BadElement {
@@ -203,6 +233,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             ));
         }
     }
+    Ok(())
+}
+
+/// A load-carrying group in which no element has a vertical rate carries nothing: the truck has no static equilibrium.
+fn groups_carry_load(t: &Truck) -> Result<(), ModelError> {
+    let file = &t.truck_file;
     // A load-carrying group in which no element has a vertical rate carries nothing: the
     // truck has no static equilibrium.
     for g in t.groups() {
@@ -228,6 +264,12 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             });
         }
     }
+    Ok(())
+}
+
+/// Another body must be held by something: an element or a guide on a parent.
+fn others_held(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
     // Another body must be held by something: an element or a guide on a parent.
     for b in t.bodies.iter().filter(|b| b.role == BodyRole::Other) {
         let held = t
@@ -244,6 +286,13 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             });
         }
     }
+    Ok(())
+}
+
+/// Every lump of another body into one of the half truck's, once.
+fn lumps(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
+    let file = &t.truck_file;
     for l in &t.lumps {
         let bad = |problem: String| ModelError::BadElement {
             path: file.clone(),
@@ -278,6 +327,13 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
             return Err(bad("lumped twice".into()));
         }
     }
+    Ok(())
+}
+
+/// Every guide between existing links.
+fn constraints(t: &Truck) -> Result<(), ModelError> {
+    let urdf = &t.urdf_file;
+    let file = &t.truck_file;
     for c in &t.constraints {
         for link in [&c.link, &c.relative_to] {
             if t.body(link).is_none() {
