@@ -188,15 +188,9 @@ fn pinv(h: &DMatrix<C64>, rcond: f64) -> DMatrix<C64> {
     svd.pseudo_inverse(rcond * largest)
         .unwrap_or_else(|_| DMatrix::zeros(h.ncols(), h.nrows()))
 }
-
-/// Iterates the drive of `scene`'s rig (its truck, rig, effects and time step; its
-/// excitation is replaced by the drive) until the 3D truck reproduces `target`.
-pub fn iterate(
-    scene: &Scene,
-    description: &Description,
-    target: &Target,
-    spec: &IterationSpec,
-) -> Result<IterationOutcome, StudyError> {
+/// Checks an iteration against its target and scene: the spec's values, a band below the
+/// target's Nyquist frequency, a target interval of whole physics steps.
+fn check(scene: &Scene, target: &Target, spec: &IterationSpec) -> Result<(), StudyError> {
     if !(spec.tolerance > 0.0 && spec.max_iterations >= 1 && spec.gain > 0.0 && spec.gain <= 2.0) {
         return Err(StudyError::Argument(format!(
             "tolerance {} must be positive, at least one iteration ({}), gain {} in (0, 2]",
@@ -218,6 +212,198 @@ pub fn iterate(
             scene.time_step_s
         )));
     }
+    Ok(())
+}
+
+/// The identification: four uncorrelated commands through the truck on the rig, the
+/// response of the target channels to them (every channel checked to be the truck's on a
+/// run of two samples first).
+fn identify_truck(
+    runner: &Runner,
+    names: &[String],
+    spec: &IdentificationSpec,
+    step: f64,
+) -> Result<Identification, StudyError> {
+    let probe = runner.run(&[[0.0; 4]; 2])?;
+    for n in names {
+        channel(&probe, n)?;
+    }
+    let n_id = (spec.duration_s / step).round() as usize;
+    let commands = identify::commands(spec, step, n_id);
+    if let Some(e) = runner.limits_exceeded(&commands).first() {
+        return Err(StudyError::Argument(format!(
+            "the identification's commands exceed the rig's limits ({e}): lower their amplitude"
+        )));
+    }
+    let series = runner.run(&commands)?;
+    let responses: Vec<Vec<f64>> = names
+        .iter()
+        .map(|n| channel(&series, n).map(|v| v.to_vec()))
+        .collect::<Result<_, _>>()?;
+    identify::estimate(spec, step, &commands, &responses)
+}
+
+/// How spectra become drives: the identified response's pseudo-inverse on every bin of
+/// the target's padded spectrum in the band, the drive ramped in, the judged record and
+/// the fade of its last ramp.
+struct Shaping {
+    n: usize,
+    nfft: usize,
+    ramp: usize,
+    inverse: Vec<Option<DMatrix<C64>>>,
+}
+
+impl Shaping {
+    fn new(id: &Identification, n: usize, step: f64, rcond: f64) -> Self {
+        let nfft = (2 * n).next_power_of_two();
+        let df = 1.0 / (nfft as f64 * step);
+        Shaping {
+            n,
+            nfft,
+            // Ramped in over a tenth of a second (as a lab ramps its drives), so that the
+            // plates start at rest at their design height, where the run starts.
+            ramp: ((0.1 / step).round() as usize).clamp(1, (n / 4).max(1)),
+            inverse: (0..=nfft / 2)
+                .map(|k| id.at(k as f64 * df).map(|h| pinv(&h, rcond)))
+                .collect(),
+        }
+    }
+
+    /// H+ applied to the channels' spectra: the plates' spectra.
+    fn apply(&self, channels: &[Vec<C64>]) -> Vec<Vec<C64>> {
+        let nfft = self.nfft;
+        let mut d = vec![vec![C64::new(0.0, 0.0); nfft]; 4];
+        for (k, inv) in self.inverse.iter().enumerate() {
+            let Some(inv) = inv else { continue };
+            for (p, dp) in d.iter_mut().enumerate() {
+                let v: C64 = (0..channels.len())
+                    .map(|c| inv[(p, c)] * channels[c][k])
+                    .sum();
+                dp[k] = v;
+                if k > 0 && k < nfft / 2 {
+                    dp[nfft - k] = v.conj();
+                }
+            }
+        }
+        d
+    }
+
+    /// The drive of the plates' spectra, ramped in.
+    fn to_drive(&self, d: &[Vec<C64>]) -> Vec<[f64; 4]> {
+        let cols: Vec<Vec<f64>> = d.iter().map(|s| ifft_real(s)).collect();
+        (0..self.n)
+            .map(|i| {
+                let w = if i < self.ramp {
+                    0.5 * (1.0 - (std::f64::consts::PI * i as f64 / self.ramp as f64).cos())
+                } else {
+                    1.0
+                };
+                std::array::from_fn(|p| w * cols[p][i])
+            })
+            .collect()
+    }
+
+    /// A channel faded out over the record's last ramp.
+    fn fade(&self, x: &[f64]) -> Vec<f64> {
+        let (n, ramp) = (self.n, self.ramp);
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let left = n - 1 - i;
+                if left < ramp {
+                    v * 0.5 * (1.0 - (std::f64::consts::PI * left as f64 / ramp as f64).cos())
+                } else {
+                    *v
+                }
+            })
+            .collect()
+    }
+
+    fn spectra(&self, x: &[Vec<f64>]) -> Vec<Vec<C64>> {
+        x.iter()
+            .map(|c| fft_real(&self.fade(c), self.nfft))
+            .collect()
+    }
+}
+
+/// Each channel's error of a run against its target over the judged record, and the
+/// whole error (the corrections are made from it).
+fn judge(
+    k: usize,
+    names: &[String],
+    targets: &[Vec<f64>],
+    series: &Series,
+    judged: usize,
+) -> Result<(IterationRecord, Vec<Vec<f64>>), StudyError> {
+    let mut errors = Vec::with_capacity(names.len());
+    let mut record = IterationRecord {
+        iteration: k,
+        channels: BTreeMap::new(),
+    };
+    for (c, name) in names.iter().enumerate() {
+        let r = channel(series, name)?;
+        let e: Vec<f64> = targets[c].iter().zip(r).map(|(t, r)| t - r).collect();
+        let (scale, judged_error) = (rms(&targets[c][..judged]), &e[..judged]);
+        record.channels.insert(
+            name.clone(),
+            ChannelError {
+                rms_error_ratio: if scale > 0.0 {
+                    rms(judged_error) / scale
+                } else {
+                    rms(judged_error)
+                },
+                peak_error: peak_abs(judged_error),
+            },
+        );
+        errors.push(e);
+    }
+    Ok((record, errors))
+}
+
+/// Why an iteration stops after one with `worst` error (`previous` the one before, and
+/// `rising` how often in a row it grew): converged, growing, or out of iterations.
+fn stop_after(spec: &IterationSpec, k: usize, worst: f64, rising: usize) -> Option<(bool, String)> {
+    if worst < spec.tolerance {
+        return Some((
+            true,
+            format!(
+                "every channel within {:.1} % r.m.s. after {k} iteration(s)",
+                100.0 * spec.tolerance
+            ),
+        ));
+    }
+    if rising >= 2 {
+        return Some((
+            false,
+            format!(
+                "the worst error grew two iterations in a row (to {:.1} %): the target is out of the rig's reach, or the truck too nonlinear for this identification",
+                100.0 * worst
+            ),
+        ));
+    }
+    if k >= spec.max_iterations {
+        return Some((
+            false,
+            format!(
+                "not converged after {k} iterations: the worst channel is at {:.1} % r.m.s. (tolerance {:.1} %)",
+                100.0 * worst,
+                100.0 * spec.tolerance
+            ),
+        ));
+    }
+    None
+}
+
+/// Iterates the drive of `scene`'s rig (its truck, rig, effects and time step; its
+/// excitation is replaced by the drive) until the 3D truck reproduces `target`.
+pub fn iterate(
+    scene: &Scene,
+    description: &Description,
+    target: &Target,
+    spec: &IterationSpec,
+) -> Result<IterationOutcome, StudyError> {
+    check(scene, target, spec)?;
+    let step = target.step_s;
     let truck = scene
         .truck(description)
         .map_err(crate::run::RunError::from)?;
@@ -233,191 +419,71 @@ pub fn iterate(
         step_s: step,
     };
     let names: Vec<String> = target.channels.iter().map(|c| c.0.clone()).collect();
-    // Every target channel is one of the truck's (seen on a run of two samples, before
-    // the identification's long one).
-    let probe = runner.run(&[[0.0; 4]; 2])?;
-    for n in &names {
-        channel(&probe, n)?;
-    }
-    // Identification.
-    let id_spec = &spec.identification;
-    let n_id = (id_spec.duration_s / step).round() as usize;
-    let commands = identify::commands(id_spec, step, n_id);
-    if let Some(e) = runner.limits_exceeded(&commands).first() {
-        return Err(StudyError::Argument(format!(
-            "the identification's commands exceed the rig's limits ({e}): lower their amplitude"
-        )));
-    }
-    let series = runner.run(&commands)?;
-    let responses: Vec<Vec<f64>> = names
-        .iter()
-        .map(|n| channel(&series, n).map(|v| v.to_vec()))
-        .collect::<Result<_, _>>()?;
-    let id = identify::estimate(id_spec, step, &commands, &responses)?;
-    // The inverse on every bin of the padded target spectrum in the band.
+    let id = identify_truck(&runner, &names, &spec.identification, step)?;
     let n = target.len();
-    let nfft = (2 * n).next_power_of_two();
-    let df = 1.0 / (nfft as f64 * step);
-    let inverse: Vec<Option<DMatrix<C64>>> = (0..=nfft / 2)
-        .map(|k| id.at(k as f64 * df).map(|h| pinv(&h, spec.rcond)))
-        .collect();
-    // H+ applied to the channels' spectra: the plates' spectra.
-    let apply = |channels: &[Vec<C64>]| -> Vec<Vec<C64>> {
-        let mut d = vec![vec![C64::new(0.0, 0.0); nfft]; 4];
-        for (k, inv) in inverse.iter().enumerate() {
-            let Some(inv) = inv else { continue };
-            for (p, dp) in d.iter_mut().enumerate() {
-                let v: C64 = (0..channels.len())
-                    .map(|c| inv[(p, c)] * channels[c][k])
-                    .sum();
-                dp[k] = v;
-                if k > 0 && k < nfft / 2 {
-                    dp[nfft - k] = v.conj();
-                }
-            }
-        }
-        d
-    };
-    // The drive, ramped in over a tenth of a second (as a lab ramps its drives), so that
-    // the plates start at rest at their design height, where the run starts.
-    let ramp = ((0.1 / step).round() as usize).clamp(1, (n / 4).max(1));
-    let to_drive = |d: &[Vec<C64>]| -> Vec<[f64; 4]> {
-        let cols: Vec<Vec<f64>> = d.iter().map(|s| ifft_real(s)).collect();
-        (0..n)
-            .map(|i| {
-                let w = if i < ramp {
-                    0.5 * (1.0 - (std::f64::consts::PI * i as f64 / ramp as f64).cos())
-                } else {
-                    1.0
-                };
-                std::array::from_fn(|p| w * cols[p][i])
-            })
-            .collect()
-    };
+    let shaping = Shaping::new(&id, n, step, spec.rcond);
     // The judged record: all but the lead-out, where the drive anticipates the record's
     // end (the padding's silence). The lead-out's error still feeds the corrections, so
     // that what they anticipate falls there; it is faded out over the record's last ramp.
     let judged = n - ((spec.lead_out_s / step).round() as usize).min(n / 2);
-    let fade = |x: &[f64]| -> Vec<f64> {
-        x.iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let left = n - 1 - i;
-                if left < ramp {
-                    v * 0.5 * (1.0 - (std::f64::consts::PI * left as f64 / ramp as f64).cos())
-                } else {
-                    *v
-                }
-            })
-            .collect()
-    };
-    let spectra =
-        |x: &[Vec<f64>]| -> Vec<Vec<C64>> { x.iter().map(|c| fft_real(&fade(c), nfft)).collect() };
     let targets: Vec<Vec<f64>> = target.channels.iter().map(|c| c.1.clone()).collect();
-    let mut d_spectrum = apply(&spectra(&targets));
+    let mut d_spectrum = shaping.apply(&shaping.spectra(&targets));
     let mut iterations: Vec<IterationRecord> = Vec::new();
     let mut kept: Option<(Vec<[f64; 4]>, Series)> = None;
     let mut rising = 0;
-    let stop_reason;
-    let mut converged = false;
-    loop {
+    let (converged, stop_reason) = loop {
         let k = iterations.len() + 1;
-        let drive = to_drive(&d_spectrum);
+        let drive = shaping.to_drive(&d_spectrum);
         let exceeded = runner.limits_exceeded(&drive);
         if !exceeded.is_empty() {
-            stop_reason = format!(
-                "iteration {k}'s drive would exceed the rig's limits ({}); {}",
-                exceeded.join("; "),
-                if kept.is_some() {
-                    "the last drive within them is kept"
-                } else {
-                    "no drive within them was found: the target is beyond the rig"
-                }
+            break (
+                false,
+                format!(
+                    "iteration {k}'s drive would exceed the rig's limits ({}); {}",
+                    exceeded.join("; "),
+                    if kept.is_some() {
+                        "the last drive within them is kept"
+                    } else {
+                        "no drive within them was found: the target is beyond the rig"
+                    }
+                ),
             );
-            break;
         }
         let series = match runner.run(&drive) {
             Ok(s) => s,
-            Err(e) => {
-                stop_reason = format!("iteration {k}'s run failed: {e}");
-                break;
-            }
+            Err(e) => break (false, format!("iteration {k}'s run failed: {e}")),
         };
-        let mut errors = Vec::with_capacity(names.len());
-        let mut record = IterationRecord {
-            iteration: k,
-            channels: BTreeMap::new(),
-        };
-        for (c, name) in names.iter().enumerate() {
-            let r = channel(&series, name)?;
-            let e: Vec<f64> = targets[c].iter().zip(r).map(|(t, r)| t - r).collect();
-            let (scale, judged_error) = (rms(&targets[c][..judged]), &e[..judged]);
-            record.channels.insert(
-                name.clone(),
-                ChannelError {
-                    rms_error_ratio: if scale > 0.0 {
-                        rms(judged_error) / scale
-                    } else {
-                        rms(judged_error)
-                    },
-                    peak_error: peak_abs(judged_error),
-                },
-            );
-            errors.push(e);
-        }
+        let (record, errors) = judge(k, &names, &targets, &series, judged)?;
         let worst = record.worst();
         let previous = iterations.last().map(IterationRecord::worst);
         iterations.push(record);
         kept = Some((drive, series));
-        if worst < spec.tolerance {
-            converged = true;
-            stop_reason = format!(
-                "every channel within {:.1} % r.m.s. after {k} iteration(s)",
-                100.0 * spec.tolerance
-            );
-            break;
-        }
         if previous.is_some_and(|p| worst >= p) {
             rising += 1;
         } else {
             rising = 0;
         }
-        if rising >= 2 {
-            stop_reason = format!(
-                "the worst error grew two iterations in a row (to {:.1} %): the target is out of the rig's reach, or the truck too nonlinear for this identification",
-                100.0 * worst
-            );
-            break;
+        if let Some(stop) = stop_after(spec, k, worst, rising) {
+            break stop;
         }
-        if k >= spec.max_iterations {
-            stop_reason = format!(
-                "not converged after {k} iterations: the worst channel is at {:.1} % r.m.s. (tolerance {:.1} %)",
-                100.0 * worst,
-                100.0 * spec.tolerance
-            );
-            break;
-        }
-        let correction = apply(&spectra(&errors));
+        let correction = shaping.apply(&shaping.spectra(&errors));
         for (dp, cp) in d_spectrum.iter_mut().zip(&correction) {
             for (d, c) in dp.iter_mut().zip(cp) {
                 *d += c * spec.gain;
             }
         }
-    }
-    let (drive, series) = match kept {
-        Some(k) => k,
-        None => {
-            return Err(StudyError::Argument(format!(
-                "no drive could be run: {stop_reason}"
-            )));
-        }
+    };
+    let Some((drive, series)) = kept else {
+        return Err(StudyError::Argument(format!(
+            "no drive could be run: {stop_reason}"
+        )));
     };
     Ok(IterationOutcome {
         report: IterationReport {
             iterations,
             converged,
             stop_reason,
-            identification: id.summary(id_spec, &names),
+            identification: id.summary(&spec.identification, &names),
             drive_step_s: step,
             judged_s: judged as f64 * step,
             tolerance: spec.tolerance,
