@@ -52,105 +52,9 @@ impl MultibodyModel {
 
     /// Builds the model of a mechanism.
     pub fn new(mechanism: &Mechanism, effects: NonlinearEffects) -> Result<Self, MultibodyError> {
-        let build = |problem: String| MultibodyError::Build { problem };
-        let index = |name: &str| -> Result<usize, MultibodyError> {
-            mechanism
-                .bodies
-                .iter()
-                .position(|b| b.name == name)
-                .ok_or_else(|| build(format!("link '{name}' is not a body of the model")))
-        };
-        let mut bodies = Vec::with_capacity(mechanism.bodies.len());
-        for b in &mechanism.bodies {
-            let mount = match &b.guide {
-                None => Mount::Free {
-                    locked_roll: b.locked_roll,
-                },
-                Some(g) => {
-                    let parent = index(&g.parent)?;
-                    let role = mechanism.bodies[parent].role;
-                    if !role.is_dynamic() && role != crate::vehicle::BodyRole::Ground {
-                        return Err(build(format!(
-                            "link '{}' is guided on '{}', which the rig moves: a body may be guided on another body or on the ground",
-                            b.name, g.parent
-                        )));
-                    }
-                    Mount::Guided {
-                        parent,
-                        free_translations: g.free_translations.clone(),
-                        free_rotations: g.free_rotations.clone(),
-                        joint_point: b.origin_m,
-                    }
-                }
-            };
-            bodies.push(BodyModel {
-                name: b.name.clone(),
-                role: b.role,
-                mass_kg: b.mass_kg,
-                inertia_world: b.inertia_kg_m2,
-                cg: b.cg_m,
-                origin: b.origin_m,
-                rotation: b.rotation,
-                mount,
-            });
-        }
-        // Parents before children.
-        let candidates: Vec<usize> = (0..bodies.len())
-            .filter(|&i| bodies[i].role.is_dynamic())
-            .collect();
-        let mut dynamic: Vec<usize> = Vec::new();
-        while dynamic.len() < candidates.len() {
-            let before = dynamic.len();
-            for &i in &candidates {
-                if dynamic.contains(&i) {
-                    continue;
-                }
-                let ready = match &bodies[i].mount {
-                    Mount::Free { .. } => true,
-                    Mount::Guided { parent, .. } => {
-                        dynamic.contains(parent) || !bodies[*parent].role.is_dynamic()
-                    }
-                };
-                if ready {
-                    dynamic.push(i);
-                }
-            }
-            if dynamic.len() == before {
-                return Err(build("the guides form a loop".into()));
-            }
-        }
-        if dynamic.is_empty() {
-            return Err(build(
-                "the model has no body that moves under forces".into(),
-            ));
-        }
-        let options = LawOptions {
-            one_sided: effects.tyre_lift_off,
-            stops: effects.bump_stops,
-        };
-        let mut elements = Vec::with_capacity(mechanism.elements.len());
-        for e in &mechanism.elements {
-            let (parent, child) = (index(&e.parent)?, index(&e.child)?);
-            elements.push(ElementModel {
-                name: e.name.clone(),
-                group: e.group.clone(),
-                role: e.role,
-                parent,
-                child,
-                parent_point: e.parent_point_m,
-                child_point: e.child_point_m,
-                motion: e.law.motion(),
-                law: e.law.clone(),
-                options,
-                preload: Vector3::zeros(),
-                extension_sign: if e.child_point_m.z >= e.parent_point_m.z {
-                    1.0
-                } else {
-                    -1.0
-                },
-                as_tangent: None,
-            });
-        }
+        let bodies = body_models(mechanism)?;
+        let dynamic = parents_first(&bodies)?;
+        let mut elements = element_models(mechanism, &effects)?;
         static_preloads(&bodies, &dynamic, &mut elements, mechanism.gravity_m_s2)?;
         if !effects.nonlinear_laws {
             // Each law nonlinear in its own right acts as its tangent at its static load.
@@ -168,30 +72,7 @@ impl MultibodyModel {
         .ok_or_else(|| MultibodyError::NoEquilibrium {
             free: "the linearised truck's equations have no solution".into(),
         })?;
-        // A statically unstable equilibrium (a weight toppling off too soft a support)
-        // has a real eigenvalue in the right half plane.
-        let worst = lin
-            .eigenvalues
-            .iter()
-            .copied()
-            .max_by(|a, b| a.re.total_cmp(&b.re));
-        if let Some(l) = worst
-            && l.re > 1e-6 * lin.fastest_rate_1_s.max(1.0)
-        {
-            let shape = lin.mode_shape(l);
-            let energy = |k: usize| -> f64 {
-                (0..6)
-                    .map(|i| lin.body_mass[(6 * k + i, 6 * k + i)] * shape[6 * k + i].norm_sqr())
-                    .sum()
-            };
-            let k = (0..dynamic.len())
-                .max_by(|a, b| energy(*a).total_cmp(&energy(*b)))
-                .unwrap_or(0);
-            return Err(MultibodyError::Unstable {
-                body: bodies[dynamic[k]].name.clone(),
-                rate_1_s: l.re,
-            });
-        }
+        statically_stable(&lin, &bodies, &dynamic)?;
         let sensors = sensors::sensors(&bodies, &elements);
         Ok(MultibodyModel {
             stable_step_s: 1.0 / lin.fastest_rate_1_s,
@@ -298,6 +179,159 @@ fn free_motion(
             on.join(", ")
         }
     )
+}
+
+fn build(problem: String) -> MultibodyError {
+    MultibodyError::Build { problem }
+}
+
+/// The index of a mechanism's body by its link name.
+fn body_index(mechanism: &Mechanism, name: &str) -> Result<usize, MultibodyError> {
+    mechanism
+        .bodies
+        .iter()
+        .position(|b| b.name == name)
+        .ok_or_else(|| build(format!("link '{name}' is not a body of the model")))
+}
+
+/// The bodies with their mounts: free, or guided on another body or the ground.
+fn body_models(mechanism: &Mechanism) -> Result<Vec<BodyModel>, MultibodyError> {
+    let mut bodies = Vec::with_capacity(mechanism.bodies.len());
+    for b in &mechanism.bodies {
+        let mount = match &b.guide {
+            None => Mount::Free {
+                locked_roll: b.locked_roll,
+            },
+            Some(g) => {
+                let parent = body_index(mechanism, &g.parent)?;
+                let role = mechanism.bodies[parent].role;
+                if !role.is_dynamic() && role != crate::vehicle::BodyRole::Ground {
+                    return Err(build(format!(
+                        "link '{}' is guided on '{}', which the rig moves: a body may be guided on another body or on the ground",
+                        b.name, g.parent
+                    )));
+                }
+                Mount::Guided {
+                    parent,
+                    free_translations: g.free_translations.clone(),
+                    free_rotations: g.free_rotations.clone(),
+                    joint_point: b.origin_m,
+                }
+            }
+        };
+        bodies.push(BodyModel {
+            name: b.name.clone(),
+            role: b.role,
+            mass_kg: b.mass_kg,
+            inertia_world: b.inertia_kg_m2,
+            cg: b.cg_m,
+            origin: b.origin_m,
+            rotation: b.rotation,
+            mount,
+        });
+    }
+    Ok(bodies)
+}
+
+/// The dynamic bodies in an order where a guided body comes after the body it is guided on.
+fn parents_first(bodies: &[BodyModel]) -> Result<Vec<usize>, MultibodyError> {
+    let candidates: Vec<usize> = (0..bodies.len())
+        .filter(|&i| bodies[i].role.is_dynamic())
+        .collect();
+    let mut dynamic: Vec<usize> = Vec::new();
+    while dynamic.len() < candidates.len() {
+        let before = dynamic.len();
+        for &i in &candidates {
+            if dynamic.contains(&i) {
+                continue;
+            }
+            let ready = match &bodies[i].mount {
+                Mount::Free { .. } => true,
+                Mount::Guided { parent, .. } => {
+                    dynamic.contains(parent) || !bodies[*parent].role.is_dynamic()
+                }
+            };
+            if ready {
+                dynamic.push(i);
+            }
+        }
+        if dynamic.len() == before {
+            return Err(build("the guides form a loop".into()));
+        }
+    }
+    if dynamic.is_empty() {
+        return Err(build(
+            "the model has no body that moves under forces".into(),
+        ));
+    }
+    Ok(dynamic)
+}
+
+/// The force elements between their bodies, without preloads yet.
+fn element_models(
+    mechanism: &Mechanism,
+    effects: &NonlinearEffects,
+) -> Result<Vec<ElementModel>, MultibodyError> {
+    let options = LawOptions {
+        one_sided: effects.tyre_lift_off,
+        stops: effects.bump_stops,
+    };
+    let mut elements = Vec::with_capacity(mechanism.elements.len());
+    for e in &mechanism.elements {
+        let parent = body_index(mechanism, &e.parent)?;
+        let child = body_index(mechanism, &e.child)?;
+        elements.push(ElementModel {
+            name: e.name.clone(),
+            group: e.group.clone(),
+            role: e.role,
+            parent,
+            child,
+            parent_point: e.parent_point_m,
+            child_point: e.child_point_m,
+            motion: e.law.motion(),
+            law: e.law.clone(),
+            options,
+            preload: Vector3::zeros(),
+            extension_sign: if e.child_point_m.z >= e.parent_point_m.z {
+                1.0
+            } else {
+                -1.0
+            },
+            as_tangent: None,
+        });
+    }
+    Ok(elements)
+}
+
+/// Refuses a statically unstable equilibrium (a weight toppling off too soft a support):
+/// a real eigenvalue in the right half plane, named by the body that moves most in it.
+fn statically_stable(
+    lin: &Linearised,
+    bodies: &[BodyModel],
+    dynamic: &[usize],
+) -> Result<(), MultibodyError> {
+    let worst = lin
+        .eigenvalues
+        .iter()
+        .copied()
+        .max_by(|a, b| a.re.total_cmp(&b.re));
+    let Some(l) = worst else { return Ok(()) };
+    if l.re <= 1e-6 * lin.fastest_rate_1_s.max(1.0) {
+        return Ok(());
+    }
+    let shape = lin.mode_shape(l);
+    let energy = |k: usize| -> f64 {
+        (0..6)
+            .map(|i| lin.body_mass[(6 * k + i, 6 * k + i)] * shape[6 * k + i].norm_sqr())
+            .sum()
+    };
+    let k = (0..dynamic.len())
+        .max_by(|a, b| energy(*a).total_cmp(&energy(*b)))
+        .unwrap_or(0);
+    Err(MultibodyError::Unstable {
+        body: bodies[dynamic[k]].name.clone(),
+        rate_1_s: l.re,
+    })
 }
 
 /// Finds each element's preload: the force it carries in the static deflection of the

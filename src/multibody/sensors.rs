@@ -342,44 +342,76 @@ impl Sensor {
 /// ISO 2631-1 and ISO 10326-1), a body's own channels for any other body, then every
 /// element's, the plates' and the energy balance's.
 pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Sensor> {
-    let find = |role: BodyRole| bodies.iter().position(|b| b.role == role);
     let mut out = Vec::new();
-    let com_local = |i: usize| {
-        let b = &bodies[i];
-        vec(&(b.rotation.inverse() * (b.cg - b.origin)))
-    };
-    let vertical =
-        |out: &mut Vec<Sensor>, name: &str, body: usize, point: Vector, body_axes: bool| {
-            for (n, q) in names::dof(name, false).into_iter().zip(QUANTITIES) {
-                out.push(Sensor::new(
-                    n,
-                    SensorKind::Vertical {
-                        body,
-                        point,
-                        quantity: q,
-                        body_axes,
-                    },
-                ));
-            }
-        };
-    let angle = |out: &mut Vec<Sensor>, name: &str, body: usize, a: Angle| {
-        for (n, q) in names::dof(name, true).into_iter().zip(QUANTITIES) {
-            out.push(Sensor::new(
-                n,
-                SensorKind::Angle {
-                    body,
-                    angle: a,
-                    quantity: q,
-                },
-            ));
-        }
-    };
-    let (driver, codriver) = (find(BodyRole::DriverSeat), find(BodyRole::CodriverSeat));
-    if let Some(s) = driver {
-        vertical(&mut out, "seat", s, Vector::ZERO, true);
+    body_sensors(bodies, &mut out);
+    accelerometers(bodies, elements, &mut out);
+    element_sensors(elements, &mut out);
+    for p in Plate::ALL {
+        out.push(Sensor::new(
+            names::plate(p.as_str()),
+            SensorKind::Plate { plate: p },
+        ));
     }
-    if let Some(s) = codriver {
-        vertical(&mut out, "codriver_seat", s, Vector::ZERO, true);
+    for (n, c) in [
+        (names::ENERGY_VIBRATION, EnergyChannel::Vibration),
+        (names::ENERGY_INPUT, EnergyChannel::Input),
+        (names::ENERGY_DISSIPATED, EnergyChannel::Dissipated),
+        (names::ENERGY_RESIDUAL, EnergyChannel::Residual),
+    ] {
+        out.push(Sensor::new(n, SensorKind::Energy(c)));
+    }
+    out
+}
+
+fn find(bodies: &[BodyModel], role: BodyRole) -> Option<usize> {
+    bodies.iter().position(|b| b.role == role)
+}
+
+/// A body's CG in its link frame, m.
+fn com_local(bodies: &[BodyModel], i: usize) -> Vector {
+    let b = &bodies[i];
+    vec(&(b.rotation.inverse() * (b.cg - b.origin)))
+}
+
+/// A point's vertical displacement, velocity and acceleration (in the body's axes or the
+/// world's).
+fn vertical(out: &mut Vec<Sensor>, name: &str, body: usize, point: Vector, body_axes: bool) {
+    for (n, q) in names::dof(name, false).into_iter().zip(QUANTITIES) {
+        out.push(Sensor::new(
+            n,
+            SensorKind::Vertical {
+                body,
+                point,
+                quantity: q,
+                body_axes,
+            },
+        ));
+    }
+}
+
+/// A body's pitch or roll angle, rate and angular acceleration.
+fn angle(out: &mut Vec<Sensor>, name: &str, body: usize, a: Angle) {
+    for (n, q) in names::dof(name, true).into_iter().zip(QUANTITIES) {
+        out.push(Sensor::new(
+            n,
+            SensorKind::Angle {
+                body,
+                angle: a,
+                quantity: q,
+            },
+        ));
+    }
+}
+
+/// The bodies' motions: the seats at their cushions, cabin, chassis and axles at their
+/// CGs; any other body its own vertical motion at the CG, roll and pitch, and its angular
+/// velocity in its own axes.
+fn body_sensors(bodies: &[BodyModel], out: &mut Vec<Sensor>) {
+    if let Some(s) = find(bodies, BodyRole::DriverSeat) {
+        vertical(out, "seat", s, Vector::ZERO, true);
+    }
+    if let Some(s) = find(bodies, BodyRole::CodriverSeat) {
+        vertical(out, "codriver_seat", s, Vector::ZERO, true);
     }
     for (role, name, pitch) in [
         (BodyRole::Cabin, "cabin", true),
@@ -387,21 +419,19 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
         (BodyRole::FrontAxle, "front_axle", false),
         (BodyRole::RearAxle, "rear_axle", false),
     ] {
-        if let Some(b) = find(role) {
-            vertical(&mut out, name, b, com_local(b), false);
+        if let Some(b) = find(bodies, role) {
+            vertical(out, name, b, com_local(bodies, b), false);
             if pitch {
-                angle(&mut out, &format!("{name}_pitch"), b, Angle::Pitch);
+                angle(out, &format!("{name}_pitch"), b, Angle::Pitch);
             }
-            angle(&mut out, &format!("{name}_roll"), b, Angle::Roll);
+            angle(out, &format!("{name}_roll"), b, Angle::Roll);
         }
     }
-    // Any other body: its own vertical motion at the CG, roll and pitch, and its angular
-    // velocity in its own axes.
     for (i, b) in bodies.iter().enumerate() {
         if b.role == BodyRole::Other {
-            vertical(&mut out, &b.name, i, com_local(i), false);
-            angle(&mut out, &format!("{}_pitch", b.name), i, Angle::Pitch);
-            angle(&mut out, &format!("{}_roll", b.name), i, Angle::Roll);
+            vertical(out, &b.name, i, com_local(bodies, i), false);
+            angle(out, &format!("{}_pitch", b.name), i, Angle::Pitch);
+            angle(out, &format!("{}_roll", b.name), i, Angle::Roll);
             for (axis, a) in ["x", "y", "z"].iter().enumerate() {
                 out.push(Sensor::new(
                     format!("{}.angular_velocity_{a}_rad_s", b.name),
@@ -410,10 +440,17 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
             }
         }
     }
-    // Accelerometers, in the body's own axes: seat cushions, the cabin floor under each
-    // seat (where its suspension meets the cabin, under the seat or under its frame), the
-    // chassis CG.
-    let cabin = find(BodyRole::Cabin);
+}
+
+/// Accelerometers, in the body's own axes: seat cushions, the cabin floor under each seat
+/// (where its suspension meets the cabin, under the seat or under its frame), the chassis
+/// CG.
+fn accelerometers(bodies: &[BodyModel], elements: &[ElementModel], out: &mut Vec<Sensor>) {
+    let (driver, codriver) = (
+        find(bodies, BodyRole::DriverSeat),
+        find(bodies, BodyRole::CodriverSeat),
+    );
+    let cabin = find(bodies, BodyRole::Cabin);
     let floor = |seat: usize| -> Option<(usize, Vector)> {
         let c = cabin?;
         // The suspension carries the seat itself, or the seat's frame under its cushion.
@@ -440,8 +477,8 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
     if let Some((c, p)) = codriver.and_then(floor) {
         points.push(("cabin_floor_codriver", c, p));
     }
-    if let Some(c) = find(BodyRole::Chassis) {
-        points.push(("chassis_cg", c, com_local(c)));
+    if let Some(c) = find(bodies, BodyRole::Chassis) {
+        points.push(("chassis_cg", c, com_local(bodies, c)));
     }
     for (name, body, point) in points {
         for (axis, a) in ["x", "y", "z"].iter().enumerate() {
@@ -451,6 +488,10 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
             ));
         }
     }
+}
+
+/// Every element's deflection (or twist) and force (or torque); a tyre's load and contact.
+fn element_sensors(elements: &[ElementModel], out: &mut Vec<Sensor>) {
     for (k, e) in elements.iter().enumerate() {
         match e.motion {
             Motion::Torsion => {
@@ -485,21 +526,6 @@ pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Se
             }
         }
     }
-    for p in Plate::ALL {
-        out.push(Sensor::new(
-            names::plate(p.as_str()),
-            SensorKind::Plate { plate: p },
-        ));
-    }
-    for (n, c) in [
-        (names::ENERGY_VIBRATION, EnergyChannel::Vibration),
-        (names::ENERGY_INPUT, EnergyChannel::Input),
-        (names::ENERGY_DISSIPATED, EnergyChannel::Dissipated),
-        (names::ENERGY_RESIDUAL, EnergyChannel::Residual),
-    ] {
-        out.push(Sensor::new(n, SensorKind::Energy(c)));
-    }
-    out
 }
 
 /// Adds to a series the element groups' channels (the mean of the instances: the

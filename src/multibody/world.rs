@@ -30,76 +30,24 @@ pub(crate) fn build(
     rig: &crate::rig::Rig,
     servo_plates: &[usize],
 ) -> Result<World, MultibodyError> {
-    let mut physics = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -model.gravity_m_s2),
-        ..PhysicsWorld::default()
-    };
-    physics.integration_parameters.dt = dt_s;
-    // One substep: symplectic Euler (several would inject energy with user forces).
-    physics.integration_parameters.num_solver_iterations = 1;
-    // No colliders, so no continuous collision detection: rapier then skips its CCD
-    // bookkeeping for every body.
-    physics.integration_parameters.max_ccd_substeps = 0;
-
+    let mut physics = physics_world(model.gravity_m_s2, dt_s);
     let mut handles = Vec::with_capacity(model.bodies.len());
     let mut inertia_local = Vec::with_capacity(model.bodies.len());
     let mut com_local = Vec::with_capacity(model.bodies.len());
-    for b in &model.bodies {
-        let r0 = b.rotation;
-        let local_com = r0.inverse() * (b.cg - b.origin);
-        let m = r0.inverse().to_rotation_matrix().matrix()
-            * b.inertia_world
-            * r0.to_rotation_matrix().matrix();
-        let inertia = Matrix::from_cols(
-            Vector::new(m[(0, 0)], m[(1, 0)], m[(2, 0)]),
-            Vector::new(m[(0, 1)], m[(1, 1)], m[(2, 1)]),
-            Vector::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
-        );
-        inertia_local.push(inertia);
-        com_local.push(vec(&local_com));
-        let pose = Pose::from_parts(vec(&b.origin), rot(&r0));
-        let builder = if b.role.is_dynamic() {
-            let mut rb = RigidBodyBuilder::dynamic()
-                .pose(pose)
-                .additional_mass_properties(MassProperties::with_inertia_matrix(
-                    vec(&local_com),
-                    b.mass_kg,
-                    inertia,
-                ))
-                .can_sleep(false)
-                // The gyroscopic term is applied by truckride (`gyroscopic.rs`), when
-                // large rotations are on: rapier's own lets a tumbling body's angular
-                // momentum drift.
-                .gyroscopic_forces_enabled(false)
-                .linear_damping(0.0)
-                .angular_damping(0.0);
-            if let Mount::Free { locked_roll: true } = b.mount {
-                rb = rb.enabled_rotations(false, true, true);
+    for (i, b) in model.bodies.iter().enumerate() {
+        let local = LocalMass::of(b);
+        inertia_local.push(local.inertia);
+        com_local.push(local.com);
+        let servo_mass_kg = match b.role {
+            BodyRole::Plate(plate) if servo_plates.contains(&i) => {
+                Some(rig.actuators[plate.index()].moving_mass_kg)
             }
-            rb
-        } else if b.role == BodyRole::Ground {
-            handles.push(RigidBodyHandle::invalid());
-            continue;
-        } else if let (true, BodyRole::Plate(plate)) =
-            (servo_plates.contains(&handles.len()), b.role)
-        {
-            // The actuator's moving mass; only its vertical translation is free.
-            RigidBodyBuilder::dynamic()
-                .pose(pose)
-                .additional_mass_properties(MassProperties::new(
-                    vec(&local_com),
-                    rig.actuators[plate.index()].moving_mass_kg,
-                    Vector::ONE,
-                ))
-                .enabled_translations(false, false, true)
-                .enabled_rotations(false, false, false)
-                .can_sleep(false)
-                .linear_damping(0.0)
-                .angular_damping(0.0)
-        } else {
-            RigidBodyBuilder::kinematic_position_based().pose(pose)
+            _ => None,
         };
-        handles.push(physics.bodies.insert(builder.build()));
+        handles.push(match body_builder(b, &local, servo_mass_kg) {
+            Some(builder) => physics.bodies.insert(builder.build()),
+            None => RigidBodyHandle::invalid(),
+        });
     }
     // A fixed body for the ground when a body is guided on it.
     for &i in &model.dynamic {
@@ -115,70 +63,11 @@ pub(crate) fn build(
         }
     }
     for &i in &model.dynamic {
-        let b = &model.bodies[i];
-        let Mount::Guided {
-            parent,
-            free_translations,
-            free_rotations,
-            joint_point,
-        } = &b.mount
-        else {
-            continue;
-        };
-        let p = &model.bodies[*parent];
-        let anchor1 = vec(&(p.rotation.inverse() * (joint_point - p.origin)));
-        let anchor2 = vec(&(b.rotation.inverse() * (joint_point - b.origin)));
-        let to_parent = |a: &nalgebra::Vector3<f64>| vec(&(p.rotation.inverse() * a));
-        let joint: GenericJoint = match (free_translations.as_slice(), free_rotations.as_slice()) {
-            ([axis], []) => PrismaticJointBuilder::new(to_parent(axis))
-                .local_anchor1(anchor1)
-                .local_anchor2(anchor2)
-                .build()
-                .into(),
-            ([], [axis]) => RevoluteJointBuilder::new(to_parent(axis))
-                .local_anchor1(anchor1)
-                .local_anchor2(anchor2)
-                .build()
-                .into(),
-            (lin, ang) => {
-                // Free axes along the parent's own axes.
-                let mut locked = JointAxesMask::LOCKED_FIXED_AXES;
-                let principal = |a: &nalgebra::Vector3<f64>| -> Result<usize, MultibodyError> {
-                    let l = p.rotation.inverse() * a;
-                    (0..3)
-                        .find(|&k| (l[k].abs() - 1.0).abs() < 1e-9)
-                        .ok_or_else(|| MultibodyError::Build {
-                            problem: format!(
-                                "the guide of '{}' frees an axis that is not one of '{}''s own axes",
-                                b.name, p.name
-                            ),
-                        })
-                };
-                let lin_masks = [
-                    JointAxesMask::LIN_X,
-                    JointAxesMask::LIN_Y,
-                    JointAxesMask::LIN_Z,
-                ];
-                let ang_masks = [
-                    JointAxesMask::ANG_X,
-                    JointAxesMask::ANG_Y,
-                    JointAxesMask::ANG_Z,
-                ];
-                for a in lin {
-                    locked.remove(lin_masks[principal(a)?]);
-                }
-                for a in ang {
-                    locked.remove(ang_masks[principal(a)?]);
-                }
-                GenericJointBuilder::new(locked)
-                    .local_anchor1(anchor1)
-                    .local_anchor2(anchor2)
-                    .build()
-            }
-        };
-        physics
-            .impulse_joints
-            .insert(handles[*parent], handles[i], joint, true);
+        if let Some((parent, joint)) = guide_joint(model, i)? {
+            physics
+                .impulse_joints
+                .insert(handles[parent], handles[i], joint, true);
+        }
     }
     Ok(World {
         physics,
@@ -186,4 +75,161 @@ pub(crate) fn build(
         inertia_local,
         com_local,
     })
+}
+
+/// An empty world stepped by symplectic Euler at `dt_s`.
+fn physics_world(gravity_m_s2: f64, dt_s: f64) -> PhysicsWorld {
+    let mut physics = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -gravity_m_s2),
+        ..PhysicsWorld::default()
+    };
+    physics.integration_parameters.dt = dt_s;
+    // One substep: symplectic Euler (several would inject energy with user forces).
+    physics.integration_parameters.num_solver_iterations = 1;
+    // No colliders, so no continuous collision detection: rapier then skips its CCD
+    // bookkeeping for every body.
+    physics.integration_parameters.max_ccd_substeps = 0;
+    physics
+}
+
+/// A body's inertia (kg m^2) and CG (m) in its link frame.
+struct LocalMass {
+    inertia: Matrix,
+    com: Vector,
+}
+
+impl LocalMass {
+    fn of(b: &super::parts::BodyModel) -> Self {
+        let r0 = b.rotation;
+        let local_com = r0.inverse() * (b.cg - b.origin);
+        let m = r0.inverse().to_rotation_matrix().matrix()
+            * b.inertia_world
+            * r0.to_rotation_matrix().matrix();
+        let inertia = Matrix::from_cols(
+            Vector::new(m[(0, 0)], m[(1, 0)], m[(2, 0)]),
+            Vector::new(m[(0, 1)], m[(1, 1)], m[(2, 1)]),
+            Vector::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
+        );
+        LocalMass {
+            inertia,
+            com: vec(&local_com),
+        }
+    }
+}
+
+/// Rapier's body for a model body: dynamic under the forces, a servo plate's actuator
+/// mass (`servo_mass_kg`) free only vertically, a commanded plate kinematic; none for the
+/// ground.
+fn body_builder(
+    b: &super::parts::BodyModel,
+    local: &LocalMass,
+    servo_mass_kg: Option<f64>,
+) -> Option<RigidBodyBuilder> {
+    let pose = Pose::from_parts(vec(&b.origin), rot(&b.rotation));
+    if b.role.is_dynamic() {
+        let mut rb = RigidBodyBuilder::dynamic()
+            .pose(pose)
+            .additional_mass_properties(MassProperties::with_inertia_matrix(
+                local.com,
+                b.mass_kg,
+                local.inertia,
+            ))
+            .can_sleep(false)
+            // The gyroscopic term is applied by truckride (`gyroscopic.rs`), when
+            // large rotations are on: rapier's own lets a tumbling body's angular
+            // momentum drift.
+            .gyroscopic_forces_enabled(false)
+            .linear_damping(0.0)
+            .angular_damping(0.0);
+        if let Mount::Free { locked_roll: true } = b.mount {
+            rb = rb.enabled_rotations(false, true, true);
+        }
+        Some(rb)
+    } else if b.role == BodyRole::Ground {
+        None
+    } else if let Some(mass_kg) = servo_mass_kg {
+        // The actuator's moving mass; only its vertical translation is free.
+        Some(
+            RigidBodyBuilder::dynamic()
+                .pose(pose)
+                .additional_mass_properties(MassProperties::new(local.com, mass_kg, Vector::ONE))
+                .enabled_translations(false, false, true)
+                .enabled_rotations(false, false, false)
+                .can_sleep(false)
+                .linear_damping(0.0)
+                .angular_damping(0.0),
+        )
+    } else {
+        Some(RigidBodyBuilder::kinematic_position_based().pose(pose))
+    }
+}
+
+/// The joint of a guided body on its parent (the parent's index with it): prismatic or
+/// revolute for one free axis, else a generic joint freeing the parent's own axes.
+fn guide_joint(
+    model: &MultibodyModel,
+    i: usize,
+) -> Result<Option<(usize, GenericJoint)>, MultibodyError> {
+    let b = &model.bodies[i];
+    let Mount::Guided {
+        parent,
+        free_translations,
+        free_rotations,
+        joint_point,
+    } = &b.mount
+    else {
+        return Ok(None);
+    };
+    let p = &model.bodies[*parent];
+    let anchor1 = vec(&(p.rotation.inverse() * (joint_point - p.origin)));
+    let anchor2 = vec(&(b.rotation.inverse() * (joint_point - b.origin)));
+    let to_parent = |a: &nalgebra::Vector3<f64>| vec(&(p.rotation.inverse() * a));
+    let joint: GenericJoint = match (free_translations.as_slice(), free_rotations.as_slice()) {
+        ([axis], []) => PrismaticJointBuilder::new(to_parent(axis))
+            .local_anchor1(anchor1)
+            .local_anchor2(anchor2)
+            .build()
+            .into(),
+        ([], [axis]) => RevoluteJointBuilder::new(to_parent(axis))
+            .local_anchor1(anchor1)
+            .local_anchor2(anchor2)
+            .build()
+            .into(),
+        (lin, ang) => {
+            // Free axes along the parent's own axes.
+            let mut locked = JointAxesMask::LOCKED_FIXED_AXES;
+            let principal = |a: &nalgebra::Vector3<f64>| -> Result<usize, MultibodyError> {
+                let l = p.rotation.inverse() * a;
+                (0..3)
+                    .find(|&k| (l[k].abs() - 1.0).abs() < 1e-9)
+                    .ok_or_else(|| MultibodyError::Build {
+                        problem: format!(
+                            "the guide of '{}' frees an axis that is not one of '{}''s own axes",
+                            b.name, p.name
+                        ),
+                    })
+            };
+            let lin_masks = [
+                JointAxesMask::LIN_X,
+                JointAxesMask::LIN_Y,
+                JointAxesMask::LIN_Z,
+            ];
+            let ang_masks = [
+                JointAxesMask::ANG_X,
+                JointAxesMask::ANG_Y,
+                JointAxesMask::ANG_Z,
+            ];
+            for a in lin {
+                locked.remove(lin_masks[principal(a)?]);
+            }
+            for a in ang {
+                locked.remove(ang_masks[principal(a)?]);
+            }
+            GenericJointBuilder::new(locked)
+                .local_anchor1(anchor1)
+                .local_anchor2(anchor2)
+                .build()
+        }
+    };
+    Ok(Some((*parent, joint)))
 }
