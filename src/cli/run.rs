@@ -95,39 +95,14 @@ pub fn run(a: RunArgs) -> Result<()> {
     // the run starts.
     let mut set = OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
-    let csv_path = match (&a.out.csv, &scene.outputs.csv) {
-        (Some(p), _) => Some((p.clone(), "--csv")),
-        (None, Some(p)) => Some((p.clone(), "the scene's [outputs] csv")),
-        _ => None,
-    };
-    let json_path = scene.outputs.json.clone();
-    let (rrd_path, rrd_what) = match (&a.rrd, &scene.outputs.rrd) {
-        (Some(p), _) => (p.clone(), "--rrd"),
-        (None, Some(p)) => (p.clone(), "the scene's [outputs] rrd"),
-        _ => (scene.rrd_path(), "the recording (default out/<scene>.rrd)"),
-    };
-    if let Some((p, what)) = &csv_path {
-        set.declare(p, *what)?;
-    }
-    if let Some(p) = &json_path {
-        set.declare(p, "the scene's [outputs] json")?;
-    }
-    set.declare(&rrd_path, rrd_what)?;
-    if let Some(p) = &a.drive_out {
-        set.declare(p, "--drive-out")?;
-    }
-    if let Some(p) = &a.response_out {
-        set.declare(p, "--response-out")?;
-    } else if !a.response_channels.is_empty() {
-        anyhow::bail!("--response-channels applies to --response-out");
-    }
+    let paths = Paths::declare(&a, &scene, &mut set)?;
     let recording_id = match &a.recording_id {
         Some(id) => id.clone(),
         None => default_recording_id(&scene, &description, &models)?,
     };
     // The recording takes each model as soon as it has run.
     let options = RecordingOptions {
-        path: rrd_path.clone(),
+        path: paths.rrd.clone(),
         animation_rate_hz: scene.animation_rate_hz(),
         recording_id,
         name: scene.name(),
@@ -149,52 +124,18 @@ pub fn run(a: RunArgs) -> Result<()> {
     } else {
         None
     };
-    if let Some((p, _)) = &csv_path {
-        let named: Vec<(&str, &truckride::series::Series)> = result
-            .models
-            .iter()
-            .map(|m| (m.kind.as_str(), &m.series))
-            .collect();
-        set.stage(p, &output::series_csv(&named)?)?;
-    }
-    if let Some(p) = &json_path {
-        set.stage(p, serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    }
-    let data_type = if a.rpc3_short {
-        truckride::rpc3::DataType::ShortInteger
-    } else {
-        truckride::rpc3::DataType::FloatingPoint
-    };
-    if let Some(p) = &a.drive_out {
-        let file = truckride::drive::drive_file(&result.plates);
-        set.stage(p, &file.to_bytes(data_type)?)?;
-    }
-    if let Some(p) = &a.response_out {
-        let named: Vec<(&str, &truckride::series::Series)> = result
-            .models
-            .iter()
-            .map(|m| (m.kind.as_str(), &m.series))
-            .collect();
-        let channels = if a.response_channels.is_empty() {
-            truckride::drive::default_response_channels(&named)
-        } else {
-            a.response_channels.clone()
-        };
-        let file = truckride::drive::response_file(&named, &channels)
-            .map_err(|e| anyhow::anyhow!("--response-channels: {e}"))?;
-        set.stage(p, &file.to_bytes(data_type)?)?;
-    }
+    stage_files(&a, &paths, &result, &summary, &mut set)?;
     let recording = match session {
         Some(s) => s.finish(&result, &summary)?,
         None => recording::record(&result, &summary, &options)?,
     };
-    set.stage(&rrd_path, &recording.bytes)?;
+    set.stage(&paths.rrd, &recording.bytes)?;
     // What the run prints is committed with its files: a standard output that cannot take
     // it leaves none of them.
     let printed = if a.out.json {
         let mut v = serde_json::to_value(&summary)?;
         v["recording"] = serde_json::json!({
-            "path": rrd_path.display().to_string(),
+            "path": paths.rrd.display().to_string(),
             "recording_id": options.recording_id,
             "frames": recording.frames,
         });
@@ -207,38 +148,131 @@ pub fn run(a: RunArgs) -> Result<()> {
             all_members: matches!(a.elements, ElementsArg::All),
         };
         let mut text = summary.to_text_with(options);
-        if let Some(e) = explain.as_ref().filter(|e| e.total_percent.is_nan()) {
-            text += &format!(
-                "\nwhy the models differ: the half truck does not respond to this input (seat r.m.s. {:.3e} m/s^2), so the difference has no share of it\n",
-                e.seat_rms_m_s2["linear"]
-            );
-        } else if let Some(e) = &explain {
-            text += &format!(
-                "\nwhy the 3D truck's seat r.m.s. differs from the half truck's, % of the half truck's: total {:+.2} = structure {:+.2}{} + interaction {:+.2}\n",
-                e.total_percent,
-                e.structure_percent,
-                e.effects
-                    .iter()
-                    .map(|(n, v)| format!(" + {} {v:+.2}", n.trim_end_matches("_percent")))
-                    .collect::<String>(),
-                e.interaction_percent
-            );
+        if let Some(e) = &explain {
+            text += &explain_text(e);
         }
         text += &format!(
             "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`\n",
-            rrd_path.display(),
+            paths.rrd.display(),
             recording.bytes.len() as f64 / (1024.0 * 1024.0),
             recording.frames,
-            rrd_path.display()
+            paths.rrd.display()
         );
         text
     };
     set.stage_stdout(printed);
     set.commit()?;
     if a.spawn {
-        spawn_viewer(&rrd_path);
+        spawn_viewer(&paths.rrd);
     }
     Ok(())
+}
+
+/// Where a run writes, from its options and its scene's `[outputs]`.
+struct Paths {
+    csv: Option<PathBuf>,
+    json: Option<PathBuf>,
+    rrd: PathBuf,
+}
+
+impl Paths {
+    /// Declares every output of the run, so that none overwrites an input or another.
+    fn declare(a: &RunArgs, scene: &truckride::scene::Scene, set: &mut OutputSet) -> Result<Self> {
+        let csv = match (&a.out.csv, &scene.outputs.csv) {
+            (Some(p), _) => Some((p.clone(), "--csv")),
+            (None, Some(p)) => Some((p.clone(), "the scene's [outputs] csv")),
+            _ => None,
+        };
+        let json = scene.outputs.json.clone();
+        let (rrd, rrd_what) = match (&a.rrd, &scene.outputs.rrd) {
+            (Some(p), _) => (p.clone(), "--rrd"),
+            (None, Some(p)) => (p.clone(), "the scene's [outputs] rrd"),
+            _ => (scene.rrd_path(), "the recording (default out/<scene>.rrd)"),
+        };
+        if let Some((p, what)) = &csv {
+            set.declare(p, *what)?;
+        }
+        if let Some(p) = &json {
+            set.declare(p, "the scene's [outputs] json")?;
+        }
+        set.declare(&rrd, rrd_what)?;
+        if let Some(p) = &a.drive_out {
+            set.declare(p, "--drive-out")?;
+        }
+        if let Some(p) = &a.response_out {
+            set.declare(p, "--response-out")?;
+        } else if !a.response_channels.is_empty() {
+            anyhow::bail!("--response-channels applies to --response-out");
+        }
+        Ok(Paths {
+            csv: csv.map(|(p, _)| p),
+            json,
+            rrd,
+        })
+    }
+}
+
+/// Stages the run's files other than the recording: series CSV, summary JSON, RPC III
+/// drive and response files.
+fn stage_files(
+    a: &RunArgs,
+    paths: &Paths,
+    result: &truckride::run::RunOutput,
+    summary: &truckride::report::RunSummary,
+    set: &mut OutputSet,
+) -> Result<()> {
+    let named: Vec<(&str, &truckride::series::Series)> = result
+        .models
+        .iter()
+        .map(|m| (m.kind.as_str(), &m.series))
+        .collect();
+    if let Some(p) = &paths.csv {
+        set.stage(p, &output::series_csv(&named)?)?;
+    }
+    if let Some(p) = &paths.json {
+        set.stage(p, serde_json::to_string_pretty(summary)?.as_bytes())?;
+    }
+    let data_type = if a.rpc3_short {
+        truckride::rpc3::DataType::ShortInteger
+    } else {
+        truckride::rpc3::DataType::FloatingPoint
+    };
+    if let Some(p) = &a.drive_out {
+        let file = truckride::drive::drive_file(&result.plates);
+        set.stage(p, &file.to_bytes(data_type)?)?;
+    }
+    if let Some(p) = &a.response_out {
+        let channels = if a.response_channels.is_empty() {
+            truckride::drive::default_response_channels(&named)
+        } else {
+            a.response_channels.clone()
+        };
+        let file = truckride::drive::response_file(&named, &channels)
+            .map_err(|e| anyhow::anyhow!("--response-channels: {e}"))?;
+        set.stage(p, &file.to_bytes(data_type)?)?;
+    }
+    Ok(())
+}
+
+/// The text summary's line on why the 3D truck's seat r.m.s. differs from the half
+/// truck's (`--explain`).
+fn explain_text(e: &truckride::study::explain::Explain) -> String {
+    if e.total_percent.is_nan() {
+        return format!(
+            "\nwhy the models differ: the half truck does not respond to this input (seat r.m.s. {:.3e} m/s^2), so the difference has no share of it\n",
+            e.seat_rms_m_s2["linear"]
+        );
+    }
+    format!(
+        "\nwhy the 3D truck's seat r.m.s. differs from the half truck's, % of the half truck's: total {:+.2} = structure {:+.2}{} + interaction {:+.2}\n",
+        e.total_percent,
+        e.structure_percent,
+        e.effects
+            .iter()
+            .map(|(n, v)| format!(" + {} {v:+.2}", n.trim_end_matches("_percent")))
+            .collect::<String>(),
+        e.interaction_percent
+    )
 }
 
 /// The recording id of a run: a hash of everything that decides what it records (the

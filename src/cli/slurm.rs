@@ -196,21 +196,7 @@ pub fn run(a: SlurmArgs) -> Result<()> {
             .out
             .context("--out DIR: where the scripts, parts, logs and result go")?,
     )?;
-    // The study is checked here, before anything is submitted: its arguments, its
-    // parameters on the truck, its objective and constraints.
-    let parsed =
-        Sweep::try_parse_from(std::iter::once("truckride sweep".to_string()).chain(args.clone()))
-            .map_err(|e| anyhow::anyhow!("the study's arguments: {e}"))?
-            .sweep;
-    if parsed.k.is_some() {
-        anyhow::bail!(
-            "slurm shards studies over --param; the cab-mount grid is --param cabin_mount_front.k,cabin_mount_rear.k=FROM:TO:N --param cabin_mount_front.c,cabin_mount_rear.c=FROM:TO:N"
-        );
-    }
-    let (scene, description) = parsed.truck.scene(parsed.scene.as_ref())?;
-    let model = parsed.model_road.model();
-    let road = super::sweep::road(&parsed.model_road)?;
-    let spec = parsed.study.spec(model, road, parsed.model_road.seed)?;
+    let (scene, description, spec) = checked_study(&args)?;
     let prepared = design::prepare(&scene, &description, &spec)?;
     super::warn(&prepared.header.warnings);
     if shards > prepared.header.designs_total {
@@ -219,15 +205,12 @@ pub fn run(a: SlurmArgs) -> Result<()> {
             prepared.header.designs_total
         )]);
     }
-
-    let binary = match cluster.binary {
-        Some(b) => absolute(&b)?,
+    let binary = match &cluster.binary {
+        Some(b) => absolute(b)?,
         None => std::env::current_exe().context("the path of this truckride")?,
     };
     no_control("--binary", &binary.display().to_string())?;
     let cwd = std::env::current_dir()?;
-    let logs = out.join("logs");
-    let cwd_line = sbatch_path("the current folder", &cwd)?;
     sbatch_path("--out", &out)?;
     // The merge job's outputs, checked now against every input and each other: an output
     // that is an input would fail the merge after every array task has run.
@@ -244,84 +227,26 @@ pub fn run(a: SlurmArgs) -> Result<()> {
             check.declare_folder(d, "--plot (the merge's charts)")?;
         }
     }
-    let part = |i: &str| out.join(format!("part-{i}-of-{shards}.json"));
-    let disp = |p: &Path| quote(&p.display().to_string());
-    let study_args: Vec<String> = args.iter().map(|s| quote(s)).collect();
-    let cpus = cluster.cpus_per_task.unwrap_or(1);
-    let mut head = String::new();
-    if let Some(p) = &cluster.partition {
-        head += &format!("#SBATCH --partition={p}\n");
-    }
-    if let Some(t) = &cluster.time {
-        head += &format!("#SBATCH --time={t}\n");
-    }
-    let array = format!(
-        "#!/bin/bash\n\
-         # Shard ${{SLURM_ARRAY_TASK_ID}} of {shards} of a truckride study ({total} designs, study {hash}).\n\
-         # Written by `truckride slurm sweep`; submit with submit.sh. A shard whose part is\n\
-         # already there is kept, so resubmitting runs only the missing ones.\n\
-         #SBATCH --job-name=truckride-sweep\n\
-         #SBATCH --array=0-{last}\n\
-         #SBATCH --cpus-per-task={cpus}\n\
-         #SBATCH --chdir={cwd}\n\
-         #SBATCH --output={log}\n\
-         {head}\
-         set -euo pipefail\n\
-         export RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n\
-         exec {bin} sweep {args} --shard \"${{SLURM_ARRAY_TASK_ID}}/{shards}\" --part-out {dir}/\"part-${{SLURM_ARRAY_TASK_ID}}-of-{shards}.json\"\n",
-        total = prepared.header.designs_total,
-        hash = prepared.hash(),
-        last = shards - 1,
-        cwd = cwd_line,
-        log = logs.join("shard-%a.out").display(),
-        bin = disp(&binary),
-        args = study_args.join(" "),
-        dir = disp(&out),
-    );
-    let parts: Vec<String> = (0..shards).map(|i| disp(&part(&i.to_string()))).collect();
-    let result = out.join("result.json");
-    let merge = format!(
-        "#!/bin/bash\n\
-         # Merges the {shards} parts of the study into its result (exactly the unsharded\n\
-         # study's --json), once every array task succeeded.\n\
-         #SBATCH --job-name=truckride-merge\n\
-         #SBATCH --chdir={cwd}\n\
-         #SBATCH --output={log}\n\
-         {head}\
-         set -euo pipefail\n\
-         {bin} merge {parts} --json --csv {csv}{plot} > {tmp}\n\
-         mv {tmp} {result}\n",
-        cwd = cwd_line,
-        log = logs.join("merge.out").display(),
-        bin = disp(&binary),
-        parts = parts.join(" "),
-        csv = disp(&absolute(&merge_csv)?),
-        plot = match &cluster.plot {
-            Some(d) => format!(" --plot {}", disp(&absolute(d)?)),
-            None => String::new(),
-        },
-        tmp = disp(&out.join(".result.json.partial")),
-        result = disp(&result),
-    );
-    let submit = format!(
-        "#!/bin/sh\n\
-         # Submits the study's job array and, after every task succeeded, its merge.\n\
-         set -eu\n\
-         cd \"$(dirname \"$0\")\"\n\
-         array=$(sbatch --parsable array.sbatch)\n\
-         array=${{array%%;*}}\n\
-         merge=$(sbatch --parsable --dependency=afterok:\"$array\" merge.sbatch)\n\
-         merge=${{merge%%;*}}\n\
-         echo \"array job $array ({shards} shards), merge job $merge: the result will be \"{result}\n",
-        result = disp(&result),
-    );
+    let job = Job {
+        shards,
+        cpus: cluster.cpus_per_task.unwrap_or(1),
+        cwd_line: sbatch_path("the current folder", &cwd)?,
+        head: directives(cluster.partition.as_deref(), cluster.time.as_deref()),
+        binary: quote(&binary.display().to_string()),
+        logs: out.join("logs"),
+        result: out.join("result.json"),
+        out: out.clone(),
+    };
+    let files = [
+        (out.join("array.sbatch"), job.array_script(&args, &prepared)),
+        (
+            out.join("merge.sbatch"),
+            job.merge_script(&merge_csv, cluster.plot.as_deref())?,
+        ),
+        (out.join("submit.sh"), job.submit_script()),
+    ];
     let mut set = OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
-    let files = [
-        (out.join("array.sbatch"), array),
-        (out.join("merge.sbatch"), merge),
-        (out.join("submit.sh"), submit),
-    ];
     for (p, _) in &files {
         set.declare(p, "a Slurm script")?;
     }
@@ -329,7 +254,8 @@ pub fn run(a: SlurmArgs) -> Result<()> {
         set.stage(p, text.as_bytes())?;
     }
     set.commit()?;
-    std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
+    std::fs::create_dir_all(&job.logs)
+        .with_context(|| format!("{}: cannot create", job.logs.display()))?;
     {
         use std::os::unix::fs::PermissionsExt;
         let submit = out.join("submit.sh");
@@ -345,7 +271,7 @@ pub fn run(a: SlurmArgs) -> Result<()> {
             "shards": shards,
             "designs_total": prepared.header.designs_total,
             "study_hash": prepared.hash(),
-            "result": result,
+            "result": job.result,
         }));
     }
     outln!(
@@ -358,4 +284,141 @@ pub fn run(a: SlurmArgs) -> Result<()> {
     );
     outln!("submit with: {}", out.join("submit.sh").display());
     Ok(())
+}
+
+/// The study checked here, before anything is submitted: its arguments, then (in
+/// `design::prepare`) its parameters on the truck, its objective and constraints.
+fn checked_study(
+    args: &[String],
+) -> Result<(
+    truckride::scene::Scene,
+    truckride::vehicle::Description,
+    truckride::study::design::StudySpec,
+)> {
+    let parsed = Sweep::try_parse_from(
+        std::iter::once("truckride sweep".to_string()).chain(args.iter().cloned()),
+    )
+    .map_err(|e| anyhow::anyhow!("the study's arguments: {e}"))?
+    .sweep;
+    if parsed.k.is_some() {
+        anyhow::bail!(
+            "slurm shards studies over --param; the cab-mount grid is --param cabin_mount_front.k,cabin_mount_rear.k=FROM:TO:N --param cabin_mount_front.c,cabin_mount_rear.c=FROM:TO:N"
+        );
+    }
+    let (scene, description) = parsed.truck.scene(parsed.scene.as_ref())?;
+    let model = parsed.model_road.model();
+    let road = super::sweep::road(&parsed.model_road)?;
+    let spec = parsed.study.spec(model, road, parsed.model_road.seed)?;
+    Ok((scene, description, spec))
+}
+
+/// The cluster's own `#SBATCH` lines (partition, time limit).
+fn directives(partition: Option<&str>, time: Option<&str>) -> String {
+    let mut head = String::new();
+    if let Some(p) = partition {
+        head += &format!("#SBATCH --partition={p}\n");
+    }
+    if let Some(t) = time {
+        head += &format!("#SBATCH --time={t}\n");
+    }
+    head
+}
+
+/// What the scripts of one sharded study share (paths absolute; `binary` quoted for the
+/// shell).
+struct Job {
+    shards: usize,
+    cpus: usize,
+    cwd_line: String,
+    head: String,
+    binary: String,
+    logs: PathBuf,
+    result: PathBuf,
+    out: PathBuf,
+}
+
+fn disp(p: &Path) -> String {
+    quote(&p.display().to_string())
+}
+
+impl Job {
+    /// The array job: each task runs its shard of the study into its part file.
+    fn array_script(&self, args: &[String], prepared: &design::Prepared) -> String {
+        let study_args: Vec<String> = args.iter().map(|s| quote(s)).collect();
+        format!(
+            "#!/bin/bash\n\
+             # Shard ${{SLURM_ARRAY_TASK_ID}} of {shards} of a truckride study ({total} designs, study {hash}).\n\
+             # Written by `truckride slurm sweep`; submit with submit.sh. A shard whose part is\n\
+             # already there is kept, so resubmitting runs only the missing ones.\n\
+             #SBATCH --job-name=truckride-sweep\n\
+             #SBATCH --array=0-{last}\n\
+             #SBATCH --cpus-per-task={cpus}\n\
+             #SBATCH --chdir={cwd}\n\
+             #SBATCH --output={log}\n\
+             {head}\
+             set -euo pipefail\n\
+             export RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-{cpus}}}\"\n\
+             exec {bin} sweep {args} --shard \"${{SLURM_ARRAY_TASK_ID}}/{shards}\" --part-out {dir}/\"part-${{SLURM_ARRAY_TASK_ID}}-of-{shards}.json\"\n",
+            shards = self.shards,
+            total = prepared.header.designs_total,
+            hash = prepared.hash(),
+            last = self.shards - 1,
+            cpus = self.cpus,
+            cwd = self.cwd_line,
+            log = self.logs.join("shard-%a.out").display(),
+            head = self.head,
+            bin = self.binary,
+            args = study_args.join(" "),
+            dir = disp(&self.out),
+        )
+    }
+
+    /// The merge job: the parts into the study's result, once every task succeeded.
+    fn merge_script(&self, merge_csv: &Path, plot: Option<&Path>) -> Result<String> {
+        let parts: Vec<String> = (0..self.shards)
+            .map(|i| disp(&self.out.join(format!("part-{i}-of-{}.json", self.shards))))
+            .collect();
+        Ok(format!(
+            "#!/bin/bash\n\
+             # Merges the {shards} parts of the study into its result (exactly the unsharded\n\
+             # study's --json), once every array task succeeded.\n\
+             #SBATCH --job-name=truckride-merge\n\
+             #SBATCH --chdir={cwd}\n\
+             #SBATCH --output={log}\n\
+             {head}\
+             set -euo pipefail\n\
+             {bin} merge {parts} --json --csv {csv}{plot} > {tmp}\n\
+             mv {tmp} {result}\n",
+            shards = self.shards,
+            cwd = self.cwd_line,
+            log = self.logs.join("merge.out").display(),
+            head = self.head,
+            bin = self.binary,
+            parts = parts.join(" "),
+            csv = disp(&absolute(merge_csv)?),
+            plot = match plot {
+                Some(d) => format!(" --plot {}", disp(&absolute(d)?)),
+                None => String::new(),
+            },
+            tmp = disp(&self.out.join(".result.json.partial")),
+            result = disp(&self.result),
+        ))
+    }
+
+    /// The submitter: the array, then the merge after every task succeeded.
+    fn submit_script(&self) -> String {
+        format!(
+            "#!/bin/sh\n\
+             # Submits the study's job array and, after every task succeeded, its merge.\n\
+             set -eu\n\
+             cd \"$(dirname \"$0\")\"\n\
+             array=$(sbatch --parsable array.sbatch)\n\
+             array=${{array%%;*}}\n\
+             merge=$(sbatch --parsable --dependency=afterok:\"$array\" merge.sbatch)\n\
+             merge=${{merge%%;*}}\n\
+             echo \"array job $array ({shards} shards), merge job $merge: the result will be \"{result}\n",
+            shards = self.shards,
+            result = disp(&self.result),
+        )
+    }
 }

@@ -27,7 +27,7 @@ pub fn table(report: &IterationReport, target: &Target) -> String {
         header += &format!(" {:>24}", truncate(n, 24));
     }
     let _ = writeln!(s, "{header}");
-    let _ = writeln!(s, "  {:>9} {}", "", "r.m.s. error % (peak error)");
+    let _ = writeln!(s, "  {:>9} r.m.s. error % (peak error)", "");
     for it in &report.iterations {
         let mut row = format!("  {:>9}", it.iteration);
         for n in &names {

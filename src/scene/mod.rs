@@ -163,96 +163,7 @@ impl Scene {
             key: key.to_string(),
             problem,
         };
-        for (key, v) in [
-            ("duration_s", f.duration_s),
-            ("time_step_s", f.time_step_s),
-            ("output_rate_hz", f.output_rate_hz),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(
-                    key,
-                    format!("{v} must be a positive, finite number"),
-                ));
-            }
-        }
-        if let Some(r) = f.outputs.animation_rate_hz
-            && !(r.is_finite() && r > 0.0 && r <= f.output_rate_hz)
-        {
-            return Err(invalid(
-                "outputs.animation_rate_hz",
-                format!(
-                    "{r} must be positive and at most output_rate_hz = {}",
-                    f.output_rate_hz
-                ),
-            ));
-        }
-        use crate::limits;
-        if f.duration_s > limits::MAX_DURATION_S {
-            return Err(invalid(
-                "duration_s",
-                format!(
-                    "{} s is longer than a run may be ({} s); split the test into several runs",
-                    f.duration_s,
-                    limits::MAX_DURATION_S
-                ),
-            ));
-        }
-        if f.time_step_s < limits::MIN_TIME_STEP_S {
-            return Err(invalid(
-                "time_step_s",
-                format!(
-                    "{} s is below the smallest step ({} s)",
-                    f.time_step_s,
-                    limits::MIN_TIME_STEP_S
-                ),
-            ));
-        }
-        let samples = f.duration_s * f.output_rate_hz;
-        if samples > limits::MAX_OUTPUT_SAMPLES {
-            return Err(invalid(
-                "output_rate_hz",
-                format!(
-                    "{} Hz for {} s is {samples:.0} output samples, more than a run may keep ({:.0}); lower the rate or shorten the run",
-                    f.output_rate_hz,
-                    f.duration_s,
-                    limits::MAX_OUTPUT_SAMPLES
-                ),
-            ));
-        }
-        let steps = f.duration_s / f.time_step_s;
-        if steps > limits::MAX_PHYSICS_STEPS {
-            return Err(invalid(
-                "time_step_s",
-                format!(
-                    "{} s for {} s is {steps:.0} physics steps, more than a run may take ({:.0})",
-                    f.time_step_s,
-                    f.duration_s,
-                    limits::MAX_PHYSICS_STEPS
-                ),
-            ));
-        }
-        let output_step = 1.0 / f.output_rate_hz;
-        if output_step < f.time_step_s * (1.0 - 1e-9) {
-            return Err(invalid(
-                "output_rate_hz",
-                format!(
-                    "{} Hz is faster than the physics step of {} s allows (at most {} Hz)",
-                    f.output_rate_hz,
-                    f.time_step_s,
-                    1.0 / f.time_step_s
-                ),
-            ));
-        }
-        let ratio = output_step / f.time_step_s;
-        if (ratio - ratio.round()).abs() > 1e-6 {
-            return Err(invalid(
-                "output_rate_hz",
-                format!(
-                    "the output interval {output_step} s must be a whole number of physics steps of {} s",
-                    f.time_step_s
-                ),
-            ));
-        }
+        check_clock(&f).map_err(|(key, problem)| invalid(key, problem))?;
         if f.excitation.is_empty() {
             return Err(invalid(
                 "excitation",
@@ -514,4 +425,98 @@ impl Scene {
         }
         Ok(ex)
     }
+}
+
+/// The scene's clock: a positive, finite duration, step and output rate, within the
+/// limits of a run, the output interval a whole number of physics steps, the animation
+/// no faster than the output. The key and the problem when it is not so.
+fn check_clock(f: &SceneFile) -> Result<(), (&'static str, String)> {
+    use crate::limits;
+    for (key, v) in [
+        ("duration_s", f.duration_s),
+        ("time_step_s", f.time_step_s),
+        ("output_rate_hz", f.output_rate_hz),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err((key, format!("{v} must be a positive, finite number")));
+        }
+    }
+    if let Some(r) = f.outputs.animation_rate_hz
+        && !(r.is_finite() && r > 0.0 && r <= f.output_rate_hz)
+    {
+        return Err((
+            "outputs.animation_rate_hz",
+            format!(
+                "{r} must be positive and at most output_rate_hz = {}",
+                f.output_rate_hz
+            ),
+        ));
+    }
+    if f.duration_s > limits::MAX_DURATION_S {
+        return Err((
+            "duration_s",
+            format!(
+                "{} s is longer than a run may be ({} s); split the test into several runs",
+                f.duration_s,
+                limits::MAX_DURATION_S
+            ),
+        ));
+    }
+    if f.time_step_s < limits::MIN_TIME_STEP_S {
+        return Err((
+            "time_step_s",
+            format!(
+                "{} s is below the smallest step ({} s)",
+                f.time_step_s,
+                limits::MIN_TIME_STEP_S
+            ),
+        ));
+    }
+    let samples = f.duration_s * f.output_rate_hz;
+    if samples > limits::MAX_OUTPUT_SAMPLES {
+        return Err((
+            "output_rate_hz",
+            format!(
+                "{} Hz for {} s is {samples:.0} output samples, more than a run may keep ({:.0}); lower the rate or shorten the run",
+                f.output_rate_hz,
+                f.duration_s,
+                limits::MAX_OUTPUT_SAMPLES
+            ),
+        ));
+    }
+    let steps = f.duration_s / f.time_step_s;
+    if steps > limits::MAX_PHYSICS_STEPS {
+        return Err((
+            "time_step_s",
+            format!(
+                "{} s for {} s is {steps:.0} physics steps, more than a run may take ({:.0})",
+                f.time_step_s,
+                f.duration_s,
+                limits::MAX_PHYSICS_STEPS
+            ),
+        ));
+    }
+    let output_step = 1.0 / f.output_rate_hz;
+    if output_step < f.time_step_s * (1.0 - 1e-9) {
+        return Err((
+            "output_rate_hz",
+            format!(
+                "{} Hz is faster than the physics step of {} s allows (at most {} Hz)",
+                f.output_rate_hz,
+                f.time_step_s,
+                1.0 / f.time_step_s
+            ),
+        ));
+    }
+    let ratio = output_step / f.time_step_s;
+    if (ratio - ratio.round()).abs() > 1e-6 {
+        return Err((
+            "output_rate_hz",
+            format!(
+                "the output interval {output_step} s must be a whole number of physics steps of {} s",
+                f.time_step_s
+            ),
+        ));
+    }
+    Ok(())
 }

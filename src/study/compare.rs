@@ -210,7 +210,6 @@ pub fn run(
     let truck = base
         .truck(description)
         .map_err(crate::run::RunError::from)?;
-    let wheelbase = truck.wheelbase_m();
     // Travel to the bump stop per group.
     let mut travel = BTreeMap::new();
     for e in &truck.elements {
@@ -219,6 +218,13 @@ pub fn run(
             *v = v.min(t);
         }
     }
+    let study = Study {
+        base,
+        description,
+        spec,
+        truck: &truck,
+        travel: &travel,
+    };
     let cells: Vec<(f64, f64)> = spec
         .heights_m
         .iter()
@@ -227,103 +233,10 @@ pub fn run(
     let bar = progress(cells.len() as u64, "compare");
     let rows: Vec<CompareCell> = cells
         .par_iter()
-        .map(|&(h, v)| -> Result<CompareCell, StudyError> {
-            let mut point = cell_scene(base, h, v, spec.length_m, wheelbase);
-            point.effects = NonlinearEffects::default();
-            point.tyre_envelope = TyreEnvelope::Point;
-            let mut scene = point.clone();
-            scene.tyre_envelope = spec.tyre_envelope;
-            let enveloped = spec.tyre_envelope != TyreEnvelope::Point;
-            let lin_out = run_scene(&point, description, &[ModelKind::Linear])?;
-            let out = run_scene(&scene, description, &[ModelKind::Multibody])?;
-            let lin_summary = lin_out.summary();
-            let summary = out.summary();
-            let lin = &lin_summary.models["linear"];
-            let mb = &summary.models["multibody"];
-            let mb_run = out
-                .models
-                .iter()
-                .find(|m| m.kind == ModelKind::Multibody)
-                .ok_or_else(|| StudyError::Argument("the multibody model gave no result".into()))?;
-            let ev = events(mb, mb_run, &travel);
-            let mut effects = BTreeMap::new();
-            let mut explain = None;
-            if spec.attribute {
-                let seat_rms = |s: &Scene| -> Result<f64, StudyError> {
-                    let o = run_scene(s, description, &[ModelKind::Multibody])?;
-                    Ok(o.summary().models["multibody"].seat.rms_m_s2)
-                };
-                let mut without = BTreeMap::new();
-                for name in EFFECTS
-                    .into_iter()
-                    .filter(|n| *n != "nonlinear_laws" || truck.has_nonlinear_laws())
-                {
-                    let mut s = scene.clone();
-                    s.effects = scene.effects.without(name);
-                    let rms = seat_rms(&s)?;
-                    without.insert(name, rms);
-                    effects.insert(name.to_string(), change_percent(mb.seat.rms_m_s2, rms));
-                }
-                let linearised = run_scene(&point, description, &[ModelKind::Linearised])?;
-                let l3 = linearised.summary().models["linearised"].seat.rms_m_s2;
-                let mut parts: Vec<(&str, f64)> = NonlinearEffects::NONLINEAR
-                    .iter()
-                    .filter_map(|n| Some((*n, *without.get(n)?)))
-                    .collect();
-                if enveloped {
-                    let on_point = seat_rms(&point)?;
-                    effects.insert(
-                        "tyre_envelope".to_string(),
-                        change_percent(mb.seat.rms_m_s2, on_point),
-                    );
-                    parts.push(("tyre_envelope", on_point));
-                }
-                explain = Some(crate::study::explain::decompose(
-                    lin.seat.rms_m_s2,
-                    l3,
-                    mb.seat.rms_m_s2,
-                    &parts,
-                ));
-            }
-            let mut acting: Vec<String> = effects
-                .iter()
-                .filter(|(_, c)| c.abs() >= ACTING_THRESHOLD_PERCENT)
-                .map(|(n, _)| n.clone())
-                .collect();
-            for (seen, name) in [
-                (!ev.lift_off.is_empty(), "tyre_lift_off"),
-                (!ev.bump_stop.is_empty(), "bump_stops"),
-            ] {
-                if seen && !acting.iter().any(|a| a == name) {
-                    acting.push(name.to_string());
-                }
-            }
-            acting.sort();
-            let dominant = effects
-                .iter()
-                .filter(|(n, _)| acting.contains(n))
-                .max_by(|a, b| {
-                    a.1.abs()
-                        .partial_cmp(&b.1.abs())
-                        .unwrap_or(std::cmp::Ordering::Equal)
-                })
-                .map(|(n, _)| n.clone());
+        .map(|&(h, v)| {
+            let cell = study.cell(h, v);
             bar.inc(1);
-            Ok(CompareCell {
-                height_m: h,
-                speed_kmh: v,
-                linear_rms_m_s2: lin.seat.rms_m_s2,
-                multibody_rms_m_s2: mb.seat.rms_m_s2,
-                tyre_envelope: spec.tyre_envelope.as_str(),
-                rms_ratio: mb.seat.rms_m_s2 / lin.seat.rms_m_s2,
-                linear_a_w_m_s2: lin.seat.iso.as_ref().map(|i| i.a_w_m_s2),
-                multibody_a_w_m_s2: mb.seat.iso.as_ref().map(|i| i.a_w_m_s2),
-                events: ev,
-                effects,
-                explain,
-                acting,
-                dominant,
-            })
+            cell
         })
         .collect::<Result<_, _>>()?;
     bar.finish_and_clear();
@@ -333,6 +246,137 @@ pub fn run(
         speeds_kmh: spec.speeds_kmh.clone(),
         cells: rows,
     })
+}
+
+/// What every cell of a comparison shares.
+struct Study<'a> {
+    base: &'a Scene,
+    description: &'a Description,
+    spec: &'a CompareSpec,
+    truck: &'a crate::vehicle::Truck,
+    /// Travel to the bump stop per element group, m.
+    travel: &'a BTreeMap<String, f64>,
+}
+
+impl Study<'_> {
+    /// One cell: the bump of height `h` (m) at speed `v` (km/h), the half truck on point
+    /// contact against the 3D truck with every effect (and the tyre envelope asked for).
+    fn cell(&self, h: f64, v: f64) -> Result<CompareCell, StudyError> {
+        let (spec, description) = (self.spec, self.description);
+        let mut point = cell_scene(self.base, h, v, spec.length_m, self.truck.wheelbase_m());
+        point.effects = NonlinearEffects::default();
+        point.tyre_envelope = TyreEnvelope::Point;
+        let mut scene = point.clone();
+        scene.tyre_envelope = spec.tyre_envelope;
+        let lin_out = run_scene(&point, description, &[ModelKind::Linear])?;
+        let out = run_scene(&scene, description, &[ModelKind::Multibody])?;
+        let lin_summary = lin_out.summary();
+        let summary = out.summary();
+        let lin = &lin_summary.models["linear"];
+        let mb = &summary.models["multibody"];
+        let mb_run = out
+            .models
+            .iter()
+            .find(|m| m.kind == ModelKind::Multibody)
+            .ok_or_else(|| StudyError::Argument("the multibody model gave no result".into()))?;
+        let ev = events(mb, mb_run, self.travel);
+        let (effects, explain) = if spec.attribute {
+            let (effects, explain) = self.attribute(&point, &scene, lin, mb)?;
+            (effects, Some(explain))
+        } else {
+            (BTreeMap::new(), None)
+        };
+        let (acting, dominant) = acting_effects(&effects, &ev);
+        Ok(CompareCell {
+            height_m: h,
+            speed_kmh: v,
+            linear_rms_m_s2: lin.seat.rms_m_s2,
+            multibody_rms_m_s2: mb.seat.rms_m_s2,
+            tyre_envelope: spec.tyre_envelope.as_str(),
+            rms_ratio: mb.seat.rms_m_s2 / lin.seat.rms_m_s2,
+            linear_a_w_m_s2: lin.seat.iso.as_ref().map(|i| i.a_w_m_s2),
+            multibody_a_w_m_s2: mb.seat.iso.as_ref().map(|i| i.a_w_m_s2),
+            events: ev,
+            effects,
+            explain,
+            acting,
+            dominant,
+        })
+    }
+
+    /// Each effect's share of the 3D truck's seat r.m.s. (the change when it alone is
+    /// off, %), and the decomposition of the models' difference.
+    fn attribute(
+        &self,
+        point: &Scene,
+        scene: &Scene,
+        lin: &ModelSummary,
+        mb: &ModelSummary,
+    ) -> Result<(BTreeMap<String, f64>, crate::study::explain::Explain), StudyError> {
+        let description = self.description;
+        let seat_rms = |s: &Scene| -> Result<f64, StudyError> {
+            let o = run_scene(s, description, &[ModelKind::Multibody])?;
+            Ok(o.summary().models["multibody"].seat.rms_m_s2)
+        };
+        let mut effects = BTreeMap::new();
+        let mut without = BTreeMap::new();
+        for name in EFFECTS
+            .into_iter()
+            .filter(|n| *n != "nonlinear_laws" || self.truck.has_nonlinear_laws())
+        {
+            let mut s = scene.clone();
+            s.effects = scene.effects.without(name);
+            let rms = seat_rms(&s)?;
+            without.insert(name, rms);
+            effects.insert(name.to_string(), change_percent(mb.seat.rms_m_s2, rms));
+        }
+        let linearised = run_scene(point, description, &[ModelKind::Linearised])?;
+        let l3 = linearised.summary().models["linearised"].seat.rms_m_s2;
+        let mut parts: Vec<(&str, f64)> = NonlinearEffects::NONLINEAR
+            .iter()
+            .filter_map(|n| Some((*n, *without.get(n)?)))
+            .collect();
+        if self.spec.tyre_envelope != TyreEnvelope::Point {
+            let on_point = seat_rms(point)?;
+            effects.insert(
+                "tyre_envelope".to_string(),
+                change_percent(mb.seat.rms_m_s2, on_point),
+            );
+            parts.push(("tyre_envelope", on_point));
+        }
+        let explain =
+            crate::study::explain::decompose(lin.seat.rms_m_s2, l3, mb.seat.rms_m_s2, &parts);
+        Ok((effects, explain))
+    }
+}
+
+/// The effects acting in a cell (a share of at least [`ACTING_THRESHOLD_PERCENT`], or an
+/// event seen: a tyre lifting off, a bump stop reached), and the one with the largest share.
+fn acting_effects(effects: &BTreeMap<String, f64>, ev: &Events) -> (Vec<String>, Option<String>) {
+    let mut acting: Vec<String> = effects
+        .iter()
+        .filter(|(_, c)| c.abs() >= ACTING_THRESHOLD_PERCENT)
+        .map(|(n, _)| n.clone())
+        .collect();
+    for (seen, name) in [
+        (!ev.lift_off.is_empty(), "tyre_lift_off"),
+        (!ev.bump_stop.is_empty(), "bump_stops"),
+    ] {
+        if seen && !acting.iter().any(|a| a == name) {
+            acting.push(name.to_string());
+        }
+    }
+    acting.sort();
+    let dominant = effects
+        .iter()
+        .filter(|(n, _)| acting.contains(n))
+        .max_by(|a, b| {
+            a.1.abs()
+                .partial_cmp(&b.1.abs())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .map(|(n, _)| n.clone());
+    (acting, dominant)
 }
 
 /// Writes the charts into `dir`: the r.m.s. ratio over speed per height, both models'

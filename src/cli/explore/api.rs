@@ -104,7 +104,7 @@ pub fn cli_args(
 }
 
 /// Parses `args` with the CLI's parser for `T`.
-fn parse<T: clap::Args>(args: Vec<String>) -> Result<T, ApiError> {
+pub(super) fn parse<T: clap::Args>(args: Vec<String>) -> Result<T, ApiError> {
     #[derive(Parser)]
     #[command(no_binary_name = false)]
     struct Wrap<T: clap::Args> {
@@ -117,7 +117,7 @@ fn parse<T: clap::Args>(args: Vec<String>) -> Result<T, ApiError> {
 }
 
 /// Runs `f` on a blocking thread (the models are synchronous).
-async fn blocking<T: Send + 'static>(
+pub(super) async fn blocking<T: Send + 'static>(
     f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
 ) -> Result<T, ApiError> {
     tokio::task::spawn_blocking(f).await.map_err(|e| {
@@ -521,116 +521,6 @@ pub async fn load(
             "scenario": scenario,
             "set": set,
             "description": table.get("description").and_then(|d| d.as_str()),
-        })))
-    })
-    .await
-}
-
-/// A field the page edits: `NAME.FIELD`, what it is, its unit.
-#[derive(Debug, Clone, PartialEq)]
-pub struct EditableField {
-    /// `GROUP.FIELD` or `LINK.mass`, as `--set` takes it.
-    pub key: String,
-    /// What it is, for a person.
-    pub label: String,
-    /// Its unit.
-    pub unit: String,
-}
-
-/// The parameters of a law that set the ride: its vertical (or torsional) rate, damping
-/// and friction, the half truck's k and c; not its bushing rates, stops or grip.
-const RIDE_PARAMETERS: [&str; 7] = [
-    "k",
-    "c",
-    "c_rebound",
-    "c_compression",
-    "friction_n",
-    "k_roll",
-    "c_roll",
-];
-
-/// The fields the page edits, from the truck loaded (not a fixed list, so that each truck
-/// offers its own elements): the ride parameters of the groups the half truck has (its
-/// k1..k7 and the dampers and friction beside them), then the masses of the bodies the
-/// half truck moves.
-pub fn editable_fields(truck: &truckride::vehicle::Truck) -> Vec<EditableField> {
-    let mut out = Vec::new();
-    for g in truck.half_truck_groups() {
-        let Some(e) = truck.group(g).next() else {
-            continue;
-        };
-        for f in e
-            .law
-            .fields()
-            .into_iter()
-            .filter(|f| RIDE_PARAMETERS.contains(&f.name) && f.value.is_finite())
-        {
-            out.push(EditableField {
-                key: format!("{g}.{}", f.name),
-                label: format!("{}: {}", g.replace('_', " "), f.meaning),
-                unit: f.unit.to_string(),
-            });
-        }
-    }
-    let mut bodies: Vec<&str> = Vec::new();
-    for b in &truck.bodies {
-        let lumped = truck.half_truck_body(&b.name);
-        if b.role.is_dynamic() && lumped == b.name && !bodies.contains(&b.name.as_str()) {
-            bodies.push(&b.name);
-        }
-    }
-    for b in bodies {
-        out.push(EditableField {
-            key: format!("{b}.mass"),
-            label: format!("{} mass", b.replace('_', " ")),
-            unit: "kg".into(),
-        });
-    }
-    out
-}
-
-fn field_value(truck: &truckride::vehicle::Truck, key: &str) -> Option<f64> {
-    let (target, field) = key.rsplit_once('.')?;
-    if field == "mass" {
-        return truck.body(target).map(|b| b.mass_kg);
-    }
-    truck.group(target).next().and_then(|e| e.law.get(field))
-}
-
-/// `GET /api/fields`: every field the page edits with its value in the current design
-/// and in the base design (the preset and scenario without the overrides).
-pub async fn fields(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> ApiResult {
-    let args = cli_args(&state, "fields", &pairs(q), &[])?;
-    #[derive(Debug, clap::Args)]
-    struct Only {
-        #[command(flatten)]
-        truck: TruckArgs,
-    }
-    let a: Only = parse(args)?;
-    blocking(move || {
-        let (truck, _) = a.truck.build_with_description()?;
-        let base_args = TruckArgs {
-            set: Vec::new(),
-            ..a.truck.clone()
-        };
-        let (base, _) = base_args.build_with_description()?;
-        let limits = Constraints::for_truck(&truck);
-        let (_, description) = a.truck.build_with_description()?;
-        Ok(Json(json!({
-            "preset": truck.variant.preset,
-            "scenario": truck.variant.scenario,
-            "fields": editable_fields(&base).iter().map(|f| json!({
-                "key": f.key,
-                "label": f.label,
-                "unit": f.unit,
-                "value": field_value(&truck, &f.key),
-                "base": field_value(&base, &f.key),
-            })).collect::<Vec<_>>(),
-            "rattle_space_m": limits.max_travel_m,
-            "min_seat_hz": limits.min_seat_hz,
-            // The loaded description's own presets and design scenarios.
-            "presets": description.presets().iter().map(|p| p.name.clone()).collect::<Vec<_>>(),
-            "scenarios": description.scenarios().iter().map(|s| s.number).collect::<Vec<u32>>(),
         })))
     })
     .await

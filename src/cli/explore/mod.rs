@@ -6,6 +6,7 @@
 //! design is a background job, a few at a time, the others queued.
 
 mod api;
+mod fields;
 mod jobs;
 mod listener;
 
@@ -138,7 +139,7 @@ async fn serve(state: Arc<State>, host: &str, port: u16) -> Result<()> {
         .route("/api/info", get(api::info))
         .route("/api/scenes", get(api::scenes))
         .route("/api/params", get(api::params))
-        .route("/api/fields", get(api::fields))
+        .route("/api/fields", get(fields::fields))
         .route("/api/modes", get(api::modes))
         .route("/api/frf", get(api::frf))
         .route("/api/comfort", get(api::comfort))

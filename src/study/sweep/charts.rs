@@ -39,12 +39,40 @@ pub fn plot(
     description: &Description,
     dir: &Path,
 ) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
-    let mut files = Vec::new();
-    let kn = |k: f64| format!("{:.0} kN/m", k / 1e3);
-    let who = match result.model {
+    let mut files = a_w_over_damping(result, dir)?;
+    files.extend(maps(result, dir)?);
+    files.extend(transmissibility_families(result, scene, description, dir)?);
+    Ok(files)
+}
+
+fn kn(k: f64) -> String {
+    format!("{:.0} kN/m", k / 1e3)
+}
+
+/// Which model the sweep ran, as the charts' titles name it.
+fn who(result: &SweepResult) -> &'static str {
+    match result.model {
         SweepModel::Linear => "7-DOF half truck",
         SweepModel::Multibody => "3D multibody truck",
-    };
+    }
+}
+
+/// The optimum's rate and damping among the grid's values (indices), when it is on it.
+fn optimum_indices(result: &SweepResult) -> (Option<usize>, Option<usize>) {
+    let o = result.optimum.as_ref();
+    (
+        o.and_then(|o| result.k_values.iter().position(|k| *k == o.k)),
+        o.and_then(|o| result.c_values.iter().position(|c| *c == o.c)),
+    )
+}
+
+/// a_w over damping, one curve per rate: solid where feasible, dashed where not
+/// (Figures 5.3, 6.7).
+fn a_w_over_damping(
+    result: &SweepResult,
+    dir: &Path,
+) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
+    let who = who(result);
     let mark = result.optimum.as_ref().map(|o| Mark {
         label: format!(
             "optimum{}: k {}, c {:.0} N s/m, a_w {:.3} m/s²",
@@ -59,17 +87,8 @@ pub fn plot(
         ),
         at: (o.c, o.a_w_m_s2),
     });
-
-    // a_w over damping, one curve per rate: solid where feasible, dashed where not.
+    let (optimum_k, _) = optimum_indices(result);
     let mut lines = Vec::new();
-    let optimum_k = result
-        .optimum
-        .as_ref()
-        .and_then(|o| result.k_values.iter().position(|k| *k == o.k));
-    let optimum_c = result
-        .optimum
-        .as_ref()
-        .and_then(|o| result.c_values.iter().position(|c| *c == o.c));
     for (n, i) in spread_with(result.k_values.len(), MAX_CURVES, optimum_k)
         .into_iter()
         .enumerate()
@@ -98,17 +117,25 @@ pub fn plot(
             dashed: false,
         });
     }
-    files.extend(plot::lines(
+    Ok(plot::lines(
         &dir.join("sweep-a_w-over-damping"),
-        &format!("Seat a_w over cabin-mount damping per rate ({who}; Figures 5.3, 6.7)\n{}; dashed: violates a constraint", result.road),
+        &format!(
+            "Seat a_w over cabin-mount damping per rate ({who}; Figures 5.3, 6.7)\n{}; dashed: violates a constraint",
+            result.road
+        ),
         "cabin-mount damping c, N s/m",
         "seat a_w (Wk), m/s²",
         false,
         &lines,
         mark.as_slice(),
-    )?);
+    )?)
+}
 
-    // Maps over the grid with the constraint boundaries.
+/// Maps of a_w, seat frequency and travel over the grid, with each constraint's boundary
+/// and the optimum.
+fn maps(result: &SweepResult, dir: &Path) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
+    let who = who(result);
+    let mut files = Vec::new();
     let at_kc = result.optimum.as_ref().map(|o| Mark {
         label: format!("optimum: k {}, c {:.0} N s/m", kn(o.k), o.c),
         at: (o.k, o.c),
@@ -161,8 +188,19 @@ pub fn plot(
             at_kc.as_slice(),
         )?);
     }
+    Ok(files)
+}
 
-    // FRF families at the optimum's damping (over rate) and rate (over damping).
+/// The seat/axle transmissibility families of the half truck at the optimum's damping
+/// (over rate, Figure 4.27) and rate (over damping, Figure 4.28).
+fn transmissibility_families(
+    result: &SweepResult,
+    scene: &Scene,
+    description: &Description,
+    dir: &Path,
+) -> Result<Vec<crate::plot::ChartFile>, StudyError> {
+    let (optimum_k, optimum_c) = optimum_indices(result);
+    let mut files = Vec::new();
     let (_, half, base_values) = base_design(scene, description)?;
     let (k_opt, c_opt) = result
         .optimum

@@ -324,20 +324,7 @@ pub fn run(
         (spec.model, &spec.road),
         (SweepModel::Linear, Road::Iso8608(_))
     );
-    let points = spec.k.n.saturating_mul(spec.c.n);
-    let (max, why) = limit(spec.model, frequency_domain);
-    if points > max {
-        return Err(StudyError::Argument(format!(
-            "{} x {} = {points} designs exceed the limit of {max} for this sweep: {why}",
-            spec.k.n, spec.c.n
-        )));
-    }
-    if spec.k.from <= 0.0 {
-        return Err(StudyError::Argument(format!(
-            "--k from {} N/m: a cabin mount needs a positive rate to carry the cabin",
-            spec.k.from
-        )));
-    }
+    check_grid(spec, frequency_domain)?;
     let (truck, half, base_values) = base_design(scene, description)?;
     let constraints = spec
         .constraints
@@ -354,37 +341,7 @@ pub fn run(
         .iter()
         .flat_map(|&k| cs.iter().map(move |&c| (k, c)))
         .collect();
-
-    // The road, prepared once for all designs.
-    enum Prepared {
-        Time(RoadSamples),
-        Frequency(Box<FrequencyDomain>),
-        Multibody(Box<Scene>),
-    }
-    let (prepared, road_label) = match (&spec.road, spec.model) {
-        (Road::Scene, SweepModel::Linear) => {
-            let ex = scene
-                .excitation(&truck, scene.output_step_s())
-                .map_err(crate::run::RunError::from)?;
-            let plates = ex.sample(scene.output_step_s(), scene.output_samples());
-            (Prepared::Time(road_samples(&plates)), scene_label(scene))
-        }
-        (Road::Scene, SweepModel::Multibody) => (
-            Prepared::Multibody(Box::new(scene.clone())),
-            scene_label(scene),
-        ),
-        (Road::Iso8608(r), SweepModel::Linear) => (
-            Prepared::Frequency(Box::new(FrequencyDomain::new(&half, r)?)),
-            r.label(),
-        ),
-        (Road::Iso8608(r), SweepModel::Multibody) => {
-            r.class()?;
-            (
-                Prepared::Multibody(Box::new(r.scene(scene, r.duration_s)?)),
-                r.label(),
-            )
-        }
-    };
+    let (prepared, road_label) = PreparedRoad::new(spec, scene, &truck, &half)?;
     // One design: the half truck with its mounts (for its seat mode, and the run when
     // the linear model runs in time), and what the road gives.
     let design = |v: [f64; 4]| -> (Evaluation, Option<f64>) {
@@ -393,9 +350,9 @@ pub fn run(
             Err(e) => return (Evaluation::failed(e), None),
         };
         let e = match &prepared {
-            Prepared::Time(road) => linear_time(&h, road),
-            Prepared::Frequency(fd) => fd.evaluate(v),
-            Prepared::Multibody(s) => multibody(s, description, v),
+            PreparedRoad::Time(road) => linear_time(&h, road),
+            PreparedRoad::Frequency(fd) => fd.evaluate(v),
+            PreparedRoad::Multibody(s) => multibody(s, description, v),
         };
         (e, seat_damped_hz(&h))
     };
@@ -427,26 +384,7 @@ pub fn run(
     let cross_check = match (&spec.road, optimum_point, frequency_domain) {
         (Road::Iso8608(r), Some(p), true) if spec.cross_check => {
             let v = mount_values(spec.mounts, base_values, p.k, p.c);
-            let s = r
-                .scene(scene, r.duration_s)?
-                .with_cli(None, None, overrides(v));
-            let out = run_scene(&s, description, &[ModelKind::Linear])?;
-            let summary = out.summary();
-            let time = summary
-                .models
-                .get("linear")
-                .and_then(|m| m.seat.iso.as_ref())
-                .map(|i| i.a_w_m_s2);
-            match (time, p.a_w_m_s2) {
-                (Some(t), Some(f)) => Some(CrossCheck {
-                    frequency_domain_a_w_m_s2: f,
-                    time_domain_a_w_m_s2: t,
-                    difference_percent: super::change_percent(t, f),
-                    duration_s: r.duration_s,
-                    seed: r.seed,
-                }),
-                _ => None,
-            }
+            time_domain_check(scene, description, r, v, p.a_w_m_s2)?
         }
         _ => None,
     };
@@ -467,6 +405,103 @@ pub fn run(
         base,
         cross_check,
         grid,
+    })
+}
+
+/// Refuses a grid larger than the method can run, or one whose rates start at none.
+fn check_grid(spec: &SweepSpec, frequency_domain: bool) -> Result<(), StudyError> {
+    let points = spec.k.n.saturating_mul(spec.c.n);
+    let (max, why) = limit(spec.model, frequency_domain);
+    if points > max {
+        return Err(StudyError::Argument(format!(
+            "{} x {} = {points} designs exceed the limit of {max} for this sweep: {why}",
+            spec.k.n, spec.c.n
+        )));
+    }
+    if spec.k.from <= 0.0 {
+        return Err(StudyError::Argument(format!(
+            "--k from {} N/m: a cabin mount needs a positive rate to carry the cabin",
+            spec.k.from
+        )));
+    }
+    Ok(())
+}
+
+/// The road, prepared once for all designs: the scene's plates sampled for the half truck
+/// in time, the ISO 8608 road's spectra for it in frequency, or the scene the 3D truck
+/// runs.
+enum PreparedRoad {
+    Time(RoadSamples),
+    Frequency(Box<FrequencyDomain>),
+    Multibody(Box<Scene>),
+}
+
+impl PreparedRoad {
+    /// The prepared road and its label in the result.
+    fn new(
+        spec: &SweepSpec,
+        scene: &Scene,
+        truck: &crate::vehicle::Truck,
+        half: &HalfTruck,
+    ) -> Result<(Self, String), StudyError> {
+        Ok(match (&spec.road, spec.model) {
+            (Road::Scene, SweepModel::Linear) => {
+                let ex = scene
+                    .excitation(truck, scene.output_step_s())
+                    .map_err(crate::run::RunError::from)?;
+                let plates = ex.sample(scene.output_step_s(), scene.output_samples());
+                (
+                    PreparedRoad::Time(road_samples(&plates)),
+                    scene_label(scene),
+                )
+            }
+            (Road::Scene, SweepModel::Multibody) => (
+                PreparedRoad::Multibody(Box::new(scene.clone())),
+                scene_label(scene),
+            ),
+            (Road::Iso8608(r), SweepModel::Linear) => (
+                PreparedRoad::Frequency(Box::new(FrequencyDomain::new(half, r)?)),
+                r.label(),
+            ),
+            (Road::Iso8608(r), SweepModel::Multibody) => {
+                r.class()?;
+                (
+                    PreparedRoad::Multibody(Box::new(r.scene(scene, r.duration_s)?)),
+                    r.label(),
+                )
+            }
+        })
+    }
+}
+
+/// The frequency-domain optimum checked by a run of the half truck in time on the same
+/// ISO 8608 road (`--cross-check`).
+fn time_domain_check(
+    scene: &Scene,
+    description: &Description,
+    road: &IsoRoad,
+    mounts: [f64; 4],
+    frequency_a_w_m_s2: Option<f64>,
+) -> Result<Option<CrossCheck>, StudyError> {
+    let s = road
+        .scene(scene, road.duration_s)?
+        .with_cli(None, None, overrides(mounts));
+    let out = run_scene(&s, description, &[ModelKind::Linear])?;
+    let summary = out.summary();
+    let time = summary
+        .models
+        .get("linear")
+        .and_then(|m| m.seat.iso.as_ref())
+        .map(|i| i.a_w_m_s2);
+    Ok(match (time, frequency_a_w_m_s2) {
+        (Some(t), Some(f)) => Some(CrossCheck {
+            frequency_domain_a_w_m_s2: f,
+            time_domain_a_w_m_s2: t,
+            difference_percent: super::change_percent(t, f),
+            duration_s: road.duration_s,
+            seed: road.seed,
+        }),
+        _ => None,
     })
 }
 
