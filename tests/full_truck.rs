@@ -683,21 +683,42 @@ fn params_names_the_lumps_and_the_other_elements() {
             .unwrap_or_else(|| panic!("{name}: {out}"))
             .clone()
     };
+    // Measured on the laws' own forces: the damper's secant slope through a small
+    // rebound and compression rate (below its knee), the friction's slope from rest over
+    // a deflection far below its Fancher length.
     let t = truck(&[]);
-    let law = |n: &str, f: &str| {
-        t.elements
-            .iter()
-            .find(|e| e.name == n)
-            .unwrap()
-            .law
-            .get(f)
-            .unwrap()
+    let force = |element: &str, deflection_m: f64, rate_m_s: f64| {
+        let law = &t.elements.iter().find(|e| e.name == element).unwrap().law;
+        let mut state = vec![0.0; law.state_len()];
+        let x = truckride::elements::LawInput {
+            deflection: nalgebra::Vector3::new(0.0, 0.0, deflection_m),
+            rate: nalgebra::Vector3::new(0.0, 0.0, rate_m_s),
+        };
+        law.evaluate(
+            &x,
+            &nalgebra::Vector3::zeros(),
+            &truckride::elements::LawOptions::default(),
+            &mut state,
+        )
+        .force
+        .z
     };
+    let v = 1e-3;
     let damper =
-        0.5 * (law("damper_front_left", "c_rebound") + law("damper_front_left", "c_compression"));
-    assert!((other("damper_front")["damping_n_s_m"].as_f64().unwrap() - damper).abs() < 1e-9);
-    let stuck = law("seat_friction_driver", "friction_n") / law("seat_friction_driver", "beta_m");
-    assert!((other("seat_friction")["stiffness_n_m"].as_f64().unwrap() - stuck).abs() < 1e-9);
+        (force("damper_front_left", 0.0, -v) - force("damper_front_left", 0.0, v)) / (2.0 * v);
+    let lumped = other("damper_front")["damping_n_s_m"].as_f64().unwrap();
+    assert!(
+        (lumped / damper - 1.0).abs() < 1e-6,
+        "{lumped} against {damper} N s/m"
+    );
+    let d = 1e-7;
+    // Extension is resisted: the force on the child is against it.
+    let stuck = -force("seat_friction_driver", d, 0.0) / d;
+    let lumped = other("seat_friction")["stiffness_n_m"].as_f64().unwrap();
+    assert!(
+        (lumped / stuck - 1.0).abs() < 1e-3,
+        "{lumped} against {stuck} N/m"
+    );
 }
 
 /// The thesis' scenarios set this truck's cab suspension as they set the thesis truck's:

@@ -252,18 +252,50 @@ fn the_energy_balance_closes_over_a_bump_and_a_twist() {
     }
 }
 
-/// The decomposition adds up (structure + effects + interaction = total), and on the small
-/// symmetric bump both the structure and each effect are below 1 %.
+/// The decomposition's parts are what the models give when each is run on its own (the half
+/// truck and the linearised truck on the point input, the 3D truck with and without each
+/// effect), and on the small symmetric bump the structure, each effect and their
+/// interaction are all below 1 %.
 #[test]
-fn the_decomposition_adds_up_and_is_small_on_the_small_bump() {
+fn the_decomposition_is_the_models_run_alone_and_is_small_on_the_small_bump() {
     let d = common::description();
+    let seat = |s: &Scene, kind: ModelKind| {
+        run_scene(s, &d, &[kind]).unwrap().summary().models[kind.as_str()]
+            .seat
+            .rms_m_s2
+    };
     for name in ["bump-small-symmetric.toml", "bump-10kmh.toml"] {
-        let e = truckride::study::explain::explain(&scene(name), &d).unwrap();
-        let sum = e.structure_percent + e.effects.values().sum::<f64>() + e.interaction_percent;
-        assert!((sum - e.total_percent).abs() < 1e-9, "{name}: {e:?}");
+        let sc = scene(name);
+        let e = truckride::study::explain::explain(&sc, &d).unwrap();
+        let point = sc.with_point_contact();
+        let l7 = seat(&point, ModelKind::Linear);
+        let l3 = seat(&point, ModelKind::Linearised);
+        let n = seat(&sc, ModelKind::Multibody);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-12);
+        assert!(
+            close(e.total_percent, 100.0 * (n - l7) / l7),
+            "{name}: {e:?}"
+        );
+        assert!(
+            close(e.structure_percent, 100.0 * (l3 - l7) / l7),
+            "{name}: {e:?}"
+        );
+        // The shipped truck's laws are linear, so the effects are the three geometric
+        // and contact ones.
         assert_eq!(e.effects.len(), 3, "{name}: {e:?}");
+        for effect in ["large_rotations", "tyre_lift_off", "bump_stops"] {
+            let mut off = sc.clone();
+            off.effects = sc.effects.without(effect);
+            let n_e = seat(&off, ModelKind::Multibody);
+            let got = e.effects[&format!("{effect}_percent")];
+            assert!(
+                close(got, 100.0 * (n - n_e) / l7),
+                "{name} {effect}: {got} {e:?}"
+            );
+        }
         if name == "bump-small-symmetric.toml" {
             assert!(e.structure_percent.abs() < 1.0, "{e:?}");
+            assert!(e.interaction_percent.abs() < 1.0, "{e:?}");
             for (n, v) in &e.effects {
                 assert!(v.abs() < 1.0, "{n}: {v}");
             }

@@ -214,7 +214,7 @@ fn a_command_within_the_limits_is_tracked_as_the_model_says() {
         "error {peak} m against {expected} m"
     );
     // At 2 Hz the rig tracks 1 cm within 1.3 mm.
-    assert!(expected < 0.0013, "{expected}");
+    assert!(peak < 0.0013, "{peak} m");
     assert!(
         run.rig.limits_exceeded.is_empty(),
         "{:?}",

@@ -183,3 +183,135 @@ fn no_two_source_files_import_each_other() {
         circles.join("\n")
     );
 }
+
+/// Most lines a source file may have: past it, a file holds more than one concept.
+const MAX_FILE_LINES: usize = 600;
+/// Most lines a function may have: past it, it does more than one thing.
+const MAX_FUNCTION_LINES: usize = 120;
+/// Functions that are tables (the URDF schema's elements and attributes), not logic.
+const TABLES: [(&str, &str); 2] = [
+    ("vehicle/urdf_schema.rs", "element"),
+    ("vehicle/urdf_schema.rs", "schema"),
+];
+
+/// A line's code: string and character literals emptied, a `//` comment cut.
+fn code_of(line: &str) -> String {
+    let mut out = String::new();
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => {
+                out.push('"');
+                while let Some(d) = chars.next() {
+                    match d {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' => break,
+                        _ => {}
+                    }
+                }
+                out.push('"');
+            }
+            // A character literal ('{', '\n'), not a lifetime ('a).
+            '\'' => {
+                let rest: String = chars.clone().take(3).collect();
+                let literal = rest.starts_with('\\') || rest.chars().nth(1) == Some('\'');
+                if literal {
+                    while let Some(d) = chars.next() {
+                        if d == '\\' {
+                            chars.next();
+                        } else if d == '\'' {
+                            break;
+                        }
+                    }
+                    out.push_str("''");
+                } else {
+                    out.push('\'');
+                }
+            }
+            '/' if chars.peek() == Some(&'/') => break,
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The functions of a file with their lengths in lines (from `fn` to its closing brace).
+fn function_lengths(text: &str) -> Vec<(String, usize, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let code = code_of(line);
+        let words: Vec<&str> = code.split_whitespace().collect();
+        let Some(at) = words.iter().position(|w| *w == "fn") else {
+            continue;
+        };
+        let before_ok = words[..at].iter().all(|w| {
+            w.starts_with("pub") || ["const", "async", "unsafe", "extern", "\"C\""].contains(w)
+        });
+        let Some(name) = words.get(at + 1).filter(|_| before_ok) else {
+            continue;
+        };
+        let name: String = name
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        let (mut depth, mut started) = (0i64, false);
+        for (j, l) in lines.iter().enumerate().skip(i) {
+            let c = code_of(l);
+            for ch in c.chars() {
+                match ch {
+                    '{' => {
+                        depth += 1;
+                        started = true;
+                    }
+                    '}' => depth -= 1,
+                    _ => {}
+                }
+            }
+            if started && depth == 0 {
+                out.push((name.clone(), i + 1, j - i + 1));
+                break;
+            }
+            if !started && c.trim_end().ends_with(';') {
+                break;
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn function_lengths_are_measured_from_fn_to_its_closing_brace() {
+    let text = "fn a() {\n    let s = \"}\";\n    let c = '{';\n}\npub(crate) fn b<'a>(x: &'a str) -> &'a str {\n    // }\n    x\n}\n    fn declared(&self);\n";
+    let got = function_lengths(text);
+    assert_eq!(got, vec![("a".to_string(), 1, 4), ("b".to_string(), 5, 4)]);
+}
+
+/// No source file is over [`MAX_FILE_LINES`] and no function over [`MAX_FUNCTION_LINES`]
+/// (tables aside): each says where it is and how long.
+#[test]
+fn no_source_file_or_function_is_too_long() {
+    let src = common::root().join("src");
+    let mut too_long = Vec::new();
+    let mut functions = 0;
+    for path in modules(&src).values() {
+        let text = std::fs::read_to_string(path).unwrap();
+        let rel = path.strip_prefix(&src).unwrap().display().to_string();
+        let lines = text.lines().count();
+        if lines > MAX_FILE_LINES {
+            too_long.push(format!("{rel}: {lines} lines (at most {MAX_FILE_LINES})"));
+        }
+        for (name, line, n) in function_lengths(&text) {
+            functions += 1;
+            if n > MAX_FUNCTION_LINES && !TABLES.contains(&(rel.as_str(), name.as_str())) {
+                too_long.push(format!(
+                    "{rel}:{line} fn {name}: {n} lines (at most {MAX_FUNCTION_LINES})"
+                ));
+            }
+        }
+    }
+    assert!(functions > 1000, "only {functions} functions found in src");
+    assert!(too_long.is_empty(), "too long:\n{}", too_long.join("\n"));
+}

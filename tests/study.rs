@@ -104,9 +104,16 @@ fn linear_scenarios_reproduce_table_5_2_and_rank_scenario_12_best() {
         })
         .unwrap();
     assert_eq!(best.scenario, 12);
-    // Table 4.4's seat frequencies come along (scenario 1: 1.44 Hz, scenario 12: 1.07 Hz).
-    assert!((rows[0].seat_damped_hz.unwrap() - 1.44).abs() < 0.01);
-    assert!((rows[11].seat_damped_hz.unwrap() - 1.07).abs() < 0.01);
+    // Table 4.4's seat frequencies come along (scenario 1: 1.45 Hz, scenario 12: 1.07 Hz,
+    // as the thesis prints them, to its two decimals' 0.01).
+    for (row, table_hz) in [(&rows[0], 1.45), (&rows[11], 1.07)] {
+        let hz = row.seat_damped_hz.unwrap();
+        assert!(
+            (hz - table_hz).abs() <= 0.01,
+            "scenario {}: {hz:.4} Hz, Table 4.4 {table_hz} Hz",
+            row.scenario
+        );
+    }
 }
 
 fn check_optimum(r: &SweepResult) {

@@ -119,12 +119,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_parts_add_up_to_the_total() {
+    fn the_parts_are_in_percent_of_the_half_truck() {
+        // Half truck 1.0, linearised 1.01, 3D 1.5, without a 1.2, without b 1.45 (m/s^2):
+        // total 50 %, structure 1 %, a 30 %, b 5 %, leaving 14 % of interaction.
         let e = decompose(1.0, 1.01, 1.5, &[("a", 1.2), ("b", 1.45)]);
-        let sum = e.structure_percent + e.effects.values().sum::<f64>() + e.interaction_percent;
-        assert!((sum - e.total_percent).abs() < 1e-12);
         assert!((e.total_percent - 50.0).abs() < 1e-12);
+        assert!((e.structure_percent - 1.0).abs() < 1e-12);
         assert!((e.effects["a_percent"] - 30.0).abs() < 1e-12);
+        assert!((e.effects["b_percent"] - 5.0).abs() < 1e-12);
+        assert!((e.interaction_percent - 14.0).abs() < 1e-12);
         // A half truck that does not respond: undefined, not infinite.
         let twist = decompose(0.0, 0.09, 0.09, &[("a", 0.09)]);
         assert!(twist.total_percent.is_nan() && twist.effects["a_percent"].is_nan());
