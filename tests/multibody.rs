@@ -372,3 +372,47 @@ fn the_3d_summary_judges_the_seat_on_three_axes() {
         t.z.a_w_m_s2
     );
 }
+
+/// A snapshot taken mid-bump and restored gives the same continuation, bit for bit, as
+/// the run that went on (FMI's get and set FMU state rely on it), after the run has
+/// gone on past it; a snapshot of another simulation is refused.
+#[test]
+fn a_restored_snapshot_continues_exactly_as_the_run_did() {
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let ex = bump(0.1, 10.0, truck.wheelbase_m());
+    let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+    let dt = 0.002;
+    let mut sim = Simulation::new(&model, dt).unwrap();
+    let channels = sim.channels();
+    let step = |sim: &mut Simulation, n: usize| {
+        let t = n as f64 * dt;
+        sim.advance(&ex.plates_at(t), &ex.plates_at(t + dt))
+            .unwrap();
+        let o = sim.observe().unwrap();
+        let mut row = Vec::new();
+        sim.row(&channels, &o, &mut row);
+        row
+    };
+    // Into the bump (the front tyres meet it at 0.5 s), then a snapshot.
+    for n in 0..300 {
+        step(&mut sim, n);
+    }
+    let snapshot = sim.snapshot();
+    assert_eq!(snapshot.steps(), 300);
+    let first: Vec<Vec<f64>> = (300..700).map(|n| step(&mut sim, n)).collect();
+    sim.restore(&snapshot).unwrap();
+    let again: Vec<Vec<f64>> = (300..700).map(|n| step(&mut sim, n)).collect();
+    assert_eq!(first, again);
+    // The continuation is not trivial: the seat moved over it.
+    let seat = channels
+        .names()
+        .iter()
+        .position(|n| n == truckride::series::names::SEAT_ACCELERATION)
+        .unwrap();
+    let peak = first.iter().fold(0.0f64, |m, r| m.max(r[seat].abs()));
+    assert!(peak > 0.5, "seat peak {peak} m/s2 over the bump");
+    let other = Simulation::new(&model, dt).unwrap();
+    let mut other = other;
+    let err = other.restore(&snapshot).unwrap_err().to_string();
+    assert!(err.contains("another simulation"), "{err}");
+}

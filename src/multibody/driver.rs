@@ -11,7 +11,7 @@ use super::energy::DivergenceMonitor;
 use super::kinematics::{BodyNow, Design, ElementGeometry};
 use super::model::MultibodyModel;
 use super::monitor::{check_plates, stable_step_s};
-use super::recorder::{PlateSample, Recorder};
+use super::recorder::{Channels, PlateSample, Recorder};
 use super::rig_coupling::SERVO_LOOP_STEP;
 use super::sensors::Reading;
 use super::simulation::{
@@ -23,10 +23,10 @@ use crate::excitation::{Excitation, PlateMotion};
 use crate::rig::{LimitMonitor, LimitSource, OnLimit, Rig, RigMode};
 use crate::vehicle::{BodyRole, ElementRole, Plate};
 
-impl<'m> Simulation<'m> {
+impl Simulation {
     /// Builds rapier's world for a model at its design pose, at rest, on an ideal rig
     /// without limits.
-    pub fn new(model: &'m MultibodyModel, dt_s: f64) -> Result<Self, MultibodyError> {
+    pub fn new(model: &MultibodyModel, dt_s: f64) -> Result<Self, MultibodyError> {
         let masses = Plate::ALL.map(|p| {
             model
                 .bodies
@@ -40,7 +40,16 @@ impl<'m> Simulation<'m> {
     /// Builds rapier's world for a model on a rig: in servo mode each plate a dynamic
     /// body on a vertical prismatic joint to the ground, with its stroke's end stops, its
     /// actuator's force applied by the servo.
-    pub fn on_rig(model: &'m MultibodyModel, rig: &Rig, dt_s: f64) -> Result<Self, MultibodyError> {
+    pub fn on_rig(model: &MultibodyModel, rig: &Rig, dt_s: f64) -> Result<Self, MultibodyError> {
+        Self::on_rig_shared(std::sync::Arc::new(model.clone()), rig, dt_s)
+    }
+
+    /// As [`Simulation::on_rig`], on a model shared with others (no copy of it).
+    pub fn on_rig_shared(
+        model: std::sync::Arc<MultibodyModel>,
+        rig: &Rig,
+        dt_s: f64,
+    ) -> Result<Self, MultibodyError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(MultibodyError::BadArgument(format!(
                 "time step {dt_s} s must be positive and finite"
@@ -80,7 +89,7 @@ impl<'m> Simulation<'m> {
         } else {
             Vec::new()
         };
-        let world = world::build(model, dt_s, rig, &servo_plates)?;
+        let world = world::build(&model, dt_s, rig, &servo_plates)?;
         let designs: Vec<Design> = model.bodies.iter().map(Design::of).collect();
         let geometry = model
             .elements
@@ -92,30 +101,32 @@ impl<'m> Simulation<'m> {
             .iter()
             .map(|e| vec![0.0; e.law.state_len()])
             .collect();
+        let state = State::at_rest(
+            designs.iter().map(BodyNow::at_design).collect(),
+            model.elements.len(),
+            law_state,
+        );
+        let moving = model
+            .dynamic
+            .iter()
+            .copied()
+            .chain(servo_plates.iter().copied())
+            .collect();
         Ok(Simulation {
+            gyroscopic: model.effects.large_rotations,
             model,
             world,
             geometry,
-            state: State::at_rest(
-                designs.iter().map(BodyNow::at_design).collect(),
-                model.elements.len(),
-                law_state,
-            ),
+            state,
             designs,
             monitors: Monitors {
                 limits: LimitMonitor::new(rig.limits(), LimitSource::Run),
                 divergence: DivergenceMonitor::default(),
             },
             dt_s,
-            gyroscopic: model.effects.large_rotations,
             rig: rig.clone(),
             plate_body,
-            moving: model
-                .dynamic
-                .iter()
-                .copied()
-                .chain(servo_plates.iter().copied())
-                .collect(),
+            moving,
             servo_plates,
         })
     }
@@ -297,8 +308,7 @@ impl<'m> Simulation<'m> {
         let dt = self.dt_s;
         let steps = (duration_s / dt + 1e-9).floor() as usize;
         let every = output_every.max(1);
-        let model = self.model;
-        let mut rec = Recorder::new(&model.sensors, steps / every + 1);
+        let mut rec = Recorder::new(self.channels(), steps / every + 1);
         let mut frames = Vec::new();
         let mut command = excitation.plates_at(0.0);
         for n in 0..=steps {
@@ -313,11 +323,38 @@ impl<'m> Simulation<'m> {
             self.advance(&command, &next)?;
             if n % every == 0 {
                 let o = self.observe()?;
-                rec.record(t, &self.reading(&o), o.plates);
+                self.record(&mut rec, &o);
             }
             command = next;
         }
-        let (series, achieved) = rec.finish(&model.elements, dt * every as f64);
+        Ok(self.finish(rec, frames, dt * every as f64))
+    }
+
+    /// The channels a run records, in order.
+    pub fn channels(&self) -> Channels {
+        Channels::new(&self.model.sensors, &self.model.elements)
+    }
+
+    /// Every channel's value in an observation, in the order of `channels`.
+    pub fn row(&self, channels: &Channels, o: &Observation, out: &mut Vec<f64>) {
+        channels.row(&self.model.sensors, &self.reading(o), &o.plates, out);
+    }
+
+    /// Records an observation.
+    pub fn record(&self, recorder: &mut Recorder, o: &Observation) {
+        recorder.record(o.time_s, &self.model.sensors, &self.reading(o), o.plates);
+    }
+
+    /// The run so far: the series `recorder` took (`output_step_s` apart), the frames, the
+    /// tyres' lift-off and what the rig did.
+    pub fn finish(
+        &self,
+        recorder: Recorder,
+        frames: Vec<Frame>,
+        output_step_s: f64,
+    ) -> MultibodyRun {
+        let model = &self.model;
+        let (series, achieved) = recorder.finish(&model.elements, output_step_s);
         let lift_off = model
             .elements
             .iter()
@@ -334,7 +371,7 @@ impl<'m> Simulation<'m> {
             })
             .collect();
         let limits = &self.monitors.limits;
-        Ok(MultibodyRun {
+        MultibodyRun {
             series,
             lift_off,
             steps: self.state.steps,
@@ -344,7 +381,7 @@ impl<'m> Simulation<'m> {
                 limits_exceeded: limits.exceeded(),
                 achieved,
             },
-        })
+        }
     }
 
     /// Every body's pose before the coming step, the plates where `plates` put them.

@@ -12,7 +12,7 @@ use super::simulation::Simulation;
 use crate::excitation::PlateMotion;
 use crate::vehicle::BodyRole;
 
-impl Simulation<'_> {
+impl Simulation {
     /// Reads the bodies at the start of a step; the plates from the excitation (their
     /// analytic position and velocity, not rapier's lagging kinematic velocity).
     fn read_state(&mut self, plates: &[PlateMotion; 4]) {
@@ -63,7 +63,7 @@ impl Simulation<'_> {
     fn apply_elements(&mut self, commands: &[PlateMotion; 4]) {
         let s = &mut self.state;
         forces::apply(
-            self.model,
+            &self.model,
             &self.geometry,
             &self.designs,
             &s.now,

@@ -31,6 +31,7 @@ mod response;
 mod rig_coupling;
 mod sensors;
 mod simulation;
+mod snapshot;
 mod state;
 mod world;
 
@@ -39,10 +40,11 @@ pub use linearised::{Linearised, LinearisedMode, LinearisedModes, ModeBody};
 pub use mechanism::{GuideSpec, Mechanism, MechanismBody, MechanismElement};
 pub use model::MultibodyModel;
 pub use monitor::{check_plates, stable_step_s};
-pub use recorder::PlateSample;
+pub use recorder::{Channels, PlateSample, Recorder};
 pub use response::{FrfInput, LinearisedRun};
 pub use sensors::{Angle, Quantity, Sensor};
 pub use simulation::{BodyPose, Frame, LiftOff, MultibodyRun, Observation, RigRun, Simulation};
+pub use snapshot::Snapshot;
 pub use state::State;
 
 /// The effects of the 3D truck that the 7-DOF model lacks, each switchable (all on by
@@ -129,36 +131,59 @@ impl NonlinearEffects {
         }
     }
 
-    /// The same effects with one switched off (by its name, as in [`Self::active`]).
-    pub fn without(&self, name: &str) -> Self {
+    /// Every effect's name, as a scene's `[multibody]` table writes it.
+    pub const ALL: [&'static str; 7] = [
+        "large_rotations",
+        "preload_geometry",
+        "tyre_lift_off",
+        "bump_stops",
+        "roll_pitch_coupling",
+        "seat_lateral_offset",
+        "nonlinear_laws",
+    ];
+
+    /// Whether an effect (by its name) is on; `None` for a name that is not an effect.
+    pub fn get(&self, name: &str) -> Option<bool> {
+        Some(match name {
+            "large_rotations" => self.large_rotations,
+            "preload_geometry" => self.preload_geometry,
+            "tyre_lift_off" => self.tyre_lift_off,
+            "bump_stops" => self.bump_stops,
+            "roll_pitch_coupling" => self.roll_pitch_coupling,
+            "seat_lateral_offset" => self.seat_lateral_offset,
+            "nonlinear_laws" => self.nonlinear_laws,
+            _ => return None,
+        })
+    }
+
+    /// The same effects with one switched on or off (by its name; another name changes
+    /// nothing).
+    pub fn with(&self, name: &str, on: bool) -> Self {
         let mut e = *self;
         match name {
-            "large_rotations" => e.large_rotations = false,
-            "preload_geometry" => e.preload_geometry = false,
-            "tyre_lift_off" => e.tyre_lift_off = false,
-            "bump_stops" => e.bump_stops = false,
-            "roll_pitch_coupling" => e.roll_pitch_coupling = false,
-            "seat_lateral_offset" => e.seat_lateral_offset = false,
-            "nonlinear_laws" => e.nonlinear_laws = false,
+            "large_rotations" => e.large_rotations = on,
+            "preload_geometry" => e.preload_geometry = on,
+            "tyre_lift_off" => e.tyre_lift_off = on,
+            "bump_stops" => e.bump_stops = on,
+            "roll_pitch_coupling" => e.roll_pitch_coupling = on,
+            "seat_lateral_offset" => e.seat_lateral_offset = on,
+            "nonlinear_laws" => e.nonlinear_laws = on,
             _ => {}
         }
         e
     }
 
+    /// The same effects with one switched off (by its name, as in [`Self::active`]).
+    pub fn without(&self, name: &str) -> Self {
+        self.with(name, false)
+    }
+
     /// The names of the effects switched on.
     pub fn active(&self) -> Vec<&'static str> {
-        [
-            (self.large_rotations, "large_rotations"),
-            (self.preload_geometry, "preload_geometry"),
-            (self.tyre_lift_off, "tyre_lift_off"),
-            (self.bump_stops, "bump_stops"),
-            (self.roll_pitch_coupling, "roll_pitch_coupling"),
-            (self.seat_lateral_offset, "seat_lateral_offset"),
-            (self.nonlinear_laws, "nonlinear_laws"),
-        ]
-        .into_iter()
-        .filter_map(|(on, n)| on.then_some(n))
-        .collect()
+        Self::ALL
+            .into_iter()
+            .filter(|n| self.get(n) == Some(true))
+            .collect()
     }
 }
 

@@ -19,7 +19,7 @@ pub fn stable_step_s(omega_rad_s: f64) -> f64 {
     1.0 / omega_rad_s
 }
 
-impl Simulation<'_> {
+impl Simulation {
     /// The energy account at the start of the last step, with `velocity` the bodies'
     /// velocities at that instant.
     pub(crate) fn energy(&self, velocity: &[(Vector, Vector)]) -> EnergyAccount {
@@ -78,7 +78,7 @@ impl Simulation<'_> {
 
     /// The body with the most kinetic energy (where a divergence shows first).
     pub(crate) fn most_energetic(&self, velocity: &[(Vector, Vector)]) -> String {
-        let m = self.model;
+        let m = &self.model;
         m.dynamic
             .iter()
             .max_by(|a, b| {

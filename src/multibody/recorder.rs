@@ -2,9 +2,11 @@
 //! and forces (its achieved motion handed back for the models that follow a servo rig).
 
 use super::parts::ElementModel;
-use super::sensors::{Reading, Sensor, add_group_channels};
+use super::sensors::{Reading, Sensor};
 use super::state::PlateState;
+use crate::elements::Motion;
 use crate::excitation::{PlateMotion, PlateSamples};
+use crate::kinds::ElementRole;
 use crate::series::{Series, names};
 use crate::vehicle::Plate;
 
@@ -42,69 +44,161 @@ impl PlateSample {
     }
 }
 
-/// Collects the sensors' and the plates' channels at the output rate.
-pub(crate) struct Recorder<'a> {
-    sensors: &'a [Sensor],
-    values: Vec<Vec<f64>>,
-    time_s: Vec<f64>,
-    plates: [Vec<PlateSample>; 4],
+/// The channels of a multibody run in the series' order: every sensor's, each element
+/// group's means (the symmetric part the half truck represents), then each plate's own
+/// (velocity, acceleration, load cell, actuator force, command, tracking error). A run's
+/// series and a co-simulation's outputs are both rows of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channels {
+    /// Every channel's name.
+    names: Vec<String>,
+    /// The sensor columns each group channel is the mean of.
+    groups: Vec<Vec<usize>>,
 }
 
-impl<'a> Recorder<'a> {
-    /// A recorder of `sensors` for `n` samples.
-    pub fn new(sensors: &'a [Sensor], n: usize) -> Self {
+/// The plate channels of [`Channels`] after the sensors and groups, per plate.
+const PLATE_CHANNELS: [(fn(&str) -> String, fn(&PlateSample) -> f64); 6] = [
+    (names::plate_velocity, |p| p.velocity_m_s),
+    (names::plate_acceleration, |p| p.acceleration_m_s2),
+    (names::plate_force, |p| p.load_cell_n),
+    (names::plate_actuator_force, |p| p.actuator_force_n),
+    (names::plate_command, |p| p.command_m),
+    (names::plate_tracking_error, |p| p.tracking_error_m),
+];
+
+impl Channels {
+    /// The layout of a model's sensors and elements.
+    pub(crate) fn new(sensors: &[Sensor], elements: &[ElementModel]) -> Self {
+        let mut names: Vec<String> = sensors.iter().map(|s| s.name.clone()).collect();
+        let column = |n: &str| sensors.iter().position(|s| s.name == n);
+        let mut groups = Vec::new();
+        for (group, members) in group_members(elements) {
+            let tyres = members.iter().all(|e| e.role == ElementRole::Tyre);
+            for (name, tyre_only) in [
+                (names::deflection as fn(&str) -> String, false),
+                (names::force, false),
+                (names::tyre_load, true),
+            ] {
+                if tyre_only && !tyres {
+                    continue;
+                }
+                let columns: Option<Vec<usize>> =
+                    members.iter().map(|e| column(&name(&e.name))).collect();
+                if let Some(columns) = columns {
+                    names.push(name(group));
+                    groups.push(columns);
+                }
+            }
+        }
+        for p in Plate::ALL {
+            for (name, _) in PLATE_CHANNELS {
+                names.push(name(p.as_str()));
+            }
+        }
+        Channels { names, groups }
+    }
+
+    /// Every channel's name, in the order of a row.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// One row: the sensors' readings, the groups' means, the plates' samples.
+    pub(crate) fn row(
+        &self,
+        sensors: &[Sensor],
+        r: &Reading,
+        plates: &[PlateSample; 4],
+        out: &mut Vec<f64>,
+    ) {
+        out.clear();
+        out.extend(sensors.iter().map(|s| s.read(r)));
+        for columns in &self.groups {
+            let mean = columns.iter().map(|&c| out[c]).sum::<f64>() / columns.len() as f64;
+            out.push(mean);
+        }
+        for p in plates {
+            out.extend(PLATE_CHANNELS.iter().map(|(_, value)| value(p)));
+        }
+    }
+}
+
+/// The translational element groups of more than one member, in the elements' order,
+/// with their members.
+fn group_members(elements: &[ElementModel]) -> Vec<(&str, Vec<&ElementModel>)> {
+    let translational: Vec<&ElementModel> = elements
+        .iter()
+        .filter(|e| e.motion == Motion::Translation)
+        .collect();
+    let mut out: Vec<(&str, Vec<&ElementModel>)> = Vec::new();
+    for e in &translational {
+        if out.iter().any(|(g, _)| *g == e.group) {
+            continue;
+        }
+        let members: Vec<&ElementModel> = translational
+            .iter()
+            .copied()
+            .filter(|x| x.group == e.group)
+            .collect();
+        if members.len() > 1 {
+            out.push((&e.group, members));
+        }
+    }
+    out
+}
+
+/// Collects a run's rows at the output rate.
+#[derive(Debug, Clone)]
+pub struct Recorder {
+    layout: Channels,
+    columns: Vec<Vec<f64>>,
+    time_s: Vec<f64>,
+    plates: [Vec<PlateSample>; 4],
+    row: Vec<f64>,
+}
+
+impl Recorder {
+    /// A recorder of `layout` for `n` samples (`Simulation::channels`).
+    pub fn new(layout: Channels, n: usize) -> Self {
         Recorder {
-            sensors,
-            values: sensors.iter().map(|_| Vec::with_capacity(n)).collect(),
+            columns: layout.names.iter().map(|_| Vec::with_capacity(n)).collect(),
+            layout,
             time_s: Vec::with_capacity(n),
             plates: std::array::from_fn(|_| Vec::with_capacity(n)),
+            row: Vec::new(),
         }
     }
 
-    /// Takes every sensor's reading at `t` and the plates' samples.
-    pub fn record(&mut self, t: f64, r: &Reading, plates: [PlateSample; 4]) {
+    /// Takes every channel at `t`.
+    pub(crate) fn record(
+        &mut self,
+        t: f64,
+        sensors: &[Sensor],
+        r: &Reading,
+        plates: [PlateSample; 4],
+    ) {
+        self.layout.row(sensors, r, &plates, &mut self.row);
         self.time_s.push(t);
-        for (s, col) in self.sensors.iter().zip(self.values.iter_mut()) {
-            col.push(s.read(r));
+        for (col, v) in self.columns.iter_mut().zip(&self.row) {
+            col.push(*v);
         }
         for (k, p) in plates.into_iter().enumerate() {
             self.plates[k].push(p);
         }
     }
 
-    /// The series (the sensors' channels, the element groups' means, the plates'
-    /// channels; a plate's displacement is a sensor's) and the plates' achieved motion,
-    /// `step_s` apart.
-    pub fn finish(self, elements: &[ElementModel], step_s: f64) -> (Series, PlateSamples) {
+    /// The series (every channel, and each element's and group's static force) and the
+    /// plates' achieved motion, `step_s` apart.
+    pub(crate) fn finish(self, elements: &[ElementModel], step_s: f64) -> (Series, PlateSamples) {
         let mut s = Series {
             time_s: self.time_s,
             ..Series::default()
         };
-        for (sensor, values) in self.sensors.iter().zip(self.values) {
-            s.push(sensor.name.clone(), values);
+        for (name, values) in self.layout.names.into_iter().zip(self.columns) {
+            s.push(name, values);
         }
-        add_group_channels(&mut s, elements);
+        static_forces(&mut s, elements);
         let n = self.plates[0].len();
-        for (k, p) in Plate::ALL.iter().enumerate() {
-            let col =
-                |f: fn(&PlateSample) -> f64| self.plates[k].iter().map(f).collect::<Vec<f64>>();
-            let name = p.as_str();
-            s.push(names::plate_velocity(name), col(|p| p.velocity_m_s));
-            s.push(
-                names::plate_acceleration(name),
-                col(|p| p.acceleration_m_s2),
-            );
-            s.push(names::plate_force(name), col(|p| p.load_cell_n));
-            s.push(
-                names::plate_actuator_force(name),
-                col(|p| p.actuator_force_n),
-            );
-            s.push(names::plate_command(name), col(|p| p.command_m));
-            s.push(
-                names::plate_tracking_error(name),
-                col(|p| p.tracking_error_m),
-            );
-        }
         let achieved = PlateSamples {
             step_s,
             displacement_m: (0..n)
@@ -115,5 +209,17 @@ impl<'a> Recorder<'a> {
                 .collect(),
         };
         (s, achieved)
+    }
+}
+
+/// Every translational element's and group's static force, N (a group's the mean of its
+/// members').
+fn static_forces(s: &mut Series, elements: &[ElementModel]) {
+    for e in elements.iter().filter(|e| e.motion == Motion::Translation) {
+        s.static_force_n.insert(e.name.clone(), e.static_force_n());
+    }
+    for (g, members) in group_members(elements) {
+        let stat = members.iter().map(|e| e.static_force_n()).sum::<f64>() / members.len() as f64;
+        s.static_force_n.insert(g.to_string(), stat);
     }
 }

@@ -13,7 +13,7 @@ use crate::excitation::PlateMotion;
 /// the sampled loop's lag at its crossover (about `K_p dt / 2` rad) within 7 degrees.
 pub(crate) const SERVO_LOOP_STEP: f64 = 0.25;
 
-impl Simulation<'_> {
+impl Simulation {
     /// Whether the plate of body `i` is moved by its servo (not by the command).
     pub(crate) fn servo_driven(&self, i: usize) -> bool {
         self.servo_plates.contains(&i)

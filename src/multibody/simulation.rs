@@ -92,8 +92,10 @@ pub(crate) struct Monitors {
 }
 
 /// A simulation of a model: rapier's world and the state that changes as it runs.
-pub struct Simulation<'m> {
-    pub(crate) model: &'m MultibodyModel,
+pub struct Simulation {
+    /// The model it simulates (shared: a study's runs, an FMU's instances and their
+    /// snapshots read one model).
+    pub(crate) model: std::sync::Arc<MultibodyModel>,
     pub(crate) world: World,
     pub(crate) geometry: Vec<ElementGeometry>,
     pub(crate) designs: Vec<Design>,
@@ -112,7 +114,7 @@ pub struct Simulation<'m> {
     pub(crate) moving: Vec<usize>,
 }
 
-impl std::fmt::Debug for Simulation<'_> {
+impl std::fmt::Debug for Simulation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Simulation")
             .field("dt_s", &self.dt_s)

@@ -194,14 +194,15 @@ fn run_multibody(
     inputs: &mut Inputs,
     drive: Option<&Excitation>,
 ) -> Result<ModelRun, RunError> {
-    let model = MultibodyModel::from_truck(&inputs.truck, scene.effects)?;
-    let sim = Simulation::on_rig(&model, &inputs.rig, scene.time_step_s).map_err(|error| {
-        RunError::Step {
-            scene: scene.path.clone(),
-            step_s: scene.time_step_s,
-            error,
-        }
-    })?;
+    let model = std::sync::Arc::new(MultibodyModel::from_truck(&inputs.truck, scene.effects)?);
+    let sim =
+        Simulation::on_rig_shared(model, &inputs.rig, scene.time_step_s).map_err(|error| {
+            RunError::Step {
+                scene: scene.path.clone(),
+                step_s: scene.time_step_s,
+                error,
+            }
+        })?;
     let excitation = match drive {
         Some(d) => d.clone(),
         None => scene.excitation_with(&inputs.truck, inputs.half.as_ref(), scene.time_step_s)?,

@@ -24,7 +24,7 @@ pub(crate) use catalogue::overrides_from_table;
 pub use catalogue::{Preset, Scenario};
 pub use element::{Constraint, Dof, ElementRole, ForceElement, Lump};
 pub use error::ModelError;
-pub use overrides::{LINK_FIELDS, Override};
+pub use overrides::{LINK_FIELDS, Override, Settable, settable};
 pub use wheel::TyreGeometry;
 
 /// The default preset: Table 4.2, the existing Type-1 truck.

@@ -13,6 +13,74 @@ pub const LINK_FIELDS: [(&str, &str); 4] = [
     ("izz", "yaw inertia about the CG, kg m^2"),
 ];
 
+/// Whether a model sees `field` of element `e`: a field of its law, and not a locator's
+/// rate, damping or stop (a locator only holds a body in place).
+fn field_used(e: &super::ForceElement, field: &str) -> bool {
+    e.law.fields().iter().any(|f| f.name == field)
+        && !(e.role == super::ElementRole::Locator
+            && ["k", "c", "travel_m", "stop_k", "stop_progression_m"].contains(&field))
+}
+
+/// A field an override may set (`TARGET.FIELD`), with its value in the truck as built.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settable {
+    /// `GROUP.FIELD`, `ELEMENT.FIELD` or `LINK.FIELD`, as `--set` takes it.
+    pub key: String,
+    /// Its value (a group's: its first member's), in its unit.
+    pub value: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// What it is.
+    pub meaning: String,
+}
+
+/// Every field `--set` accepts on a truck with a finite value: each element group's (a
+/// group of one is its element), each element's of a group of more, each moving link's
+/// mass and inertias. Setting a group sets all its members.
+pub fn settable(truck: &Truck) -> Vec<Settable> {
+    let mut out = Vec::new();
+    let mut add = |target: &str, e: &super::ForceElement, what: &str| {
+        for f in e.law.fields() {
+            if f.value.is_finite() && field_used(e, f.name) {
+                out.push(Settable {
+                    key: format!("{target}.{}", f.name),
+                    value: f.value,
+                    unit: f.unit,
+                    meaning: format!("{what}: {}", f.meaning),
+                });
+            }
+        }
+    };
+    for g in truck.groups() {
+        if let Some(e) = truck.group(g).next() {
+            add(g, e, &format!("element group '{g}'"));
+        }
+    }
+    for e in &truck.elements {
+        if truck.group(&e.group).count() > 1 {
+            add(&e.name, e, &format!("element '{}'", e.name));
+        }
+    }
+    for b in truck.bodies.iter().filter(|b| b.role.is_dynamic()) {
+        let values = [
+            b.mass_kg,
+            b.inertia_kg_m2[(0, 0)],
+            b.inertia_kg_m2[(1, 1)],
+            b.inertia_kg_m2[(2, 2)],
+        ];
+        for ((field, described), value) in LINK_FIELDS.iter().zip(values) {
+            let (meaning, unit) = described.rsplit_once(", ").unwrap_or((described, ""));
+            out.push(Settable {
+                key: format!("{}.{field}", b.name),
+                value,
+                unit: if unit == "kg" { "kg" } else { "kg m^2" },
+                meaning: format!("link '{}': {meaning}", b.name),
+            });
+        }
+    }
+    out
+}
+
 /// One override: set `field` of `target` (an element, a group or a link) to `value`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Override {
@@ -91,11 +159,7 @@ impl Override {
                 .filter(|e| e.name == self.target || e.group == self.target)
             {
                 let fields = e.law.fields();
-                let used = fields.iter().any(|f| f.name == self.field)
-                    && !(e.role == super::ElementRole::Locator
-                        && ["k", "c", "travel_m", "stop_k", "stop_progression_m"]
-                            .contains(&self.field.as_str()));
-                if !used {
+                if !field_used(e, &self.field) {
                     return Err(self.error(format!(
                         "element '{}' (a {} with the law '{}') has no field '{}': it does not use {}, so no model would see this override; its fields are: {}",
                         e.name,
