@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod comfort;
+pub mod cosim;
 pub mod drive;
 pub mod dsp;
 pub mod elements;

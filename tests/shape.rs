@@ -293,12 +293,21 @@ fn function_lengths_are_measured_from_fn_to_its_closing_brace() {
 /// (tables aside): each says where it is and how long.
 #[test]
 fn no_source_file_or_function_is_too_long() {
-    let src = common::root().join("src");
+    let root = common::root();
     let mut too_long = Vec::new();
     let mut functions = 0;
-    for path in modules(&src).values() {
+    // The library's sources and the FMU crate's.
+    let files: Vec<PathBuf> = ["src", "fmu/src"]
+        .iter()
+        .flat_map(|d| modules(&root.join(d)).into_values())
+        .collect();
+    for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
-        let rel = path.strip_prefix(&src).unwrap().display().to_string();
+        let rel = path
+            .strip_prefix(root.join("src"))
+            .unwrap_or(path.strip_prefix(&root).unwrap())
+            .display()
+            .to_string();
         let lines = text.lines().count();
         if lines > MAX_FILE_LINES {
             too_long.push(format!("{rel}: {lines} lines (at most {MAX_FILE_LINES})"));

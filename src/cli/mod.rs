@@ -11,6 +11,7 @@ macro_rules! outln {
 mod comfort;
 mod compare;
 mod explore;
+mod fmu;
 pub(crate) mod frf;
 mod iterate;
 mod laws;
@@ -189,6 +190,9 @@ enum Command {
     Explore(explore::ExploreArgs),
     /// The force laws a truck file may name: equations, parameters, roles.
     Laws(laws::LawsArgs),
+    /// The 3D truck on its rig as a co-simulation FMU (FMI 2.0 or 3.0) for any FMI
+    /// master: the plates' motion in, every channel of the 3D run out.
+    Fmu(fmu::FmuArgs),
 }
 
 /// Which truck: the description file, a preset, a design scenario, overrides.
@@ -349,6 +353,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Laws(a) => laws::run(a),
+        Command::Fmu(a) => fmu::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Frf(a) => frf::run(a),
         Command::Params(a) => params::run(a),

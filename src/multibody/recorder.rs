@@ -56,8 +56,13 @@ pub struct Channels {
     groups: Vec<Vec<usize>>,
 }
 
+/// A channel's name from its plate's.
+type ChannelName = fn(&str) -> String;
+/// A plate channel's value in a sample.
+type PlateValue = fn(&PlateSample) -> f64;
+
 /// The plate channels of [`Channels`] after the sensors and groups, per plate.
-const PLATE_CHANNELS: [(fn(&str) -> String, fn(&PlateSample) -> f64); 6] = [
+const PLATE_CHANNELS: [(ChannelName, PlateValue); 6] = [
     (names::plate_velocity, |p| p.velocity_m_s),
     (names::plate_acceleration, |p| p.acceleration_m_s2),
     (names::plate_force, |p| p.load_cell_n),

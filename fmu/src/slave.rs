@@ -1,0 +1,253 @@
+//! What both FMI versions share: the instance behind a handle, its logger, the status
+//! codes, and the guard that keeps errors and panics on this side of the C ABI.
+
+use std::ffi::{CStr, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+
+use truckride::cosim::{CoSimError, Instance, model_description};
+
+/// An FMI status (the first five codes are the same in FMI 2 and 3).
+#[repr(i32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// All well.
+    Ok = 0,
+    /// All well, with something to say.
+    Warning = 1,
+    /// The step was not taken.
+    Discard = 2,
+    /// The call failed; the instance may be reset or freed.
+    Error = 3,
+    /// The instance is unusable.
+    Fatal = 4,
+}
+
+/// Sends a message to the master.
+pub type Logger = Box<dyn Fn(Status, &str, &str)>;
+
+/// An instance with its name, its logger and whether a panic left it unusable.
+pub struct Slave {
+    /// The truck.
+    pub instance: Instance,
+    /// The master's name for it.
+    pub name: String,
+    log: Logger,
+    broken: bool,
+}
+
+impl Slave {
+    /// Reads the truck in `resources` and checks it is the one the master's description
+    /// declares (`token`); an error is logged and `None` returned.
+    pub fn instantiate(name: String, token: &str, resources: &Path, log: Logger) -> Option<Self> {
+        let made = catch_unwind(AssertUnwindSafe(|| -> Result<Instance, CoSimError> {
+            let mut instance = Instance::instantiate(resources)?;
+            let own = model_description::token(instance.config(), instance.variables());
+            if own != token {
+                return Err(CoSimError::Resources {
+                    problem: format!(
+                        "{}: the resources are of token {own}, the model description of {token} (resources of another export?)",
+                        resources.display()
+                    ),
+                });
+            }
+            for w in instance.take_warnings() {
+                log(Status::Warning, "logStatusWarning", &w);
+            }
+            Ok(instance)
+        }));
+        match made {
+            Ok(Ok(instance)) => Some(Slave {
+                instance,
+                name,
+                log,
+                broken: false,
+            }),
+            Ok(Err(e)) => {
+                log(Status::Error, "logStatusError", &e.to_string());
+                None
+            }
+            Err(panic) => {
+                log(Status::Fatal, "logStatusFatal", &panic_text(&*panic));
+                None
+            }
+        }
+    }
+
+    /// Sends a message.
+    pub fn log(&self, status: Status, message: &str) {
+        let category = match status {
+            Status::Ok => "logAll",
+            Status::Warning => "logStatusWarning",
+            Status::Discard => "logStatusDiscard",
+            Status::Error => "logStatusError",
+            Status::Fatal => "logStatusFatal",
+        };
+        (self.log)(status, category, message);
+    }
+}
+
+/// Runs `f` on the slave behind `handle`: an error is logged and returned as `Error`, a
+/// panic as `Fatal` (the slave refuses every later call). A null handle is an error.
+///
+/// # Safety
+/// `handle` is null or a pointer this library returned from an instantiation and did
+/// not free.
+pub unsafe fn guard(
+    handle: *mut Slave,
+    f: impl FnOnce(&mut Slave) -> Result<Status, CoSimError>,
+) -> Status {
+    if handle.is_null() {
+        return Status::Error;
+    }
+    // SAFETY: the caller passes a live handle of ours.
+    let slave = unsafe { &mut *handle };
+    if slave.broken {
+        slave.log(
+            Status::Fatal,
+            "an earlier call failed inside the FMU; free it",
+        );
+        return Status::Fatal;
+    }
+    match catch_unwind(AssertUnwindSafe(|| {
+        let r = f(slave);
+        for w in slave.instance.take_warnings() {
+            slave.log(Status::Warning, &w);
+        }
+        r
+    })) {
+        Ok(Ok(s)) => s,
+        Ok(Err(e)) => {
+            slave.log(Status::Error, &e.to_string());
+            Status::Error
+        }
+        Err(panic) => {
+            slave.broken = true;
+            slave.log(Status::Fatal, &panic_text(&*panic));
+            Status::Fatal
+        }
+    }
+}
+
+fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown".into());
+    format!("internal error in truckride's FMU (please report it): {what}")
+}
+
+/// A C string, or `None` for a null pointer or text that is not UTF-8.
+///
+/// # Safety
+/// `s` is null or a NUL-terminated string.
+pub unsafe fn text<'a>(s: *const c_char) -> Option<&'a str> {
+    if s.is_null() {
+        return None;
+    }
+    // SAFETY: non-null and NUL-terminated, as the caller says.
+    unsafe { CStr::from_ptr(s) }.to_str().ok()
+}
+
+/// The folder of a resource location: FMI 2's URI (`file:///a/b`, `file://localhost/a`,
+/// `file:/a`, percent-encoded) or FMI 3's path.
+pub fn resource_folder(location: &str) -> Result<PathBuf, CoSimError> {
+    let Some(rest) = location.strip_prefix("file:") else {
+        return Ok(PathBuf::from(location));
+    };
+    let path = if let Some(r) = rest.strip_prefix("//") {
+        match r.find('/') {
+            Some(0) => r,
+            Some(i) if &r[..i] == "localhost" => &r[i..],
+            _ => {
+                return Err(CoSimError::Resources {
+                    problem: format!("{location}: not a local file URI"),
+                });
+            }
+        }
+    } else {
+        rest
+    };
+    Ok(PathBuf::from(percent_decoded(path)?))
+}
+
+fn percent_decoded(s: &str) -> Result<String, CoSimError> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = s
+                .get(i + 1..i + 3)
+                .and_then(|h| u8::from_str_radix(h, 16).ok());
+            let Some(b) = hex else {
+                return Err(CoSimError::Resources {
+                    problem: format!("{s}: a bad percent escape at byte {i}"),
+                });
+            };
+            out.push(b);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| CoSimError::Resources {
+        problem: format!("{s}: not UTF-8 once decoded"),
+    })
+}
+
+/// A slice from a C array, empty for a null pointer or a zero length.
+///
+/// # Safety
+/// `p` is null or points at `n` valid values.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], CoSimError> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(CoSimError::Use("a null array with a nonzero length".into()));
+    }
+    // SAFETY: as the caller says.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// A mutable slice from a C array.
+///
+/// # Safety
+/// `p` is null or points at `n` writable values.
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], CoSimError> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return Err(CoSimError::Use("a null array with a nonzero length".into()));
+    }
+    // SAFETY: as the caller says.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resource_uris_are_read_as_folders() {
+        assert_eq!(
+            resource_folder("file:///tmp/a%20b/resources/").unwrap(),
+            PathBuf::from("/tmp/a b/resources/")
+        );
+        assert_eq!(
+            resource_folder("file://localhost/x").unwrap(),
+            PathBuf::from("/x")
+        );
+        assert_eq!(resource_folder("file:/x/y").unwrap(), PathBuf::from("/x/y"));
+        assert_eq!(
+            resource_folder("/plain/path/").unwrap(),
+            PathBuf::from("/plain/path/")
+        );
+        assert!(resource_folder("file://server/share").is_err());
+        assert!(resource_folder("file:///bad%zz").is_err());
+    }
+}

@@ -1,0 +1,156 @@
+//! The FMU archive: `modelDescription.xml`, the shared library under `binaries/` and the
+//! truck's description under `resources/` (its files by their paths relative to the
+//! folder that holds them all, and `truckride.toml`). One library serves every truck.
+
+use std::io::Write;
+use std::path::{Component, Path, PathBuf};
+
+use super::CoSimError;
+use super::config::{CONFIG_FILE, CoSimConfig};
+use super::instance::{layout, simulation};
+use super::model_description::{self, FmiVersion, MODEL_IDENTIFIER};
+use crate::vehicle::Description;
+
+/// The largest shared library an export reads, bytes.
+const MAX_LIBRARY_BYTES: u64 = 1 << 30;
+
+/// What an export wrote: the archive's bytes and what it holds.
+#[derive(Debug, Clone)]
+pub struct Exported {
+    /// The archive.
+    pub bytes: Vec<u8>,
+    /// The files under `resources/`, relative to it.
+    pub resources: Vec<PathBuf>,
+    /// How many inputs, outputs and parameters it declares.
+    pub inputs: usize,
+    /// Outputs.
+    pub outputs: usize,
+    /// Parameters.
+    pub parameters: usize,
+    /// The description's token.
+    pub token: String,
+    /// What the description warned of.
+    pub warnings: Vec<String>,
+}
+
+/// Builds the FMU of `config` (its `truck` the truck file's path as given) with the
+/// shared library at `library`.
+pub fn export_fmu(
+    version: FmiVersion,
+    mut config: CoSimConfig,
+    library: &Path,
+) -> Result<Exported, CoSimError> {
+    let truck_file = config.truck.clone();
+    let description = Description::load(&truck_file)?;
+    let files: Vec<PathBuf> = description.files().iter().map(|(p, _)| p.clone()).collect();
+    let root = common_folder(&files)?;
+    let relative = |p: &Path| -> Result<PathBuf, CoSimError> {
+        let abs = absolute(p)?;
+        Ok(abs
+            .strip_prefix(&root)
+            .expect("under the common folder")
+            .to_path_buf())
+    };
+    config.truck = relative(&truck_file)?;
+    let (variables, _) = layout(&config, &description)?;
+    // The truck as exported must run at its step on its rig (the stability bound, the
+    // servo loop): refused here rather than in the master.
+    simulation(
+        &config,
+        &description,
+        Vec::new(),
+        config.multibody,
+        config.time_step_s,
+    )?;
+    let about = format!(
+        "truckride's 3D truck ({}, preset {}) on a four-post {} rig",
+        truck_file.display(),
+        config.preset,
+        config.rig.as_str()
+    );
+    let xml = model_description::xml(version, &config, &variables, &about);
+    let so = crate::source::read_bytes(library, MAX_LIBRARY_BYTES)
+        .map_err(|e| CoSimError::Export(format!("the FMU library {}: {e}", library.display())))?;
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let mut add = |name: &str, bytes: &[u8]| -> Result<(), CoSimError> {
+        zip.start_file(name, options)
+            .and_then(|()| zip.write_all(bytes).map_err(Into::into))
+            .map_err(|e| CoSimError::Export(format!("the archive's {name}: {e}")))
+    };
+    add("modelDescription.xml", xml.as_bytes())?;
+    add(
+        &format!(
+            "binaries/{}/{MODEL_IDENTIFIER}.so",
+            version.platform_folder()
+        ),
+        &so,
+    )?;
+    let mut resources = Vec::new();
+    for f in &files {
+        let rel = relative(f)?;
+        let bytes = crate::source::read_bytes(f, crate::source::MAX_TEXT_BYTES)
+            .map_err(|e| CoSimError::Export(format!("{}: {e}", f.display())))?;
+        add(&format!("resources/{}", slash(&rel)), &bytes)?;
+        resources.push(rel);
+    }
+    add(
+        &format!("resources/{CONFIG_FILE}"),
+        config.to_toml().as_bytes(),
+    )?;
+    resources.push(PathBuf::from(CONFIG_FILE));
+    let bytes = zip
+        .finish()
+        .map_err(|e| CoSimError::Export(format!("the archive: {e}")))?
+        .into_inner();
+    let count = |c| variables.all().iter().filter(|v| v.causality == c).count();
+    Ok(Exported {
+        bytes,
+        resources,
+        inputs: count(super::Causality::Input),
+        outputs: count(super::Causality::Output),
+        parameters: count(super::Causality::Parameter),
+        token: model_description::token(&config, &variables),
+        warnings: description.warnings().to_vec(),
+    })
+}
+
+fn absolute(p: &Path) -> Result<PathBuf, CoSimError> {
+    std::fs::canonicalize(p).map_err(|e| CoSimError::Export(format!("{}: {e}", p.display())))
+}
+
+/// The deepest folder that holds every file.
+fn common_folder(files: &[PathBuf]) -> Result<PathBuf, CoSimError> {
+    let mut root: Option<PathBuf> = None;
+    for f in files {
+        let dir = absolute(f)?
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        root = Some(match root {
+            None => dir,
+            Some(r) => {
+                let common: PathBuf = r
+                    .components()
+                    .zip(dir.components())
+                    .take_while(|(a, b)| a == b)
+                    .map(|(a, _)| a)
+                    .collect();
+                common
+            }
+        });
+    }
+    root.ok_or_else(|| CoSimError::Export("the truck description read no file".into()))
+}
+
+/// A relative path with `/` between its parts, as a zip archive names it.
+fn slash(p: &Path) -> String {
+    p.components()
+        .filter_map(|c| match c {
+            Component::Normal(s) => Some(s.to_string_lossy().into_owned()),
+            _ => None,
+        })
+        .collect::<Vec<_>>()
+        .join("/")
+}

@@ -1,0 +1,534 @@
+//! One instance of the truck in a co-simulation: its lifecycle as FMI asks (instantiated,
+//! initialising, stepping, terminated), its values by reference, its communication steps
+//! in whole physics steps with the inputs held, and its state for rollback. The FMU's C
+//! functions are a thin shell over it; so is any other master written in Rust.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use super::CoSimError;
+use super::config::CoSimConfig;
+use super::variables::{Causality, Kind, Role, Variables};
+use crate::excitation::PlateMotion;
+use crate::multibody::{Channels, MultibodyModel, NonlinearEffects, Simulation, Snapshot};
+use crate::rig::{Rig, RigFile};
+use crate::vehicle::{Description, Override, Truck, settable};
+
+/// Where an instance is in FMI's lifecycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Parameters may be set.
+    Instantiated,
+    /// Parameters and inputs may be set; outputs are those of the start.
+    Initialising,
+    /// Communication steps are taken.
+    Stepping,
+    /// Terminated: values may be read, nothing more taken.
+    Terminated,
+    /// A step failed: values may be read, the instance reset or freed.
+    Failed,
+}
+
+/// A value of a variable.
+#[derive(Debug, Clone, PartialEq)]
+enum Value {
+    Real(f64),
+    Boolean(bool),
+    Text(String),
+}
+
+/// The truck as a co-simulation slave.
+pub struct Instance {
+    config: CoSimConfig,
+    description: Description,
+    variables: Variables,
+    values: Vec<Value>,
+    phase: Phase,
+    start_time_s: f64,
+    running: Option<Running>,
+    warnings: Vec<String>,
+}
+
+/// What a running instance has: its simulation, its outputs and the time.
+struct Running {
+    sim: Simulation,
+    channels: Channels,
+    /// The last reading, in `channels` order.
+    outputs: Vec<f64>,
+    /// Whether `outputs` are of the inputs as they are (before the first step, a preview
+    /// of it; after, the last step's).
+    current: bool,
+    /// Time since the start, s (whole physics steps).
+    time_s: f64,
+}
+
+/// What [`Instance::state`] saves: the simulation and every value.
+#[derive(Debug, Clone)]
+pub struct InstanceState {
+    snapshot: Snapshot,
+    values: Vec<Value>,
+    outputs: Vec<f64>,
+    current: bool,
+    time_s: f64,
+    phase: Phase,
+}
+
+impl Instance {
+    /// Reads the truck in `resources` (its `truckride.toml` and the files beside it).
+    pub fn instantiate(resources: &Path) -> Result<Self, CoSimError> {
+        let config = CoSimConfig::load(resources)?;
+        let description = config.description(resources)?;
+        let (variables, truck) = layout(&config, &description)?;
+        let values = variables
+            .all()
+            .iter()
+            .map(|v| match &v.kind {
+                Kind::Real { start, .. } => Value::Real(start.unwrap_or(0.0)),
+                Kind::Boolean { start } => Value::Boolean(*start),
+                Kind::String { start } => Value::Text(start.clone()),
+            })
+            .collect();
+        let mut warnings: Vec<String> = description.warnings().to_vec();
+        warnings.extend(truck.warnings.iter().cloned());
+        Ok(Instance {
+            config,
+            description,
+            variables,
+            values,
+            phase: Phase::Instantiated,
+            start_time_s: 0.0,
+            running: None,
+            warnings,
+        })
+    }
+
+    /// The variables, a value reference being an index.
+    pub fn variables(&self) -> &Variables {
+        &self.variables
+    }
+
+    /// What the FMU carries.
+    pub fn config(&self) -> &CoSimConfig {
+        &self.config
+    }
+
+    /// Where the instance is.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Legal but implausible input found so far (the description's, the truck's); taken
+    /// once.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
+    }
+
+    /// The experiment's start time, s (FMI 2's setup, FMI 3's initialisation argument).
+    pub fn set_start_time(&mut self, start_time_s: f64) -> Result<(), CoSimError> {
+        self.expect(
+            &[Phase::Instantiated, Phase::Initialising],
+            "the start time is set",
+        )?;
+        if !start_time_s.is_finite() {
+            return Err(CoSimError::Use(format!(
+                "start time {start_time_s} s must be finite"
+            )));
+        }
+        self.start_time_s = start_time_s;
+        Ok(())
+    }
+
+    /// Enters initialisation: parameters and inputs may still be set.
+    pub fn enter_initialisation(&mut self) -> Result<(), CoSimError> {
+        self.expect(&[Phase::Instantiated], "initialisation is entered")?;
+        self.phase = Phase::Initialising;
+        Ok(())
+    }
+
+    /// Leaves initialisation: the truck is built with the parameters as set, and the
+    /// communication steps may begin.
+    pub fn exit_initialisation(&mut self) -> Result<(), CoSimError> {
+        self.expect(&[Phase::Initialising], "initialisation is left")?;
+        self.ensure_running()?;
+        self.phase = Phase::Stepping;
+        Ok(())
+    }
+
+    /// Back to just instantiated, the parameters at their start values.
+    pub fn reset(&mut self) {
+        let resources_free = Instance {
+            config: self.config.clone(),
+            description: self.description.clone(),
+            variables: self.variables.clone(),
+            values: Vec::new(),
+            phase: Phase::Instantiated,
+            start_time_s: 0.0,
+            running: None,
+            warnings: Vec::new(),
+        };
+        let values = resources_free
+            .variables
+            .all()
+            .iter()
+            .map(|v| match &v.kind {
+                Kind::Real { start, .. } => Value::Real(start.unwrap_or(0.0)),
+                Kind::Boolean { start } => Value::Boolean(*start),
+                Kind::String { start } => Value::Text(start.clone()),
+            })
+            .collect();
+        *self = Instance {
+            values,
+            ..resources_free
+        };
+    }
+
+    /// Sets a real: an input (at any time before termination) or a parameter (before
+    /// initialisation ends). A value that is not finite is refused with its name.
+    pub fn set_real(&mut self, reference: u32, value: f64) -> Result<(), CoSimError> {
+        let v = self.variable(reference)?;
+        let name = v.name.clone();
+        let causality = v.causality;
+        if !matches!(v.kind, Kind::Real { .. }) {
+            return Err(CoSimError::Use(format!("{name} is not a real")));
+        }
+        if !value.is_finite() {
+            return Err(CoSimError::Use(format!(
+                "{name} = {value}: a value must be finite"
+            )));
+        }
+        self.settable(reference, causality)?;
+        self.values[reference as usize] = Value::Real(value);
+        self.changed(causality);
+        Ok(())
+    }
+
+    /// Sets a boolean parameter (a nonlinear effect).
+    pub fn set_boolean(&mut self, reference: u32, value: bool) -> Result<(), CoSimError> {
+        let v = self.variable(reference)?;
+        let causality = v.causality;
+        if !matches!(v.kind, Kind::Boolean { .. }) {
+            return Err(CoSimError::Use(format!("{} is not a boolean", v.name)));
+        }
+        self.settable(reference, causality)?;
+        self.values[reference as usize] = Value::Boolean(value);
+        self.changed(causality);
+        Ok(())
+    }
+
+    /// Sets a string parameter (this truck has none yet).
+    pub fn set_string(&mut self, reference: u32, value: &str) -> Result<(), CoSimError> {
+        let v = self.variable(reference)?;
+        let causality = v.causality;
+        if !matches!(v.kind, Kind::String { .. }) {
+            return Err(CoSimError::Use(format!("{} is not a string", v.name)));
+        }
+        self.settable(reference, causality)?;
+        self.values[reference as usize] = Value::Text(value.to_string());
+        self.changed(causality);
+        Ok(())
+    }
+
+    /// A real: an output is the reading of the last physics step (before the first, of
+    /// the first step the inputs as they are would take).
+    pub fn get_real(&mut self, reference: u32) -> Result<f64, CoSimError> {
+        let v = self.variable(reference)?;
+        match (&v.role, &v.kind) {
+            (Role::Channel(k), _) => {
+                let k = *k;
+                self.ensure_outputs()?;
+                let running = self.running.as_ref().expect("outputs are computed");
+                Ok(running.outputs[k])
+            }
+            (Role::Time, _) => {
+                Ok(self.start_time_s + self.running.as_ref().map_or(0.0, |r| r.time_s))
+            }
+            (_, Kind::Real { .. }) => match &self.values[reference as usize] {
+                Value::Real(x) => Ok(*x),
+                _ => unreachable!("a real variable holds a real"),
+            },
+            _ => Err(CoSimError::Use(format!("{} is not a real", v.name))),
+        }
+    }
+
+    /// A boolean.
+    pub fn get_boolean(&self, reference: u32) -> Result<bool, CoSimError> {
+        let v = self.variable(reference)?;
+        match &self.values[reference as usize] {
+            Value::Boolean(b) => Ok(*b),
+            _ => Err(CoSimError::Use(format!("{} is not a boolean", v.name))),
+        }
+    }
+
+    /// A string.
+    pub fn get_string(&self, reference: u32) -> Result<&str, CoSimError> {
+        let v = self.variable(reference)?;
+        match &self.values[reference as usize] {
+            Value::Text(s) => Ok(s),
+            _ => Err(CoSimError::Use(format!("{} is not a string", v.name))),
+        }
+    }
+
+    /// The communication step from `time_s` over `step_s`: a whole number of physics
+    /// steps with the inputs held. A step at another time than the instance's, or not a
+    /// whole number of physics steps, is refused; a failed step (a divergence, a rig
+    /// limit with `on_limit = "abort"`) leaves the instance failed.
+    pub fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), CoSimError> {
+        self.expect(&[Phase::Stepping], "a communication step is taken")?;
+        let command = self.command();
+        let start = self.start_time_s;
+        let running = self.running.as_mut().expect("a stepping instance runs");
+        let dt = running.sim.time_step_s();
+        let now = start + running.time_s;
+        if (time_s - now).abs() > 1e-6 * dt {
+            return Err(CoSimError::Use(format!(
+                "the communication step starts at {time_s} s, the instance is at {now} s"
+            )));
+        }
+        let steps = whole_steps(step_s, dt)?;
+        let result = (|| {
+            for _ in 0..steps {
+                running.sim.advance(&command, &command)?;
+            }
+            let o = running.sim.observe()?;
+            running.sim.row(&running.channels, &o, &mut running.outputs);
+            Ok::<(), CoSimError>(())
+        })();
+        if let Err(e) = result {
+            self.phase = Phase::Failed;
+            return Err(e);
+        }
+        running.time_s += steps as f64 * dt;
+        running.current = true;
+        Ok(())
+    }
+
+    /// Ends the run.
+    pub fn terminate(&mut self) -> Result<(), CoSimError> {
+        self.expect(
+            &[Phase::Stepping, Phase::Failed, Phase::Initialising],
+            "the instance is terminated",
+        )?;
+        self.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    /// The instance's state, for a later [`Instance::set_state`].
+    pub fn state(&self) -> Result<InstanceState, CoSimError> {
+        let running = self
+            .running
+            .as_ref()
+            .ok_or_else(|| CoSimError::Use("the state is taken after initialisation".into()))?;
+        Ok(InstanceState {
+            snapshot: running.sim.snapshot(),
+            values: self.values.clone(),
+            outputs: running.outputs.clone(),
+            current: running.current,
+            time_s: running.time_s,
+            phase: self.phase,
+        })
+    }
+
+    /// Puts the instance back where `state` was taken (of this instance, or of another
+    /// of the same truck and parameters).
+    pub fn set_state(&mut self, state: &InstanceState) -> Result<(), CoSimError> {
+        let running = self
+            .running
+            .as_mut()
+            .ok_or_else(|| CoSimError::Use("a state is set after initialisation".into()))?;
+        running.sim.restore(&state.snapshot)?;
+        running.outputs.clone_from(&state.outputs);
+        running.current = state.current;
+        running.time_s = state.time_s;
+        self.values.clone_from(&state.values);
+        self.phase = state.phase;
+        Ok(())
+    }
+
+    fn variable(&self, reference: u32) -> Result<&super::Variable, CoSimError> {
+        self.variables.get(reference).ok_or_else(|| {
+            CoSimError::Use(format!(
+                "value reference {reference} is not a variable of this FMU (0 to {})",
+                self.variables.all().len().saturating_sub(1)
+            ))
+        })
+    }
+
+    fn expect(&self, phases: &[Phase], what: &str) -> Result<(), CoSimError> {
+        if phases.contains(&self.phase) {
+            return Ok(());
+        }
+        Err(CoSimError::Use(format!(
+            "{what} only when the instance is {}; it is {:?}",
+            phases
+                .iter()
+                .map(|p| format!("{p:?}"))
+                .collect::<Vec<_>>()
+                .join(" or "),
+            self.phase
+        )))
+    }
+
+    /// Whether a variable of `causality` may be set now.
+    fn settable(&self, reference: u32, causality: Causality) -> Result<(), CoSimError> {
+        let name = &self.variables.all()[reference as usize].name;
+        match causality {
+            Causality::Output | Causality::Independent => {
+                Err(CoSimError::Use(format!("{name} is computed, not set")))
+            }
+            Causality::Parameter => self.expect(
+                &[Phase::Instantiated, Phase::Initialising],
+                &format!("the parameter {name} is set"),
+            ),
+            Causality::Input => self.expect(
+                &[Phase::Instantiated, Phase::Initialising, Phase::Stepping],
+                &format!("the input {name} is set"),
+            ),
+        }
+    }
+
+    /// A set value changes the outputs before the first step (their preview); a
+    /// parameter, the truck built in initialisation.
+    fn changed(&mut self, causality: Causality) {
+        match causality {
+            Causality::Parameter => self.running = None,
+            Causality::Input => {
+                if let Some(r) = self.running.as_mut()
+                    && r.time_s == 0.0
+                {
+                    r.current = false;
+                }
+            }
+            Causality::Output | Causality::Independent => {}
+        }
+    }
+
+    /// The plates' command from the inputs.
+    fn command(&self) -> [PlateMotion; 4] {
+        let mut out = [PlateMotion::default(); 4];
+        for (v, value) in self.variables.all().iter().zip(&self.values) {
+            if let (Role::Plate { plate, velocity }, Value::Real(x)) = (&v.role, value) {
+                if *velocity {
+                    out[*plate].velocity_m_s = *x;
+                } else {
+                    out[*plate].displacement_m = *x;
+                }
+            }
+        }
+        out
+    }
+
+    /// The truck as the parameters now say: the export's overrides, then every
+    /// parameter that differs from its start; the effects; the physics step.
+    fn parameters(&self) -> Result<(Vec<Override>, NonlinearEffects, f64), CoSimError> {
+        let mut overrides = Vec::new();
+        let mut effects = self.config.multibody;
+        let mut dt = self.config.time_step_s;
+        for (v, value) in self.variables.all().iter().zip(&self.values) {
+            match (&v.role, &v.kind, value) {
+                (Role::Setting(key), Kind::Real { start, .. }, Value::Real(x))
+                    if Some(*x) != *start =>
+                {
+                    overrides.push(Override::from_key(key, *x, "the FMU's parameter")?);
+                }
+                (Role::Effect(name), _, Value::Boolean(on)) => effects = effects.with(name, *on),
+                (Role::TimeStep, _, Value::Real(x)) => dt = *x,
+                _ => {}
+            }
+        }
+        Ok((overrides, effects, dt))
+    }
+
+    /// Builds the truck, its rig and its simulation from the parameters (once after each
+    /// change of one).
+    fn ensure_running(&mut self) -> Result<(), CoSimError> {
+        if self.running.is_some() {
+            return Ok(());
+        }
+        let (overrides, effects, dt) = self.parameters()?;
+        let (sim, warnings) = simulation(&self.config, &self.description, overrides, effects, dt)?;
+        self.warnings.extend(warnings);
+        let channels = sim.channels();
+        self.running = Some(Running {
+            outputs: vec![0.0; channels.names().len()],
+            sim,
+            channels,
+            current: false,
+            time_s: 0.0,
+        });
+        Ok(())
+    }
+
+    /// The outputs before the first step: the reading of the first physics step the
+    /// inputs as they are would take, the simulation put back after it.
+    fn ensure_outputs(&mut self) -> Result<(), CoSimError> {
+        self.ensure_running()?;
+        let command = self.command();
+        let running = self.running.as_mut().expect("built");
+        if running.current {
+            return Ok(());
+        }
+        let before = running.sim.snapshot();
+        let preview = (|| {
+            running.sim.advance(&command, &command)?;
+            let o = running.sim.observe()?;
+            running.sim.row(&running.channels, &o, &mut running.outputs);
+            Ok::<(), CoSimError>(())
+        })();
+        running.sim.restore(&before)?;
+        preview?;
+        running.current = true;
+        Ok(())
+    }
+}
+
+/// The simulation of a configuration's truck with `overrides`, `effects` and step `dt_s`
+/// on its rig, and what the rig warns of.
+pub fn simulation(
+    config: &CoSimConfig,
+    description: &Description,
+    overrides: Vec<Override>,
+    effects: NonlinearEffects,
+    dt_s: f64,
+) -> Result<(Simulation, Vec<String>), CoSimError> {
+    let truck: Truck = config.truck(description, overrides)?;
+    let rig_file = description.rig_file().map(RigFile::load).transpose()?;
+    let rig = Rig::build(&truck, rig_file.as_ref(), &config.rig_spec())?;
+    let warnings = rig.warnings.iter().map(|w| format!("rig: {w}")).collect();
+    let model = Arc::new(MultibodyModel::from_truck(&truck, effects)?);
+    let sim = Simulation::on_rig_shared(model, &rig, dt_s)
+        .map_err(|e| CoSimError::Use(format!("time_step_s = {dt_s} s: {e}")))?;
+    Ok((sim, warnings))
+}
+
+/// The variables of a configuration's truck, and the truck as exported.
+pub fn layout(
+    config: &CoSimConfig,
+    description: &Description,
+) -> Result<(Variables, Truck), CoSimError> {
+    let truck = config.truck(description, Vec::new())?;
+    let effects = config.multibody;
+    let model = MultibodyModel::from_truck(&truck, effects)?;
+    let channels = Simulation::new(&model, model.stable_step_s.min(config.time_step_s))
+        .map(|s| s.channels())?;
+    let variables = Variables::new(
+        config.rig,
+        &settable(&truck),
+        &channels,
+        config.time_step_s,
+        &effects,
+    );
+    Ok((variables, truck))
+}
+
+/// The number of physics steps of `dt_s` in a communication step of `step_s`, refused
+/// when it is not whole (to 1e-6 of a step) or not positive.
+pub fn whole_steps(step_s: f64, dt_s: f64) -> Result<u64, CoSimError> {
+    let n = step_s / dt_s;
+    let whole = n.round();
+    if !(step_s.is_finite() && step_s > 0.0) || whole < 1.0 || (n - whole).abs() > 1e-6 {
+        return Err(CoSimError::Use(format!(
+            "communication step {step_s} s is not a whole number of internal steps of time_step_s = {dt_s} s"
+        )));
+    }
+    Ok(whole as u64)
+}

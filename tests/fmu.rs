@@ -1,0 +1,396 @@
+//! The truck as an FMU, run by FMPy (an FMI master no one here wrote): validated, and
+//! giving the same channels as `truckride run` on the same plate inputs; held inputs over
+//! ten internal steps, rollback, two instances at once, and bad use.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use truckride::dsp::rms;
+use truckride::multibody::{MultibodyModel, Simulation};
+use truckride::rig::RigMode;
+use truckride::run::run_scene;
+use truckride::scene::{ModelKind, Scene};
+use truckride::series::Series;
+
+/// Python with FMPy, or `None` (the test says it skips; it fails when
+/// TRUCKRIDE_REQUIRE_FMPY is set, as CI sets it).
+fn python_with_fmpy() -> Option<&'static str> {
+    let ok = Command::new("python3")
+        .args(["-c", "import fmpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if ok {
+        return Some("python3");
+    }
+    assert!(
+        std::env::var_os("TRUCKRIDE_REQUIRE_FMPY").is_none(),
+        "the FMU tests need Python with `pip install fmpy`"
+    );
+    eprintln!("skipped: no Python with FMPy (pip install fmpy)");
+    None
+}
+
+fn driver(args: &[&str]) -> String {
+    let script = common::root().join("tests/fmu/fmpy_driver.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "fmpy_driver {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Exports an FMU with the CLI into `dir`.
+fn export(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
+    let out = dir.join(name);
+    let mut all = vec!["fmu", "--out", out.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let (code, _, err) = common::truckride_in(&common::root(), &all);
+    assert_eq!(code, 0, "truckride fmu {args:?}: {err}");
+    out
+}
+
+/// The plates' inputs of a scene at every `every`-th physics step, as the FMU names them
+/// (on the servo rig the command and its velocity).
+fn write_inputs(scene: &Scene, rig: RigMode, every: usize, path: &Path) -> f64 {
+    let description = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+    let truck = scene.truck(&description).unwrap();
+    let ex = scene.excitation(&truck, scene.time_step_s).unwrap();
+    let (d, v) = match rig {
+        RigMode::Ideal => ("displacement_m", "velocity_m_s"),
+        RigMode::Servo => ("command_m", "command_velocity_m_s"),
+    };
+    let plates = ["front_left", "front_right", "rear_left", "rear_right"];
+    let mut text = String::from("time");
+    for p in plates {
+        text += &format!(",plate.{p}.{d},plate.{p}.{v}");
+    }
+    text.push('\n');
+    let h = scene.time_step_s * every as f64;
+    let n = (scene.duration_s / h).round() as usize;
+    for k in 0..=n {
+        let t = k as f64 * h;
+        let m = ex.plates_at(t);
+        text += &format!("{t:?}");
+        for p in &m {
+            text += &format!(",{:?},{:?}", p.displacement_m, p.velocity_m_s);
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text).unwrap();
+    h
+}
+
+/// A CSV of FMPy's (a `time` column and one per output).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let names: Vec<String> = r
+        .headers()
+        .unwrap()
+        .iter()
+        .map(|s| s.trim_matches('"').to_string())
+        .collect();
+    let mut columns = vec![Vec::new(); names.len()];
+    for rec in r.records() {
+        for (c, v) in columns.iter_mut().zip(rec.unwrap().iter()) {
+            c.push(v.trim().parse::<f64>().unwrap());
+        }
+    }
+    (names, columns)
+}
+
+fn column<'a>(csv: &'a (Vec<String>, Vec<Vec<f64>>), name: &str) -> &'a [f64] {
+    let i = csv
+        .0
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("no {name}"));
+    &csv.1[i]
+}
+
+/// The relative r.m.s. difference of an FMU output and the run's channel: the output at
+/// the communication point after physics step n is the run's sample of step n.
+fn difference(fmu: &[f64], run: &[f64], run_every: usize) -> f64 {
+    let pairs: Vec<(f64, f64)> = run
+        .iter()
+        .enumerate()
+        .filter_map(|(j, r)| fmu.get(j * run_every + 1).map(|f| (*f, *r)))
+        .collect();
+    assert!(pairs.len() > 100, "{} samples compared", pairs.len());
+    let d: Vec<f64> = pairs.iter().map(|(f, r)| f - r).collect();
+    let r: Vec<f64> = pairs.iter().map(|(_, r)| *r).collect();
+    rms(&d) / rms(&r)
+}
+
+/// Runs the scene with `truckride run`'s library and the FMU through FMPy on its plate
+/// inputs, and checks the seat, the cabin's `rotation` (roll, or pitch on a symmetric
+/// road, where the roll is round-off) and every tyre's load.
+fn same_as_run(scene_path: &Path, export_args: &[&str], rig: RigMode, rotation: &str, name: &str) {
+    let dir = common::scratch(name);
+    let fmu = export(&dir, "truck.fmu", export_args);
+    let scene = Scene::load(scene_path).unwrap();
+    let inputs = dir.join("inputs.csv");
+    let h = write_inputs(&scene, rig, 1, &inputs);
+    let out = dir.join("out.csv");
+    driver(&[
+        "simulate",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        out.to_str().unwrap(),
+        &format!("{h:?}"),
+    ]);
+    let fmu_out = read_csv(&out);
+    let description = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+    let run = run_scene(&scene, &description, &[ModelKind::Multibody]).unwrap();
+    let series: &Series = &run.models[0].series;
+    let every = scene.steps_per_output();
+    let mut channels = vec!["seat.acceleration_m_s2", rotation];
+    let tyres: Vec<String> = fmu_out
+        .0
+        .iter()
+        .filter(|n| n.starts_with("tyre.") && n.ends_with(".load_n"))
+        .cloned()
+        .collect();
+    assert!(tyres.len() >= 4, "tyre loads {tyres:?}");
+    channels.extend(tyres.iter().map(String::as_str));
+    for c in channels {
+        let ran = series
+            .get(&format!("multibody.{c}"))
+            .or_else(|| series.get(c));
+        let ran = ran.unwrap_or_else(|| panic!("the run has no {c}"));
+        let d = difference(column(&fmu_out, c), ran, every);
+        assert!(
+            d < 1e-9,
+            "{name}: {c} differs from the run by {d:e} (relative r.m.s.)"
+        );
+        // Not round-off: every channel compared moves (a rotation by more than 1e-5 rad).
+        assert!(
+            rms(ran) > 1e-5,
+            "{c} barely moves in the run ({})",
+            rms(ran)
+        );
+    }
+}
+
+#[test]
+fn fmpy_validates_both_versions() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-validate");
+    for (file, args) in [("t2.fmu", vec![]), ("t3.fmu", vec!["--fmi", "3"])] {
+        let fmu = export(&dir, file, &args);
+        let problems: Vec<String> =
+            serde_json::from_str(&driver(&["validate", fmu.to_str().unwrap()])).unwrap();
+        assert!(problems.is_empty(), "{file}: {problems:?}");
+    }
+}
+
+#[test]
+fn the_fmu_runs_the_thesis_bump_as_run_does_fmi_2_and_3() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let scene = common::scene_path("bump-10kmh.toml");
+    // The bump is symmetric: the cabin pitches, its roll is round-off (1e-9 rad).
+    let pitch = "cabin_pitch.angle_rad";
+    same_as_run(&scene, &[], RigMode::Ideal, pitch, "fmu-bump-2");
+    same_as_run(&scene, &["--fmi", "3"], RigMode::Ideal, pitch, "fmu-bump-3");
+}
+
+#[test]
+fn the_fmu_runs_the_full_truck_on_a_class_c_road_as_run_does() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let scene = common::scene_path("full-truck/iso8608-class-c-60kmh.toml");
+    let truck = common::root().join("models/full-truck/truck.toml");
+    same_as_run(
+        &scene,
+        &["--truck", truck.to_str().unwrap(), "--scenario", "1"],
+        RigMode::Ideal,
+        "cabin_roll.angle_rad",
+        "fmu-full-truck",
+    );
+}
+
+#[test]
+fn the_fmu_runs_the_servo_rig_as_run_does() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let scene = common::scene_path("iso8608-class-c-60kmh-servo.toml");
+    same_as_run(
+        &scene,
+        &["--rig", "servo", "--time-step", "0.001"],
+        RigMode::Servo,
+        "cabin_roll.angle_rad",
+        "fmu-servo",
+    );
+}
+
+/// A communication step of ten internal steps with the inputs held over it is the
+/// simulation advanced ten times with those inputs.
+#[test]
+fn a_communication_step_of_ten_internal_steps_holds_the_inputs() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-held");
+    let fmu = export(&dir, "truck.fmu", &[]);
+    let scene = Scene::load(&common::scene_path("bump-10kmh.toml")).unwrap();
+    let inputs = dir.join("inputs.csv");
+    let h = write_inputs(&scene, RigMode::Ideal, 10, &inputs);
+    let out = dir.join("out.csv");
+    driver(&[
+        "simulate",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        out.to_str().unwrap(),
+        &format!("{h:?}"),
+    ]);
+    let fmu_out = read_csv(&out);
+    // The replay: the same held inputs, ten physics steps each.
+    let description = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+    let truck = scene.truck(&description).unwrap();
+    let ex = scene.excitation(&truck, scene.time_step_s).unwrap();
+    let model = MultibodyModel::from_truck(&truck, scene.effects).unwrap();
+    let mut sim = Simulation::new(&model, scene.time_step_s).unwrap();
+    let channels = sim.channels();
+    let seat = channels
+        .names()
+        .iter()
+        .position(|n| n == "seat.acceleration_m_s2")
+        .unwrap();
+    let fmu_seat = column(&fmu_out, "seat.acceleration_m_s2");
+    let mut row = Vec::new();
+    let mut replay = Vec::new();
+    for k in 0..fmu_seat.len() - 1 {
+        let u = ex.plates_at(k as f64 * h);
+        for _ in 0..10 {
+            sim.advance(&u, &u).unwrap();
+        }
+        let o = sim.observe().unwrap();
+        sim.row(&channels, &o, &mut row);
+        replay.push(row[seat]);
+    }
+    assert_eq!(&fmu_seat[1..], &replay[..]);
+    assert!(rms(&replay) > 0.5, "the seat moved over the bump");
+}
+
+#[test]
+fn rollback_to_a_saved_state_repeats_the_run_exactly() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-rollback");
+    let fmu = export(&dir, "truck.fmu", &[]);
+    let scene = Scene::load(&common::scene_path("bump-10kmh.toml")).unwrap();
+    let inputs = dir.join("inputs.csv");
+    write_inputs(&scene, RigMode::Ideal, 1, &inputs);
+    let report: serde_json::Value = serde_json::from_str(&driver(&[
+        "rollback",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        "0.002",
+        "3.0",
+        "5.0",
+    ]))
+    .unwrap();
+    assert_eq!(report["samples"], 1000, "{report}");
+    assert_eq!(report["identical"], true, "{report}");
+    // From 3 s to 5 s the truck moves (the rear axle meets the bump), so that the
+    // repetition is not of a state at rest.
+    assert!(report["moved"].as_f64().unwrap() > 1e-3, "{report}");
+}
+
+#[test]
+fn two_instances_with_different_parameters_keep_their_own_results() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-two");
+    let fmu = export(&dir, "truck.fmu", &[]);
+    let mut scene = Scene::load(&common::scene_path("bump-10kmh.toml")).unwrap();
+    scene.duration_s = 3.0;
+    let inputs = dir.join("inputs.csv");
+    write_inputs(&scene, RigMode::Ideal, 1, &inputs);
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    let set = "seat.c=400.0";
+    driver(&[
+        "two",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        "0.002",
+        set,
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]);
+    // Each alone, in its own process.
+    let (alone_a, alone_b) = (dir.join("alone-a.csv"), dir.join("alone-b.csv"));
+    for (path, extra) in [(&alone_a, None), (&alone_b, Some(set))] {
+        let mut args = vec![
+            "simulate",
+            fmu.to_str().unwrap(),
+            inputs.to_str().unwrap(),
+            path.to_str().unwrap(),
+            "0.002",
+        ];
+        args.extend(extra);
+        driver(&args);
+    }
+    let seat = "seat.acceleration_m_s2";
+    let (a, b) = (read_csv(&a), read_csv(&b));
+    let (alone_a, alone_b) = (read_csv(&alone_a), read_csv(&alone_b));
+    assert_eq!(column(&a, seat), &column(&alone_a, seat)[1..]);
+    assert_eq!(column(&b, seat), &column(&alone_b, seat)[1..]);
+    let (ra, rb) = (rms(column(&a, seat)), rms(column(&b, seat)));
+    assert!(
+        (ra / rb - 1.0).abs() > 0.05,
+        "seat r.m.s. {ra} and {rb} m/s2"
+    );
+}
+
+#[test]
+fn bad_use_is_an_fmi_error_with_a_message_never_a_crash() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-bad");
+    let fmu = export(&dir, "truck.fmu", &[]);
+    let report: serde_json::Value =
+        serde_json::from_str(&driver(&["bad", fmu.to_str().unwrap()])).unwrap();
+    for (case, says) in [
+        (
+            "unknown_reference",
+            "value reference 100000 is not a variable",
+        ),
+        ("nan_input", "plate.front_left.displacement_m = NaN"),
+        (
+            "step_not_whole",
+            "not a whole number of internal steps of time_step_s = 0.002 s",
+        ),
+        (
+            "step_before_initialisation",
+            "a communication step is taken only",
+        ),
+        ("divergence", "diverged"),
+        ("missing_resource", "truck.urdf"),
+    ] {
+        let r = &report[case];
+        let result = r["result"].as_str().unwrap();
+        assert!(
+            result.contains("status 3") || result.contains("Failed to instantiate"),
+            "{case}: {r}"
+        );
+        let messages = r["messages"].to_string();
+        assert!(messages.contains(says), "{case}: {messages}");
+    }
+}
