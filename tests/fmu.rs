@@ -394,3 +394,104 @@ fn bad_use_is_an_fmi_error_with_a_message_never_a_crash() {
         assert!(messages.contains(says), "{case}: {messages}");
     }
 }
+
+/// Entities of a recording with their rows (rerun's own decoder).
+fn recording_rows(path: &Path) -> std::collections::BTreeMap<String, usize> {
+    use rerun::external::re_log_encoding::DecoderApp;
+    use rerun::log::{Chunk, LogMsg};
+    let file = std::fs::File::open(path).unwrap();
+    let mut rows = std::collections::BTreeMap::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("an rrd file") {
+        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("every message decodes")
+            && store.kind() == rerun::StoreKind::Recording
+        {
+            let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+            let entity = chunk.entity_path().to_string();
+            *rows
+                .entry(entity.trim_start_matches('/').to_string())
+                .or_insert(0) += chunk.num_rows();
+        }
+    }
+    rows
+}
+
+/// With `recording_path` set, the FMU writes on termination the recording `run --rrd`
+/// writes of the same scene: the same entities (the truck animated on the rig, the
+/// series, the summary), the series one sample shorter (the FMU's last reading is of the
+/// step before the end), the poses at 100 Hz. A folder as the path is refused.
+#[test]
+fn the_fmu_records_its_run_as_run_does() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-recording");
+    // Where CI's `rerun rrd verify` finds it.
+    let recordings = Path::new(env!("CARGO_TARGET_TMPDIR")).join("truckride-recordings-fmu");
+    let _ = std::fs::remove_dir_all(&recordings);
+    std::fs::create_dir_all(&recordings).unwrap();
+    let scene_path = common::scene_path("bump-10kmh.toml");
+    let scene = Scene::load(&scene_path).unwrap();
+    let inputs = dir.join("inputs.csv");
+    write_inputs(&scene, RigMode::Ideal, 1, &inputs);
+    let ran = recordings.join("run.rrd");
+    let (code, _, err) = common::truckride_in(
+        &common::root(),
+        &[
+            "run",
+            scene_path.to_str().unwrap(),
+            "--model",
+            "multibody",
+            "--rrd",
+            ran.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let expected = recording_rows(&ran);
+    for (file, args) in [("fmu2.rrd", vec![]), ("fmu3.rrd", vec!["--fmi", "3"])] {
+        let fmu = export(&dir, &format!("{file}.fmu"), &args);
+        let path = recordings.join(file);
+        let setting = format!("recording_path={}", path.display());
+        driver(&[
+            "simulate",
+            fmu.to_str().unwrap(),
+            inputs.to_str().unwrap(),
+            dir.join("out.csv").to_str().unwrap(),
+            "0.002",
+            &setting,
+        ]);
+        let rows = recording_rows(&path);
+        assert_eq!(
+            rows.keys().collect::<Vec<_>>(),
+            expected.keys().collect::<Vec<_>>(),
+            "{file}"
+        );
+        let seat = "plots/seat_acceleration/multibody";
+        assert_eq!(rows[seat] + 1, expected[seat], "{file}: {seat}");
+        let chassis = truckride::recording::body_entity("chassis");
+        assert_eq!(rows[&chassis], 1000, "{file}: 10 s of poses at 100 Hz");
+    }
+    // A path that is not a regular file (here a folder) is refused on termination, with
+    // the FMI error the master sees; the folder is left as it was.
+    let fmu = export(&dir, "refuse.fmu", &[]);
+    let folder = dir.join("a-folder.rrd");
+    std::fs::create_dir_all(&folder).unwrap();
+    let out = Command::new("python3")
+        .arg(common::root().join("tests/fmu/fmpy_driver.py"))
+        .args([
+            "simulate",
+            fmu.to_str().unwrap(),
+            inputs.to_str().unwrap(),
+            dir.join("out.csv").to_str().unwrap(),
+            "0.002",
+            &format!("recording_path={}", folder.display()),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "a folder as the recording was accepted"
+    );
+    assert!(err.contains("fmi2Terminate"), "{err}");
+    assert!(folder.is_dir() && std::fs::read_dir(&folder).unwrap().next().is_none());
+}

@@ -272,7 +272,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     }
 }
 
-/// No integer or string variables: any reference is refused by its name.
+/// No integer variables: any reference is refused by its name.
 fn none_of(s: &mut Slave, vr: &[ValueReference], kind: &str) -> Result<Status, CoSimError> {
     match vr.first() {
         None => Ok(Status::Ok),
@@ -301,8 +301,41 @@ macro_rules! no_variables {
 
 no_variables!(fmi2GetInteger, *mut c_int, "an integer");
 no_variables!(fmi2SetInteger, *const c_int, "an integer");
-no_variables!(fmi2GetString, *mut *const c_char, "a string");
-no_variables!(fmi2SetString, *const *const c_char, "a string");
+
+/// # Safety
+/// The arrays hold `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *mut *const c_char,
+) -> c_int {
+    unsafe {
+        guard(handle(c), |s| {
+            let strings = s.strings(slice(vr, n)?)?;
+            slice_mut(value, n)?.copy_from_slice(&strings);
+            Ok(Status::Ok)
+        }) as c_int
+    }
+}
+
+/// # Safety
+/// The arrays hold `n` values, each a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const *const c_char,
+) -> c_int {
+    unsafe {
+        guard(handle(c), |s| {
+            s.set_strings(slice(vr, n)?, slice(value, n)?)?;
+            Ok(Status::Ok)
+        }) as c_int
+    }
+}
 
 /// # Safety
 /// `c` is null or an instance of ours.

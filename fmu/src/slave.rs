@@ -34,6 +34,8 @@ pub struct Slave {
     pub name: String,
     log: Logger,
     broken: bool,
+    /// The strings last handed to the master (valid until its next call, as FMI asks).
+    strings: Vec<std::ffi::CString>,
 }
 
 impl Slave {
@@ -62,6 +64,7 @@ impl Slave {
                 name,
                 log,
                 broken: false,
+                strings: Vec::new(),
             }),
             Ok(Err(e)) => {
                 log(Status::Error, "logStatusError", &e.to_string());
@@ -72,6 +75,38 @@ impl Slave {
                 None
             }
         }
+    }
+
+    /// The strings of `references`, as C strings that live until the next call.
+    pub fn strings(&mut self, references: &[u32]) -> Result<Vec<*const c_char>, CoSimError> {
+        self.strings.clear();
+        for r in references {
+            let text = self.instance.get_string(*r)?.replace('\0', " ");
+            self.strings
+                .push(std::ffi::CString::new(text).expect("no NUL left"));
+        }
+        Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
+    }
+
+    /// Sets strings from C strings.
+    ///
+    /// # Safety
+    /// Each pointer is null or NUL-terminated.
+    pub unsafe fn set_strings(
+        &mut self,
+        references: &[u32],
+        values: &[*const c_char],
+    ) -> Result<(), CoSimError> {
+        for (r, v) in references.iter().zip(values) {
+            // SAFETY: as the caller says.
+            let Some(text) = (unsafe { text(*v) }) else {
+                return Err(CoSimError::Use(format!(
+                    "value reference {r}: a string that is null or not UTF-8"
+                )));
+            };
+            self.instance.set_string(*r, text)?;
+        }
+        Ok(())
     }
 
     /// Sends a message.

@@ -6,8 +6,8 @@ use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
 use super::CoSimError;
+use super::build::{layout, simulation};
 use super::config::{CONFIG_FILE, CoSimConfig};
-use super::instance::{layout, simulation};
 use super::model_description::{self, FmiVersion, MODEL_IDENTIFIER};
 use crate::vehicle::Description;
 

@@ -3,16 +3,17 @@
 //! in whole physics steps with the inputs held, and its state for rollback. The FMU's C
 //! functions are a thin shell over it; so is any other master written in Rust.
 
-use std::path::Path;
-use std::sync::Arc;
+use std::path::{Path, PathBuf};
 
-use super::CoSimError;
+use super::build::{layout, simulation, whole_steps};
 use super::config::CoSimConfig;
+use super::recording::{Context, Take};
 use super::variables::{Causality, Kind, Role, Variables};
+use super::{CoSimError, model_description};
 use crate::excitation::PlateMotion;
-use crate::multibody::{Channels, MultibodyModel, NonlinearEffects, Simulation, Snapshot};
-use crate::rig::{Rig, RigFile};
-use crate::vehicle::{Description, Override, Truck, settable};
+use crate::multibody::{Channels, Frame, NonlinearEffects, Simulation, Snapshot};
+use crate::rig::Rig;
+use crate::vehicle::{Description, Override, Truck};
 
 /// Where an instance is in FMI's lifecycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,6 +53,10 @@ pub struct Instance {
 /// What a running instance has: its simulation, its outputs and the time.
 struct Running {
     sim: Simulation,
+    truck: Truck,
+    rig: Rig,
+    /// The recording being taken, if `recording_path` is set.
+    take: Option<Take>,
     channels: Channels,
     /// The last reading, in `channels` order.
     outputs: Vec<f64>,
@@ -71,6 +76,8 @@ pub struct InstanceState {
     current: bool,
     time_s: f64,
     phase: Phase,
+    /// The recording's samples when it was taken.
+    recorded: usize,
 }
 
 impl Instance {
@@ -79,15 +86,7 @@ impl Instance {
         let config = CoSimConfig::load(resources)?;
         let description = config.description(resources)?;
         let (variables, truck) = layout(&config, &description)?;
-        let values = variables
-            .all()
-            .iter()
-            .map(|v| match &v.kind {
-                Kind::Real { start, .. } => Value::Real(start.unwrap_or(0.0)),
-                Kind::Boolean { start } => Value::Boolean(*start),
-                Kind::String { start } => Value::Text(start.clone()),
-            })
-            .collect();
+        let values = start_values(&variables);
         let mut warnings: Vec<String> = description.warnings().to_vec();
         warnings.extend(truck.warnings.iter().cloned());
         Ok(Instance {
@@ -156,30 +155,11 @@ impl Instance {
 
     /// Back to just instantiated, the parameters at their start values.
     pub fn reset(&mut self) {
-        let resources_free = Instance {
-            config: self.config.clone(),
-            description: self.description.clone(),
-            variables: self.variables.clone(),
-            values: Vec::new(),
-            phase: Phase::Instantiated,
-            start_time_s: 0.0,
-            running: None,
-            warnings: Vec::new(),
-        };
-        let values = resources_free
-            .variables
-            .all()
-            .iter()
-            .map(|v| match &v.kind {
-                Kind::Real { start, .. } => Value::Real(start.unwrap_or(0.0)),
-                Kind::Boolean { start } => Value::Boolean(*start),
-                Kind::String { start } => Value::Text(start.clone()),
-            })
-            .collect();
-        *self = Instance {
-            values,
-            ..resources_free
-        };
+        self.values = start_values(&self.variables);
+        self.phase = Phase::Instantiated;
+        self.start_time_s = 0.0;
+        self.running = None;
+        self.warnings.clear();
     }
 
     /// Sets a real: an input (at any time before termination) or a parameter (before
@@ -215,7 +195,7 @@ impl Instance {
         Ok(())
     }
 
-    /// Sets a string parameter (this truck has none yet).
+    /// Sets a string parameter (the recording's path).
     pub fn set_string(&mut self, reference: u32, value: &str) -> Result<(), CoSimError> {
         let v = self.variable(reference)?;
         let causality = v.causality;
@@ -287,7 +267,20 @@ impl Instance {
         let steps = whole_steps(step_s, dt)?;
         let result = (|| {
             for _ in 0..steps {
-                running.sim.advance(&command, &command)?;
+                if let Some(take) = running.take.as_mut() {
+                    let n = running.sim.state().steps;
+                    if n.is_multiple_of(take.animation_every) {
+                        take.frames.push(Frame {
+                            time_s: n as f64 * dt,
+                            poses: running.sim.poses(&command),
+                        });
+                    }
+                    running.sim.advance(&command, &command)?;
+                    let o = running.sim.observe()?;
+                    running.sim.record(&mut take.recorder, &o);
+                } else {
+                    running.sim.advance(&command, &command)?;
+                }
             }
             let o = running.sim.observe()?;
             running.sim.row(&running.channels, &o, &mut running.outputs);
@@ -309,6 +302,20 @@ impl Instance {
             "the instance is terminated",
         )?;
         self.phase = Phase::Terminated;
+        let token = model_description::token(&self.config, &self.variables);
+        if let Some(running) = self.running.as_mut()
+            && let Some(take) = running.take.take()
+            && !take.recorder.is_empty()
+        {
+            let cx = Context {
+                config: &self.config,
+                description: &self.description,
+                truck: &running.truck,
+                rig: &running.rig,
+                token: &token,
+            };
+            super::recording::write(take, &running.sim, &cx)?;
+        }
         Ok(())
     }
 
@@ -325,6 +332,7 @@ impl Instance {
             current: running.current,
             time_s: running.time_s,
             phase: self.phase,
+            recorded: running.take.as_ref().map_or(0, |t| t.recorder.len()),
         })
     }
 
@@ -339,6 +347,12 @@ impl Instance {
         running.outputs.clone_from(&state.outputs);
         running.current = state.current;
         running.time_s = state.time_s;
+        if let Some(take) = running.take.as_mut() {
+            take.truncate(
+                state.recorded,
+                state.snapshot.steps() as f64 * running.sim.time_step_s(),
+            );
+        }
         self.values.clone_from(&state.values);
         self.phase = state.phase;
         Ok(())
@@ -417,6 +431,17 @@ impl Instance {
         out
     }
 
+    fn recording_path(&self) -> Option<PathBuf> {
+        self.variables
+            .all()
+            .iter()
+            .zip(&self.values)
+            .find_map(|(v, value)| match (&v.role, value) {
+                (Role::RecordingPath, Value::Text(s)) if !s.is_empty() => Some(PathBuf::from(s)),
+                _ => None,
+            })
+    }
+
     /// The truck as the parameters now say: the export's overrides, then every
     /// parameter that differs from its start; the effects; the physics step.
     fn parameters(&self) -> Result<(Vec<Override>, NonlinearEffects, f64), CoSimError> {
@@ -445,12 +470,17 @@ impl Instance {
             return Ok(());
         }
         let (overrides, effects, dt) = self.parameters()?;
-        let (sim, warnings) = simulation(&self.config, &self.description, overrides, effects, dt)?;
-        self.warnings.extend(warnings);
+        let built = simulation(&self.config, &self.description, overrides, effects, dt)?;
+        self.warnings.extend(built.warnings);
+        let sim = built.sim;
         let channels = sim.channels();
+        let take = self.recording_path().map(|p| Take::new(p, &sim));
         self.running = Some(Running {
             outputs: vec![0.0; channels.names().len()],
             sim,
+            truck: built.truck,
+            rig: built.rig,
+            take,
             channels,
             current: false,
             time_s: 0.0,
@@ -481,54 +511,15 @@ impl Instance {
     }
 }
 
-/// The simulation of a configuration's truck with `overrides`, `effects` and step `dt_s`
-/// on its rig, and what the rig warns of.
-pub fn simulation(
-    config: &CoSimConfig,
-    description: &Description,
-    overrides: Vec<Override>,
-    effects: NonlinearEffects,
-    dt_s: f64,
-) -> Result<(Simulation, Vec<String>), CoSimError> {
-    let truck: Truck = config.truck(description, overrides)?;
-    let rig_file = description.rig_file().map(RigFile::load).transpose()?;
-    let rig = Rig::build(&truck, rig_file.as_ref(), &config.rig_spec())?;
-    let warnings = rig.warnings.iter().map(|w| format!("rig: {w}")).collect();
-    let model = Arc::new(MultibodyModel::from_truck(&truck, effects)?);
-    let sim = Simulation::on_rig_shared(model, &rig, dt_s)
-        .map_err(|e| CoSimError::Use(format!("time_step_s = {dt_s} s: {e}")))?;
-    Ok((sim, warnings))
-}
-
-/// The variables of a configuration's truck, and the truck as exported.
-pub fn layout(
-    config: &CoSimConfig,
-    description: &Description,
-) -> Result<(Variables, Truck), CoSimError> {
-    let truck = config.truck(description, Vec::new())?;
-    let effects = config.multibody;
-    let model = MultibodyModel::from_truck(&truck, effects)?;
-    let channels = Simulation::new(&model, model.stable_step_s.min(config.time_step_s))
-        .map(|s| s.channels())?;
-    let variables = Variables::new(
-        config.rig,
-        &settable(&truck),
-        &channels,
-        config.time_step_s,
-        &effects,
-    );
-    Ok((variables, truck))
-}
-
-/// The number of physics steps of `dt_s` in a communication step of `step_s`, refused
-/// when it is not whole (to 1e-6 of a step) or not positive.
-pub fn whole_steps(step_s: f64, dt_s: f64) -> Result<u64, CoSimError> {
-    let n = step_s / dt_s;
-    let whole = n.round();
-    if !(step_s.is_finite() && step_s > 0.0) || whole < 1.0 || (n - whole).abs() > 1e-6 {
-        return Err(CoSimError::Use(format!(
-            "communication step {step_s} s is not a whole number of internal steps of time_step_s = {dt_s} s"
-        )));
-    }
-    Ok(whole as u64)
+/// Every variable's start value (an output's is 0 until computed).
+fn start_values(variables: &Variables) -> Vec<Value> {
+    variables
+        .all()
+        .iter()
+        .map(|v| match &v.kind {
+            Kind::Real { start, .. } => Value::Real(start.unwrap_or(0.0)),
+            Kind::Boolean { start } => Value::Boolean(*start),
+            Kind::String { start } => Value::Text(start.clone()),
+        })
+        .collect()
 }

@@ -4,16 +4,19 @@
 //! description ([`model_description`]) and the export of the archive ([`export`]). The
 //! C functions a master calls are in the `fmu/` crate, a shell over [`Instance`].
 
+mod build;
 mod config;
 pub mod export;
 mod instance;
 pub mod model_description;
+mod recording;
 pub mod units;
 mod variables;
 
+pub use build::{Built, layout, simulation, whole_steps};
 pub use config::{CONFIG_FILE, CoSimConfig};
 pub use export::{Exported, export_fmu};
-pub use instance::{Instance, InstanceState, Phase, whole_steps};
+pub use instance::{Instance, InstanceState, Phase};
 pub use model_description::{FmiVersion, MODEL_IDENTIFIER};
 pub use variables::{Causality, Kind, Role, Variable, Variables};
 
@@ -39,6 +42,9 @@ pub enum CoSimError {
     /// value that is not finite, a step that is not whole).
     #[error("{0}")]
     Use(String),
+    /// The recording could not be written.
+    #[error("{0}")]
+    Recording(String),
     /// The export could not be written.
     #[error("{0}")]
     Export(String),

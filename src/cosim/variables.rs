@@ -1,7 +1,7 @@
 //! The variables an FMU of the truck declares, with the names the rest of the tool uses
 //! (masters wire by name): the plates' inputs, every channel `run --csv` writes for the
 //! 3D truck (without its `multibody.` prefix), every field `--set` accepts, the physics
-//! step and the nonlinear effects. Each has one value reference,
+//! step, the nonlinear effects and the recording's path. Each has one value reference,
 //! unique over all types, its index in [`Variables::all`].
 
 use super::units::{self, Unit};
@@ -65,6 +65,8 @@ pub enum Role {
     TimeStep,
     /// A nonlinear effect by its name.
     Effect(&'static str),
+    /// Where to write a rerun recording on termination (empty: none).
+    RecordingPath,
 }
 
 /// One variable.
@@ -163,6 +165,16 @@ impl Variables {
                 role: Role::Effect(name),
             });
         }
+        all.push(Variable {
+            name: "recording_path".into(),
+            causality: Causality::Parameter,
+            kind: Kind::String {
+                start: String::new(),
+            },
+            description: "a rerun recording (.rrd) of the run, written on termination; empty: none"
+                .into(),
+            role: Role::RecordingPath,
+        });
         Variables { all }
     }
 

@@ -139,6 +139,11 @@ impl Simulation {
         self
     }
 
+    /// The nonlinear effects it simulates.
+    pub fn effects(&self) -> super::NonlinearEffects {
+        self.model.effects
+    }
+
     /// The physics step, s.
     pub fn time_step_s(&self) -> f64 {
         self.dt_s

@@ -174,6 +174,27 @@ impl Recorder {
         }
     }
 
+    /// Samples taken.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether none was taken.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// Forgets the samples after the first `n` (a co-simulation rolled back).
+    pub fn truncate(&mut self, n: usize) {
+        self.time_s.truncate(n);
+        for c in &mut self.columns {
+            c.truncate(n);
+        }
+        for p in &mut self.plates {
+            p.truncate(n);
+        }
+    }
+
     /// Takes every channel at `t`.
     pub(crate) fn record(
         &mut self,

@@ -351,6 +351,42 @@ pub fn run_scene_driven<E: From<RunError>>(
     })
 }
 
+/// The output of models run elsewhere than [`run_scene`] (a co-simulation's
+/// 3D truck, driven by its master): summarised as a run's, with no command checked
+/// beforehand. `plates` is the plates' motion at the output rate.
+pub fn output_of_models(
+    scene: Scene,
+    truck: Truck,
+    rig: crate::rig::Rig,
+    plates: crate::excitation::PlateSamples,
+    models: Vec<ModelRun>,
+    warnings: Vec<String>,
+    tyre_envelope: &'static str,
+) -> Result<RunOutput, RunError> {
+    let summary = crate::report::facts::summarise(
+        &crate::report::facts::RunContext {
+            scene: &scene,
+            truck: &truck,
+            rig: &rig,
+            command_limits: &[],
+            tyre_envelope,
+            warnings: &warnings,
+        },
+        &models,
+    )?;
+    Ok(RunOutput {
+        scene,
+        truck,
+        plates,
+        models,
+        warnings,
+        rig,
+        command_limits: Vec::new(),
+        tyre_envelope,
+        summary,
+    })
+}
+
 /// Convenience: the excitation of a scene for a truck at the output step.
 pub fn scene_excitation(scene: &Scene, truck: &Truck) -> Result<Excitation, SceneError> {
     scene.excitation(truck, scene.output_step_s())

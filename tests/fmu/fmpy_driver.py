@@ -35,7 +35,10 @@ def start_values(pairs):
         name, value = p.split("=", 1)
         out[name] = {"true": True, "false": False}.get(value, None)
         if out[name] is None:
-            out[name] = float(value)
+            try:
+                out[name] = float(value)
+            except ValueError:
+                out[name] = value
     return out
 
 

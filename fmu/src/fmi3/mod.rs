@@ -255,6 +255,45 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     }
 }
 
+/// # Safety
+/// The arrays hold their lengths' values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetString(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *mut *const c_char,
+    n_values: usize,
+) -> i32 {
+    unsafe {
+        guard(handle(c), |s| {
+            scalars(n_vr, n_values)?;
+            let strings = s.strings(slice(vr, n_vr)?)?;
+            slice_mut(values, n_values)?.copy_from_slice(&strings);
+            Ok(Status::Ok)
+        }) as i32
+    }
+}
+
+/// # Safety
+/// The arrays hold their lengths' values, each a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetString(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *const *const c_char,
+    n_values: usize,
+) -> i32 {
+    unsafe {
+        guard(handle(c), |s| {
+            scalars(n_vr, n_values)?;
+            s.set_strings(slice(vr, n_vr)?, slice(values, n_values)?)?;
+            Ok(Status::Ok)
+        }) as i32
+    }
+}
+
 /// Every variable is a scalar: as many values as references.
 fn scalars(n_vr: usize, n_values: usize) -> Result<(), CoSimError> {
     if n_vr != n_values {

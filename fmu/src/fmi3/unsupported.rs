@@ -29,7 +29,7 @@ macro_rules! unsupported {
 /// Getters and setters of types the FMU has no variable of.
 macro_rules! no_type {
     ($($name:ident),*) => {
-        $(unsupported!($name, "a variable of this type (the FMU has Float64 and Boolean ones)", *const ValueReference, usize, *mut c_void, usize);)*
+        $(unsupported!($name, "a variable of this type (the FMU has Float64, Boolean and String ones)", *const ValueReference, usize, *mut c_void, usize);)*
     };
 }
 
@@ -43,7 +43,6 @@ no_type!(
     fmi3GetUInt32,
     fmi3GetInt64,
     fmi3GetUInt64,
-    fmi3GetString,
     fmi3SetFloat32,
     fmi3SetInt8,
     fmi3SetUInt8,
@@ -52,8 +51,7 @@ no_type!(
     fmi3SetInt32,
     fmi3SetUInt32,
     fmi3SetInt64,
-    fmi3SetUInt64,
-    fmi3SetString
+    fmi3SetUInt64
 );
 unsupported!(
     fmi3GetBinary,
