@@ -693,6 +693,7 @@ fn params_names_the_lumps_and_the_other_elements() {
         let x = truckride::elements::LawInput {
             deflection: nalgebra::Vector3::new(0.0, 0.0, deflection_m),
             rate: nalgebra::Vector3::new(0.0, 0.0, rate_m_s),
+            ..Default::default()
         };
         law.evaluate(
             &x,

@@ -24,7 +24,7 @@ fn every_shipped_scene_runs_as_before() {
     suite::copy_tree(&common::root().join("scenes"), &dir.join("scenes"));
     let bless = std::env::var_os("TRUCKRIDE_BLESS").is_some();
     let mut scenes: Vec<String> = Vec::new();
-    for folder in ["scenes", "scenes/full-truck"] {
+    for folder in ["scenes", "scenes/full-truck", "scenes/semi-active"] {
         for p in common::scene_files(folder) {
             scenes.push(format!(
                 "{folder}/{}",

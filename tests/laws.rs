@@ -1130,6 +1130,7 @@ fn a_bump_rubber_added_as_one_file_and_one_line() {
             &LawInput {
                 deflection: Vector3::new(0.0, 0.0, d),
                 rate: Vector3::new(0.0, 0.0, v),
+                ..LawInput::default()
             },
             &Vector3::zeros(),
             &LawOptions::default(),

@@ -16,6 +16,7 @@
 
 mod declare;
 mod preload;
+pub mod semi_active;
 mod stop;
 
 use std::fmt;
@@ -55,6 +56,8 @@ laws! {
     friction::Friction,
     end_stop::EndStop,
     bump_rubber::BumpRubber,
+    skyhook::Skyhook,
+    groundhook::Groundhook,
 }
 
 /// The laws an element of `role` may have, by name.
@@ -88,8 +91,15 @@ pub enum Motion {
 pub struct LawInput {
     /// Deflection from the design geometry: `x`, `y`, extension (m); twist in `x` (rad).
     pub deflection: Vector3<f64>,
-    /// Its rate, m/s (rad/s).
+    /// Its rate, m/s (rad/s): the child's attachment's velocity less the parent's.
     pub rate: Vector3<f64>,
+    /// The absolute velocity of the child's attachment point (the sprung side: the cab
+    /// over the chassis, the seat over the cab), in the element's axes, m/s: what a
+    /// skyhook reads (a translational element's; zero for a torsion law).
+    pub child_velocity: Vector3<f64>,
+    /// The absolute velocity of the parent's attachment point, element axes, m/s: what a
+    /// groundhook reads.
+    pub parent_velocity: Vector3<f64>,
 }
 
 /// What a law gives for a state.

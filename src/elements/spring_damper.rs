@@ -44,6 +44,29 @@ impl SpringDamper {
         }
     }
 
+    /// The force and energy at a state (the law's evaluation, which needs no state).
+    pub fn evaluate_spring(
+        &self,
+        x: &LawInput,
+        preload: &Vector3<f64>,
+        options: &LawOptions,
+    ) -> LawOutput {
+        let k = Vector3::from(self.stiffness_n_m);
+        let c = Vector3::from(self.damping_n_s_m);
+        let d = x.deflection;
+        let mut force = preload - k.component_mul(&d) - c.component_mul(&x.rate);
+        let mut energy = -preload.dot(&d) + 0.5 * k.component_mul(&d).dot(&d);
+        if options.stops && self.has_stop() {
+            force.z += self.stop.force_n(d.z);
+            energy += self.stop.energy_j(d.z);
+        }
+        LawOutput {
+            force,
+            stored_energy_j: energy,
+            engaged: true,
+        }
+    }
+
     fn has_stop(&self) -> bool {
         self.stop.travel_m.is_finite() && self.stop.stiffness_n_m > 0.0
     }
@@ -105,20 +128,7 @@ impl ForceLaw for SpringDamper {
         options: &LawOptions,
         _state: &mut [f64],
     ) -> LawOutput {
-        let k = Vector3::from(self.stiffness_n_m);
-        let c = Vector3::from(self.damping_n_s_m);
-        let d = x.deflection;
-        let mut force = preload - k.component_mul(&d) - c.component_mul(&x.rate);
-        let mut energy = -preload.dot(&d) + 0.5 * k.component_mul(&d).dot(&d);
-        if options.stops && self.has_stop() {
-            force.z += self.stop.force_n(d.z);
-            energy += self.stop.energy_j(d.z);
-        }
-        LawOutput {
-            force,
-            stored_energy_j: energy,
-            engaged: true,
-        }
+        self.evaluate_spring(x, preload, options)
     }
 
     fn tangent(&self, _preload: &Vector3<f64>) -> Tangent {

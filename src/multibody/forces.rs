@@ -87,6 +87,7 @@ fn torsion(at: &Acting, law_state: &mut [f64], sums: &mut Sums) -> ElementNow {
     let x = LawInput {
         deflection: nalgebra::Vector3::new(phi, 0.0, 0.0),
         rate: nalgebra::Vector3::new(rate, 0.0, 0.0),
+        ..LawInput::default()
     };
     let o = e.evaluate(&x, law_state);
     let t = o.force.x;
@@ -142,6 +143,8 @@ fn translation(
     let x = LawInput {
         deflection: e.to_element(na(kin.delta)),
         rate: e.to_element(na(kin.rate)),
+        child_velocity: e.to_element(na(kin.child_velocity)),
+        parent_velocity: e.to_element(na(kin.parent_velocity)),
     };
     let o = e.evaluate(&x, law_state);
     let total = if !o.engaged {

@@ -130,6 +130,10 @@ pub(crate) struct Translation {
     pub delta: Vector,
     /// Its rate, m/s.
     pub rate: Vector,
+    /// The absolute velocities of the child's and the parent's attachment points, in the
+    /// same axes, m/s.
+    pub child_velocity: Vector,
+    pub parent_velocity: Vector,
     /// The parent's axes in world axes (rotated, or at design).
     pub to_world: Matrix,
     /// Where the force acts on the child and on the parent, world.
@@ -158,6 +162,8 @@ pub(crate) fn translation(
         Translation {
             delta,
             rate: rp_inv * (v_c - v_p),
+            child_velocity: rp_inv * v_c,
+            parent_velocity: rp_inv * v_p,
             to_world: p.matrix,
             at_child: x_c,
             at_parent: x_c,
@@ -170,6 +176,8 @@ pub(crate) fn translation(
         Translation {
             delta,
             rate: r0_inv * (v_c - v_p),
+            child_velocity: r0_inv * v_c,
+            parent_velocity: r0_inv * v_p,
             to_world: Matrix::from_quat(g.parent_rotation0),
             at_child: c.com + g.child_arm_com,
             at_parent: p.com + g.parent_arm_com,
