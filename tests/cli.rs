@@ -367,3 +367,44 @@ fn sweep_json_has_the_contract_keys() {
         assert!(p.get("seat_damped_hz").is_some());
     }
 }
+
+/// `run --no-rrd` and a scene's `[outputs] rrd = false` write no recording (and no `out/`
+/// folder for it), print `recording: null`, and the summary is the recorded run's.
+#[test]
+fn a_run_can_go_without_a_recording() {
+    let dir = common::scratch("no-rrd");
+    let scene = common::scene_path("bump-small-symmetric.toml");
+    let scene = scene.to_str().unwrap();
+    let (code, with, err) =
+        common::truckride_in(&dir, &["run", scene, "--json", "--rrd", "with.rrd"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("with.rrd").is_file());
+    let (code, without, err) = common::truckride_in(&dir, &["run", scene, "--json", "--no-rrd"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !dir.join("out").exists(),
+        "a folder for a recording that is not written"
+    );
+    let (mut with, without): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&with).unwrap(),
+        serde_json::from_str(&without).unwrap(),
+    );
+    assert!(without["recording"].is_null());
+    with["recording"] = serde_json::Value::Null;
+    assert_eq!(with, without);
+    // The scene's own switch.
+    let text = std::fs::read_to_string(common::scene_path("bump-small-symmetric.toml")).unwrap();
+    let own = dir.join("quiet.toml");
+    let text = text.replace(
+        "\"../models/",
+        &format!("\"{}/models/", common::root().display()),
+    );
+    std::fs::write(&own, format!("{text}\n[outputs]\nrrd = false\n")).unwrap();
+    let (code, out, err) = common::truckride_in(&dir, &["run", "quiet.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("no recording"), "{out}");
+    assert!(!dir.join("out").exists());
+    // Both at once is a contradiction.
+    let (code, _, err) = common::truckride_in(&dir, &["run", scene, "--no-rrd", "--rrd", "x.rrd"]);
+    assert_eq!(code, 2, "{err}");
+}

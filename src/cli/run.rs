@@ -43,8 +43,12 @@ pub struct RunArgs {
     #[arg(long, value_enum)]
     model: Option<ModelArg>,
     /// Rerun recording to write [default: the scene's, else out/<scene>.rrd].
-    #[arg(long, value_name = "PATH")]
+    #[arg(long, value_name = "PATH", conflicts_with = "no_rrd")]
     rrd: Option<PathBuf>,
+    /// Write no recording (a scripted run that wants only the summary, the CSV or the
+    /// JSON); as a scene's `[outputs] rrd = false`.
+    #[arg(long, conflicts_with = "spawn")]
+    no_rrd: bool,
     /// Rerun recording id [default: derived from the run's inputs, so that identical runs
     /// record identically; the viewer merges recordings that share an id].
     #[arg(long, value_name = "ID")]
@@ -101,18 +105,19 @@ pub fn run(a: RunArgs) -> Result<()> {
         None => default_recording_id(&scene, &description, &models)?,
     };
     // The recording takes each model as soon as it has run.
-    let options = RecordingOptions {
-        path: paths.rrd.clone(),
+    let options = paths.rrd.as_ref().map(|path| RecordingOptions {
+        path: path.clone(),
         animation_rate_hz: scene.animation_rate_hz(),
         recording_id,
         name: scene.name(),
-    };
+    });
     let mut session: Option<recording::Session> = None;
     let result = run_scene_with(&scene, &description, &models, |truck, model| {
-        if session.is_none() {
-            session = Some(recording::Session::start(&options, truck)?);
-        }
-        if let Some(s) = session.as_mut() {
+        if let Some(options) = &options {
+            let s = match session.as_mut() {
+                Some(s) => s,
+                None => session.insert(recording::Session::start(options, truck)?),
+            };
             s.log_model(truck, model)?;
         }
         Ok::<(), anyhow::Error>(())
@@ -125,54 +130,78 @@ pub fn run(a: RunArgs) -> Result<()> {
         None
     };
     stage_files(&a, &paths, &result, &summary, &mut set)?;
-    let recording = match session {
-        Some(s) => s.finish(&result, &summary)?,
-        None => recording::record(&result, &summary, &options)?,
+    let recording = match (session, &options) {
+        (Some(s), _) => Some(s.finish(&result, &summary)?),
+        (None, Some(o)) => Some(recording::record(&result, &summary, o)?),
+        (None, None) => None,
     };
-    set.stage(&paths.rrd, &recording.bytes)?;
+    if let (Some(path), Some(r)) = (&paths.rrd, &recording) {
+        set.stage(path, &r.bytes)?;
+    }
     // What the run prints is committed with its files: a standard output that cannot take
     // it leaves none of them.
-    let printed = if a.out.json {
-        let mut v = serde_json::to_value(&summary)?;
-        v["recording"] = serde_json::json!({
-            "path": paths.rrd.display().to_string(),
-            "recording_id": options.recording_id,
-            "frames": recording.frames,
-        });
-        if let Some(e) = &explain {
-            v["explain"] = serde_json::to_value(e)?;
-        }
-        format!("{}\n", serde_json::to_string_pretty(&v)?)
-    } else {
-        let options = truckride::report::TextOptions {
-            all_members: matches!(a.elements, ElementsArg::All),
-        };
-        let mut text = summary.to_text_with(options);
-        if let Some(e) = &explain {
-            text += &explain_text(e);
-        }
-        text += &format!(
-            "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`\n",
-            paths.rrd.display(),
-            recording.bytes.len() as f64 / (1024.0 * 1024.0),
-            recording.frames,
-            paths.rrd.display()
-        );
-        text
+    let recorded = match (&paths.rrd, &options, &recording) {
+        (Some(p), Some(o), Some(r)) => Some((p.as_path(), o, r)),
+        _ => None,
     };
+    let printed = printed(&a, &summary, explain.as_ref(), recorded)?;
     set.stage_stdout(printed);
     set.commit()?;
-    if a.spawn {
-        spawn_viewer(&paths.rrd);
+    if let (true, Some(p)) = (a.spawn, &paths.rrd) {
+        spawn_viewer(p);
     }
     Ok(())
+}
+
+/// What a run prints: its summary (JSON or text), the explanation, the recording.
+fn printed(
+    a: &RunArgs,
+    summary: &truckride::report::RunSummary,
+    explain: Option<&truckride::study::explain::Explain>,
+    recorded: Option<(&std::path::Path, &RecordingOptions, &recording::Recording)>,
+) -> Result<String> {
+    if a.out.json {
+        let mut v = serde_json::to_value(summary)?;
+        v["recording"] = match recorded {
+            Some((path, options, r)) => serde_json::json!({
+                "path": path.display().to_string(),
+                "recording_id": options.recording_id,
+                "frames": r.frames,
+            }),
+            None => serde_json::Value::Null,
+        };
+        if let Some(e) = explain {
+            v["explain"] = serde_json::to_value(e)?;
+        }
+        return Ok(format!("{}\n", serde_json::to_string_pretty(&v)?));
+    }
+    let options = truckride::report::TextOptions {
+        all_members: matches!(a.elements, ElementsArg::All),
+    };
+    let mut text = summary.to_text_with(options);
+    if let Some(e) = explain {
+        text += &explain_text(e);
+    }
+    match recorded {
+        Some((path, _, r)) => {
+            text += &format!(
+                "\nrecording {} ({:.2} MiB, {} frames): open it with `rerun {}`\n",
+                path.display(),
+                r.bytes.len() as f64 / (1024.0 * 1024.0),
+                r.frames,
+                path.display()
+            )
+        }
+        None => text += "\nno recording (--no-rrd or the scene's rrd = false)\n",
+    }
+    Ok(text)
 }
 
 /// Where a run writes, from its options and its scene's `[outputs]`.
 struct Paths {
     csv: Option<PathBuf>,
     json: Option<PathBuf>,
-    rrd: PathBuf,
+    rrd: Option<PathBuf>,
 }
 
 impl Paths {
@@ -184,10 +213,17 @@ impl Paths {
             _ => None,
         };
         let json = scene.outputs.json.clone();
-        let (rrd, rrd_what) = match (&a.rrd, &scene.outputs.rrd) {
-            (Some(p), _) => (p.clone(), "--rrd"),
-            (None, Some(p)) => (p.clone(), "the scene's [outputs] rrd"),
-            _ => (scene.rrd_path(), "the recording (default out/<scene>.rrd)"),
+        let rrd = match (&a.rrd, a.no_rrd) {
+            (Some(p), _) => Some((p.clone(), "--rrd")),
+            (None, true) => None,
+            (None, false) => scene.rrd_path().map(|p| {
+                let what = if scene.outputs.rrd.is_some() {
+                    "the scene's [outputs] rrd"
+                } else {
+                    "the recording (default out/<scene>.rrd)"
+                };
+                (p, what)
+            }),
         };
         if let Some((p, what)) = &csv {
             set.declare(p, *what)?;
@@ -195,7 +231,9 @@ impl Paths {
         if let Some(p) = &json {
             set.declare(p, "the scene's [outputs] json")?;
         }
-        set.declare(&rrd, rrd_what)?;
+        if let Some((p, what)) = &rrd {
+            set.declare(p, *what)?;
+        }
         if let Some(p) = &a.drive_out {
             set.declare(p, "--drive-out")?;
         }
@@ -207,7 +245,7 @@ impl Paths {
         Ok(Paths {
             csv: csv.map(|(p, _)| p),
             json,
-            rrd,
+            rrd: rrd.map(|(p, _)| p),
         })
     }
 }

@@ -21,10 +21,35 @@ pub struct Outputs {
     pub csv: Option<PathBuf>,
     /// Summary as JSON.
     pub json: Option<PathBuf>,
-    /// Rerun recording (default `out/<scene name>.rrd`).
-    pub rrd: Option<PathBuf>,
+    /// Rerun recording: `rrd = "PATH"`, `rrd = true` (the default, `out/<scene
+    /// name>.rrd`) or `rrd = false` (none: a scripted run that only wants the summary
+    /// does not pay for one).
+    pub rrd: Option<RrdOutput>,
     /// Rate of the body poses in the recording, Hz (default 100).
     pub animation_rate_hz: Option<f64>,
+}
+
+/// What a scene's `[outputs] rrd` says.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "toml::Value")]
+pub enum RrdOutput {
+    /// `true`: at the default path; `false`: none.
+    Write(bool),
+    /// At this path.
+    At(PathBuf),
+}
+
+impl TryFrom<toml::Value> for RrdOutput {
+    type Error = String;
+    fn try_from(v: toml::Value) -> Result<Self, String> {
+        match v {
+            toml::Value::Boolean(b) => Ok(RrdOutput::Write(b)),
+            toml::Value::String(s) if !s.is_empty() => Ok(RrdOutput::At(PathBuf::from(s))),
+            other => Err(format!(
+                "rrd = {other}: a recording's path (a non-empty string), true (the default path) or false (none)"
+            )),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -239,16 +264,21 @@ impl Scene {
             .unwrap_or_else(|| "run".into())
     }
 
-    /// The recording's path: the scene's `[outputs] rrd`, else `out/<scene>.rrd`.
-    pub fn rrd_path(&self) -> PathBuf {
-        self.outputs.rrd.clone().unwrap_or_else(|| {
-            let stem = self
-                .path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "run".into());
-            PathBuf::from("out").join(format!("{stem}.rrd"))
-        })
+    /// The recording's path: the scene's `[outputs] rrd`, else `out/<scene>.rrd`; `None`
+    /// when the scene says `rrd = false`.
+    pub fn rrd_path(&self) -> Option<PathBuf> {
+        match &self.outputs.rrd {
+            Some(RrdOutput::Write(false)) => None,
+            Some(RrdOutput::At(p)) => Some(p.clone()),
+            _ => {
+                let stem = self
+                    .path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "run".into());
+                Some(PathBuf::from("out").join(format!("{stem}.rrd")))
+            }
+        }
     }
 
     /// Rate of the recorded body poses, Hz.
