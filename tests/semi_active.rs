@@ -265,3 +265,53 @@ fn a_bad_semi_active_damper_is_refused_where_it_is() {
         );
     }
 }
+
+/// Against the best passive dampers: `optimise` over the seat's and the rear cab mounts'
+/// damping (multibody, class C, 60 evaluations) finds a passive optimum about 15 % below
+/// the base; skyhook in the same places still has a lower seat a_w (8 % measured).
+#[test]
+fn skyhook_beats_the_passive_optimum_on_class_c() {
+    let root = common::root();
+    let (code, out, err) = common::truckride_in(
+        &root,
+        &[
+            "optimise",
+            "scenes/semi-active/class-c-60kmh-passive.toml",
+            "--param",
+            "seat.c=200:6000",
+            "--param",
+            "cabin_mount_rear.c=300:8000",
+            "--model",
+            "multibody",
+            "--max-evaluations",
+            "60",
+            "--json",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let optimum = d["optimum"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
+    let base = d["base"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
+    assert!(
+        optimum < 0.9 * base,
+        "passive optimum {optimum}, base {base}"
+    );
+    let (code, out, err) = common::truckride_in(
+        &root,
+        &[
+            "run",
+            "scenes/semi-active/class-c-60kmh-skyhook.toml",
+            "--json",
+            "--no-rrd",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let skyhook = s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        skyhook < 0.95 * optimum,
+        "skyhook {skyhook}, passive optimum {optimum}"
+    );
+}
