@@ -2,7 +2,6 @@
 
 use anyhow::Result;
 use clap::Args;
-use serde_json::json;
 use truckride::linear::{HalfTruck, THESIS_GROUPS};
 
 use super::{TruckArgs, print_json};
@@ -19,25 +18,7 @@ pub struct ParamsArgs {
 /// Exactly what `truckride params --json` prints.
 pub fn json(a: &ParamsArgs) -> Result<serde_json::Value> {
     let (truck, _) = a.truck.build_with_description()?;
-    let model = HalfTruck::from_truck(&truck)?;
-    Ok(json!({
-        "preset": truck.variant.preset,
-        "scenario": truck.variant.scenario,
-        "parameters": model.parameters,
-        "wheelbase_m": model.wheelbase_m,
-        "other_elements": model
-            .elements
-            .iter()
-            .skip(THESIS_GROUPS.len())
-            .map(|e| json!({
-                "name": e.name,
-                "stiffness_n_m": e.stiffness_n_m,
-                "damping_n_s_m": e.damping_n_s_m,
-            }))
-            .collect::<Vec<_>>(),
-        "lumps": truck.lumps,
-        "warnings": truck.warnings,
-    }))
+    Ok(truckride::report::parameters::parameters_json(&truck)?)
 }
 
 pub fn run(a: ParamsArgs) -> Result<()> {

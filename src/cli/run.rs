@@ -313,29 +313,12 @@ fn explain_text(e: &truckride::study::explain::Explain) -> String {
     )
 }
 
-/// The recording id of a run: a hash of everything that decides what it records (the
-/// scene's and the truck files' contents, the variant, the models), so that identical
-/// runs get the same id and different ones different ids.
 pub(super) fn default_recording_id(
     scene: &truckride::scene::Scene,
     description: &truckride::vehicle::Description,
     models: &[ModelKind],
 ) -> Result<String> {
-    let mut parts: Vec<Vec<u8>> = Vec::new();
-    // Regular files only, bounded: a replay that is a FIFO or a device is refused by the
-    // run itself, and must not block or exhaust memory here first.
-    let read = |p: &std::path::Path| {
-        truckride::source::read_bytes(p, truckride::source::MAX_BINARY_BYTES).unwrap_or_default()
-    };
-    for (p, _) in scene.files() {
-        parts.push(read(&p));
-    }
-    for (p, _) in description.files() {
-        parts.push(read(p));
-    }
-    parts.push(format!("{:?} {:?}", scene.variant, models).into_bytes());
-    let refs: Vec<&[u8]> = parts.iter().map(|v| v.as_slice()).collect();
-    Ok(recording::recording_id_for(&refs))
+    Ok(recording::default_recording_id(scene, description, models))
 }
 
 /// Opens a recording in the rerun viewer, or says how to get one.

@@ -76,6 +76,30 @@ pub fn recording_id_for(inputs: &[&[u8]]) -> String {
     format!("truckride-{}", h.hex())
 }
 
+/// The recording id of a run by default: from its scene's and its truck's files, its
+/// variant and its models, so that identical runs record identically.
+pub fn default_recording_id(
+    scene: &crate::scene::Scene,
+    description: &crate::vehicle::Description,
+    models: &[ModelKind],
+) -> String {
+    let mut parts: Vec<Vec<u8>> = Vec::new();
+    // Regular files only, bounded: a replay that is a FIFO or a device is refused by the
+    // run itself, and must not block or exhaust memory here first.
+    let read = |p: &std::path::Path| {
+        crate::source::read_bytes(p, crate::source::MAX_BINARY_BYTES).unwrap_or_default()
+    };
+    for (p, _) in scene.files() {
+        parts.push(read(&p));
+    }
+    for (p, _) in description.files() {
+        parts.push(read(p));
+    }
+    parts.push(format!("{:?} {:?}", scene.variant, models).into_bytes());
+    let refs: Vec<&[u8]> = parts.iter().map(|v| v.as_slice()).collect();
+    recording_id_for(&refs)
+}
+
 /// A finished recording, not yet written.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {

@@ -13,6 +13,7 @@ pub mod iteration;
 pub mod mode_names;
 pub mod modes;
 pub mod optimise;
+pub mod parameters;
 
 pub use comparison::{Comparison, ComparisonRow};
 

@@ -1,0 +1,236 @@
+//! The native part of the `truckride` Python package: the library's entry points with
+//! the CLI's names, returning JSON text and plain columns that `truckride/__init__.py`
+//! turns into dicts and numpy arrays. Errors are Python exceptions of `truckride.Error`'s
+//! kinds carrying the CLI's located message; long runs release the GIL.
+
+use std::path::{Path, PathBuf};
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use truckride::comfort::Weighting;
+use truckride::output::OutputSet;
+use truckride::recording::{self, RecordingOptions};
+use truckride::run::{RunError, run_scene};
+use truckride::scene::{ModelKind, Scene, SceneError};
+use truckride::vehicle::{DEFAULT_PRESET, Description, Override, Variant};
+
+create_exception!(_truckride, Error, PyException, "An error of truckride.");
+create_exception!(
+    _truckride,
+    DescriptionError,
+    Error,
+    "A truck description is wrong."
+);
+create_exception!(_truckride, SceneError_, Error, "A scene is wrong.");
+create_exception!(
+    _truckride,
+    ExcitationError,
+    Error,
+    "An excitation is wrong."
+);
+create_exception!(_truckride, SimulationError, Error, "A simulation failed.");
+create_exception!(
+    _truckride,
+    OutputError,
+    Error,
+    "An output cannot be written."
+);
+create_exception!(_truckride, SignalError, Error, "A signal is wrong.");
+
+/// An error of a kind, with its message.
+fn error_of(e: &RunError) -> PyErr {
+    let text = e.to_string();
+    match e {
+        RunError::Model(_) => DescriptionError::new_err(text),
+        RunError::Scene(SceneError::Excitation { .. }) => ExcitationError::new_err(text),
+        RunError::Scene(SceneError::Model(_)) => DescriptionError::new_err(text),
+        RunError::Scene(_) => SceneError_::new_err(text),
+        _ => SimulationError::new_err(text),
+    }
+}
+
+fn overrides(set: &[String]) -> PyResult<Vec<Override>> {
+    set.iter()
+        .map(|s| Override::parse(s, "set").map_err(|e| DescriptionError::new_err(e.to_string())))
+        .collect()
+}
+
+/// `params --json` of a truck.
+#[pyfunction]
+#[pyo3(signature = (path=None, preset=None, scenario=None, set=Vec::new()))]
+fn parameters(
+    path: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<(String, Vec<String>)> {
+    let path = path.unwrap_or_else(Description::default_path);
+    let description =
+        Description::load(&path).map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let truck = description
+        .truck(&Variant {
+            preset: preset.unwrap_or_else(|| DEFAULT_PRESET.into()),
+            scenario,
+            overrides: overrides(&set)?,
+        })
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let v = truckride::report::parameters::parameters_json(&truck)
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    Ok((v.to_string(), truck.warnings.clone()))
+}
+
+/// The scene: a file, or a scene's TOML structure as JSON text (relative paths from the
+/// current folder).
+fn scene_of(path: Option<PathBuf>, json: Option<String>) -> PyResult<Scene> {
+    let wrap = |e: SceneError| error_of(&RunError::Scene(e));
+    match (path, json) {
+        (Some(p), None) => Scene::load(&p).map_err(wrap),
+        (None, Some(text)) => {
+            let value: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| SceneError_::new_err(format!("the scene dict: {e}")))?;
+            let table = toml::Value::try_from(value)
+                .map_err(|e| SceneError_::new_err(format!("the scene dict: {e}")))?;
+            let text = toml::to_string(&table)
+                .map_err(|e| SceneError_::new_err(format!("the scene dict: {e}")))?;
+            let here = std::env::current_dir().unwrap_or_default();
+            Scene::parse(&text, &here.join("<scene dict>.toml")).map_err(wrap)
+        }
+        (None, None) => Scene::load(&Scene::default_path()).map_err(wrap),
+        (Some(_), Some(_)) => Err(SceneError_::new_err(
+            "a scene file or a scene dict, not both",
+        )),
+    }
+}
+
+fn models_of(model: Option<&str>, scene: &Scene) -> PyResult<Vec<ModelKind>> {
+    Ok(match model {
+        None => scene.models.clone(),
+        Some("linear") => vec![ModelKind::Linear],
+        Some("linearised") => vec![ModelKind::Linearised],
+        Some("multibody") => vec![ModelKind::Multibody],
+        Some("both") => vec![ModelKind::Linear, ModelKind::Multibody],
+        Some("all") => ModelKind::ALL.to_vec(),
+        Some(other) => {
+            return Err(SceneError_::new_err(format!(
+                "model = '{other}': one of linear, linearised, multibody, both, all"
+            )));
+        }
+    })
+}
+
+/// What a run gives Python: `run --json`'s text, the CSV's column names and columns, the
+/// warnings.
+type RunResult = (String, Vec<String>, Vec<Vec<f64>>, Vec<String>);
+
+/// `run --json` and `run --csv` of a scene, the GIL released while it runs.
+#[pyfunction]
+#[pyo3(signature = (scene=None, scene_json=None, model=None, truck=None, preset=None, scenario=None, set=Vec::new(), rrd=None))]
+#[allow(clippy::too_many_arguments)]
+fn run(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    model: Option<String>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+    rrd: Option<PathBuf>,
+) -> PyResult<RunResult> {
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let models = models_of(model.as_deref(), &scene)?;
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let outcome = py.detach(|| run_and_record(&scene, &description, &models, rrd.as_deref()));
+    let (summary, names, columns, warnings) = outcome?;
+    Ok((summary, names, columns, warnings))
+}
+
+fn run_and_record(
+    scene: &Scene,
+    description: &Description,
+    models: &[ModelKind],
+    rrd: Option<&Path>,
+) -> PyResult<RunResult> {
+    let result = run_scene(scene, description, models).map_err(|e| error_of(&e))?;
+    let summary = result.summary();
+    let mut v = serde_json::to_value(&summary).map_err(|e| Error::new_err(e.to_string()))?;
+    v["recording"] = serde_json::Value::Null;
+    if let Some(path) = rrd {
+        let options = RecordingOptions {
+            path: path.to_path_buf(),
+            animation_rate_hz: scene.animation_rate_hz(),
+            recording_id: recording::default_recording_id(scene, description, models),
+            name: scene.name(),
+        };
+        let r = recording::record(&result, &summary, &options)
+            .map_err(|e| OutputError::new_err(e.to_string()))?;
+        let mut set = OutputSet::new();
+        set.inputs(
+            description
+                .files()
+                .iter()
+                .map(|(p, w)| (p.as_path(), w.to_string())),
+        );
+        let scene_files = scene.files();
+        set.inputs(scene_files.iter().map(|(p, w)| (p.as_path(), w.clone())));
+        let out = |e: truckride::output::OutputError| OutputError::new_err(e.to_string());
+        set.declare(path, "rrd").map_err(out)?;
+        set.stage(path, &r.bytes).map_err(out)?;
+        set.commit().map_err(out)?;
+        v["recording"] = serde_json::json!({
+            "path": path.display().to_string(),
+            "recording_id": options.recording_id,
+            "frames": r.frames,
+        });
+    }
+    let mut names = vec!["time_s".to_string()];
+    let mut columns = Vec::new();
+    if let Some(first) = result.models.first() {
+        columns.push(first.series.time_s.clone());
+    }
+    for m in &result.models {
+        for c in &m.series.channels {
+            names.push(format!("{}.{}", m.kind.as_str(), c.name));
+            columns.push(c.values.clone());
+        }
+    }
+    Ok((v.to_string(), names, columns, summary.warnings.clone()))
+}
+
+/// ISO 2631-1 of one signal (m/s^2 at `rate_hz`): what `comfort --json` gives per axis.
+#[pyfunction]
+#[pyo3(signature = (signal, rate_hz, weighting="wk"))]
+fn comfort(signal: Vec<f64>, rate_hz: f64, weighting: &str) -> PyResult<String> {
+    let w = Weighting::parse(weighting).ok_or_else(|| {
+        SignalError::new_err(format!(
+            "weighting '{weighting}': not one of wk, wd, wf, wc, we, wj"
+        ))
+    })?;
+    if let Some(i) = signal.iter().position(|v| !v.is_finite()) {
+        return Err(SignalError::new_err(format!(
+            "the signal's sample {i} is {}: a signal must be finite",
+            signal[i]
+        )));
+    }
+    let r = truckride::comfort::evaluate(&signal, w, rate_hz)
+        .map_err(|e| SignalError::new_err(e.to_string()))?;
+    serde_json::to_string(&r).map_err(|e| Error::new_err(e.to_string()))
+}
+
+#[pymodule]
+fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("Error", py.get_type::<Error>())?;
+    m.add("DescriptionError", py.get_type::<DescriptionError>())?;
+    m.add("SceneError", py.get_type::<SceneError_>())?;
+    m.add("ExcitationError", py.get_type::<ExcitationError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("OutputError", py.get_type::<OutputError>())?;
+    m.add("SignalError", py.get_type::<SignalError>())?;
+    m.add_function(wrap_pyfunction!(parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(comfort, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,149 @@
+"""The Python package against the CLI on the same input: JSON exactly, series within
+1e-12; errors as exceptions of the right kind with the CLI's message; runs that release
+the GIL."""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import truckride
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = os.environ.get(
+    "TRUCKRIDE_BIN",
+    str(Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "truckride"),
+)
+
+
+def cli(*args, cwd=ROOT):
+    out = subprocess.run([BIN, *args], cwd=cwd, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def cli_json(*args):
+    return json.loads(cli(*args))
+
+
+@pytest.mark.parametrize(
+    "truck, extra",
+    [
+        ("models/truck.toml", {}),
+        ("models/truck.toml", {"scenario": 4, "set": ["seat.c=900"]}),
+        ("models/full-truck/truck.toml", {}),
+    ],
+)
+def test_parameters_are_params_json(truck, extra):
+    args = ["params", "--truck", truck, "--json"]
+    if "scenario" in extra:
+        args += ["--scenario", str(extra["scenario"])]
+    for s in extra.get("set", []):
+        args += ["--set", s]
+    assert truckride.Truck(ROOT / truck, **extra).parameters() == cli_json(*args)
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    names = rows[0]
+    columns = np.array(rows[1:], dtype=np.float64).T
+    return dict(zip(names, columns))
+
+
+@pytest.mark.parametrize(
+    "scene, model",
+    [
+        ("scenes/bump-10kmh.toml", "both"),
+        ("scenes/full-truck/bump-10kmh.toml", "multibody"),
+    ],
+)
+def test_run_is_run_json_and_csv(tmp_path, scene, model):
+    csv_path = tmp_path / "run.csv"
+    expected = cli_json("run", scene, "--model", model, "--json", "--no-rrd", "--csv", str(csv_path))
+    got = truckride.run(ROOT / scene, model=model)
+    # The scene's path as given differs (relative there, absolute here).
+    for s in (expected, got.summary):
+        s.pop("scene")
+    assert got.summary == expected
+    columns = read_csv(csv_path)
+    assert list(got.series) == list(columns)
+    for name, values in columns.items():
+        assert got.series[name].dtype == np.float64
+        scale = max(1.0, float(np.max(np.abs(values))))
+        assert np.max(np.abs(got.series[name] - values)) <= 1e-12 * scale, name
+
+
+def test_a_scene_as_a_dict_is_the_scene_file():
+    text = (ROOT / "scenes/bump-small-symmetric.toml").read_text()
+    scene = tomllib.loads(text)
+    scene.setdefault("truck", str(ROOT / "models/truck.toml"))
+    from_dict = truckride.run(scene, model="linear")
+    from_file = truckride.run(ROOT / "scenes/bump-small-symmetric.toml", model="linear")
+    assert from_dict.series.keys() == from_file.series.keys()
+    for k in from_file.series:
+        assert np.array_equal(from_dict.series[k], from_file.series[k]), k
+
+
+def test_comfort_on_numpy_is_comfort_json(tmp_path):
+    t = np.arange(0, 20.0, 1 / 500.0)
+    signal = 0.8 * np.sin(2 * np.pi * 4.0 * t) + 0.3 * np.sin(2 * np.pi * 11.0 * t)
+    path = tmp_path / "a.csv"
+    with open(path, "w") as f:
+        f.write("t,az\n")
+        for ti, v in zip(t, signal):
+            f.write(f"{float(ti)!r},{float(v)!r}\n")
+    expected = cli_json("comfort", str(path), "--column", "az", "--json")["axes"]["az"]
+    assert truckride.comfort(signal, 500.0, "wk") == expected
+
+
+def test_errors_are_exceptions_of_their_kind(tmp_path):
+    bad = tmp_path / "truck.toml"
+    bad.write_text((ROOT / "models/truck.toml").read_text().replace("gravity_m_s2 = 9.81", "gravity_m_s2 = [1"))
+    with pytest.raises(truckride.DescriptionError) as e:
+        truckride.Truck(bad).parameters()
+    assert str(bad) in str(e.value)
+    with pytest.raises(truckride.SceneError) as e:
+        truckride.run({"duration_s": "long"}, model="linear")
+    assert "duration_s" in str(e.value)
+    with pytest.raises(truckride.SignalError) as e:
+        truckride.comfort([0.0, float("nan"), 1.0], 500.0)
+    assert "sample 1" in str(e.value)
+    assert issubclass(truckride.SimulationError, truckride.Error)
+    # The interpreter carries on.
+    assert truckride.comfort(np.zeros(1000), 500.0)["a_w_m_s2"] == 0.0
+
+
+def test_a_run_releases_the_gil():
+    # While a 3D run is in native code, another Python thread keeps running: with the
+    # GIL held it could not take a single step until the run returned.
+    done = threading.Event()
+    steps = [0]
+
+    def count():
+        while not done.is_set():
+            steps[0] += 1
+
+    counter = threading.Thread(target=count)
+    before = []
+
+    def work():
+        before.append(steps[0])
+        truckride.run(ROOT / "scenes/full-truck/bump-10kmh.toml", model="multibody")
+        before.append(steps[0])
+        done.set()
+
+    runner = threading.Thread(target=work)
+    counter.start()
+    runner.start()
+    runner.join()
+    counter.join()
+    assert before[1] - before[0] > 1000, before

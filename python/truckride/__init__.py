@@ -1,0 +1,136 @@
+"""truckride from Python: the library itself (not the CLI), with the CLI's names.
+
+    import truckride
+    truck = truckride.Truck("models/truck.toml", scenario=4)
+    truck.parameters()                      # what `truckride params --json` prints
+    r = truckride.run("scenes/bump-10kmh.toml", model="multibody")
+    r.summary                               # what `truckride run --json` prints
+    r.series["multibody.seat.acceleration_m_s2"]   # a `run --csv` column, numpy
+    truckride.comfort(signal, 500.0, "wk")  # ISO 2631-1 of one axis
+
+Errors are `truckride.Error` and its kinds (`DescriptionError`, `SceneError`,
+`ExcitationError`, `SimulationError`, `OutputError`, `SignalError`) with the CLI's
+located message; warnings go through Python's `warnings` module.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import warnings as _warnings
+from typing import Any, Dict, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _truckride
+from ._truckride import (
+    DescriptionError,
+    Error,
+    ExcitationError,
+    OutputError,
+    SceneError,
+    SignalError,
+    SimulationError,
+)
+
+__all__ = [
+    "Truck",
+    "RunResult",
+    "run",
+    "comfort",
+    "Error",
+    "DescriptionError",
+    "SceneError",
+    "ExcitationError",
+    "SimulationError",
+    "OutputError",
+    "SignalError",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _warn(messages: Sequence[str]) -> None:
+    for m in messages:
+        _warnings.warn(m, stacklevel=3)
+
+
+class Truck:
+    """A truck: its description file, a preset, a design scenario (Table 4.3) and
+    overrides `NAME.FIELD=VALUE` (as `--set`)."""
+
+    def __init__(
+        self,
+        path: Optional[PathLike] = None,
+        preset: Optional[str] = None,
+        scenario: Optional[int] = None,
+        set: Optional[Sequence[str]] = None,
+    ) -> None:
+        self.path = None if path is None else os.fspath(path)
+        self.preset = preset
+        self.scenario = scenario
+        self.set = list(set or [])
+
+    def parameters(self) -> Dict[str, Any]:
+        """The 7-DOF parameters derived from the truck: `truckride params --json`."""
+        text, warnings = _truckride.parameters(self.path, self.preset, self.scenario, self.set)
+        _warn(warnings)
+        return json.loads(text)
+
+
+class RunResult:
+    """A run: `summary` is the dict `truckride run --json` prints, `series` maps every
+    `run --csv` column name (`time_s`, `multibody.seat.acceleration_m_s2`, ...) to a
+    float64 numpy array."""
+
+    def __init__(self, summary: Dict[str, Any], series: Dict[str, np.ndarray]) -> None:
+        self.summary = summary
+        self.series = series
+
+    def to_pandas(self):
+        """The series as a pandas DataFrame indexed by time (needs pandas)."""
+        import pandas as pd
+
+        frame = pd.DataFrame({k: v for k, v in self.series.items() if k != "time_s"})
+        frame.index = pd.Index(self.series["time_s"], name="time_s")
+        return frame
+
+
+def run(
+    scene: Union[PathLike, Mapping[str, Any], None] = None,
+    model: Optional[str] = None,
+    truck: Optional[PathLike] = None,
+    preset: Optional[str] = None,
+    scenario: Optional[int] = None,
+    set: Optional[Sequence[str]] = None,
+    rrd: Optional[PathLike] = None,
+) -> RunResult:
+    """Runs a scene (a file, or a dict with the TOML's structure; default the thesis
+    bump) through `model` (linear, linearised, multibody, both, all; default the
+    scene's), as `truckride run` does; writes a rerun recording to `rrd` if given. The
+    GIL is released while it runs."""
+    path, scene_json = None, None
+    if isinstance(scene, Mapping):
+        scene_json = json.dumps(scene)
+    elif scene is not None:
+        path = os.fspath(scene)
+    text, names, columns, warnings = _truckride.run(
+        path,
+        scene_json,
+        model,
+        None if truck is None else os.fspath(truck),
+        preset,
+        scenario,
+        list(set or []),
+        None if rrd is None else os.fspath(rrd),
+    )
+    _warn(warnings)
+    series = {n: np.asarray(c, dtype=np.float64) for n, c in zip(names, columns)}
+    return RunResult(json.loads(text), series)
+
+
+def comfort(signal: Sequence[float], rate_hz: float, weighting: str = "wk") -> Dict[str, Any]:
+    """ISO 2631-1 of one acceleration signal (m/s^2 sampled at `rate_hz`): a_w, VDV,
+    MTVV, crest factor, the comfort band, as `truckride comfort --json` gives per axis."""
+    values = np.asarray(signal, dtype=np.float64).ravel().tolist()
+    return json.loads(_truckride.comfort(values, float(rate_hz), weighting))

@@ -1,0 +1,44 @@
+import os
+from typing import Any, Dict, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+PathLike = Union[str, os.PathLike[str]]
+
+class Error(Exception): ...
+class DescriptionError(Error): ...
+class SceneError(Error): ...
+class ExcitationError(Error): ...
+class SimulationError(Error): ...
+class OutputError(Error): ...
+class SignalError(Error): ...
+
+class Truck:
+    path: Optional[str]
+    preset: Optional[str]
+    scenario: Optional[int]
+    set: list[str]
+    def __init__(
+        self,
+        path: Optional[PathLike] = ...,
+        preset: Optional[str] = ...,
+        scenario: Optional[int] = ...,
+        set: Optional[Sequence[str]] = ...,
+    ) -> None: ...
+    def parameters(self) -> Dict[str, Any]: ...
+
+class RunResult:
+    summary: Dict[str, Any]
+    series: Dict[str, np.ndarray]
+    def to_pandas(self) -> Any: ...
+
+def run(
+    scene: Union[PathLike, Mapping[str, Any], None] = ...,
+    model: Optional[str] = ...,
+    truck: Optional[PathLike] = ...,
+    preset: Optional[str] = ...,
+    scenario: Optional[int] = ...,
+    set: Optional[Sequence[str]] = ...,
+    rrd: Optional[PathLike] = ...,
+) -> RunResult: ...
+def comfort(signal: Sequence[float], rate_hz: float, weighting: str = ...) -> Dict[str, Any]: ...
