@@ -56,6 +56,25 @@ fn overrides(set: &[String]) -> PyResult<Vec<Override>> {
         .collect()
 }
 
+/// A truck from its file, preset, scenario and overrides.
+fn truck_of(
+    path: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<truckride::vehicle::Truck> {
+    let path = path.unwrap_or_else(Description::default_path);
+    let description =
+        Description::load(&path).map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    description
+        .truck(&Variant {
+            preset: preset.unwrap_or_else(|| DEFAULT_PRESET.into()),
+            scenario,
+            overrides: overrides(&set)?,
+        })
+        .map_err(|e| DescriptionError::new_err(e.to_string()))
+}
+
 /// `params --json` of a truck.
 #[pyfunction]
 #[pyo3(signature = (path=None, preset=None, scenario=None, set=Vec::new()))]
@@ -65,18 +84,34 @@ fn parameters(
     scenario: Option<u32>,
     set: Vec<String>,
 ) -> PyResult<(String, Vec<String>)> {
-    let path = path.unwrap_or_else(Description::default_path);
-    let description =
-        Description::load(&path).map_err(|e| DescriptionError::new_err(e.to_string()))?;
-    let truck = description
-        .truck(&Variant {
-            preset: preset.unwrap_or_else(|| DEFAULT_PRESET.into()),
-            scenario,
-            overrides: overrides(&set)?,
-        })
-        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let truck = truck_of(path, preset, scenario, set)?;
     let v = truckride::report::parameters::parameters_json(&truck)
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    Ok((v.to_string(), truck.warnings.clone()))
+}
+
+/// `modes --json` of a truck's half truck (`linear`) or linearised 3D truck
+/// (`multibody`).
+#[pyfunction]
+#[pyo3(signature = (model, path=None, preset=None, scenario=None, set=Vec::new()))]
+fn modes(
+    model: &str,
+    path: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<(String, Vec<String>)> {
+    let truck = truck_of(path, preset, scenario, set)?;
+    let v = match model {
+        "linear" => truckride::report::modal::linear_modes_json(&truck),
+        "multibody" => truckride::report::modal::multibody_modes_json(&truck),
+        other => {
+            return Err(SceneError_::new_err(format!(
+                "model = '{other}': linear or multibody"
+            )));
+        }
+    }
+    .map_err(|e| SimulationError::new_err(e.to_string()))?;
     Ok((v.to_string(), truck.warnings.clone()))
 }
 
@@ -231,6 +266,7 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SignalError", py.get_type::<SignalError>())?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     Ok(())
 }

@@ -51,6 +51,13 @@ def test_parameters_are_params_json(truck, extra):
     assert truckride.Truck(ROOT / truck, **extra).parameters() == cli_json(*args)
 
 
+@pytest.mark.parametrize("truck", ["models/truck.toml", "models/full-truck/truck.toml"])
+@pytest.mark.parametrize("model", ["linear", "multibody"])
+def test_modes_are_modes_json(truck, model):
+    expected = cli_json("modes", "--truck", truck, "--model", model, "--json")
+    assert truckride.Truck(ROOT / truck).modes(model) == expected
+
+
 def read_csv(path):
     with open(path) as f:
         rows = list(csv.reader(f))

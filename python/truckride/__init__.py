@@ -3,6 +3,7 @@
     import truckride
     truck = truckride.Truck("models/truck.toml", scenario=4)
     truck.parameters()                      # what `truckride params --json` prints
+    truck.modes("multibody")                # what `truckride modes --json` prints
     r = truckride.run("scenes/bump-10kmh.toml", model="multibody")
     r.summary                               # what `truckride run --json` prints
     r.series["multibody.seat.acceleration_m_s2"]   # a `run --csv` column, numpy
@@ -74,6 +75,14 @@ class Truck:
     def parameters(self) -> Dict[str, Any]:
         """The 7-DOF parameters derived from the truck: `truckride params --json`."""
         text, warnings = _truckride.parameters(self.path, self.preset, self.scenario, self.set)
+        _warn(warnings)
+        return json.loads(text)
+
+
+    def modes(self, model: str = "linear") -> Dict[str, Any]:
+        """The modes of the half truck (`linear`) or of the 3D truck linearised about its
+        static equilibrium (`multibody`): `truckride modes --json`."""
+        text, warnings = _truckride.modes(model, self.path, self.preset, self.scenario, self.set)
         _warn(warnings)
         return json.loads(text)
 

@@ -2,7 +2,6 @@
 
 use anyhow::Result;
 use clap::Args;
-use serde_json::json;
 use truckride::linear::{HalfTruck, HalfTruckDof};
 use truckride::report::modes::ModeRow;
 
@@ -32,39 +31,10 @@ pub struct ModesArgs {
 /// Exactly what `truckride modes --json` prints.
 pub fn json(a: &ModesArgs) -> Result<serde_json::Value> {
     let (truck, _) = a.truck.build_with_description()?;
-    if let ModelArg::Multibody = a.model {
-        return multibody_json(&truck);
-    }
-    let model = HalfTruck::from_truck(&truck)?;
-    let modes = model.modes()?;
-    let seat_hz = modes.seat_damped_hz();
-    {
-        let list: Vec<_> = modes
-            .modes
-            .iter()
-            .map(|m| {
-                json!({
-                    "damped_hz": m.damped_hz,
-                    "undamped_hz": m.undamped_hz,
-                    "damping_ratio": m.damping_ratio,
-                    "overdamped": m.overdamped,
-                    "time_constant_s": m.time_constant_s,
-                    "seat_energy_fraction": m.seat_energy_fraction,
-                    "shape": m.shape.iter().map(|z| z.re).collect::<Vec<_>>(),
-                    "shape_phase_deg": m.shape.iter().map(|z| z.arg().to_degrees()).collect::<Vec<_>>(),
-                })
-            })
-            .collect();
-        Ok(json!({
-            "preset": truck.variant.preset,
-            "scenario": truck.variant.scenario,
-            "seat_damped_hz": seat_hz,
-            "seat_mode": modes.seat,
-            "dofs": HalfTruckDof::ALL.iter().map(|d| d.symbol()).collect::<Vec<_>>(),
-            "modes": list,
-            "warnings": truck.warnings,
-        }))
-    }
+    Ok(match a.model {
+        ModelArg::Multibody => truckride::report::modal::multibody_modes_json(&truck)?,
+        ModelArg::Linear => truckride::report::modal::linear_modes_json(&truck)?,
+    })
 }
 
 pub fn run(a: ModesArgs) -> Result<()> {
@@ -125,44 +95,7 @@ pub fn run(a: ModesArgs) -> Result<()> {
 fn multibody_modes(
     truck: &truckride::vehicle::Truck,
 ) -> Result<truckride::multibody::LinearisedModes> {
-    use truckride::multibody::{MultibodyModel, NonlinearEffects};
-    let model = MultibodyModel::from_truck(truck, NonlinearEffects::default())?;
-    model
-        .modes()
-        .ok_or_else(|| anyhow::anyhow!("the linearised 3D truck has a singular mass matrix"))
-}
-
-/// The modes of the linearised 3D truck as JSON.
-fn multibody_json(truck: &truckride::vehicle::Truck) -> Result<serde_json::Value> {
-    let modes = multibody_modes(truck)?;
-    let names = truckride::report::mode_names::names(&modes);
-    {
-        let list: Vec<_> = modes
-            .modes
-            .iter()
-            .zip(&names)
-            .map(|(m, name)| {
-                json!({
-                    "name": name,
-                    "damped_hz": m.damped_hz,
-                    "undamped_hz": m.undamped_hz,
-                    "damping_ratio": m.damping_ratio,
-                    "overdamped": m.overdamped,
-                    "time_constant_s": m.time_constant_s,
-                    "seat_energy_fraction": m.seat_facts.seat_energy_fraction,
-                })
-            })
-            .collect();
-        Ok(json!({
-            "model": "multibody",
-            "preset": truck.variant.preset,
-            "scenario": truck.variant.scenario,
-            "seat_damped_hz": modes.seat_damped_hz(),
-            "seat_mode": modes.seat,
-            "modes": list,
-            "warnings": truck.warnings,
-        }))
-    }
+    Ok(truckride::report::modal::multibody_modes(truck)?)
 }
 
 /// The modes of the linearised 3D truck: every mode with a name from its dominant motion.

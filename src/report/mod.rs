@@ -10,6 +10,7 @@ use serde::Serialize;
 pub mod comparison;
 pub mod facts;
 pub mod iteration;
+pub mod modal;
 pub mod mode_names;
 pub mod modes;
 pub mod optimise;
