@@ -5,7 +5,11 @@ use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 
 use truckride::cosim::{CoSimError, InstanceState};
 
-use crate::slave::{Slave, Status, guard, resource_folder, slice, slice_mut, text};
+use truckride::cosim::Instance as TruckInstance;
+
+use crate::slave::{
+    Slave, Status, free_handle, get_each, guard, new_handle, set_each, slice, slice_mut, text,
+};
 
 type Component = *mut c_void;
 type FmuState = *mut c_void;
@@ -97,37 +101,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
         );
         return std::ptr::null_mut();
     }
-    // SAFETY: as above.
-    let (Some(token), Some(location)) = (unsafe { text(guid) }, unsafe { text(resource_location) })
-    else {
-        log(
-            Status::Error,
-            "logStatusError",
-            "fmi2Instantiate: no GUID or no resource location",
-        );
-        return std::ptr::null_mut();
-    };
-    let folder = match resource_folder(location) {
-        Ok(f) => f,
-        Err(e) => {
-            log(Status::Error, "logStatusError", &e.to_string());
-            return std::ptr::null_mut();
-        }
-    };
-    match Slave::instantiate(name, token, &folder, log) {
-        Some(s) => Box::into_raw(Box::new(s)).cast(),
-        None => std::ptr::null_mut(),
-    }
+    // SAFETY: NUL-terminated strings or null.
+    let (token, location) = unsafe { (text(guid), text(resource_location)) };
+    new_handle(name, token, location, "fmi2Instantiate", log).cast()
 }
 
 /// # Safety
 /// `c` is null or an instance of ours, not used after.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
-    if !c.is_null() {
-        // SAFETY: ours, from Box::into_raw; dropping cannot unwind past here.
-        let _ = std::panic::catch_unwind(|| drop(unsafe { Box::from_raw(handle(c)) }));
-    }
+    // SAFETY: as the caller says.
+    unsafe { free_handle(handle(c)) }
 }
 
 /// # Safety
@@ -194,83 +178,57 @@ pub unsafe extern "C" fn fmi2Reset(c: Component) -> c_int {
     }
 }
 
-/// # Safety
-/// The arrays hold `n` values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *mut f64,
-) -> c_int {
-    unsafe {
-        guard(handle(c), |s| {
-            let (vr, value) = (slice(vr, n)?, slice_mut(value, n)?);
-            for (r, v) in vr.iter().zip(value) {
-                *v = s.instance.get_real(*r)?;
+/// A getter and a setter of one type: each reference's value.
+macro_rules! accessors {
+    ($get:ident, $set:ident, $t:ty, $read:expr, $write:expr) => {
+        /// # Safety
+        /// The arrays hold `n` values.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $get(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            value: *mut $t,
+        ) -> c_int {
+            unsafe {
+                guard(handle(c), |s| {
+                    get_each(s, slice(vr, n)?, slice_mut(value, n)?, $read)
+                }) as c_int
             }
-            Ok(Status::Ok)
-        }) as c_int
-    }
+        }
+
+        /// # Safety
+        /// The arrays hold `n` values.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $set(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            value: *const $t,
+        ) -> c_int {
+            unsafe {
+                guard(handle(c), |s| {
+                    set_each(s, slice(vr, n)?, slice(value, n)?, $write)
+                }) as c_int
+            }
+        }
+    };
 }
 
-/// # Safety
-/// The arrays hold `n` values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetReal(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *const f64,
-) -> c_int {
-    unsafe {
-        guard(handle(c), |s| {
-            for (r, v) in slice(vr, n)?.iter().zip(slice(value, n)?) {
-                s.instance.set_real(*r, *v)?;
-            }
-            Ok(Status::Ok)
-        }) as c_int
-    }
-}
-
-/// # Safety
-/// The arrays hold `n` values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *mut Boolean,
-) -> c_int {
-    unsafe {
-        guard(handle(c), |s| {
-            let (vr, value) = (slice(vr, n)?, slice_mut(value, n)?);
-            for (r, v) in vr.iter().zip(value) {
-                *v = s.instance.get_boolean(*r)? as Boolean;
-            }
-            Ok(Status::Ok)
-        }) as c_int
-    }
-}
-
-/// # Safety
-/// The arrays hold `n` values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: Component,
-    vr: *const ValueReference,
-    n: usize,
-    value: *const Boolean,
-) -> c_int {
-    unsafe {
-        guard(handle(c), |s| {
-            for (r, v) in slice(vr, n)?.iter().zip(slice(value, n)?) {
-                s.instance.set_boolean(*r, *v != 0)?;
-            }
-            Ok(Status::Ok)
-        }) as c_int
-    }
-}
+accessors!(
+    fmi2GetReal,
+    fmi2SetReal,
+    f64,
+    TruckInstance::get_real,
+    TruckInstance::set_real
+);
+accessors!(
+    fmi2GetBoolean,
+    fmi2SetBoolean,
+    Boolean,
+    |i, r| i.get_boolean(r).map(Boolean::from),
+    |i, r, v: Boolean| i.set_boolean(r, v != 0)
+);
 
 /// No integer variables: any reference is refused by its name.
 fn none_of(s: &mut Slave, vr: &[ValueReference], kind: &str) -> Result<Status, CoSimError> {

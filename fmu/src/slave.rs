@@ -122,6 +122,74 @@ impl Slave {
     }
 }
 
+/// A new instance for the master, from its strings: the token and the resource location
+/// (`what` names them in the message when one is missing), as a handle; null, with the
+/// error logged, when an instance cannot be made.
+pub fn new_handle(
+    name: String,
+    token: Option<&str>,
+    location: Option<&str>,
+    what: &str,
+    log: Logger,
+) -> *mut Slave {
+    let (Some(token), Some(location)) = (token, location) else {
+        log(
+            Status::Error,
+            "logStatusError",
+            &format!("{what}: no token or no resource location"),
+        );
+        return std::ptr::null_mut();
+    };
+    let folder = match resource_folder(location) {
+        Ok(f) => f,
+        Err(e) => {
+            log(Status::Error, "logStatusError", &e.to_string());
+            return std::ptr::null_mut();
+        }
+    };
+    match Slave::instantiate(name, token, &folder, log) {
+        Some(s) => Box::into_raw(Box::new(s)),
+        None => std::ptr::null_mut(),
+    }
+}
+
+/// Frees a handle of ours (null: nothing); a panic in the drop stays here.
+///
+/// # Safety
+/// `handle` is null or from [`new_handle`], not used after.
+pub unsafe fn free_handle(handle: *mut Slave) {
+    if !handle.is_null() {
+        // SAFETY: ours, from Box::into_raw.
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(handle) })));
+    }
+}
+
+/// Reads each reference into `out` with `get`.
+pub fn get_each<T>(
+    slave: &mut Slave,
+    references: &[u32],
+    out: &mut [T],
+    get: impl Fn(&mut Instance, u32) -> Result<T, CoSimError>,
+) -> Result<Status, CoSimError> {
+    for (r, v) in references.iter().zip(out) {
+        *v = get(&mut slave.instance, *r)?;
+    }
+    Ok(Status::Ok)
+}
+
+/// Sets each reference from `values` with `set`.
+pub fn set_each<T: Copy>(
+    slave: &mut Slave,
+    references: &[u32],
+    values: &[T],
+    set: impl Fn(&mut Instance, u32, T) -> Result<(), CoSimError>,
+) -> Result<Status, CoSimError> {
+    for (r, v) in references.iter().zip(values) {
+        set(&mut slave.instance, *r, *v)?;
+    }
+    Ok(Status::Ok)
+}
+
 /// Runs `f` on the slave behind `handle`: an error is logged and returned as `Error`, a
 /// panic as `Fatal` (the slave refuses every later call). A null handle is an error.
 ///

@@ -10,10 +10,8 @@
 //! given as a damper can (see [`super::semi_active`]). It calms the parent (wheel hop,
 //! chassis shake) at the sprung side's expense; the linear models use `tangent_c`.
 
-use nalgebra::Vector3;
-
-use super::semi_active::{SEMI_ACTIVE_ROLES, SemiActiveParts};
-use super::{Declared, ForceLaw, LawError, LawInput, LawOptions, LawOutput, Parameter, ProgressiveStop, RoleUse, Tangent};
+use super::LawInput;
+use super::semi_active::SemiActiveParts;
 
 /// A groundhook semi-active damper with its spring (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -29,51 +27,10 @@ impl Groundhook {
     }
 }
 
-impl Declared for Groundhook {
-    const NAME: &'static str = "groundhook";
-    const SUMMARY: &'static str = "a spring and a semi-active damper under groundhook: demand `+c_ground v_parent` on the child (the parent held to the ground), given within `c_min..c_max` where a damper can, capped at `force_max_n`; linear models use `tangent_c`";
-    const PARAMETERS: &'static [Parameter<Self>] = crate::semi_active_parameters!(
-        Groundhook,
-        "c_ground",
-        "the ground damper's damping (on the parent's absolute velocity)"
-    );
-    const ROLES: &'static [RoleUse] = SEMI_ACTIVE_ROLES;
-
-    fn blank() -> Self {
-        Groundhook {
-            parts: SemiActiveParts::blank(),
-        }
-    }
-
-    fn check(&self) -> Result<(), LawError> {
-        self.parts.check()
-    }
-}
-
-impl ForceLaw for Groundhook {
-    fn evaluate(
-        &self,
-        x: &LawInput,
-        preload: &Vector3<f64>,
-        options: &LawOptions,
-        _state: &mut [f64],
-    ) -> LawOutput {
-        self.parts.evaluate(x, preload, options, self.demand_n(x))
-    }
-
-    fn tangent(&self, _preload: &Vector3<f64>) -> Tangent {
-        self.parts.tangent()
-    }
-
-    fn travel_m(&self) -> Option<f64> {
-        self.parts.passive.travel_m()
-    }
-
-    fn stop(&self) -> Option<ProgressiveStop> {
-        self.parts.passive.stop()
-    }
-
-    fn is_linear(&self) -> bool {
-        false
-    }
-}
+crate::semi_active_law!(
+    Groundhook,
+    "groundhook",
+    "a spring and a semi-active damper under groundhook: demand `+c_ground v_parent` on the child (the parent held to the ground), given within `c_min..c_max` where a damper can, capped at `force_max_n`; linear models use `tangent_c`",
+    "c_ground",
+    "the ground damper's damping (on the parent's absolute velocity)"
+);

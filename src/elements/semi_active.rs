@@ -184,3 +184,62 @@ pub const SEMI_ACTIVE_ROLES: &[super::RoleUse] = &[
         requires: &[],
     },
 ];
+
+/// The declaration and physics of a semi-active law `$law` (a struct with `parts:
+/// SemiActiveParts` and a `demand_n(&self, &LawInput) -> f64`): its name, summary, gain
+/// parameter, the shared roles, checks and force.
+#[macro_export]
+macro_rules! semi_active_law {
+    ($law:ident, $name:literal, $summary:literal, $gain:literal, $gain_meaning:literal) => {
+        impl $crate::elements::Declared for $law {
+            const NAME: &'static str = $name;
+            const SUMMARY: &'static str = $summary;
+            const PARAMETERS: &'static [$crate::elements::Parameter<Self>] =
+                $crate::semi_active_parameters!($law, $gain, $gain_meaning);
+            const ROLES: &'static [$crate::elements::RoleUse] =
+                $crate::elements::semi_active::SEMI_ACTIVE_ROLES;
+
+            fn blank() -> Self {
+                $law {
+                    parts: $crate::elements::semi_active::SemiActiveParts::blank(),
+                }
+            }
+
+            fn check(&self) -> Result<(), $crate::elements::LawError> {
+                self.parts.check()
+            }
+        }
+
+        impl $crate::elements::ForceLaw for $law {
+            fn evaluate(
+                &self,
+                x: &$crate::elements::LawInput,
+                preload: &nalgebra::Vector3<f64>,
+                options: &$crate::elements::LawOptions,
+                _state: &mut [f64],
+            ) -> $crate::elements::LawOutput {
+                self.parts.evaluate(x, preload, options, self.demand_n(x))
+            }
+
+            fn tangent(&self, _preload: &nalgebra::Vector3<f64>) -> $crate::elements::Tangent {
+                self.parts.tangent()
+            }
+
+            fn travel_m(&self) -> Option<f64> {
+                self.parts.passive.travel_m()
+            }
+
+            fn stop(&self) -> Option<$crate::elements::ProgressiveStop> {
+                self.parts.passive.stop()
+            }
+
+            fn carries_load(&self) -> bool {
+                self.parts.passive.stiffness_n_m[2] > 0.0
+            }
+
+            fn is_linear(&self) -> bool {
+                false
+            }
+        }
+    };
+}

@@ -6,7 +6,11 @@ use std::ffi::{CString, c_char, c_void};
 
 use truckride::cosim::{CoSimError, InstanceState};
 
-use crate::slave::{Slave, Status, guard, resource_folder, slice, slice_mut, text};
+use truckride::cosim::Instance as TruckInstance;
+
+use crate::slave::{
+    Slave, Status, free_handle, get_each, guard, new_handle, set_each, slice, slice_mut, text,
+};
 
 type Instance = *mut c_void;
 type FmuState = *mut c_void;
@@ -72,38 +76,17 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         );
         return std::ptr::null_mut();
     }
-    // SAFETY: as above.
-    let (Some(token), Some(path)) = (unsafe { text(instantiation_token) }, unsafe {
-        text(resource_path)
-    }) else {
-        log(
-            Status::Error,
-            "logStatusError",
-            "fmi3InstantiateCoSimulation: no instantiation token or no resource path",
-        );
-        return std::ptr::null_mut();
-    };
-    let folder = match resource_folder(path) {
-        Ok(f) => f,
-        Err(e) => {
-            log(Status::Error, "logStatusError", &e.to_string());
-            return std::ptr::null_mut();
-        }
-    };
-    match Slave::instantiate(name, token, &folder, log) {
-        Some(s) => Box::into_raw(Box::new(s)).cast(),
-        None => std::ptr::null_mut(),
-    }
+    // SAFETY: NUL-terminated strings or null.
+    let (token, path) = unsafe { (text(instantiation_token), text(resource_path)) };
+    new_handle(name, token, path, "fmi3InstantiateCoSimulation", log).cast()
 }
 
 /// # Safety
 /// `c` is null or an instance of ours, not used after.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeInstance(c: Instance) {
-    if !c.is_null() {
-        // SAFETY: ours, from Box::into_raw; dropping cannot unwind past here.
-        let _ = std::panic::catch_unwind(|| drop(unsafe { Box::from_raw(handle(c)) }));
-    }
+    // SAFETY: as the caller says.
+    unsafe { free_handle(handle(c)) }
 }
 
 /// # Safety
@@ -169,91 +152,61 @@ pub unsafe extern "C" fn fmi3Reset(c: Instance) -> i32 {
     }
 }
 
-/// # Safety
-/// The arrays hold their lengths' values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetFloat64(
-    c: Instance,
-    vr: *const ValueReference,
-    n_vr: usize,
-    values: *mut f64,
-    n_values: usize,
-) -> i32 {
-    unsafe {
-        guard(handle(c), |s| {
-            scalars(n_vr, n_values)?;
-            let (vr, values) = (slice(vr, n_vr)?, slice_mut(values, n_values)?);
-            for (r, v) in vr.iter().zip(values) {
-                *v = s.instance.get_real(*r)?;
+/// A getter and a setter of one type: each reference's value, every variable a scalar.
+macro_rules! accessors {
+    ($get:ident, $set:ident, $t:ty, $read:expr, $write:expr) => {
+        /// # Safety
+        /// The arrays hold their lengths' values.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $get(
+            c: Instance,
+            vr: *const ValueReference,
+            n_vr: usize,
+            values: *mut $t,
+            n_values: usize,
+        ) -> i32 {
+            unsafe {
+                guard(handle(c), |s| {
+                    scalars(n_vr, n_values)?;
+                    get_each(s, slice(vr, n_vr)?, slice_mut(values, n_values)?, $read)
+                }) as i32
             }
-            Ok(Status::Ok)
-        }) as i32
-    }
+        }
+
+        /// # Safety
+        /// The arrays hold their lengths' values.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $set(
+            c: Instance,
+            vr: *const ValueReference,
+            n_vr: usize,
+            values: *const $t,
+            n_values: usize,
+        ) -> i32 {
+            unsafe {
+                guard(handle(c), |s| {
+                    scalars(n_vr, n_values)?;
+                    set_each(s, slice(vr, n_vr)?, slice(values, n_values)?, $write)
+                }) as i32
+            }
+        }
+    };
 }
 
-/// # Safety
-/// The arrays hold their lengths' values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetFloat64(
-    c: Instance,
-    vr: *const ValueReference,
-    n_vr: usize,
-    values: *const f64,
-    n_values: usize,
-) -> i32 {
-    unsafe {
-        guard(handle(c), |s| {
-            scalars(n_vr, n_values)?;
-            for (r, v) in slice(vr, n_vr)?.iter().zip(slice(values, n_values)?) {
-                s.instance.set_real(*r, *v)?;
-            }
-            Ok(Status::Ok)
-        }) as i32
-    }
-}
-
-/// # Safety
-/// The arrays hold their lengths' values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetBoolean(
-    c: Instance,
-    vr: *const ValueReference,
-    n_vr: usize,
-    values: *mut bool,
-    n_values: usize,
-) -> i32 {
-    unsafe {
-        guard(handle(c), |s| {
-            scalars(n_vr, n_values)?;
-            let (vr, values) = (slice(vr, n_vr)?, slice_mut(values, n_values)?);
-            for (r, v) in vr.iter().zip(values) {
-                *v = s.instance.get_boolean(*r)?;
-            }
-            Ok(Status::Ok)
-        }) as i32
-    }
-}
-
-/// # Safety
-/// The arrays hold their lengths' values.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetBoolean(
-    c: Instance,
-    vr: *const ValueReference,
-    n_vr: usize,
-    values: *const bool,
-    n_values: usize,
-) -> i32 {
-    unsafe {
-        guard(handle(c), |s| {
-            scalars(n_vr, n_values)?;
-            for (r, v) in slice(vr, n_vr)?.iter().zip(slice(values, n_values)?) {
-                s.instance.set_boolean(*r, *v)?;
-            }
-            Ok(Status::Ok)
-        }) as i32
-    }
-}
+accessors!(
+    fmi3GetFloat64,
+    fmi3SetFloat64,
+    f64,
+    TruckInstance::get_real,
+    TruckInstance::set_real
+);
+accessors!(
+    fmi3GetBoolean,
+    fmi3SetBoolean,
+    bool,
+    |i, r| i.get_boolean(r),
+    TruckInstance::set_boolean
+);
 
 /// # Safety
 /// The arrays hold their lengths' values.
