@@ -234,6 +234,52 @@ fn run_and_record(
     Ok((v.to_string(), names, columns, summary.warnings.clone()))
 }
 
+/// `scenarios --json`: the twelve design scenarios of Table 4.3 (or `only` some, with
+/// scenario 1, the reference) through `models`, the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scene=None, scene_json=None, models=vec!["linear".to_string(), "multibody".to_string()], only=Vec::new(), truck=None, preset=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+fn scenarios(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    models: Vec<String>,
+    only: Vec<u32>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    set: Vec<String>,
+) -> PyResult<String> {
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, None, overrides(&set)?);
+    let mut kinds = Vec::new();
+    for m in &models {
+        let k = match m.as_str() {
+            "linear" => ModelKind::Linear,
+            "multibody" => ModelKind::Multibody,
+            other => {
+                return Err(SceneError_::new_err(format!(
+                    "models: unknown model '{other}'; use linear, multibody or both"
+                )));
+            }
+        };
+        if !kinds.contains(&k) {
+            kinds.push(k);
+        }
+    }
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let rows = py
+        .detach(|| truckride::study::scenarios::run(&scene, &description, &kinds, &only))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    Ok(serde_json::json!({
+        "scene": scene.path.display().to_string(),
+        "description": scene.description,
+        "scenarios": rows,
+        // The charts `--plot` writes: none from Python.
+        "plots": [],
+    })
+    .to_string())
+}
+
 /// ISO 2631-1 of one signal (m/s^2 at `rate_hz`): what `comfort --json` gives per axis.
 #[pyfunction]
 #[pyo3(signature = (signal, rate_hz, weighting="wk"))]
@@ -267,6 +313,7 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     Ok(())
 }

@@ -89,6 +89,15 @@ def test_run_is_run_json_and_csv(tmp_path, scene, model):
         assert np.max(np.abs(got.series[name] - values)) <= 1e-12 * scale, name
 
 
+def test_scenarios_are_scenarios_json():
+    expected = cli_json("scenarios", "scenes/bump-10kmh.toml", "--only", "4,7", "--json")
+    got = truckride.scenarios(ROOT / "scenes/bump-10kmh.toml", only=[4, 7])
+    for s in (expected, got):
+        s.pop("scene")
+    assert got == expected
+    assert [r["scenario"] for r in got["scenarios"]] == [1, 4, 7]
+
+
 def test_a_scene_as_a_dict_is_the_scene_file():
     text = (ROOT / "scenes/bump-small-symmetric.toml").read_text()
     scene = tomllib.loads(text)

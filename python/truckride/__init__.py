@@ -38,6 +38,7 @@ __all__ = [
     "Truck",
     "RunResult",
     "run",
+    "scenarios",
     "comfort",
     "Error",
     "DescriptionError",
@@ -49,6 +50,15 @@ __all__ = [
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _scene_arguments(scene):
+    """A scene file's path or a scene dict's JSON text."""
+    if isinstance(scene, Mapping):
+        return None, json.dumps(scene)
+    if scene is not None:
+        return os.fspath(scene), None
+    return None, None
 
 
 def _warn(messages: Sequence[str]) -> None:
@@ -118,11 +128,7 @@ def run(
     bump) through `model` (linear, linearised, multibody, both, all; default the
     scene's), as `truckride run` does; writes a rerun recording to `rrd` if given. The
     GIL is released while it runs."""
-    path, scene_json = None, None
-    if isinstance(scene, Mapping):
-        scene_json = json.dumps(scene)
-    elif scene is not None:
-        path = os.fspath(scene)
+    path, scene_json = _scene_arguments(scene)
     text, names, columns, warnings = _truckride.run(
         path,
         scene_json,
@@ -136,6 +142,30 @@ def run(
     _warn(warnings)
     series = {n: np.asarray(c, dtype=np.float64) for n, c in zip(names, columns)}
     return RunResult(json.loads(text), series)
+
+
+def scenarios(
+    scene: Union[PathLike, Mapping[str, Any], None] = None,
+    models: Sequence[str] = ("linear", "multibody"),
+    only: Sequence[int] = (),
+    truck: Optional[PathLike] = None,
+    preset: Optional[str] = None,
+    set: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """The twelve cabin-suspension design scenarios of Table 4.3 (or `only` some; the
+    reference, scenario 1, always runs) through `models`: `truckride scenarios --json`.
+    The GIL is released while they run."""
+    path, scene_json = _scene_arguments(scene)
+    text = _truckride.scenarios(
+        path,
+        scene_json,
+        list(models),
+        list(only),
+        None if truck is None else os.fspath(truck),
+        preset,
+        list(set or []),
+    )
+    return json.loads(text)
 
 
 def comfort(signal: Sequence[float], rate_hz: float, weighting: str = "wk") -> Dict[str, Any]:

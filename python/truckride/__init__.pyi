@@ -42,4 +42,12 @@ def run(
     set: Optional[Sequence[str]] = ...,
     rrd: Optional[PathLike] = ...,
 ) -> RunResult: ...
+def scenarios(
+    scene: Union[PathLike, Mapping[str, Any], None] = ...,
+    models: Sequence[str] = ...,
+    only: Sequence[int] = ...,
+    truck: Optional[PathLike] = ...,
+    preset: Optional[str] = ...,
+    set: Optional[Sequence[str]] = ...,
+) -> Dict[str, Any]: ...
 def comfort(signal: Sequence[float], rate_hz: float, weighting: str = ...) -> Dict[str, Any]: ...
