@@ -280,6 +280,56 @@ fn scenarios(
     .to_string())
 }
 
+/// `compare --json`: the half truck against the 3D truck across bump heights and speeds,
+/// and which nonlinear effect makes them differ; the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scene=None, scene_json=None, heights_m=Vec::new(), speeds_kmh=Vec::new(), length_m=0.5, attribution=true, tyre_envelope="point", truck=None, preset=None, scenario=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+fn compare(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    heights_m: Vec<f64>,
+    speeds_kmh: Vec<f64>,
+    length_m: f64,
+    attribution: bool,
+    tyre_envelope: &str,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<String> {
+    use truckride::excitation::TyreEnvelope;
+    use truckride::study::compare::{CompareSpec, DEFAULT_HEIGHTS_M, DEFAULT_SPEEDS_KMH};
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let or = |v: Vec<f64>, d: &[f64]| if v.is_empty() { d.to_vec() } else { v };
+    let spec = CompareSpec {
+        heights_m: or(heights_m, &DEFAULT_HEIGHTS_M),
+        speeds_kmh: or(speeds_kmh, &DEFAULT_SPEEDS_KMH),
+        length_m,
+        attribute: attribution,
+        tyre_envelope: match tyre_envelope {
+            "point" => TyreEnvelope::Point,
+            "disc" => TyreEnvelope::Disc,
+            "flexible" => TyreEnvelope::Flexible,
+            other => {
+                return Err(SceneError_::new_err(format!(
+                    "tyre_envelope = '{other}': point, disc or flexible"
+                )));
+            }
+        },
+    };
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let result = py
+        .detach(|| truckride::study::compare::run(&scene, &description, &spec))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
+    // The charts `--plot` writes: none from Python.
+    v["plots"] = serde_json::json!([]);
+    Ok(v.to_string())
+}
+
 /// ISO 2631-1 of one signal (m/s^2 at `rate_hz`): what `comfort --json` gives per axis.
 #[pyfunction]
 #[pyo3(signature = (signal, rate_hz, weighting="wk"))]
@@ -314,6 +364,7 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     Ok(())
 }

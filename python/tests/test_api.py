@@ -98,6 +98,13 @@ def test_scenarios_are_scenarios_json():
     assert [r["scenario"] for r in got["scenarios"]] == [1, 4, 7]
 
 
+def test_compare_is_compare_json():
+    expected = cli_json("compare", "--heights-m", "0.02,0.1", "--speeds-kmh", "10", "--json")
+    got = truckride.compare(heights_m=[0.02, 0.1], speeds_kmh=[10])
+    assert got == expected
+    assert len(got["cells"]) == 2
+
+
 def test_a_scene_as_a_dict_is_the_scene_file():
     text = (ROOT / "scenes/bump-small-symmetric.toml").read_text()
     scene = tomllib.loads(text)

@@ -39,6 +39,7 @@ __all__ = [
     "RunResult",
     "run",
     "scenarios",
+    "compare",
     "comfort",
     "Error",
     "DescriptionError",
@@ -163,6 +164,38 @@ def scenarios(
         list(only),
         None if truck is None else os.fspath(truck),
         preset,
+        list(set or []),
+    )
+    return json.loads(text)
+
+
+def compare(
+    scene: Union[PathLike, Mapping[str, Any], None] = None,
+    heights_m: Sequence[float] = (),
+    speeds_kmh: Sequence[float] = (),
+    length_m: float = 0.5,
+    attribution: bool = True,
+    tyre_envelope: str = "point",
+    truck: Optional[PathLike] = None,
+    preset: Optional[str] = None,
+    scenario: Optional[int] = None,
+    set: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """The half truck against the 3D truck over cosine bumps of `heights_m` at
+    `speeds_kmh` (the CLI's defaults when empty), with which nonlinear effect makes them
+    differ: `truckride compare --json`. The GIL is released while they run."""
+    path, scene_json = _scene_arguments(scene)
+    text = _truckride.compare(
+        path,
+        scene_json,
+        [float(h) for h in heights_m],
+        [float(v) for v in speeds_kmh],
+        float(length_m),
+        bool(attribution),
+        tyre_envelope,
+        None if truck is None else os.fspath(truck),
+        preset,
+        scenario,
         list(set or []),
     )
     return json.loads(text)

@@ -50,4 +50,16 @@ def scenarios(
     preset: Optional[str] = ...,
     set: Optional[Sequence[str]] = ...,
 ) -> Dict[str, Any]: ...
+def compare(
+    scene: Union[PathLike, Mapping[str, Any], None] = ...,
+    heights_m: Sequence[float] = ...,
+    speeds_kmh: Sequence[float] = ...,
+    length_m: float = ...,
+    attribution: bool = ...,
+    tyre_envelope: str = ...,
+    truck: Optional[PathLike] = ...,
+    preset: Optional[str] = ...,
+    scenario: Optional[int] = ...,
+    set: Optional[Sequence[str]] = ...,
+) -> Dict[str, Any]: ...
 def comfort(signal: Sequence[float], rate_hz: float, weighting: str = ...) -> Dict[str, Any]: ...
