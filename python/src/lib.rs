@@ -115,6 +115,95 @@ fn modes(
     Ok((v.to_string(), truck.warnings.clone()))
 }
 
+/// `frf --json` of a truck (not `--rig`): the response per unit road displacement.
+#[pyfunction]
+#[pyo3(signature = (path=None, preset=None, scenario=None, set=Vec::new(), model="linear", input="both", output="seat", quantity="displacement", speed_kmh=None, fmin=None, fmax=None, points=500, spacing="log"))]
+#[allow(clippy::too_many_arguments)]
+fn frf(
+    path: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+    model: &str,
+    input: &str,
+    output: &str,
+    quantity: &str,
+    speed_kmh: Option<f64>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    points: usize,
+    spacing: &str,
+) -> PyResult<String> {
+    use truckride::linear::Quantity;
+    use truckride::report::frf::{FrfModel, FrfRequest};
+    let request_error = |t: String| SceneError_::new_err(t);
+    let truck = truck_of(path, preset, scenario, set)?;
+    let frf_model = match model {
+        "linear" => FrfModel::Linear,
+        "multibody" => FrfModel::Multibody,
+        other => {
+            return Err(request_error(format!(
+                "model = '{other}': linear or multibody"
+            )));
+        }
+    };
+    let q = match quantity {
+        "displacement" => Quantity::Displacement,
+        "velocity" => Quantity::Velocity,
+        "acceleration" => Quantity::Acceleration,
+        other => {
+            return Err(request_error(format!(
+                "quantity = '{other}': displacement, velocity or acceleration"
+            )));
+        }
+    };
+    let (lo, hi) = (fmin.unwrap_or(0.1), fmax.unwrap_or(20.0));
+    let log = match spacing {
+        "log" => true,
+        "linear" => false,
+        other => return Err(request_error(format!("spacing = '{other}': log or linear"))),
+    };
+    if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) || (log && lo <= 0.0) {
+        return Err(request_error(format!(
+            "fmin {lo} and fmax {hi}: need 0 <= fmin < fmax, both finite (fmin > 0 for log spacing)"
+        )));
+    }
+    if !(2..=1_000_000).contains(&points) {
+        return Err(request_error(format!(
+            "points {points}: between 2 and 1000000"
+        )));
+    }
+    let f = truckride::dsp::frequency_grid(lo, hi, points, log);
+    let answer = truckride::report::frf::frf(
+        &truck,
+        &FrfRequest {
+            model: frf_model,
+            input,
+            output,
+            quantity: q,
+            speed_kmh,
+            frequency_hz: &f,
+        },
+    )
+    .map_err(|e| match e {
+        truckride::report::frf::FrfError::Request(t) => request_error(t),
+        other => SimulationError::new_err(other.to_string()),
+    })?;
+    Ok(serde_json::json!({
+        "model": model,
+        "input": input,
+        "output": answer.output,
+        "quantity": quantity,
+        "unit": answer.unit,
+        "speed_kmh": speed_kmh,
+        "frequency_hz": f,
+        "magnitude": answer.magnitude,
+        "phase_deg": answer.phase_deg,
+        "warnings": truck.warnings,
+    })
+    .to_string())
+}
+
 /// The scene: a file, or a scene's TOML structure as JSON text (relative paths from the
 /// current folder).
 fn scene_of(path: Option<PathBuf>, json: Option<String>) -> PyResult<Scene> {
@@ -363,6 +452,7 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(frf, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;

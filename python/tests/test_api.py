@@ -58,6 +58,25 @@ def test_modes_are_modes_json(truck, model):
     assert truckride.Truck(ROOT / truck).modes(model) == expected
 
 
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        ([], {}),
+        (["--quantity", "acceleration", "--speed-kmh", "60", "--points", "50"],
+         {"quantity": "acceleration", "speed_kmh": 60.0, "points": 50}),
+        (["--model", "multibody", "--input", "front_left", "--output", "cabin_roll.angle_rad", "--points", "40"],
+         {"model": "multibody", "input": "front_left", "output": "cabin_roll.angle_rad", "points": 40}),
+    ],
+)
+def test_frf_is_frf_json(args, kwargs):
+    expected = cli_json("frf", "--json", *args)
+    got = truckride.Truck(ROOT / "models/truck.toml").frf(**kwargs)
+    for k in ("frequency_hz", "magnitude", "phase_deg"):
+        assert got[k].dtype == np.float64
+        got[k] = got[k].tolist()
+    assert got == expected
+
+
 def read_csv(path):
     with open(path) as f:
         rows = list(csv.reader(f))

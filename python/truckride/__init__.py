@@ -98,6 +98,31 @@ class Truck:
         return json.loads(text)
 
 
+    def frf(
+        self,
+        model: str = "linear",
+        input: str = "both",
+        output: str = "seat",
+        quantity: str = "displacement",
+        fmin: Optional[float] = None,
+        fmax: Optional[float] = None,
+        points: int = 500,
+        spacing: str = "log",
+        speed_kmh: Optional[float] = None,
+    ) -> Dict[str, Any]:
+        """The frequency response per unit road displacement (`truckride frf --json`),
+        `frequency_hz`, `magnitude` and `phase_deg` as numpy arrays."""
+        text = _truckride.frf(
+            self.path, self.preset, self.scenario, self.set, model, input, output,
+            quantity, speed_kmh, fmin, fmax, int(points), spacing,
+        )
+        d = json.loads(text)
+        _warn(d["warnings"])
+        for k in ("frequency_hz", "magnitude", "phase_deg"):
+            d[k] = np.asarray(d[k], dtype=np.float64)
+        return d
+
+
 class RunResult:
     """A run: `summary` is the dict `truckride run --json` prints, `series` maps every
     `run --csv` column name (`time_s`, `multibody.seat.acceleration_m_s2`, ...) to a

@@ -27,6 +27,18 @@ class Truck:
     ) -> None: ...
     def parameters(self) -> Dict[str, Any]: ...
     def modes(self, model: str = ...) -> Dict[str, Any]: ...
+    def frf(
+        self,
+        model: str = ...,
+        input: str = ...,
+        output: str = ...,
+        quantity: str = ...,
+        fmin: Optional[float] = ...,
+        fmax: Optional[float] = ...,
+        points: int = ...,
+        spacing: str = ...,
+        speed_kmh: Optional[float] = ...,
+    ) -> Dict[str, Any]: ...
 
 class RunResult:
     summary: Dict[str, Any]

@@ -6,11 +6,8 @@ use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use truckride::dsp::frequency_grid;
-use truckride::excitation::KMH_TO_M_S;
-use truckride::linear::{FrfOutput, HalfTruck, HalfTruckDof, Quantity, RoadInput};
-use truckride::multibody::{self, FrfInput, MultibodyModel, NonlinearEffects};
-use truckride::series::names;
-use truckride::vehicle::Plate;
+use truckride::linear::Quantity;
+use truckride::multibody::MultibodyModel;
 
 use super::{OutputArgs, TruckArgs, print_json};
 
@@ -94,32 +91,6 @@ pub struct FrfArgs {
     spacing: Spacing,
 }
 
-fn parse_output(text: &str, model: &HalfTruck) -> Result<(FrfOutput, &'static str)> {
-    for d in HalfTruckDof::ALL {
-        if d.name() == text {
-            return Ok((FrfOutput::Dof(d), if d.is_rotation() { "rad" } else { "m" }));
-        }
-    }
-    let (group, what) = text.split_once('.').unwrap_or((text, "deflection"));
-    let Some(i) = model.element_index(group) else {
-        bail!(
-            "--output '{text}': not a coordinate ({}) or an element group ({})",
-            HalfTruckDof::ALL.map(|d| d.name()).join(", "),
-            model
-                .elements
-                .iter()
-                .map(|e| e.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    };
-    match what {
-        "deflection" => Ok((FrfOutput::Deflection(i), "m")),
-        "force" => Ok((FrfOutput::Force(i), "N")),
-        other => bail!("--output '{text}': '{other}' is not deflection or force"),
-    }
-}
-
 /// The frequencies asked for, checked.
 fn frequencies(a: &FrfArgs) -> Result<Vec<f64>> {
     let (fmin, fmax) = band(a, (0.1, 20.0))?;
@@ -163,7 +134,7 @@ fn run_rig(a: &FrfArgs) -> Result<()> {
         start_hz: fmin.max(1.0 / a.period_s),
         end_hz: fmax,
         period_s: a.period_s,
-        plates: plates_of(&a.input)?,
+        plates: truckride::report::frf::plates_of(&a.input)?,
         ..RigFrfOptions::default()
     };
     if !(a.amplitude_m.is_finite() && a.amplitude_m > 0.0) {
@@ -241,46 +212,6 @@ fn run_rig(a: &FrfArgs) -> Result<()> {
     })
 }
 
-/// The 3D truck's input: the plates that move.
-fn plates_of(text: &str) -> Result<[bool; 4]> {
-    let mut mask = [false; 4];
-    match text {
-        "front" => mask = [true, true, false, false],
-        "rear" => mask = [false, false, true, true],
-        "both" => mask = [true; 4],
-        list => {
-            for name in list.split(',') {
-                let p = Plate::ALL
-                    .iter()
-                    .position(|p| p.as_str() == name.trim())
-                    .ok_or_else(|| {
-                        anyhow::anyhow!(
-                            "--input '{name}': not front, rear, both or a plate ({})",
-                            Plate::ALL.map(|p| p.as_str()).join(", ")
-                        )
-                    })?;
-                mask[p] = true;
-            }
-        }
-    }
-    Ok(mask)
-}
-
-/// The 3D channel of an output name: the half truck's names, or a channel itself.
-fn channel_of(text: &str, truck: &truckride::vehicle::Truck) -> String {
-    if let Some(d) = HalfTruckDof::ALL.iter().find(|d| d.name() == text) {
-        return names::dof(d.name(), d.is_rotation())[0].clone();
-    }
-    let (group, what) = text.split_once('.').unwrap_or((text, "deflection"));
-    if let Some(e) = truck.group(group).next() {
-        return match what {
-            "force" => names::force(&e.name),
-            _ => names::deflection(&e.name),
-        };
-    }
-    text.to_string()
-}
-
 /// The FRF the options ask for, with the description it was built from.
 struct Computed {
     f: Vec<f64>,
@@ -304,67 +235,26 @@ fn compute(a: &FrfArgs) -> Result<Computed> {
         QuantityArg::Velocity => Quantity::Velocity,
         QuantityArg::Acceleration => Quantity::Acceleration,
     };
-    let (h, unit, output) = match a.model {
-        ModelArg::Linear => {
-            let model = HalfTruck::from_truck(&truck)?;
-            let (output, unit) = parse_output(&a.output, &model)?;
-            let input = match (a.input.as_str(), a.speed_kmh) {
-                ("front", None) => RoadInput::Front,
-                ("rear", None) => RoadInput::Rear,
-                ("both", None) => RoadInput::Both { delay_s: 0.0 },
-                ("both", Some(v)) => RoadInput::at_speed(model.wheelbase_m, v * KMH_TO_M_S)?,
-                ("front" | "rear", Some(_)) => bail!("--speed-kmh applies to --input both"),
-                (other, _) => bail!(
-                    "--input '{other}': the half truck's inputs are its axles: front, rear or both (the 3D truck's, with --model multibody, also each plate)"
-                ),
-            };
-            let h = model.frequency_response(input, output, quantity, &f)?;
-            (h, unit.to_string(), a.output.clone())
-        }
-        ModelArg::Multibody => {
-            let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default())?;
-            let plates = plates_of(&a.input)?;
-            let rear_delay_s = match a.speed_kmh {
-                None => 0.0,
-                Some(v) if v.is_finite() && v > 0.0 => truck.wheelbase_m() / (v * KMH_TO_M_S),
-                Some(v) => bail!("--speed-kmh {v}: must be positive"),
-            };
-            let channel = channel_of(&a.output, &truck);
-            let mq = match quantity {
-                Quantity::Displacement => multibody::Quantity::Displacement,
-                Quantity::Velocity => multibody::Quantity::Velocity,
-                Quantity::Acceleration => multibody::Quantity::Acceleration,
-            };
-            if mq != multibody::Quantity::Displacement
-                && !(channel.ends_with(".displacement_m")
-                    || channel.ends_with(".angle_rad")
-                    || channel.ends_with(".deflection_m")
-                    || channel.ends_with(".twist_rad"))
-            {
-                bail!(
-                    "--quantity {:?} needs a displacement or angle output, not '{channel}'",
-                    a.quantity
-                );
-            }
-            let h = model.frequency_response(
-                FrfInput {
-                    plates,
-                    rear_delay_s,
-                },
-                &channel,
-                mq,
-                &f,
-            )?;
-            (h, truckride::series::unit_of(&channel).to_string(), channel)
-        }
-    };
-    let magnitude: Vec<f64> = h.iter().map(|z| z.norm()).collect();
-    let phase_deg: Vec<f64> = h.iter().map(|z| z.arg().to_degrees()).collect();
-    let unit = match quantity {
-        Quantity::Displacement => format!("{unit}/m"),
-        Quantity::Velocity => format!("{unit}/s per m"),
-        Quantity::Acceleration => format!("{unit}/s^2 per m"),
-    };
+    let answer = truckride::report::frf::frf(
+        &truck,
+        &truckride::report::frf::FrfRequest {
+            model: match a.model {
+                ModelArg::Linear => truckride::report::frf::FrfModel::Linear,
+                ModelArg::Multibody => truckride::report::frf::FrfModel::Multibody,
+            },
+            input: &a.input,
+            output: &a.output,
+            quantity,
+            speed_kmh: a.speed_kmh,
+            frequency_hz: &f,
+        },
+    )?;
+    let (magnitude, phase_deg, unit, output) = (
+        answer.magnitude,
+        answer.phase_deg,
+        answer.unit,
+        answer.output,
+    );
     Ok(Computed {
         f,
         magnitude,

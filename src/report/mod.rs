@@ -9,6 +9,7 @@ use serde::Serialize;
 
 pub mod comparison;
 pub mod facts;
+pub mod frf;
 pub mod iteration;
 pub mod modal;
 pub mod mode_names;
