@@ -266,18 +266,53 @@ fn run(
     let models = models_of(model.as_deref(), &scene)?;
     let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
         .map_err(|e| DescriptionError::new_err(e.to_string()))?;
-    let outcome = py.detach(|| run_and_record(&scene, &description, &models, rrd.as_deref()));
-    let (summary, names, columns, warnings) = outcome?;
-    Ok((summary, names, columns, warnings))
+    let result = interruptible(py, &scene, &description, &models)?;
+    py.detach(|| record_and_collect(&scene, &description, &models, rrd.as_deref(), result))
 }
 
-fn run_and_record(
+/// Runs the scene on a thread of its own while this one, the GIL released, waits and
+/// looks for Python's signals every 0.1 s: Ctrl-C raises KeyboardInterrupt at once, and
+/// the run's result, when it comes, is dropped (nothing of it is written; the abandoned
+/// computation ends on its own).
+fn interruptible(
+    py: Python<'_>,
+    scene: &Scene,
+    description: &Description,
+    models: &[ModelKind],
+) -> PyResult<truckride::run::RunOutput> {
+    use std::sync::mpsc::{RecvTimeoutError, channel};
+    let (tx, rx) = channel();
+    let (scene, description, models) = (scene.clone(), description.clone(), models.to_vec());
+    std::thread::spawn(move || {
+        let _ = tx.send(run_scene(&scene, &description, &models));
+    });
+    let mut rx = rx;
+    loop {
+        // The receiver goes into the GIL-free wait and comes back (it is Send, not Sync).
+        let (got, back) = py.detach(move || {
+            let got = rx.recv_timeout(std::time::Duration::from_millis(100));
+            (got, rx)
+        });
+        rx = back;
+        match got {
+            Ok(result) => return result.map_err(|e| error_of(&e)),
+            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(SimulationError::new_err(
+                    "the run stopped without a result (an internal error; please report it)",
+                ));
+            }
+        }
+    }
+}
+
+fn record_and_collect(
     scene: &Scene,
     description: &Description,
     models: &[ModelKind],
     rrd: Option<&Path>,
+    result: truckride::run::RunOutput,
 ) -> PyResult<RunResult> {
-    let result = run_scene(scene, description, models).map_err(|e| error_of(&e))?;
     let summary = result.summary();
     let mut v = serde_json::to_value(&summary).map_err(|e| Error::new_err(e.to_string()))?;
     v["recording"] = serde_json::Value::Null;

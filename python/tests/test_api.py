@@ -189,3 +189,29 @@ def test_a_run_releases_the_gil():
     runner.join()
     counter.join()
     assert before[1] - before[0] > 1000, before
+
+
+def test_ctrl_c_stops_a_long_run_at_once_and_writes_nothing(tmp_path):
+    import signal
+    import time
+    import tomllib as toml
+
+    scene = toml.loads((ROOT / "scenes/full-truck/iso8608-class-c-60kmh.toml").read_text())
+    scene["truck"] = str(ROOT / "models/full-truck/truck.toml")
+    scene["duration_s"] = 300.0
+    rrd = tmp_path / "long.rrd"
+    sent = []
+
+    def interrupt():
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.5, interrupt)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        truckride.run(scene, model="multibody", rrd=rrd)
+    stopped = time.monotonic()
+    timer.join()
+    assert sent and stopped - sent[0] < 1.0, stopped - sent[0]
+    assert not rrd.exists()
+    assert list(tmp_path.iterdir()) == []
