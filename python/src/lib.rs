@@ -454,6 +454,102 @@ fn compare(
     Ok(v.to_string())
 }
 
+/// `sweep --k FROM:TO:N --c FROM:TO:N --json`: the cab-mount grid of rate and damping,
+/// its constraints and optimum, on the scene's road or an ISO 8608 road; the GIL
+/// released.
+#[pyfunction]
+#[pyo3(signature = (k, c, scene=None, scene_json=None, mounts="both", model="linear", road="scene", road_class="C", speed_kmh=60.0, tracks="independent", seed=1, duration_s=None, max_travel_m=None, min_seat_hz=1.0, cross_check=true, truck=None, preset=None, scenario=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    py: Python<'_>,
+    k: &str,
+    c: &str,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    mounts: &str,
+    model: &str,
+    road: &str,
+    road_class: &str,
+    speed_kmh: f64,
+    tracks: &str,
+    seed: u64,
+    duration_s: Option<f64>,
+    max_travel_m: Option<f64>,
+    min_seat_hz: f64,
+    cross_check: bool,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<String> {
+    use truckride::excitation::TrackCoherence;
+    use truckride::study::GridAxis;
+    use truckride::study::sweep::{Constraints, IsoRoad, Mounts, Road, SweepModel, SweepSpec};
+    let bad = |t: String| SceneError_::new_err(t);
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let model = match model {
+        "linear" => SweepModel::Linear,
+        "multibody" => SweepModel::Multibody,
+        other => return Err(bad(format!("model = '{other}': linear or multibody"))),
+    };
+    let road = match road {
+        "scene" => Road::Scene,
+        "iso8608" => {
+            let mut r = IsoRoad::new(road_class, speed_kmh);
+            r.tracks = match tracks {
+                "independent" => TrackCoherence::Independent,
+                "identical" => TrackCoherence::Identical,
+                other => return Err(bad(format!("tracks = '{other}': independent or identical"))),
+            };
+            r.seed = seed;
+            r.duration_s = duration_s.unwrap_or(match model {
+                SweepModel::Linear => 600.0,
+                SweepModel::Multibody => 60.0,
+            });
+            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
+                return Err(bad(format!(
+                    "duration_s {}: must be positive",
+                    r.duration_s
+                )));
+            }
+            Road::Iso8608(r)
+        }
+        other => return Err(bad(format!("road = '{other}': scene or iso8608"))),
+    };
+    let grid = |text: &str, what: &str| GridAxis::parse(text, what).map_err(|e| bad(e.to_string()));
+    let built = scene
+        .truck(&description)
+        .map_err(|e| error_of(&RunError::Scene(e)))?;
+    let mut constraints = Constraints::for_truck(&built);
+    if let Some(t) = max_travel_m {
+        constraints.max_travel_m = t;
+    }
+    constraints.min_seat_hz = min_seat_hz;
+    let spec = SweepSpec {
+        k: grid(k, "k")?,
+        c: grid(c, "c")?,
+        mounts: match mounts {
+            "both" => Mounts::Both,
+            "front" => Mounts::Front,
+            "rear" => Mounts::Rear,
+            other => return Err(bad(format!("mounts = '{other}': both, front or rear"))),
+        },
+        model,
+        road,
+        constraints: Some(constraints),
+        cross_check,
+    };
+    let result = py
+        .detach(|| truckride::study::sweep::run(&scene, &description, &spec))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
+    // The charts `--plot` writes: none from Python.
+    v["plots"] = serde_json::json!([]);
+    Ok(v.to_string())
+}
+
 /// ISO 2631-1 of one signal (m/s^2 at `rate_hz`): what `comfort --json` gives per axis.
 #[pyfunction]
 #[pyo3(signature = (signal, rate_hz, weighting="wk"))]
@@ -490,6 +586,7 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(frf, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     Ok(())
 }

@@ -124,6 +124,22 @@ def test_compare_is_compare_json():
     assert len(got["cells"]) == 2
 
 
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        ([], {}),
+        (["--road", "iso8608", "--class", "D", "--speed-kmh", "40", "--mounts", "rear"],
+         {"road": "iso8608", "road_class": "D", "speed_kmh": 40.0, "mounts": "rear"}),
+    ],
+)
+def test_sweep_is_sweep_json(args, kwargs):
+    grid = {"k": "20000:200000:3", "c": "1000:8000:3"}
+    expected = cli_json("sweep", "--k", grid["k"], "--c", grid["c"], *args, "--json")
+    got = truckride.sweep(grid["k"], grid["c"], **kwargs)
+    assert got == expected
+    assert len(got["k_values"]) == 3 and len(got["c_values"]) == 3
+
+
 def test_a_scene_as_a_dict_is_the_scene_file():
     text = (ROOT / "scenes/bump-small-symmetric.toml").read_text()
     scene = tomllib.loads(text)

@@ -40,6 +40,7 @@ __all__ = [
     "run",
     "scenarios",
     "compare",
+    "sweep",
     "comfort",
     "Error",
     "DescriptionError",
@@ -222,6 +223,39 @@ def compare(
         preset,
         scenario,
         list(set or []),
+    )
+    return json.loads(text)
+
+
+def sweep(
+    k: str,
+    c: str,
+    scene: Union[PathLike, Mapping[str, Any], None] = None,
+    mounts: str = "both",
+    model: str = "linear",
+    road: str = "scene",
+    road_class: str = "C",
+    speed_kmh: float = 60.0,
+    tracks: str = "independent",
+    seed: int = 1,
+    duration_s: Optional[float] = None,
+    max_travel_m: Optional[float] = None,
+    min_seat_hz: float = 1.0,
+    cross_check: bool = True,
+    truck: Optional[PathLike] = None,
+    preset: Optional[str] = None,
+    scenario: Optional[int] = None,
+    set: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """The cab-mount grid: rates `k` and dampings `c` as `FROM:TO:N` (N/m, N s/m) on the
+    `mounts`, each design's seat a_w, travel and constraints, and the optimum:
+    `truckride sweep --k K --c C --json` (`road_class` is the CLI's `--class`). The GIL
+    is released while it runs."""
+    path, scene_json = _scene_arguments(scene)
+    text = _truckride.sweep(
+        k, c, path, scene_json, mounts, model, road, road_class, float(speed_kmh), tracks,
+        int(seed), duration_s, max_travel_m, float(min_seat_hz), bool(cross_check),
+        None if truck is None else os.fspath(truck), preset, scenario, list(set or []),
     )
     return json.loads(text)
 

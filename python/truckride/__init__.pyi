@@ -74,4 +74,24 @@ def compare(
     scenario: Optional[int] = ...,
     set: Optional[Sequence[str]] = ...,
 ) -> Dict[str, Any]: ...
+def sweep(
+    k: str,
+    c: str,
+    scene: Union[PathLike, Mapping[str, Any], None] = ...,
+    mounts: str = ...,
+    model: str = ...,
+    road: str = ...,
+    road_class: str = ...,
+    speed_kmh: float = ...,
+    tracks: str = ...,
+    seed: int = ...,
+    duration_s: Optional[float] = ...,
+    max_travel_m: Optional[float] = ...,
+    min_seat_hz: float = ...,
+    cross_check: bool = ...,
+    truck: Optional[PathLike] = ...,
+    preset: Optional[str] = ...,
+    scenario: Optional[int] = ...,
+    set: Optional[Sequence[str]] = ...,
+) -> Dict[str, Any]: ...
 def comfort(signal: Sequence[float], rate_hz: float, weighting: str = ...) -> Dict[str, Any]: ...
