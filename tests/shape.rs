@@ -296,8 +296,8 @@ fn no_source_file_or_function_is_too_long() {
     let root = common::root();
     let mut too_long = Vec::new();
     let mut functions = 0;
-    // The library's sources and the FMU crate's.
-    let files: Vec<PathBuf> = ["src", "fmu/src"]
+    // The library's sources, the FMU crate's and the Python extension's.
+    let files: Vec<PathBuf> = ["src", "fmu/src", "python/src"]
         .iter()
         .flat_map(|d| modules(&root.join(d)).into_values())
         .collect();

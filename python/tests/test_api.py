@@ -140,6 +140,20 @@ def test_sweep_is_sweep_json(args, kwargs):
     assert len(got["k_values"]) == 3 and len(got["c_values"]) == 3
 
 
+def test_optimise_is_optimise_json():
+    expected = cli_json(
+        "optimise", "--param", "seat.c=200:6000", "--param", "seat.k=5000:20000",
+        "--constraint", "seat.max_travel_m<=0.05", "--max-evaluations", "30", "--json",
+    )
+    got = truckride.optimise(
+        ["seat.c=200:6000", "seat.k=5000:20000"],
+        constraints=["seat.max_travel_m<=0.05"],
+        max_evaluations=30,
+    )
+    assert got == expected
+    assert got["optimum"]["metrics"]["seat.a_w_m_s2"] < got["base"]["metrics"]["seat.a_w_m_s2"]
+
+
 def test_a_scene_as_a_dict_is_the_scene_file():
     text = (ROOT / "scenes/bump-small-symmetric.toml").read_text()
     scene = tomllib.loads(text)

@@ -41,6 +41,7 @@ __all__ = [
     "scenarios",
     "compare",
     "sweep",
+    "optimise",
     "comfort",
     "Error",
     "DescriptionError",
@@ -257,6 +258,40 @@ def sweep(
         int(seed), duration_s, max_travel_m, float(min_seat_hz), bool(cross_check),
         None if truck is None else os.fspath(truck), preset, scenario, list(set or []),
     )
+    return json.loads(text)
+
+
+def optimise(
+    parameters: Sequence[str],
+    scene: Union[PathLike, Mapping[str, Any], None] = None,
+    objective: Optional[str] = None,
+    constraints: Sequence[str] = (),
+    initial_samples: int = 16,
+    max_evaluations: int = 300,
+    model: str = "linear",
+    road: str = "scene",
+    road_class: str = "C",
+    speed_kmh: float = 60.0,
+    tracks: str = "independent",
+    seed: int = 1,
+    duration_s: Optional[float] = None,
+    truck: Optional[PathLike] = None,
+    preset: Optional[str] = None,
+    scenario: Optional[int] = None,
+    set: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """Constrained minimisation over `parameters` (`NAME.FIELD=FROM:TO`, fields set alike
+    joined by commas), a Sobol start then Nelder-Mead, the optimum confirmed by a full
+    run: `truckride optimise --json`. `constraints` are `METRIC<=LIMIT` or `>=`. The GIL
+    is released while it runs."""
+    path, scene_json = _scene_arguments(scene)
+    text, warnings = _truckride.optimise(
+        list(parameters), path, scene_json, objective, list(constraints), int(initial_samples),
+        int(max_evaluations), model, road, road_class, float(speed_kmh), tracks, int(seed),
+        duration_s, None if truck is None else os.fspath(truck), preset, scenario,
+        list(set or []),
+    )
+    _warn(warnings)
     return json.loads(text)
 
 

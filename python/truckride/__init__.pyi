@@ -94,4 +94,23 @@ def sweep(
     scenario: Optional[int] = ...,
     set: Optional[Sequence[str]] = ...,
 ) -> Dict[str, Any]: ...
+def optimise(
+    parameters: Sequence[str],
+    scene: Union[PathLike, Mapping[str, Any], None] = ...,
+    objective: Optional[str] = ...,
+    constraints: Sequence[str] = ...,
+    initial_samples: int = ...,
+    max_evaluations: int = ...,
+    model: str = ...,
+    road: str = ...,
+    road_class: str = ...,
+    speed_kmh: float = ...,
+    tracks: str = ...,
+    seed: int = ...,
+    duration_s: Optional[float] = ...,
+    truck: Optional[PathLike] = ...,
+    preset: Optional[str] = ...,
+    scenario: Optional[int] = ...,
+    set: Optional[Sequence[str]] = ...,
+) -> Dict[str, Any]: ...
 def comfort(signal: Sequence[float], rate_hz: float, weighting: str = ...) -> Dict[str, Any]: ...

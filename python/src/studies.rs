@@ -1,0 +1,295 @@
+//! The studies from Python: Table 4.3's scenarios, the models compared across bumps, the
+//! cab-mount sweep and the optimiser, each returning its command's `--json` text.
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+use truckride::run::RunError;
+use truckride::scene::ModelKind;
+use truckride::vehicle::Description;
+
+use crate::{DescriptionError, Error, SceneError_, SimulationError, error_of, overrides, scene_of};
+
+/// `scenarios --json`: the twelve design scenarios of Table 4.3 (or `only` some, with
+/// scenario 1, the reference) through `models`, the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scene=None, scene_json=None, models=vec!["linear".to_string(), "multibody".to_string()], only=Vec::new(), truck=None, preset=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+pub fn scenarios(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    models: Vec<String>,
+    only: Vec<u32>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    set: Vec<String>,
+) -> PyResult<String> {
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, None, overrides(&set)?);
+    let mut kinds = Vec::new();
+    for m in &models {
+        let k = match m.as_str() {
+            "linear" => ModelKind::Linear,
+            "multibody" => ModelKind::Multibody,
+            other => {
+                return Err(SceneError_::new_err(format!(
+                    "models: unknown model '{other}'; use linear, multibody or both"
+                )));
+            }
+        };
+        if !kinds.contains(&k) {
+            kinds.push(k);
+        }
+    }
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let rows = py
+        .detach(|| truckride::study::scenarios::run(&scene, &description, &kinds, &only))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    Ok(serde_json::json!({
+        "scene": scene.path.display().to_string(),
+        "description": scene.description,
+        "scenarios": rows,
+        // The charts `--plot` writes: none from Python.
+        "plots": [],
+    })
+    .to_string())
+}
+
+/// `compare --json`: the half truck against the 3D truck across bump heights and speeds,
+/// and which nonlinear effect makes them differ; the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scene=None, scene_json=None, heights_m=Vec::new(), speeds_kmh=Vec::new(), length_m=0.5, attribution=true, tyre_envelope="point", truck=None, preset=None, scenario=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+pub fn compare(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    heights_m: Vec<f64>,
+    speeds_kmh: Vec<f64>,
+    length_m: f64,
+    attribution: bool,
+    tyre_envelope: &str,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<String> {
+    use truckride::excitation::TyreEnvelope;
+    use truckride::study::compare::{CompareSpec, DEFAULT_HEIGHTS_M, DEFAULT_SPEEDS_KMH};
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let or = |v: Vec<f64>, d: &[f64]| if v.is_empty() { d.to_vec() } else { v };
+    let spec = CompareSpec {
+        heights_m: or(heights_m, &DEFAULT_HEIGHTS_M),
+        speeds_kmh: or(speeds_kmh, &DEFAULT_SPEEDS_KMH),
+        length_m,
+        attribute: attribution,
+        tyre_envelope: match tyre_envelope {
+            "point" => TyreEnvelope::Point,
+            "disc" => TyreEnvelope::Disc,
+            "flexible" => TyreEnvelope::Flexible,
+            other => {
+                return Err(SceneError_::new_err(format!(
+                    "tyre_envelope = '{other}': point, disc or flexible"
+                )));
+            }
+        },
+    };
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let result = py
+        .detach(|| truckride::study::compare::run(&scene, &description, &spec))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
+    // The charts `--plot` writes: none from Python.
+    v["plots"] = serde_json::json!([]);
+    Ok(v.to_string())
+}
+
+/// The road of a study: the scene's, or an ISO 8608 road (the CLI's `--road`, `--class`,
+/// `--speed-kmh`, `--tracks`, `--seed`, `--duration-s`).
+fn road_of(
+    road: &str,
+    road_class: &str,
+    speed_kmh: f64,
+    tracks: &str,
+    seed: u64,
+    duration_s: Option<f64>,
+    model: truckride::study::sweep::SweepModel,
+) -> PyResult<truckride::study::sweep::Road> {
+    use truckride::excitation::TrackCoherence;
+    use truckride::study::sweep::{IsoRoad, Road, SweepModel};
+    let bad = |t: String| SceneError_::new_err(t);
+    Ok(match road {
+        "scene" => Road::Scene,
+        "iso8608" => {
+            let mut r = IsoRoad::new(road_class, speed_kmh);
+            r.tracks = match tracks {
+                "independent" => TrackCoherence::Independent,
+                "identical" => TrackCoherence::Identical,
+                other => return Err(bad(format!("tracks = '{other}': independent or identical"))),
+            };
+            r.seed = seed;
+            r.duration_s = duration_s.unwrap_or(match model {
+                SweepModel::Linear => 600.0,
+                SweepModel::Multibody => 60.0,
+            });
+            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
+                return Err(bad(format!(
+                    "duration_s {}: must be positive",
+                    r.duration_s
+                )));
+            }
+            Road::Iso8608(r)
+        }
+        other => return Err(bad(format!("road = '{other}': scene or iso8608"))),
+    })
+}
+
+fn sweep_model(model: &str) -> PyResult<truckride::study::sweep::SweepModel> {
+    use truckride::study::sweep::SweepModel;
+    match model {
+        "linear" => Ok(SweepModel::Linear),
+        "multibody" => Ok(SweepModel::Multibody),
+        other => Err(SceneError_::new_err(format!(
+            "model = '{other}': linear or multibody"
+        ))),
+    }
+}
+
+/// `optimise --json`: constrained minimisation over any parameters (`NAME.FIELD=FROM:TO`),
+/// a Sobol start then Nelder-Mead, the optimum confirmed by a full run; the GIL
+/// released.
+#[pyfunction]
+#[pyo3(signature = (parameters, scene=None, scene_json=None, objective=None, constraints=Vec::new(), initial_samples=16, max_evaluations=300, model="linear", road="scene", road_class="C", speed_kmh=60.0, tracks="independent", seed=1, duration_s=None, truck=None, preset=None, scenario=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+pub fn optimise(
+    py: Python<'_>,
+    parameters: Vec<String>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    objective: Option<String>,
+    constraints: Vec<String>,
+    initial_samples: usize,
+    max_evaluations: usize,
+    model: &str,
+    road: &str,
+    road_class: &str,
+    speed_kmh: f64,
+    tracks: &str,
+    seed: u64,
+    duration_s: Option<f64>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<(String, Vec<String>)> {
+    use truckride::study::design::{Constraint, DEFAULT_OBJECTIVE, Parameter};
+    use truckride::study::optimise::OptimiseSpec;
+    let bad = |t: String| SceneError_::new_err(t);
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    if parameters.is_empty() {
+        return Err(bad(
+            "parameters: name at least one NAME.FIELD=FROM:TO".into()
+        ));
+    }
+    if initial_samples == 0 {
+        return Err(bad(
+            "initial_samples 0: the search starts from the best of at least one design".into(),
+        ));
+    }
+    let model = sweep_model(model)?;
+    let spec = OptimiseSpec {
+        parameters: parameters
+            .iter()
+            .map(|p| Parameter::parse(p, "parameters").map_err(|e| bad(e.to_string())))
+            .collect::<PyResult<Vec<_>>>()?,
+        model,
+        road: road_of(road, road_class, speed_kmh, tracks, seed, duration_s, model)?,
+        objective: objective.unwrap_or_else(|| DEFAULT_OBJECTIVE.to_string()),
+        constraints: constraints
+            .iter()
+            .map(|c| Constraint::parse(c).map_err(|e| bad(e.to_string())))
+            .collect::<PyResult<Vec<_>>>()?,
+        seed,
+        initial_samples,
+        max_evaluations,
+    };
+    let result = py
+        .detach(|| truckride::study::optimise::optimise(&scene, &description, &spec))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
+    // The charts `--plot` writes: none from Python.
+    v["plots"] = serde_json::json!([]);
+    Ok((v.to_string(), result.header.warnings.clone()))
+}
+
+/// `sweep --k FROM:TO:N --c FROM:TO:N --json`: the cab-mount grid of rate and damping,
+/// its constraints and optimum, on the scene's road or an ISO 8608 road; the GIL
+/// released.
+#[pyfunction]
+#[pyo3(signature = (k, c, scene=None, scene_json=None, mounts="both", model="linear", road="scene", road_class="C", speed_kmh=60.0, tracks="independent", seed=1, duration_s=None, max_travel_m=None, min_seat_hz=1.0, cross_check=true, truck=None, preset=None, scenario=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep(
+    py: Python<'_>,
+    k: &str,
+    c: &str,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    mounts: &str,
+    model: &str,
+    road: &str,
+    road_class: &str,
+    speed_kmh: f64,
+    tracks: &str,
+    seed: u64,
+    duration_s: Option<f64>,
+    max_travel_m: Option<f64>,
+    min_seat_hz: f64,
+    cross_check: bool,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<String> {
+    use truckride::study::GridAxis;
+    use truckride::study::sweep::{Constraints, Mounts, SweepSpec};
+    let bad = |t: String| SceneError_::new_err(t);
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let model = sweep_model(model)?;
+    let road = road_of(road, road_class, speed_kmh, tracks, seed, duration_s, model)?;
+    let grid = |text: &str, what: &str| GridAxis::parse(text, what).map_err(|e| bad(e.to_string()));
+    let built = scene
+        .truck(&description)
+        .map_err(|e| error_of(&RunError::Scene(e)))?;
+    let mut constraints = Constraints::for_truck(&built);
+    if let Some(t) = max_travel_m {
+        constraints.max_travel_m = t;
+    }
+    constraints.min_seat_hz = min_seat_hz;
+    let spec = SweepSpec {
+        k: grid(k, "k")?,
+        c: grid(c, "c")?,
+        mounts: match mounts {
+            "both" => Mounts::Both,
+            "front" => Mounts::Front,
+            "rear" => Mounts::Rear,
+            other => return Err(bad(format!("mounts = '{other}': both, front or rear"))),
+        },
+        model,
+        road,
+        constraints: Some(constraints),
+        cross_check,
+    };
+    let result = py
+        .detach(|| truckride::study::sweep::run(&scene, &description, &spec))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
+    // The charts `--plot` writes: none from Python.
+    v["plots"] = serde_json::json!([]);
+    Ok(v.to_string())
+}
