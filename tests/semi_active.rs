@@ -315,3 +315,30 @@ fn skyhook_beats_the_passive_optimum_on_class_c() {
         "skyhook {skyhook}, passive optimum {optimum}"
     );
 }
+
+/// The full truck's pair on class C: skyhook in the seats' dampers alone (no spring; the
+/// air spring carries the seat) lowers the seat's vertical a_w by more than 5 % (11 %
+/// measured), and the half truck, which takes the passive damper's tangent, is the same.
+#[test]
+fn skyhook_seat_dampers_help_the_full_truck_too() {
+    use truckride::run::run_scene;
+    use truckride::scene::{ModelKind, Scene};
+    let run = |name: &str| {
+        let scene = Scene::load(&common::scene_path(&format!("semi-active/{name}"))).unwrap();
+        let d = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+        run_scene(&scene, &d, &[ModelKind::Linear, ModelKind::Multibody]).unwrap()
+    };
+    let (passive, skyhook) = (
+        run("full-truck-class-c-60kmh-passive.toml"),
+        run("full-truck-class-c-60kmh-skyhook.toml"),
+    );
+    let seat_z = |out: &truckride::run::RunOutput| {
+        let s = serde_json::to_value(out.summary()).unwrap();
+        s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+            .as_f64()
+            .unwrap()
+    };
+    let (p, s) = (seat_z(&passive), seat_z(&skyhook));
+    assert!(s < 0.95 * p, "seat a_w {s} m/s2 with skyhook, {p} passive");
+    assert_eq!(passive.models[0].series, skyhook.models[0].series);
+}

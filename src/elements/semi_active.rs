@@ -183,6 +183,11 @@ pub const SEMI_ACTIVE_ROLES: &[super::RoleUse] = &[
         role: crate::kinds::ElementRole::LeafSpring,
         requires: &[],
     },
+    // A damper on its own (k = 0: it carries no load).
+    super::RoleUse {
+        role: crate::kinds::ElementRole::Damper,
+        requires: &[],
+    },
 ];
 
 /// The declaration and physics of a semi-active law `$law` (a struct with `parts:
