@@ -395,26 +395,6 @@ fn bad_use_is_an_fmi_error_with_a_message_never_a_crash() {
     }
 }
 
-/// Entities of a recording with their rows (rerun's own decoder).
-fn recording_rows(path: &Path) -> std::collections::BTreeMap<String, usize> {
-    use rerun::external::re_log_encoding::DecoderApp;
-    use rerun::log::{Chunk, LogMsg};
-    let file = std::fs::File::open(path).unwrap();
-    let mut rows = std::collections::BTreeMap::new();
-    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("an rrd file") {
-        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("every message decodes")
-            && store.kind() == rerun::StoreKind::Recording
-        {
-            let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
-            let entity = chunk.entity_path().to_string();
-            *rows
-                .entry(entity.trim_start_matches('/').to_string())
-                .or_insert(0) += chunk.num_rows();
-        }
-    }
-    rows
-}
-
 /// With `recording_path` set, the FMU writes on termination the recording `run --rrd`
 /// writes of the same scene: the same entities (the truck animated on the rig, the
 /// series, the summary), the series one sample shorter (the FMU's last reading is of the
@@ -446,7 +426,7 @@ fn the_fmu_records_its_run_as_run_does() {
         ],
     );
     assert_eq!(code, 0, "{err}");
-    let expected = recording_rows(&ran);
+    let expected = common::recording_rows(&ran).0;
     for (file, args) in [("fmu2.rrd", vec![]), ("fmu3.rrd", vec!["--fmi", "3"])] {
         let fmu = export(&dir, &format!("{file}.fmu"), &args);
         let path = recordings.join(file);
@@ -459,7 +439,7 @@ fn the_fmu_records_its_run_as_run_does() {
             "0.002",
             &setting,
         ]);
-        let rows = recording_rows(&path);
+        let rows = common::recording_rows(&path).0;
         assert_eq!(
             rows.keys().collect::<Vec<_>>(),
             expected.keys().collect::<Vec<_>>(),

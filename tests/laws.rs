@@ -23,39 +23,9 @@ const G: f64 = 9.81;
 const M: f64 = 100.0;
 const K: f64 = 10_000.0;
 
-/// A mass on one element from a plate below it, sliding vertically on the ground (its CG
-/// 0.5 m above the plate).
+/// A mass of `M` on one element from a plate below it (see [`common::one_mass`]).
 fn one_mass(law: Law, role: ElementRole, gravity: f64) -> Mechanism {
-    let mut mass = MechanismBody::free(
-        "mass",
-        BodyRole::Other,
-        M,
-        Matrix3::identity() * 2.0,
-        Vector3::new(0.0, 0.0, 0.5),
-    );
-    mass.guide = Some(GuideSpec {
-        parent: "world".into(),
-        free_translations: vec![Vector3::z()],
-        free_rotations: vec![],
-    });
-    Mechanism {
-        bodies: vec![
-            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
-            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
-            mass,
-        ],
-        elements: vec![MechanismElement {
-            name: "spring".into(),
-            group: "spring".into(),
-            role,
-            parent: "plate".into(),
-            child: "mass".into(),
-            parent_point_m: Vector3::zeros(),
-            child_point_m: Vector3::new(0.0, 0.0, 0.5),
-            law,
-        }],
-        gravity_m_s2: gravity,
-    }
+    common::one_mass(M, law, role, gravity)
 }
 
 fn run(model: &MultibodyModel, ex: &Excitation, seconds: f64, dt: f64) -> MultibodyRun {

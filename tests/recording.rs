@@ -13,25 +13,7 @@ use truckride::scene::{ModelKind, Scene};
 
 /// Rows per entity of the recording store, and whether the blueprint was activated.
 fn decode(path: &std::path::Path) -> (BTreeMap<String, usize>, bool) {
-    let file = std::fs::File::open(path).unwrap();
-    let mut rows = BTreeMap::new();
-    let mut activated = false;
-    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("an rrd file") {
-        match msg.expect("every message decodes") {
-            LogMsg::ArrowMsg(store, arrow) => {
-                if store.kind() != rerun::StoreKind::Recording {
-                    continue;
-                }
-                let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
-                let path = chunk.entity_path().to_string();
-                let path = path.trim_start_matches('/').to_string();
-                *rows.entry(path).or_insert(0) += chunk.num_rows();
-            }
-            LogMsg::BlueprintActivationCommand(_) => activated = true,
-            LogMsg::SetStoreInfo(_) => {}
-        }
-    }
-    (rows, activated)
+    common::recording_rows(path)
 }
 
 #[test]

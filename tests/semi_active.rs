@@ -6,15 +6,12 @@ mod common;
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use truckride::elements::semi_active::{SemiActiveDamper, SemiActiveParts};
 use truckride::elements::{ForceLaw, Groundhook, Law, LawInput, LawOptions, Skyhook, SpringDamper};
 use truckride::excitation::{Excitation, PlateSelection, TimeSignal};
-use truckride::multibody::{
-    GuideSpec, Mechanism, MechanismBody, MechanismElement, MultibodyModel, NonlinearEffects,
-    Simulation,
-};
-use truckride::vehicle::{BodyRole, ElementRole, Plate};
+use truckride::multibody::{MultibodyModel, NonlinearEffects, Simulation};
+use truckride::vehicle::{ElementRole, Plate};
 
 const M: f64 = 100.0;
 const K: f64 = 10_000.0;
@@ -89,38 +86,9 @@ fn the_damper_gives_the_demand_where_it_can() {
     assert_eq!(t.damping[(2, 2)], 1600.0);
 }
 
-/// A mass on one element from a plate below it, sliding vertically (its CG 0.5 m up).
+/// A mass on a cab mount from a plate below it, without gravity.
 fn one_mass(law: Law) -> MultibodyModel {
-    let mut mass = MechanismBody::free(
-        "mass",
-        BodyRole::Other,
-        M,
-        Matrix3::identity() * 2.0,
-        Vector3::new(0.0, 0.0, 0.5),
-    );
-    mass.guide = Some(GuideSpec {
-        parent: "world".into(),
-        free_translations: vec![Vector3::z()],
-        free_rotations: vec![],
-    });
-    let mech = Mechanism {
-        bodies: vec![
-            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
-            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
-            mass,
-        ],
-        elements: vec![MechanismElement {
-            name: "mount".into(),
-            group: "mount".into(),
-            role: ElementRole::CabinMount,
-            parent: "plate".into(),
-            child: "mass".into(),
-            parent_point_m: Vector3::zeros(),
-            child_point_m: Vector3::new(0.0, 0.0, 0.5),
-            law,
-        }],
-        gravity_m_s2: 0.0,
-    };
+    let mech = common::one_mass(M, law, ElementRole::CabinMount, 0.0);
     MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap()
 }
 
@@ -204,30 +172,33 @@ fn skyhook_on_one_mass_follows_karnopps_curve() {
     }
 }
 
+/// A shipped scene of `scenes/semi-active/` through both models.
+fn run_semi_active(name: &str) -> truckride::run::RunOutput {
+    use truckride::scene::{ModelKind, Scene};
+    let scene = Scene::load(&common::scene_path(&format!("semi-active/{name}"))).unwrap();
+    let d = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+    truckride::run::run_scene(&scene, &d, &[ModelKind::Linear, ModelKind::Multibody]).unwrap()
+}
+
+/// The 3D truck's seat vertical a_w, m/s^2, from the run's summary.
+fn seat_vertical_a_w(out: &truckride::run::RunOutput) -> f64 {
+    let s = serde_json::to_value(out.summary()).unwrap();
+    s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+        .as_f64()
+        .unwrap()
+}
+
 /// The shipped pair on a class C road: skyhook in the rear cab mounts and the seats lowers
 /// the seat's vertical a_w by more than 15 % (22 % measured) against the same truck with
 /// the passive dampers it replaces, while the half truck, which takes the passive
 /// dampings (`tangent_c`), is the same in both, sample for sample.
 #[test]
 fn skyhook_lowers_the_seats_a_w_on_class_c_and_the_half_truck_stays_passive() {
-    use truckride::run::run_scene;
-    use truckride::scene::{ModelKind, Scene};
-    let run = |name: &str| {
-        let scene = Scene::load(&common::scene_path(&format!("semi-active/{name}"))).unwrap();
-        let d = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
-        run_scene(&scene, &d, &[ModelKind::Linear, ModelKind::Multibody]).unwrap()
-    };
     let (passive, skyhook) = (
-        run("class-c-60kmh-passive.toml"),
-        run("class-c-60kmh-skyhook.toml"),
+        run_semi_active("class-c-60kmh-passive.toml"),
+        run_semi_active("class-c-60kmh-skyhook.toml"),
     );
-    let seat_z = |out: &truckride::run::RunOutput| {
-        let s = serde_json::to_value(out.summary()).unwrap();
-        s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
-            .as_f64()
-            .unwrap()
-    };
-    let (p, s) = (seat_z(&passive), seat_z(&skyhook));
+    let (p, s) = (seat_vertical_a_w(&passive), seat_vertical_a_w(&skyhook));
     assert!(s < 0.85 * p, "seat a_w {s} m/s2 with skyhook, {p} passive");
     let linear = |out: &truckride::run::RunOutput| out.models[0].series.clone();
     assert_eq!(linear(&passive), linear(&skyhook));
@@ -321,24 +292,11 @@ fn skyhook_beats_the_passive_optimum_on_class_c() {
 /// measured), and the half truck, which takes the passive damper's tangent, is the same.
 #[test]
 fn skyhook_seat_dampers_help_the_full_truck_too() {
-    use truckride::run::run_scene;
-    use truckride::scene::{ModelKind, Scene};
-    let run = |name: &str| {
-        let scene = Scene::load(&common::scene_path(&format!("semi-active/{name}"))).unwrap();
-        let d = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
-        run_scene(&scene, &d, &[ModelKind::Linear, ModelKind::Multibody]).unwrap()
-    };
     let (passive, skyhook) = (
-        run("full-truck-class-c-60kmh-passive.toml"),
-        run("full-truck-class-c-60kmh-skyhook.toml"),
+        run_semi_active("full-truck-class-c-60kmh-passive.toml"),
+        run_semi_active("full-truck-class-c-60kmh-skyhook.toml"),
     );
-    let seat_z = |out: &truckride::run::RunOutput| {
-        let s = serde_json::to_value(out.summary()).unwrap();
-        s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
-            .as_f64()
-            .unwrap()
-    };
-    let (p, s) = (seat_z(&passive), seat_z(&skyhook));
+    let (p, s) = (seat_vertical_a_w(&passive), seat_vertical_a_w(&skyhook));
     assert!(s < 0.95 * p, "seat a_w {s} m/s2 with skyhook, {p} passive");
     assert_eq!(passive.models[0].series, skyhook.models[0].series);
 }

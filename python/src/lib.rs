@@ -229,6 +229,22 @@ fn scene_of(path: Option<PathBuf>, json: Option<String>) -> PyResult<Scene> {
     }
 }
 
+/// The scene with the truck options applied, and the description its truck comes from
+/// (`truck`, else the scene's).
+fn scene_and_description(
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: &[String],
+) -> PyResult<(Scene, Description)> {
+    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(set)?);
+    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
+        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    Ok((scene, description))
+}
+
 fn models_of(model: Option<&str>, scene: &Scene) -> PyResult<Vec<ModelKind>> {
     Ok(match model {
         None => scene.models.clone(),
@@ -264,10 +280,9 @@ fn run(
     set: Vec<String>,
     rrd: Option<PathBuf>,
 ) -> PyResult<RunResult> {
-    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let (scene, description) =
+        scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     let models = models_of(model.as_deref(), &scene)?;
-    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
-        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
     let result = interruptible(py, &scene, &description, &models)?;
     py.detach(|| record_and_collect(&scene, &description, &models, rrd.as_deref(), result))
 }
@@ -346,17 +361,15 @@ fn record_and_collect(
             "frames": r.frames,
         });
     }
-    let mut names = vec!["time_s".to_string()];
-    let mut columns = Vec::new();
-    if let Some(first) = result.models.first() {
-        columns.push(first.series.time_s.clone());
-    }
-    for m in &result.models {
-        for c in &m.series.channels {
-            names.push(format!("{}.{}", m.kind.as_str(), c.name));
-            columns.push(c.values.clone());
-        }
-    }
+    let named: Vec<(&str, &truckride::series::Series)> = result
+        .models
+        .iter()
+        .map(|m| (m.kind.as_str(), &m.series))
+        .collect();
+    let (names, columns): (Vec<String>, Vec<Vec<f64>>) = truckride::output::series_columns(&named)
+        .into_iter()
+        .map(|(name, values)| (name, values.to_vec()))
+        .unzip();
     Ok((v.to_string(), names, columns, summary.warnings.clone()))
 }
 

@@ -6,9 +6,8 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use truckride::run::RunError;
 use truckride::scene::ModelKind;
-use truckride::vehicle::Description;
 
-use crate::{DescriptionError, Error, SceneError_, SimulationError, error_of, overrides, scene_of};
+use crate::{Error, SceneError_, SimulationError, error_of, scene_and_description};
 
 /// `scenarios --json`: the twelve design scenarios of Table 4.3 (or `only` some, with
 /// scenario 1, the reference) through `models`, the GIL released.
@@ -25,7 +24,7 @@ pub fn scenarios(
     preset: Option<String>,
     set: Vec<String>,
 ) -> PyResult<String> {
-    let scene = scene_of(scene, scene_json)?.with_cli(preset, None, overrides(&set)?);
+    let (scene, description) = scene_and_description(scene, scene_json, truck, preset, None, &set)?;
     let mut kinds = Vec::new();
     for m in &models {
         let k = match m.as_str() {
@@ -41,19 +40,14 @@ pub fn scenarios(
             kinds.push(k);
         }
     }
-    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
-        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
     let rows = py
         .detach(|| truckride::study::scenarios::run(&scene, &description, &kinds, &only))
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
-    Ok(serde_json::json!({
+    study_json(&serde_json::json!({
         "scene": scene.path.display().to_string(),
         "description": scene.description,
         "scenarios": rows,
-        // The charts `--plot` writes: none from Python.
-        "plots": [],
-    })
-    .to_string())
+    }))
 }
 
 /// `compare --json`: the half truck against the 3D truck across bump heights and speeds,
@@ -77,7 +71,8 @@ pub fn compare(
 ) -> PyResult<String> {
     use truckride::excitation::TyreEnvelope;
     use truckride::study::compare::{CompareSpec, DEFAULT_HEIGHTS_M, DEFAULT_SPEEDS_KMH};
-    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
+    let (scene, description) =
+        scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     let or = |v: Vec<f64>, d: &[f64]| if v.is_empty() { d.to_vec() } else { v };
     let spec = CompareSpec {
         heights_m: or(heights_m, &DEFAULT_HEIGHTS_M),
@@ -95,13 +90,15 @@ pub fn compare(
             }
         },
     };
-    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
-        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
     let result = py
         .detach(|| truckride::study::compare::run(&scene, &description, &spec))
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
-    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
-    // The charts `--plot` writes: none from Python.
+    study_json(&result)
+}
+
+/// A study's `--json`: its result and the charts `--plot` writes (none from Python).
+fn study_json(result: &impl serde::Serialize) -> PyResult<String> {
+    let mut v = serde_json::to_value(result).map_err(|e| Error::new_err(e.to_string()))?;
     v["plots"] = serde_json::json!([]);
     Ok(v.to_string())
 }
@@ -118,28 +115,26 @@ fn road_of(
     model: truckride::study::sweep::SweepModel,
 ) -> PyResult<truckride::study::sweep::Road> {
     use truckride::excitation::TrackCoherence;
-    use truckride::study::sweep::{IsoRoad, Road, SweepModel};
+    use truckride::study::sweep::{IsoRoad, Road};
     let bad = |t: String| SceneError_::new_err(t);
     Ok(match road {
         "scene" => Road::Scene,
         "iso8608" => {
-            let mut r = IsoRoad::new(road_class, speed_kmh);
-            r.tracks = match tracks {
+            let tracks = match tracks {
                 "independent" => TrackCoherence::Independent,
                 "identical" => TrackCoherence::Identical,
                 other => return Err(bad(format!("tracks = '{other}': independent or identical"))),
             };
-            r.seed = seed;
-            r.duration_s = duration_s.unwrap_or(match model {
-                SweepModel::Linear => 600.0,
-                SweepModel::Multibody => 60.0,
-            });
-            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
-                return Err(bad(format!(
-                    "duration_s {}: must be positive",
-                    r.duration_s
-                )));
-            }
+            let r = IsoRoad::for_study(
+                road_class,
+                speed_kmh,
+                tracks,
+                seed,
+                duration_s,
+                model,
+                "duration_s",
+            )
+            .map_err(|e| bad(e.to_string()))?;
             Road::Iso8608(r)
         }
         other => return Err(bad(format!("road = '{other}': scene or iso8608"))),
@@ -187,9 +182,8 @@ pub fn optimise(
     use truckride::study::design::{Constraint, DEFAULT_OBJECTIVE, Parameter};
     use truckride::study::optimise::OptimiseSpec;
     let bad = |t: String| SceneError_::new_err(t);
-    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
-    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
-        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let (scene, description) =
+        scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     if parameters.is_empty() {
         return Err(bad(
             "parameters: name at least one NAME.FIELD=FROM:TO".into()
@@ -220,10 +214,7 @@ pub fn optimise(
     let result = py
         .detach(|| truckride::study::optimise::optimise(&scene, &description, &spec))
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
-    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
-    // The charts `--plot` writes: none from Python.
-    v["plots"] = serde_json::json!([]);
-    Ok((v.to_string(), result.header.warnings.clone()))
+    Ok((study_json(&result)?, result.header.warnings.clone()))
 }
 
 /// `sweep --k FROM:TO:N --c FROM:TO:N --json`: the cab-mount grid of rate and damping,
@@ -257,9 +248,8 @@ pub fn sweep(
     use truckride::study::GridAxis;
     use truckride::study::sweep::{Constraints, Mounts, SweepSpec};
     let bad = |t: String| SceneError_::new_err(t);
-    let scene = scene_of(scene, scene_json)?.with_cli(preset, scenario, overrides(&set)?);
-    let description = Description::load(truck.as_deref().unwrap_or(&scene.truck_file))
-        .map_err(|e| DescriptionError::new_err(e.to_string()))?;
+    let (scene, description) =
+        scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     let model = sweep_model(model)?;
     let road = road_of(road, road_class, speed_kmh, tracks, seed, duration_s, model)?;
     let grid = |text: &str, what: &str| GridAxis::parse(text, what).map_err(|e| bad(e.to_string()));
@@ -288,8 +278,5 @@ pub fn sweep(
     let result = py
         .detach(|| truckride::study::sweep::run(&scene, &description, &spec))
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
-    let mut v = serde_json::to_value(&result).map_err(|e| Error::new_err(e.to_string()))?;
-    // The charts `--plot` writes: none from Python.
-    v["plots"] = serde_json::json!([]);
-    Ok(v.to_string())
+    study_json(&result)
 }

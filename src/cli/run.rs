@@ -102,7 +102,7 @@ pub fn run(a: RunArgs) -> Result<()> {
     let paths = Paths::declare(&a, &scene, &mut set)?;
     let recording_id = match &a.recording_id {
         Some(id) => id.clone(),
-        None => default_recording_id(&scene, &description, &models)?,
+        None => recording::default_recording_id(&scene, &description, &models),
     };
     // The recording takes each model as soon as it has run.
     let options = paths.rrd.as_ref().map(|path| RecordingOptions {
@@ -311,14 +311,6 @@ fn explain_text(e: &truckride::study::explain::Explain) -> String {
             .collect::<String>(),
         e.interaction_percent
     )
-}
-
-pub(super) fn default_recording_id(
-    scene: &truckride::scene::Scene,
-    description: &truckride::vehicle::Description,
-    models: &[ModelKind],
-) -> Result<String> {
-    Ok(recording::default_recording_id(scene, description, models))
 }
 
 /// Opens a recording in the rerun viewer, or says how to get one.

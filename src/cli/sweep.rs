@@ -188,22 +188,18 @@ pub(super) fn road(a: &ModelRoadArgs) -> Result<Road> {
     let model = a.model();
     Ok(match a.road {
         RoadArg::Scene => Road::Scene,
-        RoadArg::Iso8608 => {
-            let mut r = IsoRoad::new(&a.class, a.speed_kmh);
-            r.tracks = match a.tracks {
+        RoadArg::Iso8608 => Road::Iso8608(IsoRoad::for_study(
+            &a.class,
+            a.speed_kmh,
+            match a.tracks {
                 TracksArg::Independent => TrackCoherence::Independent,
                 TracksArg::Identical => TrackCoherence::Identical,
-            };
-            r.seed = a.seed;
-            r.duration_s = a.duration_s.unwrap_or(match model {
-                SweepModel::Linear => 600.0,
-                SweepModel::Multibody => 60.0,
-            });
-            if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
-                anyhow::bail!("--duration-s {}: must be positive", r.duration_s);
-            }
-            Road::Iso8608(r)
-        }
+            },
+            a.seed,
+            a.duration_s,
+            model,
+            "--duration-s",
+        )?),
     })
 }
 

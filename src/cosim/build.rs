@@ -48,24 +48,27 @@ pub fn simulation(
     })
 }
 
-/// The variables of a configuration's truck, and the truck as exported.
+/// The variables of a configuration's truck, and the truck as exported; a truck that
+/// cannot run at its step on its rig (the stability bound, the servo loop) is refused.
 pub fn layout(
     config: &CoSimConfig,
     description: &Description,
 ) -> Result<(Variables, Truck), CoSimError> {
-    let truck = config.truck(description, Vec::new())?;
-    let effects = config.multibody;
-    let model = MultibodyModel::from_truck(&truck, effects)?;
-    let channels = Simulation::new(&model, model.stable_step_s.min(config.time_step_s))
-        .map(|s| s.channels())?;
+    let built = simulation(
+        config,
+        description,
+        Vec::new(),
+        config.multibody,
+        config.time_step_s,
+    )?;
     let variables = Variables::new(
         config.rig,
-        &settable(&truck),
-        &channels,
+        &settable(&built.truck),
+        &built.sim.channels(),
         config.time_step_s,
-        &effects,
+        &config.multibody,
     );
-    Ok((variables, truck))
+    Ok((variables, built.truck))
 }
 
 /// The number of physics steps of `dt_s` in a communication step of `step_s`, refused

@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
 use super::CoSimError;
-use super::build::{layout, simulation};
+use super::build::layout;
 use super::config::{CONFIG_FILE, CoSimConfig};
 use super::model_description::{self, FmiVersion, MODEL_IDENTIFIER};
 use crate::vehicle::Description;
@@ -42,26 +42,21 @@ pub fn export_fmu(
 ) -> Result<Exported, CoSimError> {
     let truck_file = config.truck.clone();
     let description = Description::load(&truck_file)?;
-    let files: Vec<PathBuf> = description.files().iter().map(|(p, _)| p.clone()).collect();
-    let root = common_folder(&files)?;
-    let relative = |p: &Path| -> Result<PathBuf, CoSimError> {
-        let abs = absolute(p)?;
-        Ok(abs
-            .strip_prefix(&root)
+    // Each file by its resolved path, once.
+    let files: Vec<(PathBuf, PathBuf)> = description
+        .files()
+        .iter()
+        .map(|(p, _)| Ok((p.clone(), absolute(p)?)))
+        .collect::<Result<_, CoSimError>>()?;
+    let root = common_folder(files.iter().map(|(_, a)| a.as_path()))?;
+    let relative = |abs: &Path| -> PathBuf {
+        abs.strip_prefix(&root)
             .expect("under the common folder")
-            .to_path_buf())
+            .to_path_buf()
     };
-    config.truck = relative(&truck_file)?;
+    config.truck = relative(&absolute(&truck_file)?);
+    // Refused here, not in the master, when it cannot run at its step on its rig.
     let (variables, _) = layout(&config, &description)?;
-    // The truck as exported must run at its step on its rig (the stability bound, the
-    // servo loop): refused here rather than in the master.
-    simulation(
-        &config,
-        &description,
-        Vec::new(),
-        config.multibody,
-        config.time_step_s,
-    )?;
     let about = format!(
         "truckride's 3D truck ({}, preset {}) on a four-post {} rig",
         truck_file.display(),
@@ -88,8 +83,8 @@ pub fn export_fmu(
         &so,
     )?;
     let mut resources = Vec::new();
-    for f in &files {
-        let rel = relative(f)?;
+    for (f, abs) in &files {
+        let rel = relative(abs);
         let bytes = crate::source::read_bytes(f, crate::source::MAX_TEXT_BYTES)
             .map_err(|e| CoSimError::Export(format!("{}: {e}", f.display())))?;
         add(&format!("resources/{}", slash(&rel)), &bytes)?;
@@ -120,14 +115,11 @@ fn absolute(p: &Path) -> Result<PathBuf, CoSimError> {
     std::fs::canonicalize(p).map_err(|e| CoSimError::Export(format!("{}: {e}", p.display())))
 }
 
-/// The deepest folder that holds every file.
-fn common_folder(files: &[PathBuf]) -> Result<PathBuf, CoSimError> {
+/// The deepest folder that holds every file (resolved paths).
+fn common_folder<'a>(files: impl Iterator<Item = &'a Path>) -> Result<PathBuf, CoSimError> {
     let mut root: Option<PathBuf> = None;
     for f in files {
-        let dir = absolute(f)?
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_default();
+        let dir = f.parent().map(Path::to_path_buf).unwrap_or_default();
         root = Some(match root {
             None => dir,
             Some(r) => {

@@ -419,8 +419,8 @@ impl Instance {
     /// The plates' command from the inputs.
     fn command(&self) -> [PlateMotion; 4] {
         let mut out = [PlateMotion::default(); 4];
-        for (v, value) in self.variables.all().iter().zip(&self.values) {
-            if let (Role::Plate { plate, velocity }, Value::Real(x)) = (&v.role, value) {
+        for (i, v) in self.variables.plate_inputs() {
+            if let (Role::Plate { plate, velocity }, Value::Real(x)) = (&v.role, &self.values[i]) {
                 if *velocity {
                     out[*plate].velocity_m_s = *x;
                 } else {

@@ -164,9 +164,16 @@ fn causality(c: Causality) -> (&'static str, &'static str) {
     }
 }
 
-fn start_text(x: f64) -> String {
-    // Rust prints the shortest text that reads back as the same double.
-    format!("{x:?}")
+/// A real's `unit` and `start` attributes, each when it has one; the start in the
+/// shortest text that reads back as the same double.
+fn real_attributes(unit: &Option<Unit>, start: &Option<f64>) -> String {
+    let unit = unit
+        .map(|u| format!(" unit=\"{}\"", escape(u.name)))
+        .unwrap_or_default();
+    let start = start
+        .map(|x| format!(" start=\"{x:?}\""))
+        .unwrap_or_default();
+    unit + &start
 }
 
 fn variable_2(s: &mut String, vr: usize, v: &Variable) {
@@ -179,13 +186,7 @@ fn variable_2(s: &mut String, vr: usize, v: &Variable) {
     );
     match &v.kind {
         Kind::Real { unit, start } => {
-            let unit = unit
-                .map(|u| format!(" unit=\"{}\"", escape(u.name)))
-                .unwrap_or_default();
-            let start = start
-                .map(|x| format!(" start=\"{}\"", start_text(x)))
-                .unwrap_or_default();
-            let _ = write!(s, "<Real{unit}{start}/>");
+            let _ = write!(s, "<Real{}/>", real_attributes(unit, start));
         }
         Kind::Boolean { start } => {
             let _ = write!(s, "<Boolean start=\"{start}\"/>");
@@ -206,13 +207,7 @@ fn variable_3(s: &mut String, vr: usize, v: &Variable) {
     );
     let _ = match &v.kind {
         Kind::Real { unit, start } => {
-            let unit = unit
-                .map(|u| format!(" unit=\"{}\"", escape(u.name)))
-                .unwrap_or_default();
-            let start = start
-                .map(|x| format!(" start=\"{}\"", start_text(x)))
-                .unwrap_or_default();
-            writeln!(s, "    <Float64 {head}{unit}{start}/>")
+            writeln!(s, "    <Float64 {head}{}/>", real_attributes(unit, start))
         }
         Kind::Boolean { start } => writeln!(s, "    <Boolean {head} start=\"{start}\"/>"),
         Kind::String { start } => writeln!(

@@ -88,6 +88,8 @@ pub struct Variable {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variables {
     all: Vec<Variable>,
+    /// Where the plates' inputs are in `all` (what every communication step reads).
+    inputs: std::ops::Range<usize>,
 }
 
 impl Variables {
@@ -110,14 +112,12 @@ impl Variables {
             description: "time".into(),
             role: Role::Time,
         }];
+        let first = all.len();
         all.extend(plate_inputs(rig));
-        let inputs: Vec<String> = all
-            .iter()
-            .filter(|v| v.causality == Causality::Input)
-            .map(|v| v.name.clone())
-            .collect();
+        let inputs = first..all.len();
+        let input_names: Vec<String> = all[inputs.clone()].iter().map(|v| v.name.clone()).collect();
         for (k, name) in channels.names().iter().enumerate() {
-            if inputs.contains(name) {
+            if input_names.contains(name) {
                 continue;
             }
             all.push(Variable {
@@ -175,12 +175,17 @@ impl Variables {
                 .into(),
             role: Role::RecordingPath,
         });
-        Variables { all }
+        Variables { all, inputs }
     }
 
     /// Every variable; a value reference is an index.
     pub fn all(&self) -> &[Variable] {
         &self.all
+    }
+
+    /// The plates' inputs, with their value references.
+    pub fn plate_inputs(&self) -> impl Iterator<Item = (usize, &Variable)> {
+        self.inputs.clone().map(|i| (i, &self.all[i]))
     }
 
     /// The variable of a value reference.

@@ -108,16 +108,13 @@ impl SemiActiveParts {
         }
     }
 
-    /// The checks of every part.
+    /// The checks of every part: the spring's are a spring-damper's.
     pub fn check(&self) -> Result<(), LawError> {
         self.damper.check()?;
         if self.gain_n_s_m < 0.0 || self.tangent_c_n_s_m < 0.0 {
             return Err("the gain and tangent_c are dampings: not negative".into());
         }
-        if self.passive.stop.progression_m <= 0.0 {
-            return Err("stop_progression_m must be positive".into());
-        }
-        Ok(())
+        <SpringDamper as super::Declared>::check(&self.passive)
     }
 
     /// The force with the damper following `demand_n`: the spring's, plus the damper's
@@ -212,6 +209,11 @@ macro_rules! semi_active_law {
 
             fn check(&self) -> Result<(), $crate::elements::LawError> {
                 self.parts.check()
+            }
+
+            // The spring's stop is given whole or not at all, as a spring-damper's.
+            fn check_given(given: &dyn Fn(&str) -> bool) -> Result<(), $crate::elements::LawError> {
+                <$crate::elements::SpringDamper as $crate::elements::Declared>::check_given(given)
             }
         }
 

@@ -2,30 +2,41 @@
 
 use crate::series::Series;
 
-/// CSV of one or more models' series on a common time base: `time_s`, then each
-/// model's channels prefixed with its name (`linear.seat.acceleration_m_s2`).
-pub fn series_csv(models: &[(&str, &Series)]) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
+/// The columns of one or more models' series on a common time base, as `run --csv` names
+/// them: `time_s` (the first model's), then each model's channels prefixed with its name
+/// (`linear.seat.acceleration_m_s2`).
+pub fn series_columns<'a>(models: &[(&str, &'a Series)]) -> Vec<(String, &'a [f64])> {
     let Some((_, first)) = models.first() else {
-        return Ok(Vec::new());
+        return Vec::new();
     };
-    let mut header = vec!["time_s".to_string()];
+    let mut out = vec![("time_s".to_string(), first.time_s.as_slice())];
     for (name, s) in models {
-        header.extend(s.channels.iter().map(|c| format!("{name}.{}", c.name)));
+        out.extend(
+            s.channels
+                .iter()
+                .map(|c| (format!("{name}.{}", c.name), c.values.as_slice())),
+        );
     }
-    w.write_record(&header)?;
+    out
+}
+
+/// CSV of [`series_columns`], as long as the shortest model's series.
+pub fn series_csv(models: &[(&str, &Series)]) -> Result<Vec<u8>, csv::Error> {
+    let columns = series_columns(models);
+    if columns.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(columns.iter().map(|(name, _)| name))?;
     let n = models
         .iter()
         .map(|(_, s)| s.time_s.len())
         .min()
         .unwrap_or(0);
-    let mut row = Vec::with_capacity(header.len());
+    let mut row = Vec::with_capacity(columns.len());
     for i in 0..n {
         row.clear();
-        row.push(format!("{}", first.time_s[i]));
-        for (_, s) in models {
-            row.extend(s.channels.iter().map(|c| format!("{}", c.values[i])));
-        }
+        row.extend(columns.iter().map(|(_, v)| format!("{}", v[i])));
         w.write_record(&row)?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))

@@ -15,7 +15,7 @@ mod csv;
 mod files;
 mod set;
 
-pub use csv::{columns_csv, series_csv};
+pub use csv::{columns_csv, series_columns, series_csv};
 pub use files::{FileKind, resolve};
 pub use set::{
     OutputSet, PAUSE_BEFORE_COMMIT_ENV, install_signal_cleanup, remove_live_temporaries,

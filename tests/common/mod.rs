@@ -105,3 +105,73 @@ pub fn scene_files(folder: &str) -> Vec<PathBuf> {
     scenes.sort();
     scenes
 }
+
+/// A mass of `mass_kg` (inertia 2 kg m^2 about each axis) on one element `spring` from a plate below it, sliding vertically on the ground (its CG
+/// 0.5 m above the plate).
+pub fn one_mass(
+    mass_kg: f64,
+    law: truckride::elements::Law,
+    role: truckride::vehicle::ElementRole,
+    gravity: f64,
+) -> truckride::multibody::Mechanism {
+    use nalgebra::{Matrix3, Vector3};
+    use truckride::multibody::{GuideSpec, Mechanism, MechanismBody, MechanismElement};
+    use truckride::vehicle::{BodyRole, Plate};
+    let mut mass = MechanismBody::free(
+        "mass",
+        BodyRole::Other,
+        mass_kg,
+        Matrix3::identity() * 2.0,
+        Vector3::new(0.0, 0.0, 0.5),
+    );
+    mass.guide = Some(GuideSpec {
+        parent: "world".into(),
+        free_translations: vec![Vector3::z()],
+        free_rotations: vec![],
+    });
+    Mechanism {
+        bodies: vec![
+            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
+            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
+            mass,
+        ],
+        elements: vec![MechanismElement {
+            name: "spring".into(),
+            group: "spring".into(),
+            role,
+            parent: "plate".into(),
+            child: "mass".into(),
+            parent_point_m: Vector3::zeros(),
+            child_point_m: Vector3::new(0.0, 0.0, 0.5),
+            law,
+        }],
+        gravity_m_s2: gravity,
+    }
+}
+
+/// Entities of a rerun recording with their rows (rerun's own decoder), and whether the
+/// blueprint was activated.
+pub fn recording_rows(path: &Path) -> (std::collections::BTreeMap<String, usize>, bool) {
+    use rerun::external::re_log_encoding::DecoderApp;
+    use rerun::log::{Chunk, LogMsg};
+    let file = std::fs::File::open(path).unwrap();
+    let mut rows = std::collections::BTreeMap::new();
+    let mut activated = false;
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(file)).expect("an rrd file") {
+        match msg.expect("every message decodes") {
+            LogMsg::ArrowMsg(store, arrow) => {
+                if store.kind() != rerun::StoreKind::Recording {
+                    continue;
+                }
+                let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+                let entity = chunk.entity_path().to_string();
+                *rows
+                    .entry(entity.trim_start_matches('/').to_string())
+                    .or_insert(0) += chunk.num_rows();
+            }
+            LogMsg::BlueprintActivationCommand(_) => activated = true,
+            LogMsg::SetStoreInfo(_) => {}
+        }
+    }
+    (rows, activated)
+}

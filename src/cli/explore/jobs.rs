@@ -187,8 +187,7 @@ fn run(
     rrd: &std::path::Path,
 ) -> Result<(Value, Value), String> {
     let models = [ModelKind::Linear, ModelKind::Multibody];
-    let recording_id = crate::cli::run::default_recording_id(scene, description, &models)
-        .map_err(|e| e.to_string())?;
+    let recording_id = truckride::recording::default_recording_id(scene, description, &models);
     let options = RecordingOptions {
         path: rrd.to_path_buf(),
         animation_rate_hz: scene.animation_rate_hz(),

@@ -58,6 +58,35 @@ impl IsoRoad {
         }
     }
 
+    /// The road of a study of `model`: `tracks`, `seed`, and its length in time
+    /// `duration_s` or the default (600 s for the half truck, 60 s for the 3D truck);
+    /// a length that is not positive is refused, named as `duration_name` says (the CLI's
+    /// `--duration-s`, Python's `duration_s`).
+    pub fn for_study(
+        class: &str,
+        speed_kmh: f64,
+        tracks: TrackCoherence,
+        seed: u64,
+        duration_s: Option<f64>,
+        model: super::SweepModel,
+        duration_name: &str,
+    ) -> Result<Self, StudyError> {
+        let mut r = IsoRoad::new(class, speed_kmh);
+        r.tracks = tracks;
+        r.seed = seed;
+        r.duration_s = duration_s.unwrap_or(match model {
+            super::SweepModel::Linear => 600.0,
+            super::SweepModel::Multibody => 60.0,
+        });
+        if !(r.duration_s.is_finite() && r.duration_s > 0.0) {
+            return Err(StudyError::Argument(format!(
+                "{duration_name} {}: must be positive",
+                r.duration_s
+            )));
+        }
+        Ok(r)
+    }
+
     /// The class, or why the letter is not one.
     pub fn class(&self) -> Result<RoadClass, StudyError> {
         RoadClass::parse(&self.class).ok_or_else(|| {
