@@ -22,6 +22,7 @@
 //! (positive lifts the front), which is a negative rotation about the vehicle's y axis.
 #![warn(missing_docs)]
 
+pub mod cancel;
 pub mod comfort;
 pub mod cosim;
 pub mod drive;

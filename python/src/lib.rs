@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use truckride::comfort::Weighting;
 use truckride::output::OutputSet;
 use truckride::recording::{self, RecordingOptions};
-use truckride::run::{RunError, run_scene};
+use truckride::run::RunError;
 use truckride::scene::{ModelKind, Scene, SceneError};
 use truckride::vehicle::{DEFAULT_PRESET, Description, Override, Variant};
 
@@ -206,6 +206,51 @@ fn frf(
     .to_string())
 }
 
+/// `frf --rig --json`: the servo rig's response from command to plate displacement with
+/// the scene's truck on it (the truck options applied), measured by simulation; the GIL
+/// released.
+#[pyfunction]
+#[pyo3(signature = (scene=None, scene_json=None, truck=None, preset=None, scenario=None, set=Vec::new(), input="both", fmin=None, fmax=None, amplitude_m=0.001, period_s=2.0))]
+#[allow(clippy::too_many_arguments)]
+fn rig_frf(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+    input: &str,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    amplitude_m: f64,
+    period_s: f64,
+) -> PyResult<String> {
+    use truckride::study::StudyError;
+    use truckride::study::rig_frf::{self, RigFrfRequest};
+    let scene = match (&scene, &scene_json) {
+        (None, None) => Some(rig_frf::default_scene()),
+        _ => scene,
+    };
+    let (scene, description) =
+        scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
+    let request = RigFrfRequest {
+        input,
+        fmin_hz: fmin,
+        fmax_hz: fmax,
+        amplitude_m,
+        period_s,
+    };
+    let (frf, warnings) = py
+        .detach(|| rig_frf::on_scene(&scene, &description, &request))
+        .map_err(|e| match e {
+            StudyError::Argument(t) => SceneError_::new_err(t),
+            StudyError::Run(r) => error_of(&r),
+            other => SimulationError::new_err(other.to_string()),
+        })?;
+    Ok(rig_frf::json(&frf, &scene.path, &warnings).to_string())
+}
+
 /// The scene: a file, or a scene's TOML structure as JSON text (relative paths from the
 /// current folder).
 fn scene_of(path: Option<PathBuf>, json: Option<String>) -> PyResult<Scene> {
@@ -288,9 +333,8 @@ fn run(
 }
 
 /// Runs the scene on a thread of its own while this one, the GIL released, waits and
-/// looks for Python's signals every 0.1 s: Ctrl-C raises KeyboardInterrupt at once, and
-/// the run's result, when it comes, is dropped (nothing of it is written; the abandoned
-/// computation ends on its own).
+/// looks for Python's signals every 0.1 s: Ctrl-C raises KeyboardInterrupt at once and
+/// asks the run to stop (it does within a few hundred steps; nothing of it is written).
 fn interruptible(
     py: Python<'_>,
     scene: &Scene,
@@ -298,10 +342,15 @@ fn interruptible(
     models: &[ModelKind],
 ) -> PyResult<truckride::run::RunOutput> {
     use std::sync::mpsc::{RecvTimeoutError, channel};
+    use truckride::cancel::Cancel;
     let (tx, rx) = channel();
+    let cancel = Cancel::new();
     let (scene, description, models) = (scene.clone(), description.clone(), models.to_vec());
+    let asked = cancel.clone();
     std::thread::spawn(move || {
-        let _ = tx.send(run_scene(&scene, &description, &models));
+        let result =
+            truckride::run::run_scene_until_cancelled(&scene, &description, &models, &asked);
+        let _ = tx.send(result);
     });
     let mut rx = rx;
     loop {
@@ -313,7 +362,12 @@ fn interruptible(
         rx = back;
         match got {
             Ok(result) => return result.map_err(|e| error_of(&e)),
-            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Timeout) => {
+                if let Err(interrupt) = py.check_signals() {
+                    cancel.cancel();
+                    return Err(interrupt);
+                }
+            }
             Err(RecvTimeoutError::Disconnected) => {
                 return Err(SimulationError::new_err(
                     "the run stopped without a result (an internal error; please report it)",
@@ -407,9 +461,11 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(frf, m)?)?;
+    m.add_function(wrap_pyfunction!(rig_frf, m)?)?;
     m.add_function(wrap_pyfunction!(studies::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(studies::compare, m)?)?;
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::study, m)?)?;
     m.add_function(wrap_pyfunction!(studies::optimise, m)?)?;
     m.add_function(wrap_pyfunction!(comfort, m)?)?;
     Ok(())

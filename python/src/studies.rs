@@ -280,3 +280,89 @@ pub fn sweep(
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
     study_json(&result)
 }
+
+/// `sweep --param NAME.FIELD=FROM:TO[:N] ... --json`: a study over any parameters (a grid,
+/// a Latin hypercube or a Sobol sample), each design's metrics, the objective and its
+/// constraints, and the best feasible design; the GIL released.
+#[pyfunction]
+#[pyo3(signature = (parameters, scene=None, scene_json=None, design="grid", samples=None, objective=None, constraints=Vec::new(), model="linear", road="scene", road_class="C", speed_kmh=60.0, tracks="independent", seed=1, duration_s=None, truck=None, preset=None, scenario=None, set=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
+pub fn study(
+    py: Python<'_>,
+    parameters: Vec<String>,
+    scene: Option<PathBuf>,
+    scene_json: Option<String>,
+    design: &str,
+    samples: Option<usize>,
+    objective: Option<String>,
+    constraints: Vec<String>,
+    model: &str,
+    road: &str,
+    road_class: &str,
+    speed_kmh: f64,
+    tracks: &str,
+    seed: u64,
+    duration_s: Option<f64>,
+    truck: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<(String, Vec<String>)> {
+    use truckride::study::design::{
+        self, Constraint, DEFAULT_OBJECTIVE, Parameter, Sampling, Shard, StudySpec,
+    };
+    let bad = |t: String| SceneError_::new_err(t);
+    let (scene, description) =
+        scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
+    if parameters.is_empty() {
+        return Err(bad(
+            "parameters: name at least one NAME.FIELD=FROM:TO[:N]".into()
+        ));
+    }
+    let count = || {
+        samples.ok_or_else(|| {
+            bad(format!(
+                "design = '{design}' needs samples (how many designs)"
+            ))
+        })
+    };
+    let sampling = match design {
+        "grid" if samples.is_none() => Sampling::Grid,
+        "grid" => {
+            return Err(bad(
+                "samples is for design = 'lhs' or 'sobol'; a grid has FROM:TO:N per parameter"
+                    .into(),
+            ));
+        }
+        "lhs" => Sampling::Lhs {
+            samples: count()?,
+            seed,
+        },
+        "sobol" => Sampling::Sobol {
+            samples: count()?,
+            seed,
+        },
+        other => return Err(bad(format!("design = '{other}': grid, lhs or sobol"))),
+    };
+    let model = sweep_model(model)?;
+    let spec = StudySpec {
+        parameters: parameters
+            .iter()
+            .map(|p| Parameter::parse(p, "parameters").map_err(|e| bad(e.to_string())))
+            .collect::<PyResult<Vec<_>>>()?,
+        sampling,
+        model,
+        road: road_of(road, road_class, speed_kmh, tracks, seed, duration_s, model)?,
+        objective: objective.unwrap_or_else(|| DEFAULT_OBJECTIVE.to_string()),
+        constraints: constraints
+            .iter()
+            .map(|c| Constraint::parse(c).map_err(|e| bad(e.to_string())))
+            .collect::<PyResult<Vec<_>>>()?,
+    };
+    let prepared = design::prepare(&scene, &description, &spec).map_err(|e| bad(e.to_string()))?;
+    let warnings = prepared.header.warnings.clone();
+    let designs = py.detach(|| prepared.run(Shard::WHOLE));
+    let result = design::assemble(prepared.header, designs)
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    Ok((study_json(&result)?, warnings))
+}

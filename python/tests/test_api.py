@@ -77,6 +77,23 @@ def test_frf_is_frf_json(args, kwargs):
     assert got == expected
 
 
+def test_rig_frf_is_frf_rig_json():
+    args = ["--input", "front", "--fmax", "12", "--period-s", "1"]
+    expected = cli_json("frf", "--rig", *args, "--json")
+    got = truckride.Truck().frf(rig=True, input="front", fmax=12.0, period_s=1.0)
+    assert got["frequency_hz"].dtype == np.float64
+    got["frequency_hz"] = got["frequency_hz"].tolist()
+    for plate in got["plates"]:
+        for k in ("magnitude", "phase_deg", "analytic_magnitude", "analytic_phase_deg"):
+            plate[k] = plate[k].tolist()
+    assert got == expected
+    assert [p["plate"] for p in got["plates"]] == ["front_left", "front_right"]
+    # The servo rig follows its command at 1 Hz (gain within 5 %) and lags more at 12 Hz.
+    gain = got["plates"][0]["magnitude"]
+    assert abs(gain[0] - 1.0) < 0.05
+    assert got["plates"][0]["phase_deg"][-1] < got["plates"][0]["phase_deg"][0]
+
+
 def read_csv(path):
     with open(path) as f:
         rows = list(csv.reader(f))
@@ -138,6 +155,34 @@ def test_sweep_is_sweep_json(args, kwargs):
     got = truckride.sweep(grid["k"], grid["c"], **kwargs)
     assert got == expected
     assert len(got["k_values"]) == 3 and len(got["c_values"]) == 3
+
+
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        (["--param", "seat.c=200:6000:3", "--param",
+          "cabin_mount_front.k,cabin_mount_rear.k=20000:200000:2",
+          "--constraint", "seat.max_travel_m<=0.05"],
+         {"parameters": ["seat.c=200:6000:3", "cabin_mount_front.k,cabin_mount_rear.k=20000:200000:2"],
+          "constraints": ["seat.max_travel_m<=0.05"]}),
+        (["--truck", "models/full-truck/truck.toml", "--param", "seat.c=200:6000",
+          "--design", "sobol", "--samples", "4", "--objective", "seat.vdv_m_s1_75"],
+         {"truck": ROOT / "models/full-truck/truck.toml", "parameters": ["seat.c=200:6000"],
+          "design": "sobol", "samples": 4, "objective": "seat.vdv_m_s1_75"}),
+    ],
+)
+def test_a_study_over_parameters_is_sweep_param_json(args, kwargs):
+    expected = cli_json("sweep", *args, "--json")
+    got = truckride.sweep(**kwargs)
+    assert got == expected
+    assert got["designs_total"] == len(got["designs"]) == (6 if "design" not in kwargs else 4)
+
+
+def test_a_sweep_is_either_the_grid_or_a_study():
+    with pytest.raises(truckride.SceneError, match="give one of them"):
+        truckride.sweep("1:2:2", "1:2:2", parameters=["seat.c=200:6000:2"])
+    with pytest.raises(truckride.SceneError, match="needs samples"):
+        truckride.sweep(parameters=["seat.c=200:6000"], design="lhs")
 
 
 def test_optimise_is_optimise_json():
@@ -243,5 +288,10 @@ def test_ctrl_c_stops_a_long_run_at_once_and_writes_nothing(tmp_path):
     stopped = time.monotonic()
     timer.join()
     assert sent and stopped - sent[0] < 1.0, stopped - sent[0]
+    # The computation itself stopped: in the next second this process uses little CPU
+    # (the run left alone would use the whole second of a core for another 2 s).
+    cpu = time.process_time()
+    time.sleep(1.0)
+    assert time.process_time() - cpu < 0.3
     assert not rrd.exists()
     assert list(tmp_path.iterdir()) == []

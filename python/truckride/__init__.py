@@ -111,9 +111,35 @@ class Truck:
         points: int = 500,
         spacing: str = "log",
         speed_kmh: Optional[float] = None,
+        rig: bool = False,
+        scene: Union[PathLike, Mapping[str, Any], None] = None,
+        amplitude_m: float = 0.001,
+        period_s: float = 2.0,
     ) -> Dict[str, Any]:
         """The frequency response per unit road displacement (`truckride frf --json`),
-        `frequency_hz`, `magnitude` and `phase_deg` as numpy arrays."""
+        `frequency_hz`, `magnitude` and `phase_deg` as numpy arrays.
+
+        With `rig=True`, the servo rig's own response from command to plate displacement
+        with this truck on it (`truckride frf --rig --json`): a periodic multisine of
+        `amplitude_m` r.m.s. and period `period_s` on the plates of `input`, simulated on
+        the `scene`'s rig (default: the class C servo scene) in servo mode; per plate the
+        measured and the analytic gain and phase (numpy arrays), the -3 dB bandwidth and
+        the lag at 10 Hz. The GIL is released while it runs."""
+        if rig:
+            path, scene_json = _scene_arguments(scene)
+            text = _truckride.rig_frf(
+                path, scene_json, self.path, self.preset, self.scenario, self.set, input,
+                fmin, fmax, float(amplitude_m), float(period_s),
+            )
+            d = json.loads(text)
+            _warn(d["warnings"])
+            d["frequency_hz"] = np.asarray(d["frequency_hz"], dtype=np.float64)
+            for plate in d["plates"]:
+                for k in ("magnitude", "phase_deg", "analytic_magnitude", "analytic_phase_deg"):
+                    plate[k] = np.asarray(plate[k], dtype=np.float64)
+            return d
+        if scene is not None:
+            raise SceneError("frf: scene is for rig=True (the rig's own response)")
         text = _truckride.frf(
             self.path, self.preset, self.scenario, self.set, model, input, output,
             quantity, speed_kmh, fmin, fmax, int(points), spacing,
@@ -229,8 +255,8 @@ def compare(
 
 
 def sweep(
-    k: str,
-    c: str,
+    k: Optional[str] = None,
+    c: Optional[str] = None,
     scene: Union[PathLike, Mapping[str, Any], None] = None,
     mounts: str = "both",
     model: str = "linear",
@@ -247,16 +273,48 @@ def sweep(
     preset: Optional[str] = None,
     scenario: Optional[int] = None,
     set: Optional[Sequence[str]] = None,
+    parameters: Optional[Sequence[str]] = None,
+    design: str = "grid",
+    samples: Optional[int] = None,
+    objective: Optional[str] = None,
+    constraints: Sequence[str] = (),
 ) -> Dict[str, Any]:
-    """The cab-mount grid: rates `k` and dampings `c` as `FROM:TO:N` (N/m, N s/m) on the
-    `mounts`, each design's seat a_w, travel and constraints, and the optimum:
-    `truckride sweep --k K --c C --json` (`road_class` is the CLI's `--class`). The GIL
-    is released while it runs."""
+    """A sweep, as `truckride sweep --json` gives it (`road_class` is the CLI's `--class`).
+
+    With `k` and `c` (`FROM:TO:N`, N/m and N s/m): the cab-mount grid on the `mounts`,
+    each design's seat a_w, travel and constraints, and the optimum (`--k K --c C`).
+
+    With `parameters` (`NAME.FIELD=FROM:TO[:N]`, fields set alike joined by commas): a
+    study over any parameters (`--param`), its designs a grid, a Latin hypercube
+    (`design="lhs"`) or a Sobol sample (`design="sobol"`) of `samples` designs, judged by
+    `objective` under `constraints` (`METRIC<=LIMIT` or `>=`). The GIL is released while
+    it runs."""
     path, scene_json = _scene_arguments(scene)
+    truck_path = None if truck is None else os.fspath(truck)
+    if parameters is not None:
+        if k is not None or c is not None:
+            raise SceneError(
+                "sweep: k and c are the cab-mount grid, parameters a study over any "
+                "parameters; give one of them"
+            )
+        text, warnings = _truckride.study(
+            list(parameters), path, scene_json, design, samples, objective, list(constraints),
+            model, road, road_class, float(speed_kmh), tracks, int(seed), duration_s,
+            truck_path, preset, scenario, list(set or []),
+        )
+        _warn(warnings)
+        return json.loads(text)
+    if k is None or c is None:
+        raise SceneError("sweep: give k and c (the cab-mount grid) or parameters")
+    if samples is not None or objective is not None or constraints or design != "grid":
+        raise SceneError(
+            "sweep: design, samples, objective and constraints are for a study over "
+            "parameters; the cab-mount grid takes k, c, max_travel_m and min_seat_hz"
+        )
     text = _truckride.sweep(
         k, c, path, scene_json, mounts, model, road, road_class, float(speed_kmh), tracks,
         int(seed), duration_s, max_travel_m, float(min_seat_hz), bool(cross_check),
-        None if truck is None else os.fspath(truck), preset, scenario, list(set or []),
+        truck_path, preset, scenario, list(set or []),
     )
     return json.loads(text)
 

@@ -38,7 +38,11 @@ class Truck:
         points: int = ...,
         spacing: str = ...,
         speed_kmh: Optional[float] = ...,
-    ) -> Dict[str, Any]: ...
+        rig: bool = ...,
+        scene: Union[PathLike, Mapping[str, Any], None] = ...,
+        amplitude_m: float = ...,
+        period_s: float = ...,
+) -> Dict[str, Any]: ...
 
 class RunResult:
     summary: Dict[str, Any]
@@ -75,8 +79,8 @@ def compare(
     set: Optional[Sequence[str]] = ...,
 ) -> Dict[str, Any]: ...
 def sweep(
-    k: str,
-    c: str,
+    k: Optional[str] = ...,
+    c: Optional[str] = ...,
     scene: Union[PathLike, Mapping[str, Any], None] = ...,
     mounts: str = ...,
     model: str = ...,
@@ -93,6 +97,11 @@ def sweep(
     preset: Optional[str] = ...,
     scenario: Optional[int] = ...,
     set: Optional[Sequence[str]] = ...,
+    parameters: Optional[Sequence[str]] = ...,
+    design: str = ...,
+    samples: Optional[int] = ...,
+    objective: Optional[str] = ...,
+    constraints: Sequence[str] = ...,
 ) -> Dict[str, Any]: ...
 def optimise(
     parameters: Sequence[str],

@@ -7,7 +7,6 @@ use clap::{Args, ValueEnum};
 use serde_json::json;
 use truckride::dsp::frequency_grid;
 use truckride::linear::Quantity;
-use truckride::multibody::MultibodyModel;
 
 use super::{OutputArgs, TruckArgs, print_json};
 
@@ -119,38 +118,20 @@ fn band(a: &FrfArgs, default: (f64, f64)) -> Result<(f64, f64)> {
 
 /// `frf --rig`: the servo rig's response with the truck on it.
 fn run_rig(a: &FrfArgs) -> Result<()> {
-    use truckride::rig::RigMode;
-    use truckride::study::rig_frf::{self, RigFrfOptions};
-    let default_scene =
-        truckride::scene::Scene::default_path().with_file_name("iso8608-class-c-60kmh-servo.toml");
-    let path = a.scene.clone().unwrap_or(default_scene);
-    let (mut scene, description) = a.truck.scene(Some(&path))?;
-    scene.rig.mode = RigMode::Servo;
-    let truck = scene.truck(&description)?;
-    let rig = scene.rig(&truck, &description)?;
-    let (fmin, fmax) = band(a, (0.5, 40.0))?;
-    let options = RigFrfOptions {
-        amplitude_m: a.amplitude_m,
-        start_hz: fmin.max(1.0 / a.period_s),
-        end_hz: fmax,
-        period_s: a.period_s,
-        plates: truckride::report::frf::plates_of(&a.input)?,
-        ..RigFrfOptions::default()
-    };
-    if !(a.amplitude_m.is_finite() && a.amplitude_m > 0.0) {
-        bail!("--amplitude-m {}: must be positive", a.amplitude_m);
-    }
-    if !(a.period_s.is_finite() && a.period_s > 0.0 && a.period_s <= 100.0) {
-        bail!(
-            "--period-s {}: must be positive and at most 100 s",
-            a.period_s
-        );
-    }
+    use truckride::study::rig_frf::{self, RigFrfRequest};
+    let path = a.scene.clone().unwrap_or_else(rig_frf::default_scene);
+    let (scene, description) = a.truck.scene(Some(&path))?;
     let mut set = truckride::output::OutputSet::new();
     super::register_inputs(&mut set, &description, Some(&scene));
     a.out.declare(&mut set)?;
-    let model = MultibodyModel::from_truck(&truck, scene.effects)?;
-    let frf = rig_frf::measure(&model, &rig, scene.time_step_s, &options)?;
+    let request = RigFrfRequest {
+        input: &a.input,
+        fmin_hz: a.fmin,
+        fmax_hz: a.fmax,
+        amplitude_m: a.amplitude_m,
+        period_s: a.period_s,
+    };
+    let (frf, warnings) = rig_frf::on_scene(&scene, &description, &request)?;
     let mut columns: Vec<(String, Vec<f64>)> =
         vec![("frequency_hz".into(), frf.frequency_hz.clone())];
     for p in &frf.plates {
@@ -172,10 +153,7 @@ fn run_rig(a: &FrfArgs) -> Result<()> {
     })?;
     super::commit_with(set, || {
         if a.out.json {
-            let mut v = serde_json::to_value(&frf)?;
-            v["scene"] = json!(scene.path.display().to_string());
-            v["warnings"] = json!(truck.warnings);
-            return print_json(&v);
+            return print_json(&rig_frf::json(&frf, &scene.path, &warnings));
         }
         outln!(
             "Servo rig, command to plate displacement, truck on the rig ({}): {} m r.m.s. multisine, {}-{} Hz every {} Hz, step {} s",

@@ -23,6 +23,10 @@ use crate::excitation::{Excitation, PlateMotion};
 use crate::rig::{LimitMonitor, LimitSource, OnLimit, Rig, RigMode};
 use crate::vehicle::{BodyRole, ElementRole, Plate};
 
+/// How often a run looks whether it is asked to stop, steps (a few milliseconds of the
+/// slowest truck).
+pub const CANCEL_CHECK_STEPS: usize = 256;
+
 impl Simulation {
     /// Builds rapier's world for a model at its design pose, at rest, on an ideal rig
     /// without limits.
@@ -304,11 +308,24 @@ impl Simulation {
     /// Runs the model from rest for `duration_s` on the excitation, recording every
     /// `output_every` steps, and the poses at `animation_every` steps (0: none).
     pub fn run(
+        self,
+        excitation: &Excitation,
+        duration_s: f64,
+        output_every: usize,
+        animation_every: usize,
+    ) -> Result<MultibodyRun, MultibodyError> {
+        self.run_until_cancelled(excitation, duration_s, output_every, animation_every, None)
+    }
+
+    /// As [`Simulation::run`], stopping with [`MultibodyError::Cancelled`] within
+    /// [`CANCEL_CHECK_STEPS`] steps of `cancel` being asked.
+    pub fn run_until_cancelled(
         mut self,
         excitation: &Excitation,
         duration_s: f64,
         output_every: usize,
         animation_every: usize,
+        cancel: Option<&crate::cancel::Cancel>,
     ) -> Result<MultibodyRun, MultibodyError> {
         let dt = self.dt_s;
         let steps = (duration_s / dt + 1e-9).floor() as usize;
@@ -318,6 +335,9 @@ impl Simulation {
         let mut command = excitation.plates_at(0.0);
         for n in 0..=steps {
             let t = n as f64 * dt;
+            if n % CANCEL_CHECK_STEPS == 0 && crate::cancel::asked(cancel) {
+                return Err(MultibodyError::Cancelled { time_s: t });
+            }
             let next = excitation.plates_at(t + dt);
             if animation_every > 0 && n % animation_every == 0 {
                 frames.push(Frame {

@@ -272,6 +272,12 @@ pub enum MultibodyError {
     /// A run parameter is out of range.
     #[error("multibody simulation: {0}")]
     BadArgument(String),
+    /// The run was asked to stop ([`crate::cancel::Cancel`]) before its end.
+    #[error("multibody simulation: stopped at t = {time_s:.3} s, as asked")]
+    Cancelled {
+        /// When, s.
+        time_s: f64,
+    },
     /// The servo's position loop is too fast for the step.
     #[error(
         "time step {step_s} s is too large for the servo rig: its position loop (position_gain_1_s = {gain_1_s}) is sampled every step and needs time_step_s <= {limit_s:.5} s"

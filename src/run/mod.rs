@@ -193,6 +193,7 @@ fn run_multibody(
     scene: &Scene,
     inputs: &mut Inputs,
     drive: Option<&Excitation>,
+    cancel: Option<&crate::cancel::Cancel>,
 ) -> Result<ModelRun, RunError> {
     let model = std::sync::Arc::new(MultibodyModel::from_truck(&inputs.truck, scene.effects)?);
     let sim =
@@ -211,11 +212,12 @@ fn run_multibody(
         .round()
         .max(1.0) as usize;
     let run = sim
-        .run(
+        .run_until_cancelled(
             &excitation,
             scene.duration_s,
             scene.steps_per_output(),
             animation_every,
+            cancel,
         )
         .map_err(|error| match error {
             MultibodyError::Diverged { .. } if !inputs.causes.is_empty() => {
@@ -280,6 +282,30 @@ pub fn run_scene_driven<E: From<RunError>>(
     description: &Description,
     models: &[ModelKind],
     drive: Option<&Excitation>,
+    on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), E>,
+) -> Result<RunOutput, E> {
+    run_models(scene, description, models, drive, None, on_model)
+}
+
+/// As [`run_scene`], stopping with [`MultibodyError::Cancelled`] (as a
+/// [`RunError::Multibody`]) soon after `cancel` is asked: the caller keeps nothing.
+pub fn run_scene_until_cancelled(
+    scene: &Scene,
+    description: &Description,
+    models: &[ModelKind],
+    cancel: &crate::cancel::Cancel,
+) -> Result<RunOutput, RunError> {
+    run_models(scene, description, models, None, Some(cancel), |_, _| {
+        Ok::<(), RunError>(())
+    })
+}
+
+fn run_models<E: From<RunError>>(
+    scene: &Scene,
+    description: &Description,
+    models: &[ModelKind],
+    drive: Option<&Excitation>,
+    cancel: Option<&crate::cancel::Cancel>,
     mut on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), E>,
 ) -> Result<RunOutput, E> {
     let mut inputs = inputs(scene, description, drive)?;
@@ -298,7 +324,7 @@ pub fn run_scene_driven<E: From<RunError>>(
     for &kind in &order {
         let run = match kind {
             ModelKind::Multibody => {
-                let run = run_multibody(scene, &mut inputs, drive)?;
+                let run = run_multibody(scene, &mut inputs, drive, cancel)?;
                 achieved = run.rig.as_ref().map(|r| r.achieved.clone());
                 run
             }

@@ -297,3 +297,83 @@ pub fn phase_lag_deg(f: &[f64], h: &[C64], at_hz: f64) -> Option<f64> {
     let u = (at_hz - f[i - 1]) / (f[i] - f[i - 1]);
     Some(-(p[i - 1] + u * (p[i] - p[i - 1])))
 }
+
+/// What `frf --rig` asks for, as a user gives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigFrfRequest<'a> {
+    /// The plates commanded: `front`, `rear`, `both` or a comma-separated list.
+    pub input: &'a str,
+    /// Lowest line, Hz (default 0.5; never below one line, `1 / period_s`).
+    pub fmin_hz: Option<f64>,
+    /// Highest line, Hz (default 40).
+    pub fmax_hz: Option<f64>,
+    /// The command's r.m.s., m.
+    pub amplitude_m: f64,
+    /// The multisine's period, s.
+    pub period_s: f64,
+}
+
+/// The scene `frf --rig` uses when none is named: the class C road on the servo rig.
+pub fn default_scene() -> std::path::PathBuf {
+    crate::scene::Scene::default_path().with_file_name("iso8608-class-c-60kmh-servo.toml")
+}
+
+/// `frf --rig`: the scene's truck on its rig, run in servo mode whatever the scene's mode,
+/// measured as `request` asks. Returns the response and the truck's warnings.
+pub fn on_scene(
+    scene: &crate::scene::Scene,
+    description: &crate::vehicle::Description,
+    request: &RigFrfRequest,
+) -> Result<(RigFrf, Vec<String>), super::StudyError> {
+    use super::StudyError::Argument;
+    let (fmin, fmax) = (
+        request.fmin_hz.unwrap_or(0.5),
+        request.fmax_hz.unwrap_or(40.0),
+    );
+    if !(fmin.is_finite() && fmax.is_finite() && fmin >= 0.0 && fmax > fmin) {
+        return Err(Argument(format!(
+            "fmin {fmin} Hz and fmax {fmax} Hz: need 0 <= fmin < fmax, both finite"
+        )));
+    }
+    let (amplitude_m, period_s) = (request.amplitude_m, request.period_s);
+    if !(amplitude_m.is_finite() && amplitude_m > 0.0) {
+        return Err(Argument(format!(
+            "amplitude {amplitude_m} m: must be positive"
+        )));
+    }
+    if !(period_s.is_finite() && period_s > 0.0 && period_s <= 100.0) {
+        return Err(Argument(format!(
+            "period {period_s} s: must be positive and at most 100 s"
+        )));
+    }
+    let options = RigFrfOptions {
+        amplitude_m,
+        start_hz: fmin.max(1.0 / period_s),
+        end_hz: fmax,
+        period_s,
+        plates: crate::report::frf::plates_of(request.input)
+            .map_err(|e| Argument(e.to_string()))?,
+        ..RigFrfOptions::default()
+    };
+    let mut scene = scene.clone();
+    scene.rig.mode = RigMode::Servo;
+    let truck = scene
+        .truck(description)
+        .map_err(crate::run::RunError::from)?;
+    let rig = scene
+        .rig(&truck, description)
+        .map_err(crate::run::RunError::from)?;
+    let model =
+        MultibodyModel::from_truck(&truck, scene.effects).map_err(crate::run::RunError::from)?;
+    let frf =
+        measure(&model, &rig, scene.time_step_s, &options).map_err(crate::run::RunError::from)?;
+    Ok((frf, truck.warnings.clone()))
+}
+
+/// `frf --rig --json`: the response, the scene and the truck's warnings.
+pub fn json(frf: &RigFrf, scene: &std::path::Path, warnings: &[String]) -> serde_json::Value {
+    let mut v = serde_json::to_value(frf).unwrap_or_default();
+    v["scene"] = serde_json::json!(scene.display().to_string());
+    v["warnings"] = serde_json::json!(warnings);
+    v
+}
