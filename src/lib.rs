@@ -30,6 +30,7 @@ pub mod dsp;
 pub mod elements;
 pub mod excitation;
 pub mod fingerprint;
+pub mod fmi;
 pub mod kinds;
 pub mod limits;
 pub mod linear;

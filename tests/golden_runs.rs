@@ -25,7 +25,12 @@ fn every_shipped_scene_runs_as_before() {
     let bless = std::env::var_os("TRUCKRIDE_BLESS").is_some();
     let mut scenes: Vec<String> = Vec::new();
     for folder in ["scenes", "scenes/full-truck", "scenes/semi-active"] {
-        for p in common::scene_files(folder) {
+        // A scene with an FMU controller is its built-in twin's run, asserted by
+        // tests/semi_active_fmu.rs (which builds the FMU).
+        for p in common::scene_files(folder)
+            .into_iter()
+            .filter(|p| !p.to_string_lossy().ends_with("-fmu.toml"))
+        {
             scenes.push(format!(
                 "{folder}/{}",
                 p.file_name().unwrap().to_string_lossy()

@@ -300,3 +300,57 @@ fn skyhook_seat_dampers_help_the_full_truck_too() {
     assert!(s < 0.95 * p, "seat a_w {s} m/s2 with skyhook, {p} passive");
     assert_eq!(passive.models[0].series, skyhook.models[0].series);
 }
+
+/// The full truck on class C against its best passive seat dampers: `optimise` over the
+/// seat dampers' rebound and compression damping (multibody, 30 evaluations) finds 0.633
+/// m/s^2 (12 % below the base 0.721), just below the shipped skyhook's 0.640; the skyhook
+/// with its gains tuned (c_sky 900, c_min 100 N s/m, near `optimise`'s c_sky 897, c_min 0)
+/// is 13 % below that passive optimum (0.548 measured) for 28 mm of seat travel (the
+/// optimum's: 27 mm).
+#[test]
+fn a_tuned_skyhook_beats_the_full_trucks_passive_optimum() {
+    let root = common::root();
+    let (code, out, err) = common::truckride_in(
+        &root,
+        &[
+            "optimise",
+            "scenes/semi-active/full-truck-class-c-60kmh-passive.toml",
+            "--param",
+            "seat_damper.c_rebound=300:6000",
+            "--param",
+            "seat_damper.c_compression=300:6000",
+            "--model",
+            "multibody",
+            "--max-evaluations",
+            "30",
+            "--json",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let optimum = d["optimum"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
+    let base = d["base"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
+    assert!(optimum < 0.92 * base, "passive optimum {optimum}, base {base}");
+    let (code, out, err) = common::truckride_in(
+        &root,
+        &[
+            "run",
+            "scenes/semi-active/full-truck-class-c-60kmh-skyhook.toml",
+            "--set",
+            "seat_damper.c_sky=900",
+            "--set",
+            "seat_damper.c_min=100",
+            "--json",
+            "--no-rrd",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let skyhook = s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        skyhook < 0.9 * optimum,
+        "tuned skyhook {skyhook}, passive optimum {optimum}"
+    );
+}

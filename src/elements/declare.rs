@@ -219,6 +219,17 @@ pub trait Declared: Clone + Sized + 'static {
     /// What an override of `field` to `value` changes beside it (an air spring given its
     /// rate forgets its volume), before the law is checked.
     fn after_set(&mut self, _field: &str, _value: f64) {}
+    /// Its parameters that are not numbers (a file, a table), name and meaning: read by
+    /// [`Declared::read_other`], shown in the table of laws.
+    const OTHER: &'static [(&'static str, &'static str)] = &[];
+    /// Those of [`Declared::OTHER`] that name a file, which a truck file gives relative
+    /// to its own folder.
+    const FILES: &'static [&'static str] = &[];
+    /// Reads the parameters that are not numbers from the element's table (files already
+    /// resolved against the truck file's folder).
+    fn read_other(&mut self, _table: &toml::Table) -> Result<(), LawError> {
+        Ok(())
+    }
 }
 
 /// What every law has from its declaration, for a law behind a `dyn` reference.
@@ -319,6 +330,10 @@ pub struct LawEntry {
     pub parameters: fn() -> Vec<ParameterInfo>,
     /// The roles it may take.
     pub roles: &'static [RoleUse],
+    /// Its parameters that are not numbers, name and meaning.
+    pub other: &'static [(&'static str, &'static str)],
+    /// Those that name a file (relative to the truck file).
+    pub files: &'static [&'static str],
 }
 
 impl std::fmt::Debug for LawEntry {
@@ -337,6 +352,8 @@ pub const fn entry<L: Declared + ForceLaw>() -> LawEntry {
         parse: parse::<L>,
         parameters: || L::PARAMETERS.iter().map(Parameter::info).collect(),
         roles: L::ROLES,
+        other: L::OTHER,
+        files: L::FILES,
     }
 }
 
@@ -346,15 +363,20 @@ pub const fn entry<L: Declared + ForceLaw>() -> LawEntry {
 pub fn parse<L: Declared + ForceLaw>(table: &toml::Table) -> Result<Law, LawError> {
     let infos: Vec<ParameterInfo> = L::PARAMETERS.iter().map(Parameter::info).collect();
     for key in table.keys() {
-        if !L::PARAMETERS.iter().any(|p| p.name == key) {
+        if !L::PARAMETERS.iter().any(|p| p.name == key) && !L::OTHER.iter().any(|o| o.0 == key) {
+            let mut known = describe(&infos);
+            for (name, meaning) in L::OTHER {
+                known += &format!(", {name} ({meaning})");
+            }
             return Err(LawError::UnknownParameter {
                 law: L::NAME,
                 name: key.clone(),
-                known: describe(&infos),
+                known,
             });
         }
     }
     let mut law = L::blank();
+    law.read_other(table)?;
     for p in L::PARAMETERS {
         let v = match table.get(p.name) {
             Some(toml::Value::Float(v)) => finite_non_negative(p.name, *v)?,
@@ -387,13 +409,18 @@ pub fn markdown_table(laws: &[LawEntry]) -> String {
         "| law | equation (element axes: x, y, extension z; force on the child) | parameters (default) | roles (what each requires) |\n|---|---|---|---|\n",
     );
     for l in laws {
-        let params: Vec<String> = (l.parameters)()
+        let mut params: Vec<String> = (l.parameters)()
             .iter()
             .map(|p| match p.default {
                 None => format!("**`{}`** {}", p.name, p.described()),
                 Some(d) => format!("`{}` {} ({})", p.name, p.described(), format_default(d)),
             })
             .collect();
+        params.extend(
+            l.other
+                .iter()
+                .map(|(name, meaning)| format!("`{name}` {meaning}")),
+        );
         let roles: Vec<String> = l
             .roles
             .iter()

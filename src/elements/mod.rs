@@ -28,6 +28,7 @@ pub use declare::{
     Declared, LawEntry, LawError, Parameter, ParameterInfo, Parametrised, RoleUse, describe, entry,
     markdown_table,
 };
+pub use fmu::{Controller, ControllerInput, FORCE_OUTPUT, FmuBinding};
 pub use friction::friction_after;
 pub use preload::{PreloadGeometry, preload_geometric_forces};
 pub use stop::ProgressiveStop;
@@ -58,6 +59,7 @@ laws! {
     bump_rubber::BumpRubber,
     skyhook::Skyhook,
     groundhook::Groundhook,
+    fmu::FmuLaw,
 }
 
 /// The laws an element of `role` may have, by name.
@@ -66,6 +68,11 @@ pub fn laws_for(role: ElementRole) -> Vec<&'static str> {
         .filter(|l| l.roles.iter().any(|r| r.role == role))
         .map(|l| l.name)
         .collect()
+}
+
+/// The parameters of law `law` that name a file (given relative to the truck file).
+pub fn file_parameters(law: &str) -> &'static [&'static str] {
+    LAWS.iter().find(|l| l.name == law).map_or(&[], |l| l.files)
 }
 
 /// The parameters an element of `role` with law `law` must give (it carries its load
@@ -216,6 +223,22 @@ pub trait ForceLaw: fmt::Debug + Send + Sync + CloneLaw + Parametrised {
     /// Values of internal state the law needs per element.
     fn state_len(&self) -> usize {
         0
+    }
+    /// Whether its tangent is a passive stand-in the law states (`tangent_c` of a
+    /// controlled damper) rather than its linearisation: the linear models are then a
+    /// passive reference, and say so.
+    fn tangent_is_stand_in(&self) -> bool {
+        false
+    }
+    /// The files it reads (an FMU), for the list of a description's files.
+    fn files(&self) -> Vec<std::path::PathBuf> {
+        Vec::new()
+    }
+    /// The co-simulation slave whose output is part of its force (an `fmu` element): the
+    /// simulation instantiates it and steps it each communication step, holding its force
+    /// in the law's state.
+    fn controller(&self) -> Option<fmu::Controller<'_>> {
+        None
     }
 }
 

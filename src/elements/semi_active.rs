@@ -247,6 +247,10 @@ macro_rules! semi_active_law {
             fn is_linear(&self) -> bool {
                 false
             }
+
+            fn tangent_is_stand_in(&self) -> bool {
+                true
+            }
         }
     };
 }

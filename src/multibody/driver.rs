@@ -116,7 +116,9 @@ impl Simulation {
             .copied()
             .chain(servo_plates.iter().copied())
             .collect();
+        let controlled = super::controlled::Controlled::new(&model.elements, dt_s)?;
         Ok(Simulation {
+            controlled,
             gyroscopic: model.effects.large_rotations,
             model,
             world,
@@ -206,7 +208,7 @@ impl Simulation {
         }
         check_plates(next, t + self.dt_s)?;
         let achieved = self.achieved(command);
-        self.integrate(command);
+        self.integrate(command)?;
         let previous = self.state.previous_command;
         let plates = self.plate_state(&achieved, (&previous, next), first);
         // In ideal mode the plates' motion is the command's, checked before the run: only

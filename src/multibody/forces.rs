@@ -18,11 +18,17 @@
 
 use rapier3d_f64::prelude::Vector;
 
+use super::MultibodyError;
 use super::kinematics::{self, BodyNow, Design, ElementGeometry, na, vec};
 use super::model::MultibodyModel;
 use super::parts::{BodyModel, ElementModel};
 use super::state::ElementNow;
 use crate::elements::{LawInput, Motion, preload_geometric_forces};
+
+/// What the force pass calls for element `k` before its law, with its state and the law's
+/// state: an element's co-simulation slave sets its force there (`controlled.rs`).
+pub(crate) type Exchange<'a> =
+    dyn FnMut(usize, &LawInput, &mut [f64]) -> Result<(), MultibodyError> + 'a;
 
 /// Evaluates every element on the bodies' states and sums their forces and torques on
 /// each body (world axes, torques about the CGs).
@@ -36,7 +42,8 @@ pub(crate) fn apply(
     out: &mut [ElementNow],
     force: &mut [Vector],
     torque: &mut [Vector],
-) {
+    exchange: &mut Exchange,
+) -> Result<(), MultibodyError> {
     for f in force.iter_mut().chain(torque.iter_mut()) {
         *f = Vector::ZERO;
     }
@@ -54,9 +61,13 @@ pub(crate) fn apply(
         };
         out[k] = match e.motion {
             Motion::Torsion => torsion(&at, &mut law_state[k], &mut sums),
-            Motion::Translation => translation(&at, &model.bodies, &mut law_state[k], &mut sums),
+            Motion::Translation => {
+                let exchange = |x: &LawInput, held: &mut [f64]| exchange(k, x, held);
+                translation(&at, &model.bodies, &mut law_state[k], &mut sums, exchange)?
+            }
         };
     }
+    Ok(())
 }
 
 /// One element where it acts: its two bodies now and at design, and the effects modelled.
@@ -136,7 +147,8 @@ fn translation(
     bodies: &[BodyModel],
     law_state: &mut [f64],
     sums: &mut Sums,
-) -> ElementNow {
+    mut exchange: impl FnMut(&LawInput, &mut [f64]) -> Result<(), MultibodyError>,
+) -> Result<ElementNow, MultibodyError> {
     let (e, g) = (at.element, at.geometry);
     let (p, c, pd, cd) = (at.parent, at.child, at.parent_design, at.child_design);
     let kin = kinematics::translation(g, p, c, pd, cd, at.large);
@@ -146,6 +158,8 @@ fn translation(
         child_velocity: e.to_element(na(kin.child_velocity)),
         parent_velocity: e.to_element(na(kin.parent_velocity)),
     };
+    // An element with a co-simulation slave: its force at a communication point.
+    exchange(&x, law_state)?;
     let o = e.evaluate(&x, law_state);
     let total = if !o.engaged {
         Vector::ZERO
@@ -174,7 +188,7 @@ fn translation(
     let delta_e = vec(&x.deflection);
     let preload_delta_e = vec(&e.to_element(na(preload_delta)));
     let on_plate = e.on_plate(bodies);
-    ElementNow {
+    Ok(ElementNow {
         extension_m: x.deflection.z,
         compression_n: o.force.z,
         static_n: e.preload.z,
@@ -190,7 +204,7 @@ fn translation(
         } else {
             0.0
         },
-    }
+    })
 }
 
 /// An engaged translational element's force when the preload does not act at the moved

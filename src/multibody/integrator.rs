@@ -60,8 +60,10 @@ impl Simulation {
 
     /// Computes the element forces and hands them to rapier, with the servos' forces on
     /// their plates (each servo stepped with the command at the step's start).
-    fn apply_elements(&mut self, commands: &[PlateMotion; 4]) {
+    fn apply_elements(&mut self, commands: &[PlateMotion; 4]) -> Result<(), super::MultibodyError> {
         let s = &mut self.state;
+        let (step, dt) = (s.steps, self.dt_s);
+        let controlled = &mut self.controlled;
         forces::apply(
             &self.model,
             &self.geometry,
@@ -71,7 +73,8 @@ impl Simulation {
             &mut s.elements,
             &mut s.force,
             &mut s.torque,
-        );
+            &mut |k, x, held| controlled.exchange(k, step, dt, x, held),
+        )?;
         for &i in &self.model.dynamic {
             let rb = &mut self.world.physics.bodies[self.world.handles[i]];
             // With large rotations, the Euler equations' gyroscopic term, applied as the
@@ -94,15 +97,19 @@ impl Simulation {
             rb.add_torque(torque, false);
         }
         self.apply_servos(commands);
+        Ok(())
     }
 
     /// Advances rapier's world one step, with the plates' motion at its start. The plates
     /// are kinematic bodies of the rig; nothing in rapier touches them (the tyres are our
     /// forces, fed the plates' analytic motion), so rapier is not told where they are
     /// every step: their pose is taken from the excitation when it is recorded.
-    pub(crate) fn integrate(&mut self, plates: &[PlateMotion; 4]) {
+    pub(crate) fn integrate(
+        &mut self,
+        plates: &[PlateMotion; 4],
+    ) -> Result<(), super::MultibodyError> {
         self.read_state(plates);
-        self.apply_elements(plates);
+        self.apply_elements(plates)?;
         let s = &mut self.state;
         // Work and dissipation over the last step, by the trapezoidal rule in the
         // displacements (not in time), so that a plate that jumps within one step (a
@@ -123,5 +130,6 @@ impl Simulation {
         }
         self.world.physics.step();
         s.steps += 1;
+        Ok(())
     }
 }

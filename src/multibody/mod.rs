@@ -15,6 +15,7 @@
 //! (rapier's sets), as MuJoCo keeps its model apart from its data. Nothing rapier-specific
 //! leaves this module.
 
+mod controlled;
 mod driver;
 mod energy;
 mod forces;
@@ -272,6 +273,15 @@ pub enum MultibodyError {
     /// A run parameter is out of range.
     #[error("multibody simulation: {0}")]
     BadArgument(String),
+    /// An element's co-simulation slave (an `fmu` element's FMU) failed or gave what
+    /// cannot be a force.
+    #[error("element '{element}': {problem}")]
+    Controller {
+        /// The element.
+        element: String,
+        /// What happened, naming the FMU.
+        problem: String,
+    },
     /// The run was asked to stop ([`crate::cancel::Cancel`]) before its end.
     #[error("multibody simulation: stopped at t = {time_s:.3} s, as asked")]
     Cancelled {

@@ -112,6 +112,8 @@ pub struct Simulation {
     pub(crate) servo_plates: Vec<usize>,
     /// The bodies rapier moves: the truck's and, in servo mode, the plates.
     pub(crate) moving: Vec<usize>,
+    /// The FMU instances of its `fmu` elements.
+    pub(crate) controlled: super::controlled::Controlled,
 }
 
 impl std::fmt::Debug for Simulation {

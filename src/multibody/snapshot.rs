@@ -59,6 +59,11 @@ impl Simulation {
     /// Puts the simulation back where `snapshot` was taken. A snapshot of another model
     /// or another step is refused: its bodies would not be this simulation's.
     pub fn restore(&mut self, snapshot: &Snapshot) -> Result<(), MultibodyError> {
+        if self.controlled.any() {
+            return Err(MultibodyError::BadArgument(
+                "a simulation with fmu elements cannot be rolled back: their FMUs' states are not part of a snapshot".into(),
+            ));
+        }
         if !Arc::ptr_eq(&self.model, &snapshot.model) || snapshot.dt_s != self.dt_s {
             return Err(MultibodyError::BadArgument(
                 "the snapshot was taken of another simulation (another model or step)".into(),

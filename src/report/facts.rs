@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{ModelFacts, RunSummary};
+use super::RunSummary;
 use crate::elements::Motion;
 use crate::multibody::{NonlinearEffects, RigRun};
 use crate::rig::{LimitExceeded, PlatePeaks, Rig, RigSummary};
@@ -62,9 +62,21 @@ fn linear_facts(truck: &Truck, input: &'static str) -> ModelFacts {
         lift_off: None,
         effects: Vec::new(),
         not_modelled: LINEAR_NOT_MODELLED.to_vec(),
+        passive_stand_ins: passive_stand_ins(truck),
         input,
         rig: None,
     }
+}
+
+/// The elements whose law a linear model takes as its stated passive tangent (a
+/// controller's), with the law: `cabin_mount_rear_left (skyhook)`.
+fn passive_stand_ins(truck: &Truck) -> Vec<String> {
+    truck
+        .elements
+        .iter()
+        .filter(|e| e.law.tangent_is_stand_in())
+        .map(|e| format!("{} ({})", e.name, e.law.name()))
+        .collect()
 }
 
 /// The 3D truck's translational elements by group (a group covers its members, which
@@ -169,6 +181,12 @@ pub fn model_facts(run: &RunContext<'_>, m: &ModelRun) -> ModelFacts {
         lift_off: m.lift_off.clone(),
         effects: effects.active(),
         not_modelled,
+        // The 3D truck runs the controllers; the linearised one takes their stand-ins.
+        passive_stand_ins: if m.kind == ModelKind::Linearised {
+            passive_stand_ins(run.truck)
+        } else {
+            Vec::new()
+        },
         input,
         rig: m
             .rig
@@ -210,4 +228,31 @@ pub fn summarise(run: &RunContext<'_>, models: &[ModelRun]) -> Result<RunSummary
         comparison,
         warnings: run.warnings.to_vec(),
     })
+}
+
+/// What a summary needs to know of the model besides its series.
+#[derive(Debug, Clone, Default)]
+pub struct ModelFacts {
+    /// The model's name (for messages).
+    pub model: String,
+    /// The angles it has (`cabin_pitch`, `cabin_roll`, ...): their channels must be in
+    /// its series; the others are reported as not modelled (null).
+    pub angles: Vec<String>,
+    /// Element summaries to make: a name and the element channels it covers (a group
+    /// covers its instances; the summary is the worst of them).
+    pub elements: Vec<(String, Vec<String>)>,
+    /// Tyre summaries to make, the same way.
+    pub tyres: Vec<(String, Vec<String>)>,
+    /// Lift-off per tyre, if the model can lift one.
+    pub lift_off: Option<BTreeMap<String, crate::multibody::LiftOff>>,
+    /// Nonlinear effects on.
+    pub effects: Vec<&'static str>,
+    /// What the model lacks.
+    pub not_modelled: Vec<&'static str>,
+    /// The controlled elements it takes as their passive stand-ins.
+    pub passive_stand_ins: Vec<String>,
+    /// The plate motion that drove it (`command` or `achieved`).
+    pub input: &'static str,
+    /// What the rig did (multibody only).
+    pub rig: Option<crate::rig::RigSummary>,
 }

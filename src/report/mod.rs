@@ -9,6 +9,8 @@ use serde::Serialize;
 
 pub mod comparison;
 pub mod facts;
+
+pub use facts::ModelFacts;
 pub mod frf;
 pub mod iteration;
 pub mod modal;
@@ -181,6 +183,11 @@ pub struct ModelSummary {
     pub effects: Vec<&'static str>,
     /// What this model does not represent (its results for these are null, not zero).
     pub not_modelled: Vec<&'static str>,
+    /// The controlled elements (semi-active laws, FMU controllers) this model takes as
+    /// the passive rates they state (`tangent_k`, `tangent_c`): its results for them are
+    /// a passive reference. Absent when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub passive_stand_ins: Vec<String>,
     /// The plate motion that drove it: `command` (the excitation), or `achieved` (the
     /// servo rig's in the multibody run, so that the models compare as trucks, not rigs).
     pub input: &'static str,
@@ -191,31 +198,6 @@ pub struct ModelSummary {
     /// worst of them): what the text lists once.
     #[serde(skip)]
     pub members: BTreeMap<String, Vec<String>>,
-}
-
-/// What a summary needs to know of the model besides its series.
-#[derive(Debug, Clone, Default)]
-pub struct ModelFacts {
-    /// The model's name (for messages).
-    pub model: String,
-    /// The angles it has (`cabin_pitch`, `cabin_roll`, ...): their channels must be in
-    /// its series; the others are reported as not modelled (null).
-    pub angles: Vec<String>,
-    /// Element summaries to make: a name and the element channels it covers (a group
-    /// covers its instances; the summary is the worst of them).
-    pub elements: Vec<(String, Vec<String>)>,
-    /// Tyre summaries to make, the same way.
-    pub tyres: Vec<(String, Vec<String>)>,
-    /// Lift-off per tyre, if the model can lift one.
-    pub lift_off: Option<BTreeMap<String, crate::multibody::LiftOff>>,
-    /// Nonlinear effects on.
-    pub effects: Vec<&'static str>,
-    /// What the model lacks.
-    pub not_modelled: Vec<&'static str>,
-    /// The plate motion that drove it (`command` or `achieved`).
-    pub input: &'static str,
-    /// What the rig did (multibody only).
-    pub rig: Option<crate::rig::RigSummary>,
 }
 
 /// Summary of a run: what was run, and each model's results.
@@ -406,6 +388,7 @@ pub fn summarise(series: &Series, facts: ModelFacts) -> Result<ModelSummary, Mis
         lift_off: facts.lift_off,
         effects: facts.effects,
         not_modelled: facts.not_modelled,
+        passive_stand_ins: facts.passive_stand_ins,
         input: facts.input,
         rig: facts.rig,
     })
@@ -563,6 +546,13 @@ impl ModelSummary {
         }
         if !m.effects.is_empty() {
             let _ = writeln!(s, "  nonlinear effects on: {}", m.effects.join(", "));
+        }
+        if !m.passive_stand_ins.is_empty() {
+            let _ = writeln!(
+                s,
+                "  passive stand-ins (tangent_k, tangent_c) for: {}",
+                m.passive_stand_ins.join(", ")
+            );
         }
         if !m.not_modelled.is_empty() {
             let _ = writeln!(s, "  not modelled: {}", m.not_modelled.join(", "));

@@ -124,7 +124,10 @@ const ELEMENT_KEYS: [&str; 8] = [
 /// Reads one `[[element]]` of the truck file: its own keys, and the rest as its law's
 /// parameters. The role decides which laws fit and which parameters must be given (a
 /// deleted `k` line must not read as k = 0). An error comes with the element's name.
-pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String, String)> {
+pub(crate) fn read_element(
+    table: &toml::Table,
+    dir: &std::path::Path,
+) -> Result<ForceElement, (String, String)> {
     let name = match table.get("name") {
         Some(toml::Value::String(s)) => s.clone(),
         _ => return Err(("?".into(), "an element needs 'name' (a string)".into())),
@@ -174,10 +177,18 @@ pub(crate) fn read_element(table: &toml::Table) -> Result<ForceElement, (String,
             laws.join(", ")
         )));
     }
+    let files = crate::elements::file_parameters(&law_name);
     let params: toml::Table = table
         .iter()
         .filter(|(k, _)| !ELEMENT_KEYS.contains(&k.as_str()))
-        .map(|(k, v)| (k.clone(), v.clone()))
+        .map(|(k, v)| match v {
+            // A file a law reads is given relative to the truck file.
+            toml::Value::String(f) if files.contains(&k.as_str()) => (
+                k.clone(),
+                toml::Value::String(dir.join(f).display().to_string()),
+            ),
+            _ => (k.clone(), v.clone()),
+        })
         .collect();
     for key in crate::elements::required_for(&law_name, role) {
         if !params.contains_key(*key) {

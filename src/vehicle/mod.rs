@@ -327,6 +327,25 @@ pub struct Description {
     warnings: Vec<String>,
 }
 
+/// The files a truck is read from: the truck file, its URDF and meshes, the files its
+/// elements' laws read (an FMU), with what each is.
+fn files_read(base: &Truck, meshes: &[PathBuf]) -> Vec<(PathBuf, &'static str)> {
+    let mut files = vec![
+        (base.truck_file.clone(), "the truck file"),
+        (base.urdf_file.clone(), "the URDF"),
+    ];
+    files.extend(meshes.iter().map(|m| (m.clone(), "a mesh of the URDF")));
+    for e in &base.elements {
+        files.extend(
+            e.law
+                .files()
+                .into_iter()
+                .map(|f| (f, "a file of an element's law")),
+        );
+    }
+    files
+}
+
 impl Description {
     /// The default truck file: `$TRUCKRIDE_MODELS/truck.toml`, else `models/truck.toml`
     /// under the current directory, else the one shipped with the source tree.
@@ -386,11 +405,13 @@ impl Description {
                 .element
                 .iter()
                 .map(|table| {
-                    element::read_element(table).map_err(|(name, problem)| ModelError::BadElement {
-                        path: truck_file.to_path_buf(),
-                        line: urdf::line_of(text, &format!("name = \"{name}\"")),
-                        element: name,
-                        problem,
+                    element::read_element(table, dir).map_err(|(name, problem)| {
+                        ModelError::BadElement {
+                            path: truck_file.to_path_buf(),
+                            line: urdf::line_of(text, &format!("name = \"{name}\"")),
+                            element: name,
+                            problem,
+                        }
                     })
                 })
                 .map(|e| {
@@ -422,16 +443,7 @@ impl Description {
             warnings: Vec::new(),
         };
         validate::truck(&base)?;
-        let mut files = vec![
-            (truck_file.to_path_buf(), "the truck file"),
-            (base.urdf_file.clone(), "the URDF"),
-        ];
-        files.extend(
-            model
-                .meshes
-                .iter()
-                .map(|m| (m.clone(), "a mesh of the URDF")),
-        );
+        let mut files = files_read(&base, &model.meshes);
         let mut warnings = model.warnings.clone();
         warnings.extend(validate::warnings(&base));
         let presets = match &file.presets {

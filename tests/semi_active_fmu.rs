@@ -1,0 +1,436 @@
+//! Controllers from FMUs inside the 3D truck (law `fmu`): the skyhook written in Python as
+//! an FMI 2.0 (PyPI `pythonfmu`) and an FMI 3.0 (`pythonfmu3`) co-simulation FMU gives
+//! the built-in `skyhook` law's runs; held over a communication step of five physics
+//! steps, the built-in law held the same way; a passive damper FMU is the spring-damper of
+//! its damping, and its `tangent_c` gives the same linear models; bad FMUs are refused or
+//! stop the run with the element and the FMU named.
+//!
+//! The FMUs are built here from their sources (`models/fmu/build.py`,
+//! `tests/fmu/components/*.py`). Without pythonfmu the tests say they are skipped, unless
+//! `TRUCKRIDE_REQUIRE_PYTHONFMU` is set (`.ci/run` sets it): then its absence fails.
+
+mod common;
+#[path = "common/suite.rs"]
+mod suite;
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use truckride::elements::{
+    Declared, ForceLaw, Law, LawInput, LawOptions, LawOutput, Parameter, ProgressiveStop, RoleUse,
+    Skyhook, Tangent,
+};
+use truckride::excitation::{Excitation, PlateSelection, TimeSignal};
+use truckride::multibody::{MultibodyModel, MultibodyRun, NonlinearEffects, Simulation};
+use truckride::scene::Scene;
+use truckride::vehicle::{Description, ElementRole, Plate};
+
+/// A scratch copy of `models/` and `scenes/` with the FMUs built into `models/fmu/` and
+/// the test components into `components/`; `None` (skipped) without pythonfmu.
+fn built() -> Option<&'static Path> {
+    static BUILT: OnceLock<Option<PathBuf>> = OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let have = std::process::Command::new("python3")
+                .args(["-c", "import pythonfmu, pythonfmu3"])
+                .status()
+                .is_ok_and(|s| s.success());
+            if !have {
+                assert!(
+                    std::env::var_os("TRUCKRIDE_REQUIRE_PYTHONFMU").is_none(),
+                    "TRUCKRIDE_REQUIRE_PYTHONFMU is set and python3 cannot import pythonfmu and pythonfmu3"
+                );
+                eprintln!("skipped: python3 has no pythonfmu/pythonfmu3 (pip install pythonfmu pythonfmu3)");
+                return None;
+            }
+            let dir = common::scratch("semi-active-fmu");
+            suite::copy_tree(&common::root().join("models"), &dir.join("models"));
+            suite::copy_tree(&common::root().join("scenes"), &dir.join("scenes"));
+            let build = |args: &[&str]| {
+                let out = std::process::Command::new("python3")
+                    .args(args)
+                    .current_dir(&dir)
+                    .output()
+                    .unwrap();
+                assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+            };
+            let script = common::root().join("models/fmu/build.py");
+            build(&[script.to_str().unwrap(), "models/fmu"]);
+            for c in ["passive_damper", "no_force", "nan_force", "failing_step"] {
+                let source = common::root().join(format!("tests/fmu/components/{c}.py"));
+                build(&["-m", "pythonfmu", "build", "-f", source.to_str().unwrap(), "-d", "components"]);
+            }
+            Some(dir)
+        })
+        .as_deref()
+}
+
+/// The 3D run of a scene with its truck from `truck` (a changed truck: `change`).
+fn multibody_run(
+    scene: &Path,
+    truck: &Path,
+    change: impl Fn(&mut truckride::vehicle::Truck),
+) -> MultibodyRun {
+    let scene = Scene::load(scene).unwrap();
+    let description = Description::load(truck).unwrap();
+    let mut truck = scene.truck(&description).unwrap();
+    change(&mut truck);
+    let model = MultibodyModel::from_truck(&truck, scene.effects).unwrap();
+    let excitation = scene.excitation(&truck, scene.time_step_s).unwrap();
+    let rig = scene.rig(&truck, &description).unwrap();
+    Simulation::on_rig(&model, &rig, scene.time_step_s)
+        .unwrap()
+        .run(&excitation, scene.duration_s, scene.steps_per_output(), 0)
+        .unwrap()
+}
+
+/// The largest difference between two runs' channels relative to the channel's r.m.s.
+fn largest_relative_difference(a: &MultibodyRun, b: &MultibodyRun) -> (f64, String) {
+    assert_eq!(a.series.time_s, b.series.time_s);
+    let mut worst = (0.0, String::new());
+    for c in &a.series.channels {
+        let other = b.series.get(&c.name).unwrap();
+        let rms = (c.values.iter().map(|v| v * v).sum::<f64>() / c.values.len() as f64).sqrt();
+        let diff = c
+            .values
+            .iter()
+            .zip(other)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        let relative = if rms > 0.0 { diff / rms } else { diff };
+        if relative > worst.0 {
+            worst = (relative, c.name.clone());
+        }
+    }
+    worst
+}
+
+/// Every shipped `*-skyhook-fmu.toml` scene (the thesis truck on class B, C and D, the full
+/// truck on class C) prints what its built-in twin `*-skyhook.toml` prints, both models,
+/// every metric: the FMU's controller is the built-in law's, called at the physics step.
+#[test]
+fn each_fmu_scene_is_its_built_in_twin() {
+    let Some(dir) = built() else { return };
+    let scenes = common::scene_files("scenes/semi-active");
+    let fmu: Vec<_> = scenes
+        .iter()
+        .filter(|p| p.to_string_lossy().ends_with("-skyhook-fmu.toml"))
+        .collect();
+    assert_eq!(fmu.len(), 4, "{fmu:?}");
+    for scene in fmu {
+        let name = scene.file_name().unwrap().to_string_lossy().to_string();
+        let twin = name.replace("-fmu", "");
+        let run = |s: &str| {
+            let (code, out, err) = common::truckride_in(
+                dir,
+                &[
+                    "run",
+                    &format!("scenes/semi-active/{s}"),
+                    "--json",
+                    "--no-rrd",
+                ],
+            );
+            assert_eq!(code, 0, "{s}: {err}");
+            serde_json::from_str::<serde_json::Value>(&out).unwrap()
+        };
+        let (mut a, mut b) = (run(&name), run(&twin));
+        // The linear model names the law it takes a stand-in for: fmu, and skyhook.
+        let stand_ins =
+            |v: &mut serde_json::Value| v["models"]["linear"]["passive_stand_ins"].take();
+        let (sa, sb) = (stand_ins(&mut a), stand_ins(&mut b));
+        assert_eq!(sa.as_array().unwrap().len(), sb.as_array().unwrap().len());
+        assert!(sa[0].as_str().unwrap().ends_with("(fmu)"), "{sa}");
+        assert!(sb[0].as_str().unwrap().ends_with("(skyhook)"), "{sb}");
+        assert_eq!(a["models"], b["models"], "{name} against {twin}");
+        assert_eq!(a["comparison"], b["comparison"], "{name} against {twin}");
+        assert!(
+            a["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+                .as_f64()
+                .unwrap()
+                > 0.1
+        );
+    }
+}
+
+/// The FMI 3.0 FMU (pythonfmu3) in the same places: the built-in law's 3D run, every
+/// channel within 1e-9 of its r.m.s.
+#[test]
+fn the_fmi_3_controller_is_the_built_in_law() {
+    let Some(dir) = built() else { return };
+    let text = std::fs::read_to_string(dir.join("models/truck-skyhook-fmu.toml")).unwrap();
+    let fmi3 = dir.join("models/truck-skyhook-fmu3.toml");
+    std::fs::write(
+        &fmi3,
+        text.replace("fmu/skyhook_damper.fmu", "fmu/skyhook_damper3.fmu"),
+    )
+    .unwrap();
+    let scene = dir.join("scenes/semi-active/class-c-60kmh-skyhook.toml");
+    let built_in = multibody_run(&scene, &dir.join("models/truck-skyhook.toml"), |_| {});
+    let from_fmu = multibody_run(&scene, &fmi3, |_| {});
+    let (worst, channel) = largest_relative_difference(&built_in, &from_fmu);
+    assert!(worst < 1e-9, "{channel}: {worst}");
+}
+
+/// The built-in skyhook with its damper's force held over `every` physics steps, as an FMU
+/// element's force is held over its communication step: the test's own law, beside the
+/// shipped one.
+#[derive(Debug, Clone)]
+struct HeldSkyhook {
+    sky: Skyhook,
+    every: u64,
+}
+
+impl Declared for HeldSkyhook {
+    const NAME: &'static str = "held_skyhook";
+    const SUMMARY: &'static str = "the skyhook, its damper's force held";
+    const PARAMETERS: &'static [Parameter<Self>] = &[];
+    const ROLES: &'static [RoleUse] = &[];
+    fn blank() -> Self {
+        HeldSkyhook {
+            sky: Skyhook::blank(),
+            every: 1,
+        }
+    }
+}
+
+impl ForceLaw for HeldSkyhook {
+    // Evaluated once per physics step (the simulation's force pass): state [held force,
+    // steps].
+    fn evaluate(
+        &self,
+        x: &LawInput,
+        preload: &nalgebra::Vector3<f64>,
+        options: &LawOptions,
+        state: &mut [f64],
+    ) -> LawOutput {
+        let parts = &self.sky.parts;
+        if (state[1] as u64).is_multiple_of(self.every) {
+            state[0] = parts.damper.force_n(self.sky.demand_n(x), x.rate.z);
+        }
+        state[1] += 1.0;
+        let mut o = parts.passive.evaluate_spring(x, preload, options);
+        o.force.z += state[0];
+        o
+    }
+    fn tangent(&self, _preload: &nalgebra::Vector3<f64>) -> Tangent {
+        self.sky.parts.tangent()
+    }
+    fn travel_m(&self) -> Option<f64> {
+        self.sky.parts.passive.travel_m()
+    }
+    fn stop(&self) -> Option<ProgressiveStop> {
+        self.sky.parts.passive.stop()
+    }
+    fn is_linear(&self) -> bool {
+        false
+    }
+    fn state_len(&self) -> usize {
+        2
+    }
+}
+
+/// The skyhook's elements of a truck with their damper's force held over `every` steps.
+fn hold_skyhook(truck: &mut truckride::vehicle::Truck, every: u64) {
+    for e in truck
+        .elements
+        .iter_mut()
+        .filter(|e| e.law.name() == "skyhook")
+    {
+        let mut sky = Skyhook::blank();
+        for p in Skyhook::PARAMETERS {
+            *(p.place)(&mut sky) = e.law.get(p.name).unwrap();
+        }
+        e.law = Law::new(HeldSkyhook { sky, every });
+    }
+}
+
+/// At a communication step of five physics steps (10 ms at 2 ms) the FMU's force is held
+/// in between; the built-in law held the same way gives the same run (every channel within
+/// 1e-9 of its r.m.s.), and the hold changes the run (so that the comparison sees it).
+#[test]
+fn a_communication_step_of_five_physics_steps_is_the_built_in_law_held() {
+    let Some(dir) = built() else { return };
+    let scene = dir.join("scenes/semi-active/class-c-60kmh-skyhook.toml");
+    let built_in = dir.join("models/truck-skyhook.toml");
+    let held = multibody_run(&scene, &built_in, |t| hold_skyhook(t, 5));
+    let from_fmu = multibody_run(&scene, &dir.join("models/truck-skyhook-fmu.toml"), |t| {
+        for e in t.elements.iter_mut().filter(|e| e.law.name() == "fmu") {
+            e.law.set("communication_step_s", 0.01).unwrap();
+        }
+    });
+    let (worst, channel) = largest_relative_difference(&held, &from_fmu);
+    assert!(worst < 1e-9, "{channel}: {worst}");
+    let every_step = multibody_run(&scene, &built_in, |t| hold_skyhook(t, 1));
+    let unheld = multibody_run(&scene, &built_in, |_| {});
+    assert_eq!(largest_relative_difference(&every_step, &unheld).0, 0.0);
+    let (change, _) = largest_relative_difference(&held, &unheld);
+    assert!(
+        change > 1e-3,
+        "holding the force changed the run by only {change}"
+    );
+}
+
+/// The passive damper FMU (`force_n = -c rate_m_s`) beside a spring on one mass over a
+/// plate is the spring-damper of that c, sample for sample; with its `tangent_c` the
+/// linearised model is the same.
+#[test]
+fn a_passive_damper_fmu_is_the_spring_damper_of_its_damping() {
+    let Some(dir) = built() else { return };
+    let fmu = dir.join("components/PassiveDamper.fmu");
+    let table = |text: &str| -> toml::Table { toml::from_str(text).unwrap() };
+    let from_fmu = Law::parse(
+        "fmu",
+        &table(&format!(
+            "fmu = {:?}\nk = 20000.0\ntangent_c = 800.0\nparameters = {{ c = 800.0 }}",
+            fmu.display().to_string()
+        )),
+    )
+    .unwrap();
+    let passive = Law::parse("spring_damper", &table("k = 20000.0\nc = 800.0")).unwrap();
+    let model = |law: Law| {
+        let m = common::one_mass(300.0, law, ElementRole::SeatSuspension, 9.81);
+        MultibodyModel::new(&m, NonlinearEffects::default()).unwrap()
+    };
+    let (a, b) = (model(from_fmu), model(passive));
+    assert_eq!(a.linearised.stiffness, b.linearised.stiffness);
+    assert_eq!(a.linearised.damping, b.linearised.damping);
+    assert_eq!(a.modes(), b.modes());
+    let sine = Excitation::signal(
+        TimeSignal::Sine {
+            amplitude_m: 0.01,
+            frequency_hz: 1.4,
+            phase_rad: 0.0,
+            start_s: 0.0,
+            taper_s: 1.0,
+        },
+        PlateSelection(vec![Plate::FrontLeft]),
+    );
+    let run = |m: &MultibodyModel| {
+        Simulation::new(m, 0.002)
+            .unwrap()
+            .run(&sine, 5.0, 1, 0)
+            .unwrap()
+    };
+    let (ra, rb) = (run(&a), run(&b));
+    assert_eq!(ra.series, rb.series);
+    let x = ra.series.get("mass.displacement_m").unwrap();
+    assert!(x.iter().any(|v| v.abs() > 5e-3), "the mass moved");
+}
+
+/// Bad FMUs, each refused before the run or stopping it with the element and the FMU
+/// named, and no output left: no `force_n` (its variables listed), a model-exchange-only
+/// FMU, a NaN force, a step that fails (its log message shown), a missing file, a
+/// parameter it does not have, a communication step that is not whole.
+#[test]
+fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
+    let Some(dir) = built() else { return };
+    let components = dir.join("components");
+    // A model-exchange-only FMU: the passive damper with its CoSimulation element renamed.
+    let me_fmu = components.join("ModelExchangeOnly.fmu");
+    rewrite_description(&components.join("PassiveDamper.fmu"), &me_fmu, |xml| {
+        xml.replace("<CoSimulation", "<ModelExchange")
+    });
+    let text = std::fs::read_to_string(dir.join("models/truck-skyhook-fmu.toml")).unwrap();
+    let with = |fmu: &str, extra: &str| {
+        text.replacen(
+            "fmu = \"fmu/skyhook_damper.fmu\"\nparameters = { c_sky = 4000.0, c_min = 300.0, c_max = 6000.0 }",
+            &format!("fmu = \"{fmu}\"\n{extra}"),
+            1,
+        )
+    };
+    let component = |name: &str| components.join(name).display().to_string();
+    for (truck, stage, says) in [
+        (
+            with(&component("NoForce.fmu"), ""),
+            "refused",
+            "has no real output 'force_n'; it has: rate_m_s (input), f (output)",
+        ),
+        (
+            with(&me_fmu.display().to_string(), ""),
+            "refused",
+            "it is not a co-simulation FMU (it has ModelExchange only)",
+        ),
+        (
+            with("fmu/missing.fmu", ""),
+            "refused",
+            "fmu/missing.fmu: cannot read it",
+        ),
+        (
+            with(
+                &component("PassiveDamper.fmu"),
+                "parameters = { c_sky = 1.0 }",
+            ),
+            "refused",
+            "has no real parameter 'c_sky'; it has: rate_m_s (input), c (parameter), force_n (output)",
+        ),
+        (
+            with(
+                &component("PassiveDamper.fmu"),
+                "communication_step_s = 0.003",
+            ),
+            "stopped",
+            "communication_step_s = 0.003 s is not a whole number of physics steps (0.002 s)",
+        ),
+        (
+            with(&component("NanForce.fmu"), ""),
+            "stopped",
+            "gave force_n = NaN at t = 0.5 s",
+        ),
+        (
+            with(&component("FailingStep.fmu"), ""),
+            "stopped",
+            "fmi2DoStep returned Discard: the valve model left its table",
+        ),
+    ] {
+        let file = dir.join("models/bad-fmu.toml");
+        std::fs::write(&file, &truck).unwrap();
+        let out = dir.join("bad-out");
+        let _ = std::fs::remove_dir_all(&out);
+        let (code, _, err) = common::truckride_in(
+            dir,
+            &[
+                "run",
+                "scenes/semi-active/class-c-60kmh-skyhook-fmu.toml",
+                "--truck",
+                "models/bad-fmu.toml",
+                "--json",
+                "--csv",
+                "bad-out/run.csv",
+                "--rrd",
+                "bad-out/run.rrd",
+            ],
+        );
+        assert_ne!(code, 0, "{says}: {err}");
+        assert!(
+            err.contains("element 'cabin_mount_rear_left'") && err.contains(says),
+            "{stage}: {says}\n{err}"
+        );
+        if stage == "refused" {
+            assert!(err.contains("bad-fmu.toml:"), "{err}");
+        }
+        assert!(
+            !out.join("run.csv").exists() && !out.join("run.rrd").exists(),
+            "{says}: output left"
+        );
+    }
+}
+
+/// Copies an FMU with its model description changed.
+fn rewrite_description(from: &Path, to: &Path, change: impl Fn(&str) -> String) {
+    use std::io::{Read, Write};
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(from).unwrap()).unwrap();
+    let mut out = zip::ZipWriter::new(std::fs::File::create(to).unwrap());
+    for i in 0..zip.len() {
+        let mut f = zip.by_index(i).unwrap();
+        let mut bytes = Vec::new();
+        f.read_to_end(&mut bytes).unwrap();
+        let name = f.name().unwrap().to_string();
+        if name == "modelDescription.xml" {
+            bytes = change(&String::from_utf8(bytes).unwrap()).into_bytes();
+        }
+        out.start_file(name, zip::write::SimpleFileOptions::default())
+            .unwrap();
+        out.write_all(&bytes).unwrap();
+    }
+    out.finish().unwrap();
+}
