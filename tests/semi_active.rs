@@ -287,28 +287,56 @@ fn skyhook_beats_the_passive_optimum_on_class_c() {
     );
 }
 
-/// The full truck's pair on class C: skyhook in the seats' dampers alone (no spring; the
-/// air spring carries the seat) lowers the seat's vertical a_w by more than 5 % (11 %
-/// measured), and the half truck, which takes the passive damper's tangent, is the same.
+/// The full truck's pair on class C: skyhook in the rear cab modules' and the seats'
+/// dampers (elements of their own beside the air springs, which carry the load) lowers the
+/// seat's vertical a_w by more than 10 % (17.6 % measured); the half truck, which takes
+/// the passive dampers' tangents, is the passive one (to rounding: a module's damping is
+/// now two elements' sum), channel by channel within 1e-9 of its r.m.s.
 #[test]
-fn skyhook_seat_dampers_help_the_full_truck_too() {
+fn skyhook_dampers_help_the_full_truck_too() {
     let (passive, skyhook) = (
         run_semi_active("full-truck-class-c-60kmh-passive.toml"),
         run_semi_active("full-truck-class-c-60kmh-skyhook.toml"),
     );
     let (p, s) = (seat_vertical_a_w(&passive), seat_vertical_a_w(&skyhook));
-    assert!(s < 0.95 * p, "seat a_w {s} m/s2 with skyhook, {p} passive");
-    assert_eq!(passive.models[0].series, skyhook.models[0].series);
+    assert!(s < 0.9 * p, "seat a_w {s} m/s2 with skyhook, {p} passive");
+    let (a, b) = (&passive.models[0].series, &skyhook.models[0].series);
+    assert_eq!(a.time_s, b.time_s);
+    // The rear module's force is its air spring's and its damper's together.
+    let module: Vec<f64> = b
+        .get("element.cabin_mount_rear.force_n")
+        .unwrap()
+        .iter()
+        .zip(b.get("element.cabin_damper_rear.force_n").unwrap())
+        .map(|(spring, damper)| spring + damper)
+        .collect();
+    for c in &a.channels {
+        let other = match c.name.as_str() {
+            "element.cabin_mount_rear.force_n" => &module[..],
+            name => b.get(name).unwrap(),
+        };
+        let rms = (c.values.iter().map(|v| v * v).sum::<f64>() / c.values.len() as f64).sqrt();
+        let diff = c
+            .values
+            .iter()
+            .zip(other)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            diff <= 1e-9 * rms.max(1e-12),
+            "{}: {diff} against r.m.s. {rms}",
+            c.name
+        );
+    }
 }
 
-/// The full truck on class C against its best passive seat dampers: `optimise` over the
-/// seat dampers' rebound and compression damping (multibody, 30 evaluations) finds 0.633
-/// m/s^2 (12 % below the base 0.721), just below the shipped skyhook's 0.640; the skyhook
-/// with its gains tuned (c_sky 900, c_min 100 N s/m, near `optimise`'s c_sky 897, c_min 0)
-/// is 13 % below that passive optimum (0.548 measured) for 28 mm of seat travel (the
-/// optimum's: 27 mm).
+/// The full truck on class C against its best passive dampers: `optimise` over the seat
+/// dampers' rebound and compression damping and the rear cab modules' damping
+/// (multibody, 30 evaluations) finds 0.634 m/s^2 (12 % below the base 0.721); the shipped
+/// skyhook is 6 % below that (0.594 measured), and with the seats' gains tuned (c_sky 900,
+/// c_min 100 N s/m) 21 % below (0.500), for 24 mm of seat travel (the optimum's: 29 mm).
 #[test]
-fn a_tuned_skyhook_beats_the_full_trucks_passive_optimum() {
+fn skyhook_beats_the_full_trucks_passive_optimum() {
     let root = common::root();
     let (code, out, err) = common::truckride_in(
         &root,
@@ -319,6 +347,8 @@ fn a_tuned_skyhook_beats_the_full_trucks_passive_optimum() {
             "seat_damper.c_rebound=300:6000",
             "--param",
             "seat_damper.c_compression=300:6000",
+            "--param",
+            "cabin_mount_rear.c=300:8000",
             "--model",
             "multibody",
             "--max-evaluations",
@@ -330,27 +360,35 @@ fn a_tuned_skyhook_beats_the_full_trucks_passive_optimum() {
     let d: serde_json::Value = serde_json::from_str(&out).unwrap();
     let optimum = d["optimum"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
     let base = d["base"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
-    assert!(optimum < 0.92 * base, "passive optimum {optimum}, base {base}");
-    let (code, out, err) = common::truckride_in(
-        &root,
-        &[
+    assert!(
+        optimum < 0.92 * base,
+        "passive optimum {optimum}, base {base}"
+    );
+    let skyhook = |set: &[&str]| {
+        let mut args = vec![
             "run",
             "scenes/semi-active/full-truck-class-c-60kmh-skyhook.toml",
-            "--set",
-            "seat_damper.c_sky=900",
-            "--set",
-            "seat_damper.c_min=100",
             "--json",
             "--no-rrd",
-        ],
-    );
-    assert_eq!(code, 0, "{err}");
-    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let skyhook = s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
-        .as_f64()
-        .unwrap();
+        ];
+        for s in set {
+            args.extend(["--set", s]);
+        }
+        let (code, out, err) = common::truckride_in(&root, &args);
+        assert_eq!(code, 0, "{err}");
+        let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+        s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+            .as_f64()
+            .unwrap()
+    };
+    let shipped = skyhook(&[]);
     assert!(
-        skyhook < 0.9 * optimum,
-        "tuned skyhook {skyhook}, passive optimum {optimum}"
+        shipped < 0.97 * optimum,
+        "skyhook {shipped}, passive optimum {optimum}"
+    );
+    let tuned = skyhook(&["seat_damper.c_sky=900", "seat_damper.c_min=100"]);
+    assert!(
+        tuned < 0.85 * optimum,
+        "tuned skyhook {tuned}, passive optimum {optimum}"
     );
 }
