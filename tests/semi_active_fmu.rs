@@ -56,7 +56,13 @@ fn built() -> Option<&'static Path> {
             };
             let script = common::root().join("models/fmu/build.py");
             build(&[script.to_str().unwrap(), "models/fmu"]);
-            for c in ["passive_damper", "no_force", "nan_force", "failing_step"] {
+            for c in [
+                "passive_damper",
+                "no_force",
+                "nan_force",
+                "failing_step",
+                "failing_init",
+            ] {
                 let source = common::root().join(format!("tests/fmu/components/{c}.py"));
                 build(&["-m", "pythonfmu", "build", "-f", source.to_str().unwrap(), "-d", "components"]);
             }
@@ -319,8 +325,9 @@ fn a_passive_damper_fmu_is_the_spring_damper_of_its_damping() {
 
 /// Bad FMUs, each refused before the run or stopping it with the element and the FMU
 /// named, and no output left: no `force_n` (its variables listed), a model-exchange-only
-/// FMU, a NaN force, a step that fails (its log message shown), a missing file, a
-/// parameter it does not have, a communication step that is not whole.
+/// FMU, an instantiation that fails, a NaN force, a step that fails (its log message
+/// shown), a missing file, a parameter it does not have, a communication step that is not
+/// whole.
 #[test]
 fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
     let Some(dir) = built() else { return };
@@ -375,6 +382,11 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
             with(&component("NanForce.fmu"), ""),
             "stopped",
             "gave force_n = NaN at t = 0.5 s",
+        ),
+        (
+            with(&component("FailingInit.fmu"), ""),
+            "stopped",
+            "fmi2Instantiate returned no instance",
         ),
         (
             with(&component("FailingStep.fmu"), ""),

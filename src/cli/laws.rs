@@ -40,6 +40,12 @@ pub fn run(a: LawsArgs) -> Result<()> {
                         "role": r.role.as_str(),
                         "requires": r.requires,
                     })).collect::<Vec<_>>(),
+                    // Parameters that are not numbers (an FMU file, its parameters).
+                    "other_parameters": l.other.iter().map(|(name, meaning)| json!({
+                        "name": name,
+                        "meaning": meaning,
+                        "file": l.files.contains(name),
+                    })).collect::<Vec<_>>(),
                 })
             })
             .collect();
@@ -54,6 +60,9 @@ pub fn run(a: LawsArgs) -> Result<()> {
                 Some(d) => format!("default {d}"),
             };
             outln!("  {:<26} {} [{default}]", p.name, p.described());
+        }
+        for (name, meaning) in l.other {
+            outln!("  {name:<26} {meaning}");
         }
         let roles: Vec<&str> = l.roles.iter().map(|r| r.role.as_str()).collect();
         outln!("  roles: {}", roles.join(", "));
