@@ -446,3 +446,36 @@ fn rewrite_description(from: &Path, to: &Path, change: impl Fn(&str) -> String) 
     }
     out.finish().unwrap();
 }
+
+/// A study runs its designs on several threads, each simulation with FMU instances of its
+/// own: the study over the seat's rate on the FMU scene gives the built-in scene's designs
+/// exactly. (Instantiation is one at a time in the process, `src/fmi/instance.rs`: the
+/// tests of this file, on the harness's threads, once started Python in two pythonfmu
+/// instances together, which it does not survive.)
+#[test]
+fn a_study_runs_fmu_designs_in_parallel_as_the_built_in_law() {
+    let Some(dir) = built() else { return };
+    let study = |scene: &str| {
+        let (code, out, err) = common::truckride_in(
+            dir,
+            &[
+                "sweep",
+                &format!("scenes/semi-active/{scene}"),
+                "--param",
+                "seat.k=8000:12000:4",
+                "--model",
+                "multibody",
+                "--json",
+            ],
+        );
+        assert_eq!(code, 0, "{scene}: {err}");
+        let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+        d["designs"].clone()
+    };
+    let (fmu, built_in) = (
+        study("class-c-60kmh-skyhook-fmu.toml"),
+        study("class-c-60kmh-skyhook.toml"),
+    );
+    assert_eq!(fmu.as_array().unwrap().len(), 4);
+    assert_eq!(fmu, built_in);
+}

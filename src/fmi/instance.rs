@@ -77,6 +77,12 @@ unsafe extern "C" fn free(p: *mut c_void) {
     unsafe { libc::free(p) }
 }
 
+/// Instantiation, initialisation and freeing are one at a time in the process: an FMU need
+/// not be safe to instantiate from several threads at once (one built by pythonfmu starts
+/// Python's interpreter in its first instance, which two threads must not do together),
+/// and a study runs its designs on several.
+static LIFECYCLE: Mutex<()> = Mutex::new(());
+
 /// A co-simulation instance.
 pub struct Instance {
     fmu: Arc<Fmu>,
@@ -109,6 +115,7 @@ impl Instance {
         parameters: &[(u32, f64)],
         start_time_s: f64,
     ) -> Result<Self, FmiError> {
+        let _one_at_a_time = LIFECYCLE.lock().unwrap_or_else(|p| p.into_inner());
         let label = format!("{} ({name})", fmu.label());
         let log = Box::new(Log {
             label,
@@ -337,6 +344,7 @@ impl Drop for Instance {
         if self.raw.is_null() || self.fatal {
             return;
         }
+        let _one_at_a_time = LIFECYCLE.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: a live instance, freed once.
         unsafe {
             match &self.fmu.functions {
