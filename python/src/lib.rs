@@ -312,7 +312,7 @@ type RunResult = (String, Vec<String>, Vec<Vec<f64>>, Vec<String>);
 
 /// `run --json` and `run --csv` of a scene, the GIL released while it runs.
 #[pyfunction]
-#[pyo3(signature = (scene=None, scene_json=None, model=None, truck=None, preset=None, scenario=None, set=Vec::new(), rrd=None))]
+#[pyo3(signature = (scene=None, scene_json=None, model=None, truck=None, preset=None, scenario=None, set=Vec::new(), rrd=None, explain=false))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -324,33 +324,51 @@ fn run(
     scenario: Option<u32>,
     set: Vec<String>,
     rrd: Option<PathBuf>,
+    explain: bool,
 ) -> PyResult<RunResult> {
     let (scene, description) =
         scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     let models = models_of(model.as_deref(), &scene)?;
-    let result = interruptible(py, &scene, &description, &models)?;
-    py.detach(|| record_and_collect(&scene, &description, &models, rrd.as_deref(), result))
+    let (s, d, m) = (scene.clone(), description.clone(), models.clone());
+    let result = interruptible(py, move |cancel| {
+        truckride::run::run_scene_until_cancelled(&s, &d, &m, cancel)
+    })?
+    .map_err(|e| error_of(&e))?;
+    // `run --explain`: the models the split needs, run on a thread as the run is.
+    let explained = if explain {
+        let (s, d) = (scene.clone(), description.clone());
+        let e = interruptible(py, move |_| truckride::study::explain::explain(&s, &d))?
+            .map_err(|e| SimulationError::new_err(e.to_string()))?;
+        Some(e)
+    } else {
+        None
+    };
+    py.detach(|| {
+        record_and_collect(
+            &scene,
+            &description,
+            &models,
+            rrd.as_deref(),
+            result,
+            explained,
+        )
+    })
 }
 
-/// Runs the scene on a thread of its own while this one, the GIL released, waits and
-/// looks for Python's signals every 0.1 s: Ctrl-C raises KeyboardInterrupt at once and
-/// asks the run to stop (it does within a few hundred steps; nothing of it is written).
-fn interruptible(
+/// Runs `work` on a thread of its own while this one, the GIL released, waits and looks
+/// for Python's signals every 0.1 s: Ctrl-C raises KeyboardInterrupt at once and asks the
+/// work to stop (a run does within a few hundred steps; nothing of it is written).
+fn interruptible<T: Send + 'static>(
     py: Python<'_>,
-    scene: &Scene,
-    description: &Description,
-    models: &[ModelKind],
-) -> PyResult<truckride::run::RunOutput> {
+    work: impl FnOnce(&truckride::cancel::Cancel) -> T + Send + 'static,
+) -> PyResult<T> {
     use std::sync::mpsc::{RecvTimeoutError, channel};
     use truckride::cancel::Cancel;
     let (tx, rx) = channel();
     let cancel = Cancel::new();
-    let (scene, description, models) = (scene.clone(), description.clone(), models.to_vec());
     let asked = cancel.clone();
     std::thread::spawn(move || {
-        let result =
-            truckride::run::run_scene_until_cancelled(&scene, &description, &models, &asked);
-        let _ = tx.send(result);
+        let _ = tx.send(work(&asked));
     });
     let mut rx = rx;
     loop {
@@ -361,7 +379,7 @@ fn interruptible(
         });
         rx = back;
         match got {
-            Ok(result) => return result.map_err(|e| error_of(&e)),
+            Ok(result) => return Ok(result),
             Err(RecvTimeoutError::Timeout) => {
                 if let Err(interrupt) = py.check_signals() {
                     cancel.cancel();
@@ -383,10 +401,14 @@ fn record_and_collect(
     models: &[ModelKind],
     rrd: Option<&Path>,
     result: truckride::run::RunOutput,
+    explained: Option<truckride::study::explain::Explain>,
 ) -> PyResult<RunResult> {
     let summary = result.summary();
     let mut v = serde_json::to_value(&summary).map_err(|e| Error::new_err(e.to_string()))?;
     v["recording"] = serde_json::Value::Null;
+    if let Some(e) = explained {
+        v["explain"] = serde_json::to_value(&e).map_err(|e| Error::new_err(e.to_string()))?;
+    }
     if let Some(path) = rrd {
         let options = RecordingOptions {
             path: path.to_path_buf(),

@@ -125,6 +125,22 @@ def test_run_is_run_json_and_csv(tmp_path, scene, model):
         assert np.max(np.abs(got.series[name] - values)) <= 1e-12 * scale, name
 
 
+def test_run_explain_is_run_explain_json():
+    expected = cli_json("run", "scenes/bump-10kmh.toml", "--json", "--no-rrd", "--explain")
+    got = truckride.run(ROOT / "scenes/bump-10kmh.toml", explain=True)
+    for s in (expected, got.summary):
+        s.pop("scene")
+    assert got.summary == expected
+    e = got.summary["explain"]
+    # The split adds up: the structure's share, each effect's and their interaction make
+    # the total, which is the 3D seat r.m.s. against the half truck's.
+    parts = e["structure_percent"] + sum(e["effects"].values()) + e["interaction_percent"]
+    assert abs(parts - e["total_percent"]) < 1e-9 * max(1.0, abs(e["total_percent"]))
+    rms = e["seat_rms_m_s2"]
+    assert abs(100.0 * (rms["multibody"] / rms["linear"] - 1.0) - e["total_percent"]) < 1e-9
+    assert "explain" not in truckride.run(ROOT / "scenes/bump-10kmh.toml").summary
+
+
 def test_scenarios_are_scenarios_json():
     expected = cli_json("scenarios", "scenes/bump-10kmh.toml", "--only", "4,7", "--json")
     got = truckride.scenarios(ROOT / "scenes/bump-10kmh.toml", only=[4, 7])

@@ -177,10 +177,13 @@ def run(
     scenario: Optional[int] = None,
     set: Optional[Sequence[str]] = None,
     rrd: Optional[PathLike] = None,
+    explain: bool = False,
 ) -> RunResult:
     """Runs a scene (a file, or a dict with the TOML's structure; default the thesis
     bump) through `model` (linear, linearised, multibody, both, all; default the
-    scene's), as `truckride run` does; writes a rerun recording to `rrd` if given. The
+    scene's), as `truckride run` does; writes a rerun recording to `rrd` if given. With
+    `explain`, the summary's `explain` splits the 3D and the 7-DOF seat r.m.s.'s
+    difference into the 3D structure and each nonlinear effect (`run --explain`). The
     GIL is released while it runs."""
     path, scene_json = _scene_arguments(scene)
     text, names, columns, warnings = _truckride.run(
@@ -192,6 +195,7 @@ def run(
         scenario,
         list(set or []),
         None if rrd is None else os.fspath(rrd),
+        bool(explain),
     )
     _warn(warnings)
     series = {n: np.asarray(c, dtype=np.float64) for n, c in zip(names, columns)}

@@ -57,6 +57,7 @@ def run(
     scenario: Optional[int] = ...,
     set: Optional[Sequence[str]] = ...,
     rrd: Optional[PathLike] = ...,
+    explain: bool = ...,
 ) -> RunResult: ...
 def scenarios(
     scene: Union[PathLike, Mapping[str, Any], None] = ...,
