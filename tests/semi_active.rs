@@ -242,49 +242,53 @@ fn a_bad_semi_active_damper_is_refused_where_it_is() {
 /// the base; skyhook in the same places still has a lower seat a_w (8 % measured).
 #[test]
 fn skyhook_beats_the_passive_optimum_on_class_c() {
-    let root = common::root();
-    let (code, out, err) = common::truckride_in(
-        &root,
-        &[
-            "optimise",
-            "scenes/semi-active/class-c-60kmh-passive.toml",
-            "--param",
-            "seat.c=200:6000",
-            "--param",
-            "cabin_mount_rear.c=300:8000",
-            "--model",
-            "multibody",
-            "--max-evaluations",
-            "60",
-            "--json",
-        ],
+    let (optimum, base) = passive_optimum(
+        "class-c-60kmh-passive.toml",
+        &["seat.c=200:6000", "cabin_mount_rear.c=300:8000"],
+        60,
     );
-    assert_eq!(code, 0, "{err}");
-    let d: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let optimum = d["optimum"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
-    let base = d["base"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
     assert!(
         optimum < 0.9 * base,
         "passive optimum {optimum}, base {base}"
     );
-    let (code, out, err) = common::truckride_in(
-        &root,
-        &[
-            "run",
-            "scenes/semi-active/class-c-60kmh-skyhook.toml",
-            "--json",
-            "--no-rrd",
-        ],
-    );
-    assert_eq!(code, 0, "{err}");
-    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let skyhook = s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
-        .as_f64()
-        .unwrap();
+    let skyhook = cli_seat_a_w("class-c-60kmh-skyhook.toml", &[]);
     assert!(
         skyhook < 0.95 * optimum,
         "skyhook {skyhook}, passive optimum {optimum}"
     );
+}
+
+/// `truckride optimise` of a shipped scene of `scenes/semi-active/` over `parameters`
+/// (multibody, `evaluations` at most): the optimum's and the base's seat a_w, m/s^2.
+fn passive_optimum(scene: &str, parameters: &[&str], evaluations: usize) -> (f64, f64) {
+    let scene = format!("scenes/semi-active/{scene}");
+    let evaluations = evaluations.to_string();
+    let mut args = vec!["optimise", &scene, "--model", "multibody"];
+    for p in parameters {
+        args.extend(["--param", p]);
+    }
+    args.extend(["--max-evaluations", &evaluations, "--json"]);
+    let (code, out, err) = common::truckride_in(&common::root(), &args);
+    assert_eq!(code, 0, "{err}");
+    let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let a_w = |design: &str| d[design]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
+    (a_w("optimum"), a_w("base"))
+}
+
+/// `truckride run` of a shipped scene of `scenes/semi-active/` with `--set` overrides: the
+/// 3D truck's seat vertical a_w, m/s^2.
+fn cli_seat_a_w(scene: &str, set: &[&str]) -> f64 {
+    let scene = format!("scenes/semi-active/{scene}");
+    let mut args = vec!["run", &scene, "--json", "--no-rrd"];
+    for s in set {
+        args.extend(["--set", s]);
+    }
+    let (code, out, err) = common::truckride_in(&common::root(), &args);
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
+        .as_f64()
+        .unwrap()
 }
 
 /// The full truck's pair on class C: skyhook in the rear cab modules' and the seats'
@@ -315,13 +319,7 @@ fn skyhook_dampers_help_the_full_truck_too() {
             "element.cabin_mount_rear.force_n" => &module[..],
             name => b.get(name).unwrap(),
         };
-        let rms = (c.values.iter().map(|v| v * v).sum::<f64>() / c.values.len() as f64).sqrt();
-        let diff = c
-            .values
-            .iter()
-            .zip(other)
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0, f64::max);
+        let (diff, rms) = common::largest_difference(&c.values, other);
         assert!(
             diff <= 1e-9 * rms.max(1e-12),
             "{}: {diff} against r.m.s. {rms}",
@@ -337,50 +335,20 @@ fn skyhook_dampers_help_the_full_truck_too() {
 /// c_min 100 N s/m) 21 % below (0.500), for 24 mm of seat travel (the optimum's: 29 mm).
 #[test]
 fn skyhook_beats_the_full_trucks_passive_optimum() {
-    let root = common::root();
-    let (code, out, err) = common::truckride_in(
-        &root,
+    let (optimum, base) = passive_optimum(
+        "full-truck-class-c-60kmh-passive.toml",
         &[
-            "optimise",
-            "scenes/semi-active/full-truck-class-c-60kmh-passive.toml",
-            "--param",
             "seat_damper.c_rebound=300:6000",
-            "--param",
             "seat_damper.c_compression=300:6000",
-            "--param",
             "cabin_mount_rear.c=300:8000",
-            "--model",
-            "multibody",
-            "--max-evaluations",
-            "30",
-            "--json",
         ],
+        30,
     );
-    assert_eq!(code, 0, "{err}");
-    let d: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let optimum = d["optimum"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
-    let base = d["base"]["metrics"]["seat.a_w_m_s2"].as_f64().unwrap();
     assert!(
         optimum < 0.92 * base,
         "passive optimum {optimum}, base {base}"
     );
-    let skyhook = |set: &[&str]| {
-        let mut args = vec![
-            "run",
-            "scenes/semi-active/full-truck-class-c-60kmh-skyhook.toml",
-            "--json",
-            "--no-rrd",
-        ];
-        for s in set {
-            args.extend(["--set", s]);
-        }
-        let (code, out, err) = common::truckride_in(&root, &args);
-        assert_eq!(code, 0, "{err}");
-        let s: serde_json::Value = serde_json::from_str(&out).unwrap();
-        s["models"]["multibody"]["seat"]["axes"]["z"]["a_w_m_s2"]
-            .as_f64()
-            .unwrap()
-    };
+    let skyhook = |set: &[&str]| cli_seat_a_w("full-truck-class-c-60kmh-skyhook.toml", set);
     let shipped = skyhook(&[]);
     assert!(
         shipped < 0.97 * optimum,

@@ -95,14 +95,7 @@ fn largest_relative_difference(a: &MultibodyRun, b: &MultibodyRun) -> (f64, Stri
     assert_eq!(a.series.time_s, b.series.time_s);
     let mut worst = (0.0, String::new());
     for c in &a.series.channels {
-        let other = b.series.get(&c.name).unwrap();
-        let rms = (c.values.iter().map(|v| v * v).sum::<f64>() / c.values.len() as f64).sqrt();
-        let diff = c
-            .values
-            .iter()
-            .zip(other)
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0, f64::max);
+        let (diff, rms) = common::largest_difference(&c.values, b.series.get(&c.name).unwrap());
         let relative = if rms > 0.0 { diff / rms } else { diff };
         if relative > worst.0 {
             worst = (relative, c.name.clone());

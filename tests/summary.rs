@@ -6,15 +6,12 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 use truckride::elements::{Law, SpringDamper};
-use truckride::multibody::{
-    GuideSpec, Mechanism, MechanismBody, MechanismElement, MultibodyModel, NonlinearEffects,
-};
+use truckride::multibody::{MultibodyModel, NonlinearEffects};
 use truckride::report::comparison::{self, ROWS};
 use truckride::scene::{ModelKind, Scene};
-use truckride::vehicle::{BodyRole, ElementRole, Plate};
+use truckride::vehicle::ElementRole;
 
 fn run_json(args: &[&str]) -> Value {
     let dir = common::scratch(&format!("summary-{}", args.len()));
@@ -229,36 +226,12 @@ fn text_table_and_groups_listed_once() {
 fn overdamped_one_mass_has_two_time_constants() {
     let (m, k, zeta): (f64, f64, f64) = (100.0, 1e4, 2.0);
     let c = 2.0 * zeta * (k * m).sqrt();
-    let mut mass = MechanismBody::free(
-        "mass",
-        BodyRole::Other,
+    let mech = common::one_mass(
         m,
-        Matrix3::identity() * 2.0,
-        Vector3::new(0.0, 0.0, 0.5),
+        Law::new(SpringDamper::vertical(k, c)),
+        ElementRole::SeatSuspension,
+        9.81,
     );
-    mass.guide = Some(GuideSpec {
-        parent: "world".into(),
-        free_translations: vec![Vector3::z()],
-        free_rotations: vec![],
-    });
-    let mech = Mechanism {
-        bodies: vec![
-            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
-            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
-            mass,
-        ],
-        elements: vec![MechanismElement {
-            name: "spring".into(),
-            group: "spring".into(),
-            role: ElementRole::SeatSuspension,
-            parent: "plate".into(),
-            child: "mass".into(),
-            parent_point_m: Vector3::zeros(),
-            child_point_m: Vector3::new(0.0, 0.0, 0.5),
-            law: Law::new(SpringDamper::vertical(k, c)),
-        }],
-        gravity_m_s2: 9.81,
-    };
     let model = MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap();
     let modes = model.modes().unwrap();
     assert_eq!(modes.modes.len(), 2, "{:?}", modes.modes);

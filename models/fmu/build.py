@@ -20,7 +20,9 @@ def main() -> int:
     dest.mkdir(parents=True, exist_ok=True)
     for source, tool in SOURCES.items():
         subprocess.run(
-            [sys.executable, "-m", tool, "build", "-f", str(HERE / source), "-d", str(dest)],
+            # The law both share goes into each FMU as a project file.
+            [sys.executable, "-m", tool, "build", "-f", str(HERE / source), "-d", str(dest),
+             str(HERE / "skyhook_law.py")],
             check=True,
             stdout=subprocess.DEVNULL,
         )

@@ -7,26 +7,12 @@ Output `force_n`: the damper's force on the child along the extension (positive 
 the attachment points apart). Parameters: `c_sky`, `c_min`, `c_max` (N s/m), `on_off`
 (1: on-off, 0: continuous), `force_max_n` (N).
 
-    demand = -c_sky v_child
-    c = clamp(-demand / rate, c_min, c_max) where demand * rate < 0 (c_max when on-off),
-        else c_min
-    force_n = clamp(-c rate, -force_max_n, force_max_n)
-
-(Karnopp, Crosby and Harwood 1974.) Built by `python3 models/fmu/build.py`.
+The law is `skyhook_law.py` (bundled into the FMU). Built by `python3 models/fmu/build.py`.
 """
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 
-
-def skyhook_force(c_sky, c_min, c_max, on_off, force_max_n, rate, child_velocity):
-    demand = -c_sky * child_velocity
-    if demand * rate >= 0.0:
-        c = c_min
-    elif on_off != 0.0:
-        c = c_max
-    else:
-        c = min(max(-demand / rate, c_min), c_max)
-    return min(max(-c * rate, -force_max_n), force_max_n)
+from skyhook_law import skyhook_force
 
 
 class SkyhookDamper(Fmi2Slave):

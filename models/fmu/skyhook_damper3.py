@@ -5,16 +5,7 @@ inputs, the output and the law). Built by `python3 models/fmu/build.py`.
 
 from pythonfmu3 import Fmi3Causality, Fmi3Slave, Fmi3Variability, Float64
 
-
-def skyhook_force(c_sky, c_min, c_max, on_off, force_max_n, rate, child_velocity):
-    demand = -c_sky * child_velocity
-    if demand * rate >= 0.0:
-        c = c_min
-    elif on_off != 0.0:
-        c = c_max
-    else:
-        c = min(max(-demand / rate, c_min), c_max)
-    return min(max(-c * rate, -force_max_n), force_max_n)
+from skyhook_law import skyhook_force
 
 
 class SkyhookDamper3(Fmi3Slave):

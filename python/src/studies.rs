@@ -141,6 +141,28 @@ fn road_of(
     })
 }
 
+/// `NAME.FIELD=FROM:TO[:N]` design parameters, read as `--param` reads them.
+fn parameters_of(texts: &[String]) -> PyResult<Vec<truckride::study::design::Parameter>> {
+    texts
+        .iter()
+        .map(|p| {
+            truckride::study::design::Parameter::parse(p, "parameters")
+                .map_err(|e| SceneError_::new_err(e.to_string()))
+        })
+        .collect()
+}
+
+/// `METRIC<=LIMIT` or `METRIC>=LIMIT` constraints, read as `--constraint` reads them.
+fn constraints_of(texts: &[String]) -> PyResult<Vec<truckride::study::design::Constraint>> {
+    texts
+        .iter()
+        .map(|c| {
+            truckride::study::design::Constraint::parse(c)
+                .map_err(|e| SceneError_::new_err(e.to_string()))
+        })
+        .collect()
+}
+
 fn sweep_model(model: &str) -> PyResult<truckride::study::sweep::SweepModel> {
     use truckride::study::sweep::SweepModel;
     match model {
@@ -179,7 +201,7 @@ pub fn optimise(
     scenario: Option<u32>,
     set: Vec<String>,
 ) -> PyResult<(String, Vec<String>)> {
-    use truckride::study::design::{Constraint, DEFAULT_OBJECTIVE, Parameter};
+    use truckride::study::design::DEFAULT_OBJECTIVE;
     use truckride::study::optimise::OptimiseSpec;
     let bad = |t: String| SceneError_::new_err(t);
     let (scene, description) =
@@ -196,17 +218,11 @@ pub fn optimise(
     }
     let model = sweep_model(model)?;
     let spec = OptimiseSpec {
-        parameters: parameters
-            .iter()
-            .map(|p| Parameter::parse(p, "parameters").map_err(|e| bad(e.to_string())))
-            .collect::<PyResult<Vec<_>>>()?,
+        parameters: parameters_of(&parameters)?,
         model,
         road: road_of(road, road_class, speed_kmh, tracks, seed, duration_s, model)?,
         objective: objective.unwrap_or_else(|| DEFAULT_OBJECTIVE.to_string()),
-        constraints: constraints
-            .iter()
-            .map(|c| Constraint::parse(c).map_err(|e| bad(e.to_string())))
-            .collect::<PyResult<Vec<_>>>()?,
+        constraints: constraints_of(&constraints)?,
         seed,
         initial_samples,
         max_evaluations,
@@ -308,9 +324,7 @@ pub fn study(
     scenario: Option<u32>,
     set: Vec<String>,
 ) -> PyResult<(String, Vec<String>)> {
-    use truckride::study::design::{
-        self, Constraint, DEFAULT_OBJECTIVE, Parameter, Sampling, Shard, StudySpec,
-    };
+    use truckride::study::design::{self, DEFAULT_OBJECTIVE, Sampling, Shard, StudySpec};
     let bad = |t: String| SceneError_::new_err(t);
     let (scene, description) =
         scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
@@ -346,18 +360,12 @@ pub fn study(
     };
     let model = sweep_model(model)?;
     let spec = StudySpec {
-        parameters: parameters
-            .iter()
-            .map(|p| Parameter::parse(p, "parameters").map_err(|e| bad(e.to_string())))
-            .collect::<PyResult<Vec<_>>>()?,
+        parameters: parameters_of(&parameters)?,
         sampling,
         model,
         road: road_of(road, road_class, speed_kmh, tracks, seed, duration_s, model)?,
         objective: objective.unwrap_or_else(|| DEFAULT_OBJECTIVE.to_string()),
-        constraints: constraints
-            .iter()
-            .map(|c| Constraint::parse(c).map_err(|e| bad(e.to_string())))
-            .collect::<PyResult<Vec<_>>>()?,
+        constraints: constraints_of(&constraints)?,
     };
     let prepared = design::prepare(&scene, &description, &spec).map_err(|e| bad(e.to_string()))?;
     let warnings = prepared.header.warnings.clone();

@@ -129,20 +129,20 @@ impl Controlled {
                 ControllerInput::ChildAcceleration => child_a,
             };
         }
-        let element = s.element.clone();
+        let element = &s.element;
         s.instance
             .set_reals(&s.vrs, &s.values)
-            .map_err(|e| failed(&element, e))?;
+            .map_err(|e| failed(element, e))?;
         s.instance
             .do_step(t, s.every as f64 * dt_s)
-            .map_err(|e| failed(&element, e))?;
+            .map_err(|e| failed(element, e))?;
         let mut force = [0.0];
         s.instance
             .get_reals(&[s.force_vr], &mut force)
-            .map_err(|e| failed(&element, e))?;
+            .map_err(|e| failed(element, e))?;
         if !force[0].is_finite() {
             return Err(failed(
-                &element,
+                element,
                 format!(
                     "FMU {} gave force_n = {} at t = {t} s",
                     s.instance.fmu().path.display(),

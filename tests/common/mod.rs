@@ -175,3 +175,15 @@ pub fn recording_rows(path: &Path) -> (std::collections::BTreeMap<String, usize>
     }
     (rows, activated)
 }
+
+/// The largest absolute difference between a channel and another one of the same
+/// length, and the first one's r.m.s.: how two runs' series compare.
+pub fn largest_difference(reference: &[f64], other: &[f64]) -> (f64, f64) {
+    assert_eq!(reference.len(), other.len());
+    let diff = reference
+        .iter()
+        .zip(other)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    (diff, truckride::dsp::rms(reference))
+}
