@@ -104,8 +104,8 @@ fn largest_relative_difference(a: &MultibodyRun, b: &MultibodyRun) -> (f64, Stri
     worst
 }
 
-/// Every shipped `*-skyhook-fmu.toml` scene (the thesis truck on class B, C and D, the full
-/// truck on class C) prints what its built-in twin `*-skyhook.toml` prints, both models,
+/// Every shipped `*-skyhook-fmu.toml` scene (both trucks on class B, C and D) prints what
+/// its built-in twin `*-skyhook.toml` prints, both models,
 /// every metric: the FMU's controller is the built-in law's, called at the physics step.
 #[test]
 fn each_fmu_scene_is_its_built_in_twin() {
@@ -115,7 +115,7 @@ fn each_fmu_scene_is_its_built_in_twin() {
         .iter()
         .filter(|p| p.to_string_lossy().ends_with("-skyhook-fmu.toml"))
         .collect();
-    assert_eq!(fmu.len(), 4, "{fmu:?}");
+    assert_eq!(fmu.len(), 6, "{fmu:?}");
     for scene in fmu {
         let name = scene.file_name().unwrap().to_string_lossy().to_string();
         let twin = name.replace("-fmu", "");
@@ -317,10 +317,10 @@ fn a_passive_damper_fmu_is_the_spring_damper_of_its_damping() {
 }
 
 /// Bad FMUs, each refused before the run or stopping it with the element and the FMU
-/// named, and no output left: no `force_n` (its variables listed), a model-exchange-only
-/// FMU, an instantiation that fails, a NaN force, a step that fails (its log message
-/// shown), a missing file, a parameter it does not have, a communication step that is not
-/// whole.
+/// named, and no output left: no `force_n` (its variables listed), an input outside the
+/// contract, a model-exchange-only FMU, an instantiation that fails, a NaN force, a step
+/// that fails (its log message shown), a missing file, a parameter it does not have, a
+/// communication step that is not whole.
 #[test]
 fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
     let Some(dir) = built() else { return };
@@ -330,6 +330,13 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
     rewrite_description(&components.join("PassiveDamper.fmu"), &me_fmu, |xml| {
         xml.replace("<CoSimulation", "<ModelExchange")
     });
+    // An input outside the element's contract: the passive damper's rate renamed.
+    let foreign_input = components.join("ForeignInput.fmu");
+    rewrite_description(
+        &components.join("PassiveDamper.fmu"),
+        &foreign_input,
+        |xml| xml.replace("\"rate_m_s\"", "\"speed_kmh\""),
+    );
     let text = std::fs::read_to_string(dir.join("models/truck-skyhook-fmu.toml")).unwrap();
     let with = |fmu: &str, extra: &str| {
         text.replacen(
@@ -349,6 +356,11 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
             with(&me_fmu.display().to_string(), ""),
             "refused",
             "it is not a co-simulation FMU (it has ModelExchange only)",
+        ),
+        (
+            with(&foreign_input.display().to_string(), ""),
+            "refused",
+            "input 'speed_kmh' is none a force element gives (it gives time_s, deflection_m, rate_m_s,",
         ),
         (
             with("fmu/missing.fmu", ""),
