@@ -1,5 +1,6 @@
 //! Speed of the design studies on two cores (rayon), targets from the studies issue:
-//! a linear sweep of 100 x 100 cabin-mount designs over the thesis bump in at most 5 s;
+//! a linear sweep of 100 x 100 cabin-mount designs over the thesis bump in at most 1 s
+//! (issue 25; 5 s before the designs were stepped in modal coordinates);
 //! the same grid on an ISO 8608 road in the frequency domain in at most 0.5 s; the twelve
 //! design scenarios through the multibody model in at most 10 s.
 

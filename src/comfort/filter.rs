@@ -237,3 +237,55 @@ impl WeightingFilter {
         self.deviation_db
     }
 }
+
+/// One weighting filter run on `L` signals at once (the designs of a study stepped
+/// together): the same sections and the same operations in the same order as
+/// [`WeightingFilter::process`], so each lane is that filter's output bit for bit, laid
+/// out for the compiler to vectorise across lanes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightingLanes<const L: usize> {
+    sections: Vec<([f64; NB], [f64; 2])>,
+    state: Vec<[[f64; L]; NB - 1]>,
+}
+
+impl<const L: usize> WeightingLanes<L> {
+    /// `L` copies of `filter`, at rest.
+    pub fn new(filter: &WeightingFilter) -> Self {
+        WeightingLanes {
+            sections: filter.sections.iter().map(|s| (s.b, s.a)).collect(),
+            state: vec![[[0.0; L]; NB - 1]; filter.sections.len()],
+        }
+    }
+
+    /// Filters one sample of each lane.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane loops over several arrays: vectorised
+    pub fn process(&mut self, x: [f64; L]) -> [f64; L] {
+        let mut v = x;
+        for (&(b, a), state) in self.sections.iter().zip(self.state.iter_mut()) {
+            // Coefficients and state in locals: the compiler then knows they do not alias
+            // and vectorises across lanes.
+            let [mut s0, mut s1, mut s2, mut s3] = *state;
+            let mut y = [0.0; L];
+            for l in 0..L {
+                y[l] = b[0] * v[l] + s0[l];
+            }
+            // Row by row: each row takes the next row's old value.
+            for l in 0..L {
+                s0[l] = b[1] * v[l] - a[0] * y[l] + s1[l];
+            }
+            for l in 0..L {
+                s1[l] = b[2] * v[l] - a[1] * y[l] + s2[l];
+            }
+            for l in 0..L {
+                s2[l] = b[3] * v[l] + s3[l];
+            }
+            for l in 0..L {
+                s3[l] = b[4] * v[l];
+            }
+            *state = [s0, s1, s2, s3];
+            v = y;
+        }
+        v
+    }
+}

@@ -11,7 +11,9 @@ mod meter;
 mod weighting;
 
 pub use bands::{BANDS, ComfortBand, comfort_bands, describe};
-pub use filter::{BILINEAR_FROM_HZ, CHECK_BAND_HZ, MAX_DEVIATION_DB, WeightingFilter};
+pub use filter::{
+    BILINEAR_FROM_HZ, CHECK_BAND_HZ, MAX_DEVIATION_DB, WeightingFilter, WeightingLanes,
+};
 pub use measured::{ChannelSpec, MeasuredInput, MeasuredReport, SeatResult, axis_of, evaluate_csv};
 pub use meter::{
     AxisMeter, AxisResult, CREST_FACTOR_LIMIT, MTVV_RATIO_LIMIT, RUNNING_RMS_TAU_S,

@@ -21,6 +21,7 @@ pub mod modal;
 mod modes;
 mod mount_sweep;
 mod response;
+mod streamed;
 
 use nalgebra::{SMatrix, SVector};
 
@@ -31,6 +32,9 @@ pub use modal::{SEAT_MODE_MAX_DAMPING_RATIO, SEAT_MODE_MIN_ENERGY_FRACTION};
 pub use modes::{Mode, Modes};
 pub use mount_sweep::{MountSweep, MountSweepResponse};
 pub use response::{Discretisation, LinearResponse, RoadSamples};
+pub use streamed::{
+    LANES, MAX_ELEMENTS, MODAL_TOLERANCE, StudyResponse, StudyRoad, hold_gains, study_responses,
+};
 
 /// Number of degrees of freedom.
 pub const N_DOF: usize = 7;

@@ -21,26 +21,44 @@ impl Evaluation {
     }
 }
 
-/// The linear model run in time on sampled road inputs: the seat's Wk-weighted r.m.s.
-/// (only a_w is needed here, not the whole ISO evaluation) and the mount travel.
-pub(super) fn linear_time(half: &HalfTruck, road: &RoadSamples) -> Evaluation {
-    let run = || -> Result<Evaluation, StudyError> {
-        let r = half.simulate(road)?;
-        let seat = r.acceleration(HalfTruckDof::Seat);
-        let a_w = rms(&comfort::weighted(&seat, Weighting::Wk, 1.0 / road.step_s)?);
-        let travel = CABIN_MOUNTS
+/// Designs of the linear model run in time on the sampled road, [`crate::linear::LANES`]
+/// at a time in modal coordinates ([`study_responses`]): the seat's Wk-weighted r.m.s.
+/// (only a_w is needed here, not the whole ISO evaluation), the mount travel and the
+/// seat damped natural frequency of each.
+pub(super) fn linear_time(
+    half: &HalfTruck,
+    road: &StudyRoad,
+    values: &[[f64; 4]],
+) -> Vec<(Evaluation, Option<f64>)> {
+    let trucks: Vec<Result<HalfTruck, StudyError>> =
+        values.iter().map(|&v| with_mounts(half, v)).collect();
+    let ok: Vec<&HalfTruck> = trucks.iter().filter_map(|t| t.as_ref().ok()).collect();
+    let mounts: Vec<usize> = ok.first().map_or_else(Vec::new, |h| {
+        CABIN_MOUNTS
             .iter()
-            .filter_map(|n| half.element_index(n))
-            .map(|i| crate::dsp::peak_abs(&r.deflection(i)))
-            .fold(0.0, f64::max);
-        Ok(Evaluation {
-            a_w_m_s2: Some(a_w),
-            rms_m_s2: Some(rms(&seat)),
-            max_travel_m: Some(travel),
-            error: None,
+            .filter_map(|n| h.element_index(n))
+            .collect()
+    });
+    let mut responses = study_responses(&ok, road, &mounts).into_iter();
+    trucks
+        .iter()
+        .map(|t| match t {
+            Err(e) => (Evaluation::failed(e), None),
+            Ok(_) => match responses.next() {
+                Some(Ok(r)) => (
+                    Evaluation {
+                        a_w_m_s2: Some(r.seat_a_w_m_s2),
+                        rms_m_s2: Some(r.seat_rms_m_s2),
+                        max_travel_m: Some(r.peak_deflection_m.iter().copied().fold(0.0, f64::max)),
+                        error: None,
+                    },
+                    r.modes.ok().and_then(|m| m.seat_damped_hz()),
+                ),
+                Some(Err(e)) => (Evaluation::failed(e), None),
+                None => (Evaluation::failed("no response"), None),
+            },
         })
-    };
-    run().unwrap_or_else(Evaluation::failed)
+        .collect()
 }
 
 /// Precomputed frequency-domain weights of an ISO 8608 road.

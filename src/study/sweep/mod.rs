@@ -24,12 +24,12 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::{GridAxis, StudyError, progress};
-use crate::comfort::{self, Weighting};
-use crate::dsp::{frequency_grid, rms};
+use crate::dsp::frequency_grid;
 use crate::excitation::{ExcitationSpec, Iso8608Spec, KMH_TO_M_S, PlateSelection};
 use crate::excitation::{RoadClass, TrackCoherence, reference_psd_m3};
 use crate::linear::{
-    FrfOutput, HalfTruck, HalfTruckDof, MountSweep, Quantity, RoadInput, RoadSamples,
+    FrfOutput, HalfTruck, HalfTruckDof, LANES, MountSweep, Quantity, RoadInput, StudyRoad,
+    study_responses,
 };
 use crate::plot::{self, Boundary, Line, Mark};
 use crate::run::{road_samples, run_scene};
@@ -51,8 +51,8 @@ pub const CABIN_MOUNTS: [&str; 2] = [
 /// Rattle space when the mounts do not state their travel, m.
 pub const DEFAULT_RATTLE_SPACE_M: f64 = 0.04;
 
-/// Most designs a linear sweep in time may have: about 0.3 ms each for a 10 s scene,
-/// 40 000 take a minute on two cores.
+/// Most designs a linear sweep in time may have: about 0.18 ms of CPU each for a 10 s scene,
+/// 40 000 take about 4 s on two cores.
 pub const MAX_POINTS_LINEAR_TIME: usize = 40_000;
 /// Most designs a linear sweep in the frequency domain may have (about 20 us each).
 pub const MAX_POINTS_FREQUENCY: usize = 1_000_000;
@@ -271,7 +271,7 @@ fn limit(model: SweepModel, frequency_domain: bool) -> (usize, &'static str) {
         ),
         (SweepModel::Linear, false) => (
             MAX_POINTS_LINEAR_TIME,
-            "a linear design run in time costs about 0.3 ms per 10 s of road; 40 000 take minutes",
+            "a linear design run in time costs about 0.18 ms per 10 s of road; 40 000 take seconds",
         ),
         (SweepModel::Multibody, _) => (
             MAX_POINTS_MULTIBODY,
@@ -342,35 +342,52 @@ pub fn run(
         .flat_map(|&k| cs.iter().map(move |&c| (k, c)))
         .collect();
     let (prepared, road_label) = PreparedRoad::new(spec, scene, &truck, &half)?;
-    // One design: the half truck with its mounts (for its seat mode, and the run when
-    // the linear model runs in time), and what the road gives.
-    let design = |v: [f64; 4]| -> (Evaluation, Option<f64>) {
-        let h = match with_mounts(&half, v) {
-            Ok(h) => h,
-            Err(e) => return (Evaluation::failed(e), None),
-        };
-        let e = match &prepared {
-            PreparedRoad::Time(road) => linear_time(&h, road),
-            PreparedRoad::Frequency(fd) => fd.evaluate(v),
-            PreparedRoad::Multibody(s) => multibody(s, description, v),
-        };
-        (e, seat_damped_hz(&h))
+    // A few designs at a time (the linear model in time steps them together): each
+    // design's evaluation and its seat damped natural frequency.
+    let evaluate = |values: &[[f64; 4]]| -> Vec<(Evaluation, Option<f64>)> {
+        if let PreparedRoad::Time(road) = &prepared {
+            return linear_time(&half, road, values);
+        }
+        values
+            .iter()
+            .map(|&v| {
+                let h = match with_mounts(&half, v) {
+                    Ok(h) => h,
+                    Err(e) => return (Evaluation::failed(e), None),
+                };
+                let e = match &prepared {
+                    PreparedRoad::Frequency(fd) => fd.evaluate(v),
+                    PreparedRoad::Multibody(s) => multibody(s, description, v),
+                    PreparedRoad::Time(_) => unreachable!("evaluated above"),
+                };
+                (e, seat_damped_hz(&h))
+            })
+            .collect()
     };
 
     let bar = progress(designs.len() as u64, "sweep");
+    let values: Vec<[f64; 4]> = designs
+        .iter()
+        .map(|&(k, c)| mount_values(spec.mounts, base_values, k, c))
+        .collect();
     let grid: Vec<DesignPoint> = designs
-        .par_iter()
-        .map(|&(k, c)| {
-            let v = mount_values(spec.mounts, base_values, k, c);
-            let (e, hz) = design(v);
-            let point = judge(k, c, e, hz, &constraints);
-            bar.inc(1);
-            point
+        .par_chunks(LANES)
+        .zip(values.par_chunks(LANES))
+        .flat_map_iter(|(points, values)| {
+            let evaluations = evaluate(values);
+            bar.inc(points.len() as u64);
+            points
+                .iter()
+                .zip(evaluations)
+                .map(|(&(k, c), (e, hz))| judge(k, c, e, hz, &constraints))
+                .collect::<Vec<_>>()
         })
         .collect();
     bar.finish_and_clear();
 
-    let (base_eval, _) = design(base_values);
+    let (base_eval, _) = evaluate(&[base_values])
+        .pop()
+        .expect("one evaluation per design");
     let base = BaseDesign {
         k5: base_values[0],
         c5: base_values[1],
@@ -431,7 +448,7 @@ fn check_grid(spec: &SweepSpec, frequency_domain: bool) -> Result<(), StudyError
 /// in time, the ISO 8608 road's spectra for it in frequency, or the scene the 3D truck
 /// runs.
 enum PreparedRoad {
-    Time(RoadSamples),
+    Time(StudyRoad),
     Frequency(Box<FrequencyDomain>),
     Multibody(Box<Scene>),
 }
@@ -451,7 +468,7 @@ impl PreparedRoad {
                     .map_err(crate::run::RunError::from)?;
                 let plates = ex.sample(scene.output_step_s(), scene.output_samples());
                 (
-                    PreparedRoad::Time(road_samples(&plates)),
+                    PreparedRoad::Time(StudyRoad::new(road_samples(&plates))?),
                     scene_label(scene),
                 )
             }
