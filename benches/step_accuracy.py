@@ -5,7 +5,11 @@ multibody --no-rrd` at the scene's step (best of three, process start included),
 seat and cab channel's r.m.s. against a converged run at 0.125 ms (relative difference of
 the r.m.s., and of the series; on the symmetric thesis bump the lateral and roll channels
 are the asymmetry, read by their values); then the roll and lateral responses on the symmetric
-thesis bump of both trucks (cab roll r.m.s., rad; seat lateral r.m.s., m/s^2).
+thesis bump of both trucks (cab roll r.m.s., rad; seat lateral r.m.s., m/s^2). Then the
+other two speeds of issue 25: what a recording adds to the run it records (the default
+models on the 20-s thesis bump, `--rrd` against `--no-rrd`, best of five each, the file
+written and synced) and the 100 x 100 linear cab-mount sweep on the thesis bump (best of
+three, two threads).
 
     cargo build --release && python3 benches/step_accuracy.py
 """
@@ -100,6 +104,25 @@ for label, truck in [("thesis truck", "models/truck.toml"), ("full truck", "mode
         "seat_lateral_a_w_m_s2": m["seat"]["axes"]["y"]["a_w_m_s2"],
     }
 
+def best_of(n, args):
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        subprocess.run(args, check=True, capture_output=True)
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+bump20 = scene("rec", "scenes/bump-10kmh.toml", "models/truck.toml", 20.0, 0.002)
+bare = best_of(5, [exe, "run", str(bump20), "--no-rrd", "--json"])
+recorded = best_of(5, [exe, "run", str(bump20), "--rrd", str(work / "bump20.rrd"), "--json"])
+rrd_mib = (work / "bump20.rrd").stat().st_size / 2**20
+sweep_s = best_of(3, [exe, "sweep", "--k", "20000:200000:100", "--c", "500:10000:100",
+                      "--no-cross-check", "--json"])
+speeds = {"run_without_recording_s": bare, "run_with_recording_s": recorded,
+          "recording_share_percent": 100.0 * (recorded / bare - 1.0), "rrd_mib": rrd_mib,
+          "linear_sweep_100x100_s": sweep_s}
+
 for label, r in report.items():
     print(f"{label}: {r['real_time_factor']:.0f}x real time ({r['run_s']:.3f} s)")
     for c, e in r["channels"].items():
@@ -108,4 +131,7 @@ for label, r in report.items():
 print("symmetric thesis bump at 2 ms:")
 for label, s in symmetric.items():
     print(f"  {label:<14} cab roll r.m.s. {s['cab_roll_rms_rad']:.3e} rad, seat lateral a_w {s['seat_lateral_a_w_m_s2']:.3e} m/s^2")
-print(json.dumps({"runs": report, "symmetric": symmetric}))
+print(f"recording: run {bare:.3f} s without, {recorded:.3f} s with ({rrd_mib:.2f} MiB): "
+      f"+{speeds['recording_share_percent']:.1f} % of the run")
+print(f"linear sweep 100 x 100 on the thesis bump: {sweep_s:.3f} s")
+print(json.dumps({"runs": report, "symmetric": symmetric, "speeds": speeds}))

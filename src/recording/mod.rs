@@ -3,8 +3,9 @@
 //! the file (`rerun FILE.rrd`) shows the comparison without any manual layout.
 //!
 //! Everything is on one `sim_time` timeline; series and poses are sent as columns
-//! (`send_columns`), geometry once as static data. The recording is built in memory and
-//! handed back as bytes, so that the caller writes it with the run's other outputs
+//! (`send_columns`), geometry once as static data. The recording is built in memory (each
+//! message encoded as rerun hands it over, beside the simulation: `sink`) and handed back
+//! as bytes, so that the caller writes it with the run's other outputs
 //! (`crate::output::OutputSet`): a run that fails, or is interrupted, leaves no recording.
 //!
 //! Two runs of the same inputs record the same data. What differs between their `.rrd`
@@ -17,6 +18,7 @@ mod geometry;
 mod layout;
 mod plots;
 mod session;
+mod sink;
 
 use std::path::{Path, PathBuf};
 

@@ -11,7 +11,7 @@ use super::*;
 /// dropped before that leaves nothing behind.
 pub struct Session {
     rec: Option<RecordingStream>,
-    storage: rerun::sink::MemorySinkStorage,
+    bytes: super::sink::EncodedBytes,
     path: PathBuf,
     animation_rate_hz: f64,
     frames: usize,
@@ -44,10 +44,12 @@ impl Session {
             path: path.clone(),
             message: e.to_string(),
         };
-        let (rec, storage) = RecordingStreamBuilder::new("truckride")
+        let rec = RecordingStreamBuilder::new("truckride")
             .recording_id(options.recording_id.clone())
-            .memory()
+            .buffered()
             .map_err(|e| error(&e))?;
+        let (sink, bytes) = super::sink::encoding_sink().map_err(|e| error(&e))?;
+        rec.set_sink(Box::new(sink));
         rec.set_log_time_enabled(false);
         // A recording id of our own means rerun sends no properties: the name is sent
         // here, so that the viewer lists the recording by it (not as `<unknown>`).
@@ -55,7 +57,7 @@ impl Session {
             .map_err(|e| error(&e))?;
         let mut session = Session {
             rec: None,
-            storage,
+            bytes,
             path,
             animation_rate_hz: options.animation_rate_hz,
             frames: 0,
@@ -182,7 +184,7 @@ impl Session {
         logged.map_err(|e| self.error(&e))?;
         let rec = self.rec.take().expect("an open session");
         rec.flush_blocking().map_err(|e| self.error(&e))?;
-        let bytes = self.storage.drain_as_bytes().map_err(|e| self.error(&e))?;
+        let bytes = self.bytes.finish().map_err(|e| self.error(&e))?;
         drop(rec);
         Ok(Recording { bytes, frames })
     }
