@@ -77,6 +77,14 @@ pub(crate) fn build(
     })
 }
 
+/// Gauss-Seidel passes of rapier's joint solver per step, for the velocities and for the
+/// position correction. One of each leaves mirrored guides (the two seats) solved one side
+/// first: the symmetric thesis truck on the symmetric bump rolled 1.3e-9 rad, the full
+/// truck 1.0e-6 rad. Five of each solve them to rounding (3e-17 and 1e-15 rad; four leave
+/// the full truck's seat lateral acceleration at 2e-10 m/s^2), for about 15 % more time
+/// per step (`benches/step_accuracy.py`).
+pub(crate) const JOINT_SOLVER_PASSES: usize = 5;
+
 /// An empty world stepped by symplectic Euler at `dt_s`.
 fn physics_world(gravity_m_s2: f64, dt_s: f64) -> PhysicsWorld {
     let mut physics = PhysicsWorld {
@@ -89,6 +97,10 @@ fn physics_world(gravity_m_s2: f64, dt_s: f64) -> PhysicsWorld {
     // No colliders, so no continuous collision detection: rapier then skips its CCD
     // bookkeeping for every body.
     physics.integration_parameters.max_ccd_substeps = 0;
+    physics.integration_parameters.num_internal_pgs_iterations = JOINT_SOLVER_PASSES;
+    physics
+        .integration_parameters
+        .num_internal_stabilization_iterations = JOINT_SOLVER_PASSES;
     physics
 }
 
@@ -180,7 +192,8 @@ fn guide_joint(
     else {
         return Ok(None);
     };
-    let p = &model.bodies[*parent];
+    let parent = solver_parent(model, *parent, free_translations);
+    let p = &model.bodies[parent];
     let anchor1 = vec(&(p.rotation.inverse() * (joint_point - p.origin)));
     let anchor2 = vec(&(b.rotation.inverse() * (joint_point - b.origin)));
     let to_parent = |a: &nalgebra::Vector3<f64>| vec(&(p.rotation.inverse() * a));
@@ -231,5 +244,38 @@ fn guide_joint(
                 .build()
         }
     };
-    Ok(Some((*parent, joint)))
+    Ok(Some((parent, joint)))
+}
+
+/// The body a guide's constraint is written against: its parent, or, when the parent is
+/// itself only a slider along an axis this body also translates along (a seat cushion on
+/// its seat frame on the cabin), the first ancestor that is not. It is the same
+/// constraint (the body keeps the same free axes relative to that ancestor), but a star of
+/// constraints on one body converges in a few of rapier's Gauss-Seidel iterations where a
+/// chain takes tens; an unconverged pair of mirrored constraints is solved one side first,
+/// and a symmetric truck on a symmetric road then rolls (1e-6 rad on the full truck).
+fn solver_parent(
+    model: &MultibodyModel,
+    parent: usize,
+    free_translations: &[nalgebra::Vector3<f64>],
+) -> usize {
+    let along = |a: &nalgebra::Vector3<f64>| {
+        free_translations
+            .iter()
+            .any(|b| a.cross(b).norm() < 1e-9 * a.norm() * b.norm())
+    };
+    let mut p = parent;
+    while let Mount::Guided {
+        parent: up,
+        free_translations: slide,
+        free_rotations,
+        ..
+    } = &model.bodies[p].mount
+    {
+        if !(free_rotations.is_empty() && slide.len() == 1 && along(&slide[0])) {
+            break;
+        }
+        p = *up;
+    }
+    p
 }
