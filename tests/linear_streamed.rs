@@ -136,3 +136,19 @@ fn a_road_that_does_not_start_at_zero() {
     assert!(s.modal);
     assert_close(s, &dense(&h, &road, &elements), "offset road", 1e-9);
 }
+
+/// Elements that are not there, or too many of them, are refused for every design.
+#[test]
+fn bad_element_requests_are_refused() {
+    let h = common::half_truck("table-4.2", None, &[]);
+    let road = StudyRoad::new(bump_road()).unwrap();
+    let n = h.elements.len();
+    for (elements, needle) in [(vec![n], "has"), (vec![0, 1, 2, 3, 4], "at most")] {
+        let r = study_responses(&[&h, &h], &road, &elements);
+        assert_eq!(r.len(), 2);
+        for x in r {
+            let e = x.unwrap_err().to_string();
+            assert!(e.contains(needle), "{e}");
+        }
+    }
+}

@@ -252,3 +252,61 @@ fn kernel_body<const L: usize, M: MulAdd>(
     }
     sums
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::{HalfTruck, RoadSamples, StudyRoad};
+
+    /// The baseline kernel (a product and a sum) and the one this CPU runs (fused where
+    /// it has FMA) give the same sums to rounding.
+    #[test]
+    fn the_baseline_and_the_vector_kernel_agree() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let d = crate::vehicle::Description::load(&root.join("models/truck.toml")).unwrap();
+        let truck = d
+            .truck(&crate::vehicle::Variant {
+                preset: "table-4.2".into(),
+                ..Default::default()
+            })
+            .unwrap();
+        let h = HalfTruck::from_truck(&truck).unwrap();
+        let step_s = 0.002;
+        let n = 3000;
+        let samples = RoadSamples {
+            step_s,
+            displacement_m: (0..n)
+                .map(|i| {
+                    let t = i as f64 * step_s;
+                    [0.02 * (9.0 * t).sin(), 0.02 * (9.0 * t - 1.0).sin()]
+                })
+                .collect(),
+            velocity_m_s: (0..n)
+                .map(|i| {
+                    let t = i as f64 * step_s;
+                    [0.18 * (9.0 * t).cos(), 0.18 * (9.0 * t - 1.0).cos()]
+                })
+                .collect(),
+        };
+        let road = StudyRoad::new(samples).unwrap();
+        let mounts = [h.element_index("cabin_mount_front").unwrap()];
+        let modes = h.modes().unwrap();
+        let design = ModalDesign::new(&h, &modes, step_s, &mounts).unwrap();
+        let mut k = Kernel::<4> {
+            outputs: 2,
+            ..Default::default()
+        };
+        for l in 0..4 {
+            k.set_lane(l, &design);
+        }
+        let baseline = kernel_body::<4, Separate>(&k, &road.input, &road.filter);
+        let chosen = run_kernel(&k, &road.input, &road.filter);
+        for l in 0..4 {
+            let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+            assert!(baseline.weighted_square[l] > 0.0);
+            assert!(rel(chosen.weighted_square[l], baseline.weighted_square[l]) < 1e-12);
+            assert!(rel(chosen.square[l], baseline.square[l]) < 1e-12);
+            assert!(rel(chosen.peak[0][l], baseline.peak[0][l]) < 1e-12);
+        }
+    }
+}

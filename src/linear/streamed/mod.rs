@@ -107,6 +107,21 @@ pub fn study_responses(
             .map(|_| Err(LinearError::BadArgument(e.clone())))
             .collect();
     }
+    if let Some((h, i)) = designs.iter().find_map(|h| {
+        elements
+            .iter()
+            .find(|&&i| i >= h.elements.len())
+            .map(|i| (h, i))
+    }) {
+        let e = format!(
+            "element {i} requested: the half truck has {} elements",
+            h.elements.len()
+        );
+        return designs
+            .iter()
+            .map(|_| Err(LinearError::BadArgument(e.clone())))
+            .collect();
+    }
     let mut out = Vec::with_capacity(designs.len());
     for chunk in designs.chunks(LANES) {
         out.extend(chunk_responses(chunk, road, elements));
