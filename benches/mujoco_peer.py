@@ -1,0 +1,309 @@
+"""Benchmark (not a test): the thesis truck in MuJoCo beside truckride, in one run (issue 25).
+
+The bench writes the MuJoCo model itself from truckride's own files (models/truck.urdf for
+the bodies, their inertias and the guides; models/truck.toml for the force elements), with
+MuJoCo's native springs: every element's extension spring-damper is a spatial tendon
+between its two points (`stiffness`, `damping`, `springlength` at the design length), a
+longitudinal rate is a horizontal tendon one metre long ending at the element's child
+point, the axles' guides are slide (x, z) and hinge (roll) joints under the chassis and the
+seats' a slide in the cabin; chassis and cabin are free. The road enters each tyre as the
+force `k y + c y'` of a site actuator at its axle point, the tyre's tendon anchored where
+its plate stands (the tyre is linear). The scene is the small symmetric bump (1 cm,
+10 km/h) with the tyres bilateral: every law is linear there, as MuJoCo's springs are, and
+nothing rolls or moves sideways (the lateral rates and the anti-roll bar are idle and left
+out). MuJoCo runs without gravity and unloaded springs; truckride with gravity and preloads
+(without their geometric stiffness, `preload_geometry = false`): the same motion about the
+static equilibrium.
+
+Printed: for each engine and step, the seat's vertical acceleration r.m.s. and the cabin
+pitch r.m.s. against the engine's own converged run, and the real-time factor (truckride:
+`truckride run --no-rrd`, process start included, best of three; MuJoCo: `mujoco.rollout`,
+model compiled beforehand, best of three); the two converged runs against each other; and
+the step each engine needs for 0.1 % on both channels, with its real-time factor.
+
+    cargo build --release && pip install mujoco && python3 benches/mujoco_peer.py
+"""
+import json
+import os
+import pathlib
+import subprocess
+import tempfile
+import time
+import tomllib
+import xml.etree.ElementTree as ET
+
+import mujoco
+import mujoco.rollout
+import numpy as np
+
+root = pathlib.Path(__file__).resolve().parents[1]
+target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", root / "target"))
+exe = str(target / "release" / "truckride")
+work = pathlib.Path(tempfile.mkdtemp(prefix="truckride-mujoco-bench-"))
+DURATION_S = 10.0
+STEPS_S = [0.004, 0.002, 0.001, 0.0005, 0.00025]
+CONVERGED_S = 0.0000625
+TOLERANCE = 1e-3
+
+
+def floats(text):
+    return [float(v) for v in text.split()]
+
+
+def urdf_model(path):
+    """Links (mass, CG offset, inertia) and joints (type, parent, child, origin, axis)."""
+    robot = ET.parse(path).getroot()
+    links = {}
+    for link in robot.findall("link"):
+        inertial = link.find("inertial")
+        if inertial is None:
+            continue
+        origin = inertial.find("origin")
+        i = inertial.find("inertia").attrib
+        links[link.get("name")] = {
+            "mass": float(inertial.find("mass").get("value")),
+            "cg": floats(origin.get("xyz")) if origin is not None else [0.0, 0.0, 0.0],
+            "inertia": [float(i[k]) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")],
+        }
+    joints = {}
+    for joint in robot.findall("joint"):
+        origin = joint.find("origin")
+        axis = joint.find("axis")
+        joints[joint.find("child").get("link")] = {
+            "type": joint.get("type"),
+            "parent": joint.find("parent").get("link"),
+            "xyz": np.array(floats(origin.get("xyz"))),
+            "rpy": floats(origin.get("rpy")) if origin.get("rpy") else [0.0, 0.0, 0.0],
+            "axis": floats(axis.get("xyz")) if axis is not None else None,
+        }
+    return links, joints
+
+
+def origin_of(link, joints):
+    """A link's origin in the vehicle frame (the shipped truck's joints do not rotate)."""
+    if link == "world":
+        return np.zeros(3)
+    j = joints[link]
+    assert j["rpy"] == [0.0, 0.0, 0.0], f"{link}: a rotated joint frame"
+    return origin_of(j["parent"], joints) + j["xyz"]
+
+
+def mjcf(truck_file):
+    truck = tomllib.loads(truck_file.read_text())
+    links, joints = urdf_model(truck_file.parent / truck["urdf"])
+    guides = {c["link"]: c for c in truck.get("constraint", [])}
+    body_xml = {}
+    children = {}
+    sites = {}
+
+    def site(body, name, point):
+        sites.setdefault(body, []).append((name, np.array(point) - (origin_of(body, joints) if body != "world" else 0)))
+        return name
+
+    def joints_of(link):
+        j = joints[link]
+        if link in guides:
+            free = guides[link]["free"]
+            xml = []
+            for axis in free:
+                kind, vec = {"x": ("slide", "1 0 0"), "y": ("slide", "0 1 0"), "z": ("slide", "0 0 1"),
+                             "roll": ("hinge", "1 0 0"), "pitch": ("hinge", "0 1 0"), "yaw": ("hinge", "0 0 1")}[axis]
+                xml.append(f'<joint name="{link}_{axis}" type="{kind}" axis="{vec}"/>')
+            return j["parent"], xml
+        if j["type"] == "floating":
+            return "world", ["<freejoint/>"]
+        if j["type"] == "prismatic":
+            return j["parent"], [f'<joint name="{link}_slide" type="slide" axis="{" ".join(map(str, j["axis"]))}"/>']
+        raise ValueError(f"{link}: joint type {j['type']} not written by this bench")
+
+    dynamic = [name for name in links if not name.startswith("plate_")]
+    for link in dynamic:
+        parent, jx = joints_of(link)
+        l = links[link]
+        body_xml[link] = (parent, jx, l)
+        children.setdefault(parent, []).append(link)
+
+    tendons, actuators, inputs = [], [], []
+    for e in truck["element"]:
+        law, parent, child = e["law"], e["parent"], e["child"]
+        if law not in ("spring_damper", "tyre"):
+            continue  # the anti-roll bar: roll only, idle on the symmetric bump
+        p, c = np.array(e["parent_point"]), np.array(e["child_point"])
+        on_plate = parent.startswith("plate_")
+        pb = "world" if on_plate else parent
+        k, damping = e.get("k", 0.0), e.get("c", 0.0)
+        if k or damping:
+            a = site(pb, f"{e['name']}_p", p)
+            b = site(child, f"{e['name']}_c", c)
+            length = float(np.linalg.norm(c - p))
+            tendons.append(f'<spatial name="{e["name"]}" stiffness="{k}" damping="{damping}" springlength="{length}">'
+                           f'<site site="{a}"/><site site="{b}"/></spatial>')
+            if on_plate:
+                actuators.append(f'<general name="{e["name"]}_road" site="{b}" gear="0 0 1 0 0 0"/>')
+                inputs.append((parent, k, damping))
+        kx, cx = e.get("k_longitudinal", 0.0), e.get("c_longitudinal", 0.0)
+        if kx or cx:
+            a = site(pb, f"{e['name']}_xp", c - np.array([1.0, 0.0, 0.0]))
+            b = site(child, f"{e['name']}_xc", c)
+            tendons.append(f'<spatial name="{e["name"]}_x" stiffness="{kx}" damping="{cx}" springlength="1.0">'
+                           f'<site site="{a}"/><site site="{b}"/></spatial>')
+
+    def write(body, indent):
+        parent, jx, l = body_xml[body]
+        pos = origin_of(body, joints) - (origin_of(parent, joints) if parent != "world" else 0)
+        i = l["inertia"]
+        out = [f'{indent}<body name="{body}" pos="{pos[0]} {pos[1]} {pos[2]}">']
+        out += [indent + "  " + x for x in jx]
+        out.append(f'{indent}  <inertial pos="{" ".join(map(str, l["cg"]))}" mass="{l["mass"]}" '
+                   f'fullinertia="{i[0]} {i[1]} {i[2]} {i[3]} {i[4]} {i[5]}"/>')
+        for name, s in sites.get(body, []):
+            out.append(f'{indent}  <site name="{name}" pos="{s[0]} {s[1]} {s[2]}"/>')
+        for ch in children.get(body, []):
+            out += write(ch, indent + "  ")
+        out.append(f"{indent}</body>")
+        return out
+
+    world = [f'    <site name="{n}" pos="{s[0]} {s[1]} {s[2]}"/>' for n, s in sites.get("world", [])]
+    for top in children.get("world", []):
+        world += write(top, "    ")
+    xml = "\n".join([
+        '<mujoco model="truckride thesis truck">',
+        '  <option gravity="0 0 0" timestep="0.002" integrator="Euler"/>',
+        '  <worldbody>', *world, '  </worldbody>',
+        '  <tendon>', *["    " + t for t in tendons], '  </tendon>',
+        '  <actuator>', *["    " + a for a in actuators], '  </actuator>',
+        '  <sensor><accelerometer name="seat" site="seat_driver_c"/>'
+        '<framequat name="cabin" objtype="body" objname="cabin"/></sensor>',
+        '</mujoco>'])
+    return xml, inputs
+
+
+def truckride_scene(step_s):
+    text = (root / "scenes/bump-small-symmetric.toml").read_text()
+    text = text.replace("time_step_s = 0.002", f"time_step_s = {step_s}")
+    text = text.replace("output_rate_hz = 500.0", f"output_rate_hz = {min(500.0, 1.0 / step_s)}")
+    text = text.replace("[multibody]\n", "[multibody]\ntyre_lift_off = false\n")
+    path = work / f"small-{step_s}.toml"
+    path.write_text(f'truck = "{root / "models/truck.toml"}"\n' + text)
+    return path
+
+
+def truckride_run(step_s, repeats=1):
+    path, csv = truckride_scene(step_s), work / f"tr-{step_s}.csv"
+    best = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        subprocess.run([exe, "run", str(path), "--model", "multibody", "--no-rrd", "--csv", str(csv), "--json"],
+                       check=True, capture_output=True)
+        best = min(best or 1e9, time.perf_counter() - t0)
+    d = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
+    return best, d["time_s"], d["multibody.seat.acceleration_m_s2"], d["multibody.cabin_pitch.angle_rad"], d
+
+
+def bump(t, start_s, speed, length, height):
+    x = (t - start_s) * speed
+    on = (x >= 0) & (x <= length)
+    y = np.where(on, 0.5 * height * (1 - np.cos(2 * np.pi * x / length)), 0.0)
+    v = np.where(on, 0.5 * height * 2 * np.pi / length * speed * np.sin(2 * np.pi * x / length), 0.0)
+    return y, v
+
+
+def mujoco_run(xml, inputs, step_s, integrator, repeats=1):
+    model = mujoco.MjModel.from_xml_string(xml.replace('timestep="0.002" integrator="Euler"',
+                                                       f'timestep="{step_s}" integrator="{integrator}"'))
+    data = mujoco.MjData(model)
+    n = int(round(DURATION_S / step_s)) + 1
+    t = np.arange(n) * step_s
+    scene = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
+    speed = scene["speed_kmh"] / 3.6
+    joints = urdf_model(root / "models/truck.urdf")[1]
+    front_x = origin_of("front_axle", joints)[0]
+    control = np.zeros((n, model.nu))
+    for j, (plate, k, c) in enumerate(inputs):
+        # The rear plates meet the bump one wheelbase later (their axle's x behind the front's).
+        delay = (front_x - origin_of(plate, joints)[0]) / speed
+        y, v = bump(t, scene["start_s"] + delay, speed, scene["length_m"], scene["height_m"])
+        control[:, j] = k * y + c * v
+    state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
+    mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    best = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        _, sensors = mujoco.rollout.rollout(model, data, state0, control[None, :, :])
+        best = min(best or 1e9, time.perf_counter() - t0)
+    sensors = sensors[0]
+    q = sensors[:, 3:7]
+    pitch = -2.0 * np.arctan2(q[:, 2], q[:, 0])  # truckride's sign: positive lifts the front
+    return best, t, sensors[:, 2], pitch
+
+
+def rms(x):
+    return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
+
+
+def at(t_ref, x_ref, t):
+    return np.interp(t, t_ref, x_ref)
+
+
+def compare(t, seat, pitch, ref):
+    t_r, seat_r, pitch_r = ref
+    return (rms(seat) / rms(at(t_r, seat_r, t)) - 1.0, rms(pitch) / rms(at(t_r, pitch_r, t)) - 1.0)
+
+
+xml, inputs = mjcf(root / "models/truck.toml")
+(work / "truck.xml").write_text(xml)
+
+# The input: the bench's bump against the plates truckride moved.
+_, t2, _, _, d2 = truckride_run(0.002)
+joints = urdf_model(root / "models/truck.urdf")[1]
+sc = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
+speed = sc["speed_kmh"] / 3.6
+delay = (origin_of("front_axle", joints)[0] - origin_of("plate_rear_left", joints)[0]) / speed
+y_front, _ = bump(t2, sc["start_s"], speed, sc["length_m"], sc["height_m"])
+y_rear, _ = bump(t2, sc["start_s"] + delay, speed, sc["length_m"], sc["height_m"])
+input_error = max(np.abs(y_front - d2["multibody.plate.front_left.displacement_m"]).max(),
+                  np.abs(y_rear - d2["multibody.plate.rear_left.displacement_m"]).max())
+
+_, t_tr, seat_tr, pitch_tr, _ = truckride_run(0.000125)
+ref_tr = (t_tr, seat_tr, pitch_tr)
+_, t_mj, seat_mj, pitch_mj = mujoco_run(xml, inputs, CONVERGED_S, "RK4")
+ref_mj = (t_mj, seat_mj, pitch_mj)
+between = compare(t_tr, seat_tr, pitch_tr, ref_mj)
+
+rows = []
+for step in STEPS_S:
+    if step >= 0.004:
+        pass
+    try:
+        wall, t, seat, pitch, _ = truckride_run(step, repeats=3)
+        e = compare(t, seat, pitch, ref_tr)
+        rows.append(("truckride", "symplectic Euler", step, DURATION_S / wall, e))
+    except subprocess.CalledProcessError as err:
+        rows.append(("truckride", "symplectic Euler", step, None, err.stderr.decode().strip().splitlines()[-1]))
+    for integrator in ("Euler", "implicitfast", "RK4"):
+        wall, t, seat, pitch = mujoco_run(xml, inputs, step, integrator, repeats=3)
+        rows.append(("MuJoCo", integrator, step, DURATION_S / wall, compare(t, seat, pitch, ref_mj)))
+
+print(f"input: the bench's bump against truckride's plates, largest difference {input_error:.2e} m")
+print(f"converged runs (truckride 0.125 ms against MuJoCo RK4 {CONVERGED_S * 1e3:g} ms): "
+      f"seat r.m.s. {100 * between[0]:+.4f} %, cabin pitch r.m.s. {100 * between[1]:+.4f} %")
+print(f"{'engine':<10} {'integrator':<17} {'step ms':>8} {'x real time':>12} {'seat r.m.s.':>12} {'pitch r.m.s.':>13}")
+report = []
+for engine, integrator, step, rtf, e in rows:
+    if rtf is None:
+        print(f"{engine:<10} {integrator:<17} {step * 1e3:8.3g}   refused: {e}")
+        report.append({"engine": engine, "integrator": integrator, "step_s": step, "refused": e})
+        continue
+    print(f"{engine:<10} {integrator:<17} {step * 1e3:8.3g} {rtf:12.0f} {100 * e[0]:+11.4f}% {100 * e[1]:+12.4f}%")
+    report.append({"engine": engine, "integrator": integrator, "step_s": step, "real_time_factor": rtf,
+                   "seat_rms_difference": e[0], "cabin_pitch_rms_difference": e[1]})
+print(f"the largest step within {100 * TOLERANCE:g} % on both channels, and its speed:")
+for engine, integrator in sorted({(r[0], r[1]) for r in rows}):
+    ok = [r for r in rows if r[0] == engine and r[1] == integrator and r[3] is not None
+          and abs(r[4][0]) < TOLERANCE and abs(r[4][1]) < TOLERANCE]
+    if ok:
+        best = max(ok, key=lambda r: r[2])
+        print(f"  {engine:<10} {integrator:<17} {best[2] * 1e3:g} ms, {best[3]:.0f}x real time")
+    else:
+        print(f"  {engine:<10} {integrator:<17} none of {', '.join(f'{s * 1e3:g}' for s in STEPS_S)} ms")
+print(json.dumps({"input_error_m": input_error, "converged_difference": between, "runs": report}))
