@@ -272,8 +272,6 @@ between = compare(t_tr, seat_tr, pitch_tr, ref_mj)
 
 rows = []
 for step in STEPS_S:
-    if step >= 0.004:
-        pass
     try:
         wall, t, seat, pitch, _ = truckride_run(step, repeats=3)
         e = compare(t, seat, pitch, ref_tr)
