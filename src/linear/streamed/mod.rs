@@ -33,7 +33,9 @@ pub const LANES: usize = 8;
 pub const MAX_ELEMENTS: usize = 4;
 pub(crate) const NOUT: usize = 1 + MAX_ELEMENTS;
 /// Largest deviation from the identity of `sum_j v_j r_j` (right eigenvectors times
-/// their dual rows) for which a design is stepped in modal coordinates.
+/// their dual rows) for which a design is stepped in modal coordinates. The thesis'
+/// designs reconstruct it to 2e-11 to 5e-10 (positions and velocities mixed in one
+/// matrix), and their outputs then agree with the dense step to about 1e-11.
 pub const MODAL_TOLERANCE: f64 = 1e-8;
 
 /// What a study keeps of one design's time response.
