@@ -188,14 +188,17 @@ def truckride_scene(step_s):
     return path
 
 
-def truckride_run(step_s, repeats=1):
+def truckride_run(step_s, repeats=0):
+    """The run's series (from its CSV), and, with `repeats`, the best wall time of that many
+    runs that write no file (the CSV's formatting is not the step's cost)."""
     path, csv = truckride_scene(step_s), work / f"tr-{step_s}.csv"
+    args = [exe, "run", str(path), "--model", "multibody", "--no-rrd", "--json"]
     best = None
     for _ in range(repeats):
         t0 = time.perf_counter()
-        subprocess.run([exe, "run", str(path), "--model", "multibody", "--no-rrd", "--csv", str(csv), "--json"],
-                       check=True, capture_output=True)
+        subprocess.run(args, check=True, capture_output=True)
         best = min(best or 1e9, time.perf_counter() - t0)
+    subprocess.run(args + ["--csv", str(csv)], check=True, capture_output=True)
     d = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
     return best, d["time_s"], d["multibody.seat.acceleration_m_s2"], d["multibody.cabin_pitch.angle_rad"], d
 
