@@ -112,6 +112,61 @@ fn a_step_beyond_the_stable_limit_is_refused_with_the_limit() {
     assert!(msg.contains("element 'seat_"), "{msg}");
 }
 
+/// A step that the fastest rate's limit admits but the dampers' extrapolated velocity
+/// makes unstable is refused before the run, with the limit (`step_stability.rs`): one
+/// mass critically damped (the scheme's narrowest boundary, h omega = 0.28) at h omega =
+/// 0.5; at the limit it runs, bounded. The thesis truck at 4 ms (its overdamped chassis
+/// pitch, -107 and -40 1/s) is refused naming the chassis; it ran 1.2 s and diverged before.
+#[test]
+fn a_step_its_dampers_make_unstable_is_refused_with_the_limit() {
+    use truckride::elements::{Law, SpringDamper};
+    use truckride::vehicle::ElementRole;
+    let (m, k) = (100.0_f64, 1e4_f64);
+    let omega = (k / m).sqrt();
+    let critical = 2.0 * (k * m).sqrt();
+    let law = Law::new(SpringDamper::vertical(k, critical));
+    let mech = common::one_mass(m, law, ElementRole::SeatSuspension, 0.0);
+    let model = MultibodyModel::new(&mech, NonlinearEffects::default()).unwrap();
+    let h = 0.5 / omega;
+    assert!(
+        h < model.stable_step_s,
+        "the fastest rate's limit admits it"
+    );
+    let err = Simulation::new(&model, h).expect_err("refused");
+    let msg = err.to_string();
+    let MultibodyError::StepUnstable {
+        limit_s, radius, ..
+    } = err
+    else {
+        panic!("{msg}");
+    };
+    assert!(radius > 1.0 && msg.contains("body 'mass'"), "{msg}");
+    assert!((limit_s * omega / 0.28 - 1.0).abs() < 0.02, "{msg}");
+    let r = Simulation::new(&model, limit_s)
+        .unwrap()
+        .run(&bump(0.01, 10.0, 1.0), 6.0, 1, 0)
+        .unwrap();
+    // At the limit the scheme's spurious root sits on the unit circle: bounded, not growing.
+    let x = r.series.get("mass.displacement_m").unwrap();
+    let peak = |x: &[f64]| x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let (all, last) = (peak(x), peak(&x[x.len() * 5 / 6..]));
+    assert!(
+        all > 1e-3 && last < 0.5 * all,
+        "peak {all} m, last second {last} m"
+    );
+
+    let truck = common::truck("table-4.2", Some(1), &[]);
+    let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+    let err = Simulation::new(&model, 0.004).expect_err("refused");
+    let msg = err.to_string();
+    assert!(matches!(err, MultibodyError::StepUnstable { .. }), "{msg}");
+    assert!(
+        msg.contains("body 'chassis'") && msg.contains("time_step_s <="),
+        "{msg}"
+    );
+    assert!(Simulation::new(&model, 0.002).is_ok());
+}
+
 /// A bump stop whose initial rate is unstable at the step is refused before the run,
 /// naming the element; a progressive stop that becomes too stiff only deep in its travel
 /// stops the run with the time, the body and the element in its stop.

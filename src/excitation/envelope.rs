@@ -401,7 +401,10 @@ impl EnvelopedTrack {
             tyre.width_m,
         );
         let n = (((to_m - from_m) / spacing_m).ceil() as usize + 1).max(2);
+        // A long road takes seconds: a run asked to stop meanwhile stops short here (its
+        // caller then keeps nothing of the track).
         let samples = (0..n)
+            .take_while(|k| *k < 2 || k % 4096 != 0 || !crate::cancel::asked_here())
             .map(|k| {
                 let c = surface.disc(from_m + k as f64 * spacing_m, r);
                 (c.centre_height_m - r, c.slope)

@@ -93,6 +93,10 @@ impl Simulation {
         } else {
             Vec::new()
         };
+        // After the servo's loop (a tighter limit on a rig in servo mode, and cheaper).
+        if let Some(unstable) = model.unstable_step(dt_s) {
+            return Err(unstable);
+        }
         let world = world::build(&model, dt_s, rig, &servo_plates)?;
         let designs: Vec<Design> = model.bodies.iter().map(Design::of).collect();
         let geometry = model
@@ -441,6 +445,31 @@ impl Simulation {
 }
 
 impl MultibodyModel {
+    /// The step's instability through the dampers, when the fastest rate's limit admits
+    /// the step but the scheme on the linearised truck does not (`step_stability.rs`);
+    /// checked only where `dt |lambda|_max` exceeds [`step_stability::SURELY_STABLE`].
+    pub(crate) fn unstable_step(&self, dt_s: f64) -> Option<MultibodyError> {
+        use super::step_stability as st;
+        let lin = &self.linearised;
+        if dt_s * lin.fastest_rate_1_s <= st::SURELY_STABLE {
+            return None;
+        }
+        let a = st::amplification(&lin.mass, &lin.damping, &lin.stiffness, dt_s)?;
+        let (radius, mu) = st::spectral_radius(&a);
+        if st::is_stable(&lin.mass, &lin.damping, &lin.stiffness, dt_s) {
+            return None;
+        }
+        let body = st::unstable_shape(&a, mu)
+            .map(|q| lin.body_moving_most(&q, &self.bodies))
+            .unwrap_or_default();
+        Some(MultibodyError::StepUnstable {
+            step_s: dt_s,
+            radius,
+            limit_s: st::largest_stable_step_s(&lin.mass, &lin.damping, &lin.stiffness, dt_s),
+            body,
+        })
+    }
+
     /// The first element whose bump stop, at its initial rate, needs a smaller step than
     /// `dt_s` with the explicit integrator (by [`stable_step_s`], with the element's rate
     /// and its stop's rate on the reduced mass of its bodies).

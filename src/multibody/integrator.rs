@@ -9,6 +9,7 @@ use super::forces;
 use super::gyroscopic;
 use super::kinematics::BodyNow;
 use super::simulation::Simulation;
+use super::step_stability::DAMPER_VELOCITY_WEIGHTS;
 use crate::excitation::PlateMotion;
 use crate::vehicle::BodyRole;
 
@@ -39,7 +40,9 @@ impl Simulation {
             // Rapier's velocity after a step belongs to the middle of it (symplectic
             // Euler). The dampers need the velocity at the start of the next step: half a
             // step ahead of the last three, by quadratic extrapolation (weights 15/8,
-            // -5/4, 3/8 for the velocities at 0, -1, -2 steps).
+            // -5/4, 3/8 for the velocities at 0, -1, -2 steps; `step_stability.rs` says
+            // what this costs in stability).
+            let c = DAMPER_VELOCITY_WEIGHTS;
             let ((v1, w1), (v2, w2)) = match s.steps {
                 0 => ((v, w), (v, w)),
                 1 => (s.previous_velocity[i], s.previous_velocity[i]),
@@ -52,8 +55,8 @@ impl Simulation {
                 rotation,
                 matrix,
                 com: origin + matrix * self.world.com_local[i],
-                linvel: 1.875 * v - 1.25 * v1 + 0.375 * v2,
-                angvel: 1.875 * w - 1.25 * w1 + 0.375 * w2,
+                linvel: c[0] * v + c[1] * v1 + c[2] * v2,
+                angvel: c[0] * w + c[1] * w1 + c[2] * w2,
             };
         }
     }

@@ -34,6 +34,7 @@ mod sensors;
 mod simulation;
 mod snapshot;
 mod state;
+pub mod step_stability;
 mod world;
 
 pub use energy::{DivergenceMonitor, EnergyAccount};
@@ -221,6 +222,22 @@ pub enum MultibodyError {
         body: String,
         /// The element that holds most of that mode's energy.
         element: String,
+    },
+    /// The step makes the scheme unstable on the linearised truck through its damping
+    /// (the dampers' extrapolated velocity): a damped mode that the fastest rate's limit
+    /// admits.
+    #[error(
+        "time step {step_s} s is unstable for the multibody model: its dampers' extrapolated velocity makes a damped mode grow by {radius:.4} per step (mostly body '{body}'); it needs time_step_s <= {limit_s:.5} s"
+    )]
+    StepUnstable {
+        /// The step asked for, s.
+        step_s: f64,
+        /// The scheme's spectral radius at that step (> 1).
+        radius: f64,
+        /// The largest stable step, s.
+        limit_s: f64,
+        /// The body that moves most in the growing mode.
+        body: String,
     },
     /// A bump stop is too stiff for the step: even its initial rate makes the explicit
     /// integrator unstable once the stop is reached.

@@ -204,10 +204,19 @@ fn run_multibody(
                 error,
             }
         })?;
-    let excitation = match drive {
-        Some(d) => d.clone(),
-        None => scene.excitation_with(&inputs.truck, inputs.half.as_ref(), scene.time_step_s)?,
+    let excitation = {
+        let _looked_at = crate::cancel::on_this_thread(cancel);
+        match drive {
+            Some(d) => d.clone(),
+            None => {
+                scene.excitation_with(&inputs.truck, inputs.half.as_ref(), scene.time_step_s)?
+            }
+        }
     };
+    if crate::cancel::asked(cancel) {
+        // The excitation may have stopped short: nothing of it is kept.
+        return Err(MultibodyError::Cancelled { time_s: 0.0 }.into());
+    }
     let animation_every = (1.0 / (scene.animation_rate_hz() * scene.time_step_s))
         .round()
         .max(1.0) as usize;

@@ -217,16 +217,8 @@ impl Linearised {
         };
         // The body and the element that hold most of the fastest mode's energy.
         let (_, shape) = modal::refine(&lin.mass, &lin.damping, &lin.stiffness, lam, lam.im == 0.0);
+        lin.fastest_body = lin.body_moving_most(&shape, bodies);
         let body_shape = complex(&lin.basis) * shape;
-        let energy = |k: usize| {
-            let part = body_shape.rows(6 * k, 6).clone_owned();
-            let mb = complex(&lin.body_mass.view((6 * k, 6 * k), (6, 6)).clone_owned());
-            (part.adjoint() * mb * part)[(0, 0)].re
-        };
-        let body_k = (0..dynamic.len())
-            .max_by(|x, y| energy(*x).total_cmp(&energy(*y)))
-            .unwrap_or(0);
-        lin.fastest_body = bodies[dynamic[body_k]].name.clone();
         let element_energy = |e: &ElementModel| -> f64 {
             let t = e.law.tangent(&e.preload);
             let (g, _) = element_rows(bodies, dynamic, e);
@@ -241,6 +233,20 @@ impl Linearised {
             .map(|e| e.name.clone())
             .unwrap_or_default();
         Some(lin)
+    }
+
+    /// The body with the most kinetic energy in a shape over the reduced coordinates.
+    pub(crate) fn body_moving_most(&self, shape: &DVector<C64>, bodies: &[BodyModel]) -> String {
+        let body_shape = complex(&self.basis) * shape;
+        let energy = |k: usize| {
+            let part = body_shape.rows(6 * k, 6).clone_owned();
+            let mb = complex(&self.body_mass.view((6 * k, 6 * k), (6, 6)).clone_owned());
+            (part.adjoint() * mb * part)[(0, 0)].re
+        };
+        (0..self.dynamic.len())
+            .max_by(|x, y| energy(*x).total_cmp(&energy(*y)))
+            .map(|k| bodies[self.dynamic[k]].name.clone())
+            .unwrap_or_default()
     }
 
     /// Number of reduced coordinates.
