@@ -203,8 +203,17 @@ def truckride_run(step_s, repeats=0):
     return best, d["time_s"], d["multibody.seat.acceleration_m_s2"], d["multibody.cabin_pitch.angle_rad"], d
 
 
-def bump(t, start_s, speed, length, height):
-    x = (t - start_s) * speed
+BUMP = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
+JOINTS = urdf_model(root / "models/truck.urdf")[1]
+
+
+def plate_motion(plate, t):
+    """The bump under `plate` at times `t`: displacement (m) and velocity (m/s). The rear
+    plates meet it one wheelbase later (their axle's x behind the front's)."""
+    speed = BUMP["speed_kmh"] / 3.6
+    delay = (origin_of("front_axle", JOINTS)[0] - origin_of(plate, JOINTS)[0]) / speed
+    length, height = BUMP["length_m"], BUMP["height_m"]
+    x = (t - BUMP["start_s"] - delay) * speed
     on = (x >= 0) & (x <= length)
     y = np.where(on, 0.5 * height * (1 - np.cos(2 * np.pi * x / length)), 0.0)
     v = np.where(on, 0.5 * height * 2 * np.pi / length * speed * np.sin(2 * np.pi * x / length), 0.0)
@@ -217,15 +226,9 @@ def mujoco_run(xml, inputs, step_s, integrator, repeats=1):
     data = mujoco.MjData(model)
     n = int(round(DURATION_S / step_s)) + 1
     t = np.arange(n) * step_s
-    scene = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
-    speed = scene["speed_kmh"] / 3.6
-    joints = urdf_model(root / "models/truck.urdf")[1]
-    front_x = origin_of("front_axle", joints)[0]
     control = np.zeros((n, model.nu))
     for j, (plate, k, c) in enumerate(inputs):
-        # The rear plates meet the bump one wheelbase later (their axle's x behind the front's).
-        delay = (front_x - origin_of(plate, joints)[0]) / speed
-        y, v = bump(t, scene["start_s"] + delay, speed, scene["length_m"], scene["height_m"])
+        y, v = plate_motion(plate, t)
         control[:, j] = k * y + c * v
     state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -258,14 +261,9 @@ xml, inputs = mjcf(root / "models/truck.toml")
 
 # The input: the bench's bump against the plates truckride moved.
 _, t2, _, _, d2 = truckride_run(0.002)
-joints = urdf_model(root / "models/truck.urdf")[1]
-sc = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
-speed = sc["speed_kmh"] / 3.6
-delay = (origin_of("front_axle", joints)[0] - origin_of("plate_rear_left", joints)[0]) / speed
-y_front, _ = bump(t2, sc["start_s"], speed, sc["length_m"], sc["height_m"])
-y_rear, _ = bump(t2, sc["start_s"] + delay, speed, sc["length_m"], sc["height_m"])
-input_error = max(np.abs(y_front - d2["multibody.plate.front_left.displacement_m"]).max(),
-                  np.abs(y_rear - d2["multibody.plate.rear_left.displacement_m"]).max())
+input_error = max(
+    np.abs(plate_motion(p, t2)[0] - d2[f"multibody.plate.{p[len('plate_'):]}.displacement_m"]).max()
+    for p in ("plate_front_left", "plate_rear_left"))
 
 _, t_tr, seat_tr, pitch_tr, _ = truckride_run(0.000125)
 ref_tr = (t_tr, seat_tr, pitch_tr)

@@ -12,7 +12,7 @@ The law is `skyhook_law.py` (bundled into the FMU). Built by `python3 models/fmu
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 
-from skyhook_law import skyhook_force
+import skyhook_law
 
 
 class SkyhookDamper(Fmi2Slave):
@@ -21,25 +21,15 @@ class SkyhookDamper(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.rate_m_s = 0.0
-        self.child_velocity_m_s = 0.0
-        self.c_sky = 4000.0
-        self.c_min = 300.0
-        self.c_max = 6000.0
-        self.on_off = 0.0
-        self.force_max_n = 1.0e12
-        self.force_n = 0.0
-        for name in ("rate_m_s", "child_velocity_m_s"):
+        skyhook_law.start(self)
+        for name in skyhook_law.INPUTS:
             self.register_variable(Real(name, causality=Fmi2Causality.input))
-        for name in ("c_sky", "c_min", "c_max", "on_off", "force_max_n"):
+        for name in skyhook_law.PARAMETERS:
             self.register_variable(
                 Real(name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.tunable)
             )
-        self.register_variable(Real("force_n", causality=Fmi2Causality.output))
+        self.register_variable(Real(skyhook_law.OUTPUT, causality=Fmi2Causality.output))
 
     def do_step(self, current_time, step_size):
-        self.force_n = skyhook_force(
-            self.c_sky, self.c_min, self.c_max, self.on_off, self.force_max_n,
-            self.rate_m_s, self.child_velocity_m_s,
-        )
+        skyhook_law.step(self)
         return True

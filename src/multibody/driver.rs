@@ -456,7 +456,7 @@ impl MultibodyModel {
         }
         let a = st::amplification(&lin.mass, &lin.damping, &lin.stiffness, dt_s)?;
         let (radius, mu) = st::spectral_radius(&a);
-        if st::is_stable(&lin.mass, &lin.damping, &lin.stiffness, dt_s) {
+        if radius <= 1.0 + st::RADIUS_TOLERANCE {
             return None;
         }
         let body = st::unstable_shape(&a, mu)

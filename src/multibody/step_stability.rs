@@ -29,7 +29,7 @@ pub const SURELY_STABLE: f64 = 0.25;
 
 /// A spectral radius this far above one is an instability (below: round-off of a mode
 /// without damping).
-const RADIUS_TOLERANCE: f64 = 1e-9;
+pub const RADIUS_TOLERANCE: f64 = 1e-9;
 
 /// The one-step map of the scheme for `M q'' + C q' + K q = 0` at step `h_s`; `None` when
 /// `M` is singular.

@@ -297,6 +297,21 @@ fn with_mounts(half: &HalfTruck, v: [f64; 4]) -> Result<HalfTruck, StudyError> {
         .with_element(rear, v[2], v[3])?)
 }
 
+/// Designs evaluated one at a time by `evaluate`, each with its seat damped frequency.
+fn one_by_one(
+    half: &HalfTruck,
+    values: &[[f64; 4]],
+    evaluate: impl Fn([f64; 4]) -> Evaluation,
+) -> Vec<(Evaluation, Option<f64>)> {
+    values
+        .iter()
+        .map(|&v| match with_mounts(half, v) {
+            Ok(h) => (evaluate(v), seat_damped_hz(&h)),
+            Err(e) => (Evaluation::failed(e), None),
+        })
+        .collect()
+}
+
 fn overrides(v: [f64; 4]) -> Vec<Override> {
     let set = |target: &str, field: &str, value: f64| Override {
         target: target.to_string(),
@@ -345,24 +360,13 @@ pub fn run(
     // A few designs at a time (the linear model in time steps them together): each
     // design's evaluation and its seat damped natural frequency.
     let evaluate = |values: &[[f64; 4]]| -> Vec<(Evaluation, Option<f64>)> {
-        if let PreparedRoad::Time(road) = &prepared {
-            return linear_time(&half, road, values);
+        match &prepared {
+            PreparedRoad::Time(road) => linear_time(&half, road, values),
+            PreparedRoad::Frequency(fd) => one_by_one(&half, values, |v| fd.evaluate(v)),
+            PreparedRoad::Multibody(s) => {
+                one_by_one(&half, values, |v| multibody(s, description, v))
+            }
         }
-        values
-            .iter()
-            .map(|&v| {
-                let h = match with_mounts(&half, v) {
-                    Ok(h) => h,
-                    Err(e) => return (Evaluation::failed(e), None),
-                };
-                let e = match &prepared {
-                    PreparedRoad::Frequency(fd) => fd.evaluate(v),
-                    PreparedRoad::Multibody(s) => multibody(s, description, v),
-                    PreparedRoad::Time(_) => unreachable!("evaluated above"),
-                };
-                (e, seat_damped_hz(&h))
-            })
-            .collect()
     };
 
     let bar = progress(designs.len() as u64, "sweep");
