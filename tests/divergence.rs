@@ -179,16 +179,18 @@ fn a_stop_too_stiff_for_the_step_is_caught_with_the_element_named() {
     assert!(matches!(err, MultibodyError::StopTooStiff { .. }), "{msg}");
     assert!(msg.contains("cabin_mount_rear_left"), "{msg}");
 
-    // Stable at its initial rate (dt omega = 0.8), but ten times as progressive as the
-    // shipped stops: 2 mm into its travel its rate is three times the initial one.
+    // Stable at its initial rate (dt omega = 0.8), but a hundred times as progressive as
+    // the shipped stops: 0.2 mm into its travel its rate is five times the initial one.
+    // (Ten times as progressive, 1 mm, now runs: the stop is met within a step as the
+    // step's mean force, `ProgressiveStop::force_over_step_n`.)
     let stiff = common::truck(
         "table-4.2",
         Some(1),
         &[
             "cabin_mount_front.stop_k=1e8",
             "cabin_mount_rear.stop_k=1e8",
-            "cabin_mount_front.stop_progression_m=0.001",
-            "cabin_mount_rear.stop_progression_m=0.001",
+            "cabin_mount_front.stop_progression_m=0.0001",
+            "cabin_mount_rear.stop_progression_m=0.0001",
         ],
     );
     let model = MultibodyModel::from_truck(&stiff, NonlinearEffects::default()).unwrap();

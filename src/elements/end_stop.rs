@@ -115,7 +115,13 @@ impl ForceLaw for EndStop {
         let mut force = *preload;
         let mut energy = -preload.dot(&x.deflection);
         if options.stops {
-            force.z += self.force_n(d);
+            force.z += super::stop::force_over_step_n(
+                d,
+                x.rate.z * x.step_s,
+                &[-self.travel_bump_m, self.travel_rebound_m],
+                |d| self.force_n(d),
+                |d| self.energy_j(d),
+            );
             energy += self.energy_j(d);
         }
         LawOutput {

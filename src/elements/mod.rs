@@ -107,6 +107,12 @@ pub struct LawInput {
     /// The absolute velocity of the parent's attachment point, element axes, m/s: what a
     /// groundhook reads.
     pub parent_velocity: Vector3<f64>,
+    /// The physics step this force is applied over, s: symplectic Euler's velocity update
+    /// at this instant stands for the impulse over the step centred on it. A law whose
+    /// force has a kink or a jump (a stop met, a tyre landing) gives the mean over that
+    /// step where it crosses one (`ProgressiveStop::force_over_step_n`,
+    /// `Tyre`'s contact). Zero: the force at this instant (statics, linearisation).
+    pub step_s: f64,
 }
 
 /// What a law gives for a state.

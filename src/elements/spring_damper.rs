@@ -57,7 +57,7 @@ impl SpringDamper {
         let mut force = preload - k.component_mul(&d) - c.component_mul(&x.rate);
         let mut energy = -preload.dot(&d) + 0.5 * k.component_mul(&d).dot(&d);
         if options.stops && self.has_stop() {
-            force.z += self.stop.force_n(d.z);
+            force.z += self.stop.force_over_step_n(d.z, x.rate.z, x.step_s);
             energy += self.stop.energy_j(d.z);
         }
         LawOutput {

@@ -33,6 +33,18 @@ impl ProgressiveStop {
         -d.signum() * self.stiffness_n_m * e * (1.0 + e / self.progression_m)
     }
 
+    /// The mean force over a physics step of `step_s` centred on deflection `d`, the
+    /// attachment moving at `rate_m_s` ([`force_over_step_n`] with the stop's two edges).
+    pub fn force_over_step_n(&self, d: f64, rate_m_s: f64, step_s: f64) -> f64 {
+        force_over_step_n(
+            d,
+            rate_m_s * step_s,
+            &[-self.travel_m, self.travel_m],
+            |d| self.force_n(d),
+            |d| self.energy_j(d),
+        )
+    }
+
     /// Tangent rate at extension `d`, N/m (zero inside the travel).
     pub fn rate_n_m(&self, d: f64) -> f64 {
         let e = self.compression(d);
@@ -47,6 +59,31 @@ impl ProgressiveStop {
     pub fn energy_j(&self, d: f64) -> f64 {
         let e = self.compression(d);
         self.stiffness_n_m * (0.5 * e * e + e * e * e / (3.0 * self.progression_m))
+    }
+}
+
+/// The mean force over a physics step of a law whose force has a kink at `edges` (a stop's
+/// clearance), for a deflection `d` at the step's middle sweeping `swept_m` (its rate times
+/// the step) over the step: where the step's straight path `d -+ swept / 2` crosses an
+/// edge, the exact mean along it from the law's energy, `-(V(d+) - V(d-)) / (d+ - d-)`;
+/// elsewhere the force at `d`. Symplectic Euler's velocity update at one instant is the
+/// impulse of the step centred on it: a stop met within the step then acts for the part of
+/// the step it is met in, where the force at the middle makes each engagement's impulse
+/// wrong by the stiffness jump times the rate times the step squared. `swept_m = 0` is the
+/// force at `d`.
+pub fn force_over_step_n(
+    d: f64,
+    swept_m: f64,
+    edges: &[f64],
+    force_n: impl Fn(f64) -> f64,
+    energy_j: impl Fn(f64) -> f64,
+) -> f64 {
+    let half = 0.5 * swept_m.abs();
+    let (low, high) = (d - half, d + half);
+    if edges.iter().any(|&edge| low < edge && edge < high) {
+        -(energy_j(high) - energy_j(low)) / (high - low)
+    } else {
+        force_n(d)
     }
 }
 
@@ -71,6 +108,46 @@ mod tests {
             assert!((rate / s.rate_n_m(d) - 1.0).abs() < 1e-6, "{d}");
             let de = (s.energy_j(d + h) - s.energy_j(d - h)) / (2.0 * h);
             assert!((de + s.force_n(d)).abs() < 1e-4 * s.force_n(d).abs(), "{d}");
+        }
+    }
+
+    /// The mean of the force along the step's straight path, by a fine midpoint rule.
+    fn mean_along(s: &ProgressiveStop, d: f64, swept: f64) -> f64 {
+        let n = 200_000;
+        (0..n)
+            .map(|i| s.force_n(d - 0.5 * swept + swept * (i as f64 + 0.5) / n as f64))
+            .sum::<f64>()
+            / n as f64
+    }
+
+    #[test]
+    fn a_stop_met_within_a_step_acts_for_the_part_of_the_step_it_is_met_in() {
+        let s = ProgressiveStop {
+            travel_m: 0.04,
+            stiffness_n_m: 4e5,
+            progression_m: 0.01,
+        };
+        let (rate, step) = (0.5, 0.002);
+        // Crossing the travel either way: the exact mean along the path (1 mm swept).
+        for d in [0.0398, 0.0404, -0.0401, -0.0396] {
+            let mean = s.force_over_step_n(d, rate, step);
+            let by_quadrature = mean_along(&s, d, rate * step);
+            assert!(
+                (mean - by_quadrature).abs() < 1e-6 * by_quadrature.abs().max(1.0),
+                "{d}: {mean} against {by_quadrature}"
+            );
+            // Where the middle is still clear, the force there is none, the step's mean not.
+            if d.abs() < 0.04 {
+                assert!(s.force_n(d) == 0.0 && mean.abs() > 1.0, "{d}: {mean}");
+            }
+        }
+        // Clear of the edges, and with no step: the force at the middle, to the bit.
+        for d in [0.0, 0.039, 0.05, -0.06] {
+            assert_eq!(s.force_over_step_n(d, rate, step), s.force_n(d));
+            assert_eq!(
+                s.force_over_step_n(d + 4e-4, rate, 0.0),
+                s.force_n(d + 4e-4)
+            );
         }
     }
 }

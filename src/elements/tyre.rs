@@ -9,11 +9,18 @@
 //!
 //! ```text
 //!     F_z = max(0, P - k d_z - c v_z)        on the plate while P - k d_z > 0 (the gap closed)
-//!     F_h = P_h - k_h (d_h - a) - c_h v_h    with |F_h| <= mu F_z; beyond it F_h is scaled to
-//!                                            mu F_z and a moves so that the spring gives it
+//!     F_h = P_h - k_h (d_h - a) - c_h (v_h - a')   with |F_h| <= mu F_z; beyond it F_h is
+//!                                            scaled to mu F_z and the contact point slides
+//!                                            (a' != 0) so that the carcass gives it
 //!     V = -P d_z + k d_z^2 / 2 + sum_h (-P_h (d_h - a) + k_h (d_h - a)^2 / 2)   on the plate
 //!     V = -P^2 / (2 k) + ...                                     off it (no spring force)
 //! ```
+//!
+//! The carcass' damper acts on its own deflection rate, the wheel's less the contact
+//! point's (the bristle damping of the brush and LuGre models), so that a sliding contact
+//! does not load it with its sliding speed. Over a physics step the contact point slides at
+//! a constant rate (implicit Euler, [`sliding_contact_m`]), and a wheel that lands or
+//! leaves within the step carries load for that part of it ([`contact_force_over_step_n`]).
 //!
 //! Off the plate `F_z = 0`, so `F_h = 0` and the contact point follows the wheel. With
 //! lift-off off (`LawOptions::one_sided` false) it is bilateral and holds without limit.
@@ -41,7 +48,7 @@ pub struct Tyre {
 
 impl Declared for Tyre {
     const NAME: &'static str = "tyre";
-    const SUMMARY: &'static str = "`F_z = max(0, P - k d_z - c v_z)` while the gap is closed; horizontal rates from the contact point, at most `mu F_z` (beyond, the contact slides), so they fade as the wheel unloads and a wheel takes hold where it lands (state per element)";
+    const SUMMARY: &'static str = "`F_z = max(0, P - k d_z - c v_z)` while the gap is closed; horizontal rates from the contact point (its damper on the carcass' own rate), at most `mu F_z` (beyond, the contact slides), so they fade as the wheel unloads and a wheel takes hold where it lands (state per element)";
     const PARAMETERS: &'static [Parameter<Self>] = crate::law_parameters![Tyre;
         "k" [stiffness_n_m[2]] "vertical rate" "N/m" = None,
         "c" [damping_n_s_m[2]] "vertical damping" "N s/m" = None,
@@ -75,6 +82,83 @@ impl Declared for Tyre {
     }
 }
 
+/// The tyre's carcass along one horizontal axis, between the wheel and its contact point.
+#[derive(Debug, Clone, Copy)]
+pub struct SlidingCarcass {
+    /// Rate, N/m.
+    pub stiffness_n_m: f64,
+    /// Damping of the carcass' deflection rate, N s/m.
+    pub damping_n_s_m: f64,
+    /// Static force along the axis, N.
+    pub preload_n: f64,
+}
+
+/// Where a sliding contact point ends a step of `step_s`, m: the carcass (its spring on
+/// the wheel's deflection `deflection_m` from the contact point, its damper on that
+/// deflection's rate, the wheel's `rate_m_s` less the contact point's own) then gives the
+/// grip's force `force_n`, the contact point having moved from `contact_m` at a constant
+/// rate over the step (implicit Euler):
+/// `P - k (d - a) - c (v - (a - a0) / h) = F`. The damper acting on the carcass' own rate,
+/// not on the wheel's, is the bristle damping of the LuGre and brush models: a contact that
+/// slides does not load the damper with its sliding speed. With the damper on the wheel's
+/// rate the contact point moved so that the spring alone gave `F`, and the damper's
+/// `c v`, added again at the next step, made how far it slid depend on the step (the full
+/// truck's class C run changed by 5 % from 0.125 to 0.0625 ms). `step_s = 0`: the spring
+/// alone gives `F`.
+pub fn sliding_contact_m(
+    carcass: SlidingCarcass,
+    force_n: f64,
+    deflection_m: f64,
+    rate_m_s: f64,
+    contact_m: f64,
+    step_s: f64,
+) -> f64 {
+    let SlidingCarcass {
+        stiffness_n_m: k,
+        damping_n_s_m: c,
+        preload_n: p,
+    } = carcass;
+    let drag = if step_s > 0.0 { c / step_s } else { 0.0 };
+    let (moving, damped) = if drag > 0.0 { (c, drag) } else { (0.0, 0.0) };
+    if k + damped > 0.0 {
+        (force_n - p + k * deflection_m + moving * rate_m_s + damped * contact_m) / (k + damped)
+    } else {
+        deflection_m
+    }
+}
+
+/// The tyre's vertical force over a physics step of `step_s` centred on this instant: the
+/// spring's force `spring_n` (`P - k d_z`) changing at `spring_rate_n_s` over the step, the
+/// damper's `damper_n` (`c v_z`) held. The tyre pushes `spring - damper` while the spring
+/// exceeds both zero and the damper's force, else nothing; where the step crosses that
+/// threshold the result is the exact mean over the step, else the force at its middle.
+/// A wheel that lands within a step then carries load for the part of the step it is down:
+/// the damper's jump at landing, applied for the whole step or for none of it, made each
+/// landing's impulse wrong by up to `c v_z` times the step (an error of first order in the
+/// step). `step_s = 0` is the force at this instant.
+pub fn contact_force_over_step_n(
+    spring_n: f64,
+    spring_rate_n_s: f64,
+    damper_n: f64,
+    step_s: f64,
+) -> f64 {
+    let threshold = damper_n.max(0.0);
+    let half = (0.5 * spring_rate_n_s * step_s).abs();
+    let (low, high) = (spring_n - half, spring_n + half);
+    if !(low < threshold && threshold < high) {
+        return if spring_n > threshold {
+            spring_n - damper_n
+        } else {
+            0.0
+        };
+    }
+    // The force is linear in time over the part of the step on the plate, from
+    // `threshold - damper` to `high - damper`: its integral over the spring's range there,
+    // over the whole range the step sweeps.
+    let (from, to) = (threshold - damper_n, high - damper_n);
+    0.5 * (to * to - from * from) / (high - low)
+}
+
 impl ForceLaw for Tyre {
     fn evaluate(
         &self,
@@ -96,9 +180,11 @@ impl ForceLaw for Tyre {
             };
         }
         // The gap is closed while the spring alone still pushes; then the tyre pushes
-        // with the damper too, but never pulls.
+        // with the damper too, but never pulls. Over the physics step: a wheel that lands
+        // or leaves within it is on the plate for that part of it.
         let spring = preload.z - k.z * d.z;
-        let engaged = spring > 0.0 && bilateral.z > 0.0;
+        let f_z = contact_force_over_step_n(spring, -k.z * x.rate.z, c.z * x.rate.z, x.step_s);
+        let engaged = f_z > 0.0;
         let vertical_energy = if spring > 0.0 {
             -preload.z * d.z + 0.5 * k.z * d.z * d.z
         } else if k.z > 0.0 {
@@ -106,7 +192,6 @@ impl ForceLaw for Tyre {
         } else {
             0.0
         };
-        let f_z = if engaged { bilateral.z } else { 0.0 };
         // The horizontal force from the contact point, limited by the grip.
         let mut anchor = match state {
             [ax, ay, ..] => [*ax, *ay],
@@ -126,12 +211,18 @@ impl ForceLaw for Tyre {
             };
             for i in 0..2 {
                 f_h[i] *= scale;
-                // Sliding: the contact point moves so that the spring alone gives it.
-                anchor[i] = if k[i] > 0.0 {
-                    d[i] - (preload[i] - f_h[i]) / k[i]
-                } else {
-                    d[i]
-                };
+                anchor[i] = sliding_contact_m(
+                    SlidingCarcass {
+                        stiffness_n_m: k[i],
+                        damping_n_s_m: c[i],
+                        preload_n: preload[i],
+                    },
+                    f_h[i],
+                    d[i],
+                    x.rate[i],
+                    anchor[i],
+                    x.step_s,
+                );
             }
         }
         if let [ax, ay, ..] = state {
@@ -160,5 +251,75 @@ impl ForceLaw for Tyre {
             stiffness: diagonal(self.stiffness_n_m),
             damping: diagonal(self.damping_n_s_m),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The pointwise contact force: `spring - damper` while the spring exceeds zero and the
+    /// damper's force, else nothing.
+    fn pointwise(spring: f64, damper: f64) -> f64 {
+        if spring > 0.0 && spring - damper > 0.0 {
+            spring - damper
+        } else {
+            0.0
+        }
+    }
+
+    #[test]
+    fn a_wheel_that_lands_or_leaves_within_a_step_carries_load_for_that_part_of_it() {
+        let (k, c, step) = (900e3, 3000.0, 0.002);
+        // Landing at 0.3 m/s (the spring rising) and leaving at 0.3 m/s, each with the
+        // spring's zero (or the damper's threshold) inside the step.
+        for (spring, v) in [(100.0, -0.3), (-200.0, -0.3), (150.0, 0.3), (1000.0, 0.3)] {
+            let (rate, damper) = (-k * v, c * v);
+            let mean = contact_force_over_step_n(spring, rate, damper, step);
+            let n = 100_000;
+            let by_quadrature = (0..n)
+                .map(|i| {
+                    let tau = step * ((i as f64 + 0.5) / n as f64 - 0.5);
+                    pointwise(spring + rate * tau, damper)
+                })
+                .sum::<f64>()
+                / n as f64;
+            assert!(
+                (mean - by_quadrature).abs() < 1e-4 * by_quadrature.abs().max(1.0),
+                "{spring} N at {v} m/s: {mean} against {by_quadrature}"
+            );
+        }
+        // On the plate through the step: the force at its middle; without a step likewise.
+        assert_eq!(
+            contact_force_over_step_n(5000.0, 900e3 * 0.3, -900.0, step),
+            5900.0
+        );
+        assert_eq!(contact_force_over_step_n(100.0, -k * -0.3, 900.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn a_sliding_contact_point_leaves_the_carcass_giving_the_grips_force() {
+        let carcass = SlidingCarcass {
+            stiffness_n_m: 600e3,
+            damping_n_s_m: 1000.0,
+            preload_n: 50.0,
+        };
+        let (force, d, v, a0, h) = (-2000.0, 0.012, 0.4, 0.004, 0.002);
+        let a = sliding_contact_m(carcass, force, d, v, a0, h);
+        // The carcass' spring on the deflection from the new contact point, its damper on
+        // the wheel's rate less the contact point's, give the grip's force.
+        let carcass_force = carcass.preload_n
+            - carcass.stiffness_n_m * (d - a)
+            - carcass.damping_n_s_m * (v - (a - a0) / h);
+        assert!((carcass_force - force).abs() < 1e-9, "{carcass_force}");
+        assert!(a > a0, "it slides the way the wheel goes");
+        // Without a damper, or without a step, the spring alone gives it.
+        let spring_alone = d - (carcass.preload_n - force) / carcass.stiffness_n_m;
+        let undamped = SlidingCarcass {
+            damping_n_s_m: 0.0,
+            ..carcass
+        };
+        assert!((sliding_contact_m(undamped, force, d, v, a0, h) - spring_alone).abs() < 1e-15);
+        assert!((sliding_contact_m(carcass, force, d, v, a0, 0.0) - spring_alone).abs() < 1e-15);
     }
 }

@@ -31,7 +31,8 @@ pub(crate) type Exchange<'a> =
     dyn FnMut(usize, &LawInput, &mut [f64]) -> Result<(), MultibodyError> + 'a;
 
 /// Evaluates every element on the bodies' states and sums their forces and torques on
-/// each body (world axes, torques about the CGs).
+/// each body (world axes, torques about the CGs); `step_s` is the physics step the forces
+/// act over ([`LawInput::step_s`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn apply(
     model: &MultibodyModel,
@@ -42,6 +43,7 @@ pub(crate) fn apply(
     out: &mut [ElementNow],
     force: &mut [Vector],
     torque: &mut [Vector],
+    step_s: f64,
     exchange: &mut Exchange,
 ) -> Result<(), MultibodyError> {
     for f in force.iter_mut().chain(torque.iter_mut()) {
@@ -58,6 +60,7 @@ pub(crate) fn apply(
             child_design: &designs[e.child],
             large: model.effects.large_rotations,
             follows: model.effects.preload_geometry,
+            step_s,
         };
         out[k] = match e.motion {
             Motion::Torsion => torsion(&at, &mut law_state[k], &mut sums),
@@ -82,6 +85,8 @@ struct Acting<'a> {
     large: bool,
     /// The preload turns with the bodies (its geometric stiffness).
     follows: bool,
+    /// The physics step the force acts over, s.
+    step_s: f64,
 }
 
 /// The forces and torques on every body, summed over the elements.
@@ -98,6 +103,7 @@ fn torsion(at: &Acting, law_state: &mut [f64], sums: &mut Sums) -> ElementNow {
     let x = LawInput {
         deflection: nalgebra::Vector3::new(phi, 0.0, 0.0),
         rate: nalgebra::Vector3::new(rate, 0.0, 0.0),
+        step_s: at.step_s,
         ..LawInput::default()
     };
     let o = e.evaluate(&x, law_state);
@@ -157,6 +163,7 @@ fn translation(
         rate: e.to_element(na(kin.rate)),
         child_velocity: e.to_element(na(kin.child_velocity)),
         parent_velocity: e.to_element(na(kin.parent_velocity)),
+        step_s: at.step_s,
     };
     // An element with a co-simulation slave: its force at a communication point.
     exchange(&x, law_state)?;

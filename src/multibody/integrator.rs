@@ -76,6 +76,7 @@ impl Simulation {
             &mut s.elements,
             &mut s.force,
             &mut s.torque,
+            dt,
             &mut |k, x, held| controlled.exchange(k, step, dt, x, held),
         )?;
         for &i in &self.model.dynamic {
