@@ -118,10 +118,14 @@ pub fn sliding_contact_m(
         damping_n_s_m: c,
         preload_n: p,
     } = carcass;
-    let drag = if step_s > 0.0 { c / step_s } else { 0.0 };
-    let (moving, damped) = if drag > 0.0 { (c, drag) } else { (0.0, 0.0) };
-    if k + damped > 0.0 {
-        (force_n - p + k * deflection_m + moving * rate_m_s + damped * contact_m) / (k + damped)
+    // The damper's share: `c v` from the wheel, `c / h` holding the contact where it was.
+    let (c_wheel, c_held) = if step_s > 0.0 {
+        (c, c / step_s)
+    } else {
+        (0.0, 0.0)
+    };
+    if k + c_held > 0.0 {
+        (force_n - p + k * deflection_m + c_wheel * rate_m_s + c_held * contact_m) / (k + c_held)
     } else {
         deflection_m
     }
