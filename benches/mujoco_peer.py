@@ -18,8 +18,12 @@ static equilibrium.
 Printed: for each engine and step, the seat's vertical acceleration r.m.s. and the cabin
 pitch r.m.s. against the engine's own converged run, and the real-time factor (truckride:
 `truckride run --no-rrd`, process start included, best of three; MuJoCo: `mujoco.rollout`,
-model compiled beforehand, best of three); the two converged runs against each other; and
-the step each engine needs for 0.1 % on both channels, with its real-time factor.
+model compiled beforehand, best of three); the two converged runs against each other, on
+the bump and in the linear limit (both on a hundredth of it, the responses scaled back),
+and each engine on the bump against its own linear limit (MuJoCo's springs are lines
+between their points, which tilt as the cab moves over its mounts: a second-order term
+truckride's bushings along the parent's axes do not have); and the step each engine needs
+for 0.1 % on both channels, with its real-time factor.
 
     cargo build --release && pip install mujoco && python3 benches/mujoco_peer.py
 """
@@ -178,20 +182,22 @@ def mjcf(truck_file):
     return xml, inputs
 
 
-def truckride_scene(step_s):
+def truckride_scene(step_s, scale=1.0):
     text = (root / "scenes/bump-small-symmetric.toml").read_text()
+    text = text.replace(f"height_m = {BUMP['height_m']}", f"height_m = {BUMP['height_m'] * scale}")
     text = text.replace("time_step_s = 0.002", f"time_step_s = {step_s}")
     text = text.replace("output_rate_hz = 500.0", f"output_rate_hz = {min(500.0, 1.0 / step_s)}")
     text = text.replace("[multibody]\n", "[multibody]\ntyre_lift_off = false\n")
-    path = work / f"small-{step_s}.toml"
+    path = work / f"small-{step_s}-{scale}.toml"
     path.write_text(f'truck = "{root / "models/truck.toml"}"\n' + text)
     return path
 
 
-def truckride_run(step_s, repeats=0):
-    """The run's series (from its CSV), and, with `repeats`, the best wall time of that many
-    runs that write no file (the CSV's formatting is not the step's cost)."""
-    path, csv = truckride_scene(step_s), work / f"tr-{step_s}.csv"
+def truckride_run(step_s, repeats=0, scale=1.0):
+    """The run's series (from its CSV; on the bump scaled by `scale`, the responses scaled
+    back), and, with `repeats`, the best wall time of that many runs that write no file (the
+    CSV's formatting is not the step's cost)."""
+    path, csv = truckride_scene(step_s, scale), work / f"tr-{step_s}-{scale}.csv"
     args = [exe, "run", str(path), "--model", "multibody", "--no-rrd", "--json"]
     best = None
     for _ in range(repeats):
@@ -200,7 +206,8 @@ def truckride_run(step_s, repeats=0):
         best = min(best or 1e9, time.perf_counter() - t0)
     subprocess.run(args + ["--csv", str(csv)], check=True, capture_output=True)
     d = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
-    return best, d["time_s"], d["multibody.seat.acceleration_m_s2"], d["multibody.cabin_pitch.angle_rad"], d
+    seat, pitch = d["multibody.seat.acceleration_m_s2"] / scale, d["multibody.cabin_pitch.angle_rad"] / scale
+    return best, d["time_s"], seat, pitch, d
 
 
 BUMP = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
@@ -220,7 +227,7 @@ def plate_motion(plate, t):
     return y, v
 
 
-def mujoco_run(xml, inputs, step_s, integrator, repeats=1):
+def mujoco_run(xml, inputs, step_s, integrator, repeats=1, scale=1.0):
     model = mujoco.MjModel.from_xml_string(xml.replace('timestep="0.002" integrator="Euler"',
                                                        f'timestep="{step_s}" integrator="{integrator}"'))
     data = mujoco.MjData(model)
@@ -229,7 +236,7 @@ def mujoco_run(xml, inputs, step_s, integrator, repeats=1):
     control = np.zeros((n, model.nu))
     for j, (plate, k, c) in enumerate(inputs):
         y, v = plate_motion(plate, t)
-        control[:, j] = k * y + c * v
+        control[:, j] = scale * (k * y + c * v)
     state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     best = None
@@ -240,7 +247,7 @@ def mujoco_run(xml, inputs, step_s, integrator, repeats=1):
     sensors = sensors[0]
     q = sensors[:, 3:7]
     pitch = -2.0 * np.arctan2(q[:, 2], q[:, 0])  # truckride's sign: positive lifts the front
-    return best, t, sensors[:, 2], pitch
+    return best, t, sensors[:, 2] / scale, pitch / scale
 
 
 def rms(x):
@@ -271,6 +278,17 @@ _, t_mj, seat_mj, pitch_mj = mujoco_run(xml, inputs, CONVERGED_S, "RK4")
 ref_mj = (t_mj, seat_mj, pitch_mj)
 between = compare(t_tr, seat_tr, pitch_tr, ref_mj)
 
+# The linear limit: both engines on a hundredth of the bump, their responses scaled back.
+# MuJoCo's springs are lines between their two points, truckride's act along the parent's
+# axes at the child point (bushings): the two part at second order in the motion (a line
+# tilts as the cab moves fore and aft over its mounts), in proportion to the bump's height.
+LIMIT = 0.01
+_, t_trl, seat_trl, pitch_trl, _ = truckride_run(0.000125, scale=LIMIT)
+_, t_mjl, seat_mjl, pitch_mjl = mujoco_run(xml, inputs, CONVERGED_S, "RK4", scale=LIMIT)
+in_the_limit = compare(t_trl, seat_trl, pitch_trl, (t_mjl, seat_mjl, pitch_mjl))
+mujoco_geometry = compare(t_mj, seat_mj, pitch_mj, (t_mjl, seat_mjl, pitch_mjl))
+truckride_geometry = compare(t_tr, seat_tr, pitch_tr, (t_trl, seat_trl, pitch_trl))
+
 rows = []
 for step in STEPS_S:
     try:
@@ -286,6 +304,11 @@ for step in STEPS_S:
 print(f"input: the bench's bump against truckride's plates, largest difference {input_error:.2e} m")
 print(f"converged runs (truckride 0.125 ms against MuJoCo RK4 {CONVERGED_S * 1e3:g} ms): "
       f"seat r.m.s. {100 * between[0]:+.4f} %, cabin pitch r.m.s. {100 * between[1]:+.4f} %")
+print(f"linear limit (both on {LIMIT:g} of the bump, scaled back): seat r.m.s. {100 * in_the_limit[0]:+.4f} %, "
+      f"cabin pitch r.m.s. {100 * in_the_limit[1]:+.4f} %")
+print(f"each engine on the bump against its own linear limit: MuJoCo (line springs) seat {100 * mujoco_geometry[0]:+.4f} %, "
+      f"pitch {100 * mujoco_geometry[1]:+.4f} %; truckride (bushings) seat {100 * truckride_geometry[0]:+.4f} %, "
+      f"pitch {100 * truckride_geometry[1]:+.4f} %")
 print(f"{'engine':<10} {'integrator':<17} {'step ms':>8} {'x real time':>12} {'seat r.m.s.':>12} {'pitch r.m.s.':>13}")
 report = []
 for engine, integrator, step, rtf, e in rows:
@@ -305,4 +328,6 @@ for engine, integrator in sorted({(r[0], r[1]) for r in rows}):
         print(f"  {engine:<10} {integrator:<17} {best[2] * 1e3:g} ms, {best[3]:.0f}x real time")
     else:
         print(f"  {engine:<10} {integrator:<17} none of {', '.join(f'{s * 1e3:g}' for s in STEPS_S)} ms")
-print(json.dumps({"input_error_m": input_error, "converged_difference": between, "runs": report}))
+print(json.dumps({"input_error_m": input_error, "converged_difference": between,
+                  "linear_limit_difference": in_the_limit, "mujoco_against_its_linear_limit": mujoco_geometry,
+                  "truckride_against_its_linear_limit": truckride_geometry, "runs": report}))

@@ -306,3 +306,84 @@ fn the_decomposition_is_the_models_run_alone_and_is_small_on_the_small_bump() {
         }
     }
 }
+
+/// With the preloads' geometry off the simulation applies each preload as a constant force
+/// at the CG with a constant moment, so the linearised truck has no geometric stiffness
+/// from it: a free body on four corner springs under its weight, its link frame 0.4 m below
+/// its CG (as the seats' are), has the hand modes `4 k / m`, `4 k a^2 / I_yy` and
+/// `4 k b^2 / I_xx`. The preloads' deflection had been measured from the link origin's
+/// exact motion about the CG, a negative stiffness of `m g` times 0.4 m in pitch and roll:
+/// on the thesis truck its seats' 785 N m/rad on the cab, whose pitch mode was 0.13 % low
+/// beside MuJoCo's linearisation of the same truck (`benches/mujoco_peer.py`).
+#[test]
+fn without_the_preloads_geometry_a_body_on_its_springs_has_no_pendulum_stiffness() {
+    use nalgebra::{Matrix3, Vector3};
+    use std::f64::consts::TAU;
+    use truckride::elements::{Law, SpringDamper};
+    use truckride::multibody::{Mechanism, MechanismBody, MechanismElement};
+    use truckride::vehicle::{BodyRole, ElementRole};
+    let (m, k, a, b) = (200.0, 5.0e4, 0.6, 0.4);
+    let (ixx, iyy) = (30.0, 50.0);
+    let cg = Vector3::new(0.0, 0.0, 1.0);
+    let mut body = MechanismBody::free(
+        "mass",
+        BodyRole::Other,
+        m,
+        Matrix3::from_diagonal(&Vector3::new(ixx, iyy, 60.0)),
+        cg,
+    );
+    body.origin_m = cg - Vector3::new(0.0, 0.0, 0.4);
+    let mut spring = SpringDamper::vertical(k, 0.0);
+    spring.stiffness_n_m = [k, k, k];
+    let elements = [(a, b), (a, -b), (-a, b), (-a, -b)]
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| MechanismElement {
+            name: format!("spring_{i}"),
+            group: "spring".into(),
+            role: ElementRole::SeatSuspension,
+            parent: "plate".into(),
+            child: "mass".into(),
+            parent_point_m: Vector3::new(x, y, 0.5),
+            child_point_m: Vector3::new(x, y, 1.0),
+            law: Law::new(spring.clone()),
+        })
+        .collect();
+    let mechanism = Mechanism {
+        bodies: vec![
+            MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
+            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
+            body,
+        ],
+        elements,
+        gravity_m_s2: 9.81,
+    };
+    let effects = NonlinearEffects {
+        preload_geometry: false,
+        ..NonlinearEffects::default()
+    };
+    let model = MultibodyModel::new(&mechanism, effects).unwrap();
+    let geometric = model.linearised.geometric_stiffness.abs().max();
+    assert!(
+        geometric < 1e-2,
+        "geometric stiffness {geometric} (m g = 1962 N)"
+    );
+    let hz: Vec<f64> = model
+        .modes()
+        .unwrap()
+        .modes
+        .iter()
+        .map(|m| m.undamped_hz)
+        .collect();
+    let hand = |stiffness: f64, inertia: f64| (stiffness / inertia).sqrt() / TAU;
+    for (what, expected) in [
+        ("heave", hand(4.0 * k, m)),
+        ("pitch", hand(4.0 * k * a * a, iyy)),
+        ("roll", hand(4.0 * k * b * b, ixx)),
+    ] {
+        assert!(
+            hz.iter().any(|f| (f / expected - 1.0).abs() < 1e-6),
+            "{what}: {expected} Hz by hand, the linearised modes {hz:?}"
+        );
+    }
+}

@@ -189,7 +189,7 @@ fn translation(
             kinematics::translation(g, p, c, pd, cd, true).delta
         }
     } else {
-        g.parent_rotation0.inverse() * kinematics::small_angle_relative(g, p, c, pd, cd)
+        g.parent_rotation0.inverse() * kinematics::preload_displacement(g, p, c, pd, cd)
     };
     let preload = vec(&e.preload);
     let delta_e = vec(&x.deflection);

@@ -185,6 +185,23 @@ pub(crate) fn translation(
     }
 }
 
+/// What a preload applied as a constant force at each CG with a constant moment (the
+/// preload geometry off) works through: each CG's motion and the small rotation about it at
+/// the attachment's design arm, the child's less the parent's, world axes, m. (The link
+/// origin's exact motion in its place, for a body whose CG is off its link origin, adds a
+/// second-order term: a pendulum stiffness of the preload times the offset.)
+pub(crate) fn preload_displacement(
+    g: &ElementGeometry,
+    p: &BodyNow,
+    c: &BodyNow,
+    pd: &Design,
+    cd: &Design,
+) -> Vector {
+    let at =
+        |s: &BodyNow, d: &Design, arm: Vector| (s.com - d.com) + s.rotation_vector(d).cross(arm);
+    at(c, cd, g.child_arm_com) - at(p, pd, g.parent_arm_com)
+}
+
 /// Motion of the child attachment on the child less on the parent, by small-angle
 /// kinematics, world axes, m.
 pub(crate) fn small_angle_relative(

@@ -154,12 +154,11 @@ pub(super) fn geometric_potential(
         match e.motion {
             Motion::Translation => {
                 // The deflection the preload works through: exact in the parent's rotated
-                // axes when it follows the geometry, else the design points' small-angle
-                // motion in the design axes (as the simulation applies it).
+                // axes when it follows the geometry, else as the simulation applies it.
                 let d = if effects.preload_geometry {
                     kinematics::translation(g, p, c, pd, cd, true).delta
                 } else {
-                    g.parent_rotation0.inverse() * kinematics::small_angle_relative(g, p, c, pd, cd)
+                    g.parent_rotation0.inverse() * kinematics::preload_displacement(g, p, c, pd, cd)
                 };
                 v -= vec(&e.preload_parent_axes()).dot(d);
             }
