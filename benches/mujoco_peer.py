@@ -20,6 +20,8 @@ pitch r.m.s. against the engine's own converged run, and the real-time factor (t
 `truckride run --no-rrd`, process start included, best of three; MuJoCo: `mujoco.rollout`,
 model compiled beforehand, best of three); the two converged runs against each other, on
 the bump and in the linear limit (both on a hundredth of it, the responses scaled back),
+each symmetric mode of truckride's linearised truck (`modes --no-preload-geometry`) against
+MuJoCo's linearisation (central differences of its accelerations),
 and each engine on the bump against its own linear limit (MuJoCo's springs are lines
 between their points, which tilt as the cab moves over its mounts: a second-order term
 truckride's bushings along the parent's axes do not have); and the step each engine needs
@@ -250,6 +252,47 @@ def mujoco_run(xml, inputs, step_s, integrator, repeats=1, scale=1.0):
     return best, t, sensors[:, 2] / scale, pitch / scale
 
 
+def mujoco_modes(xml):
+    """MuJoCo's linearisation of the model at rest: the accelerations' central differences
+    in position (on the joints' tangent space) and velocity, and the eigenvalues of the
+    first-order system, as (undamped Hz, damping ratio), the rigid motions left out."""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    nv, eps = model.nv, 1e-6
+
+    def acceleration(dq, v):
+        data.qpos[:] = model.qpos0
+        mujoco.mj_integratePos(model, data.qpos, dq, 1.0)
+        data.qvel[:] = v
+        mujoco.mj_forward(model, data)
+        return data.qacc.copy()
+
+    k, c, zero = np.zeros((nv, nv)), np.zeros((nv, nv)), np.zeros(nv)
+    for j in range(nv):
+        e = np.zeros(nv)
+        e[j] = eps
+        k[:, j] = (acceleration(e, zero) - acceleration(-e, zero)) / (2 * eps)
+        c[:, j] = (acceleration(zero, e) - acceleration(zero, -e)) / (2 * eps)
+    a = np.block([[np.zeros((nv, nv)), np.eye(nv)], [k, c]])
+    lam = [x for x in np.linalg.eigvals(a) if abs(x) > 1e-3 and x.imag >= -1e-12]
+    return [(abs(x) / (2 * np.pi), -x.real / abs(x)) for x in lam]
+
+
+def truckride_modes():
+    """truckride's linearised 3D truck without the preloads' geometric stiffness, as the
+    scene runs it: (name, undamped Hz, damping ratio) per mode."""
+    out = subprocess.run([exe, "modes", "--truck", str(root / "models/truck.toml"), "--scenario",
+                          str(tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["scenario"]),
+                          "--model", "multibody", "--no-preload-geometry", "--json"],
+                         check=True, capture_output=True, text=True)
+    return [(m["name"], m["undamped_hz"], m["damping_ratio"]) for m in json.loads(out.stdout)["modes"]]
+
+
+# The bench leaves out the lateral rates and the anti-roll bar, idle on the symmetric bump:
+# only the symmetric modes are the same truck's.
+ANTISYMMETRIC = ("lateral", "roll", "yaw", "antiphase", "tramp")
+
+
 def rms(x):
     return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
 
@@ -278,6 +321,17 @@ _, t_mj, seat_mj, pitch_mj = mujoco_run(xml, inputs, CONVERGED_S, "RK4")
 ref_mj = (t_mj, seat_mj, pitch_mj)
 between = compare(t_tr, seat_tr, pitch_tr, ref_mj)
 
+# The linear models: each symmetric mode of truckride's against the nearest of MuJoCo's.
+mj_modes = mujoco_modes(xml)
+mode_rows = []
+for name, hz, zeta in truckride_modes():
+    if any(w in name for w in ANTISYMMETRIC):
+        continue
+    mhz, mzeta = min(mj_modes, key=lambda m: abs(m[0] / hz - 1) + abs(m[1] - zeta))
+    mode_rows.append({"mode": name, "truckride_hz": hz, "mujoco_hz": mhz,
+                      "frequency_difference": mhz / hz - 1, "damping_ratio_difference": mzeta - zeta})
+worst_mode = max(mode_rows, key=lambda r: abs(r["frequency_difference"]))
+
 # The linear limit: both engines on a hundredth of the bump, their responses scaled back.
 # MuJoCo's springs are lines between their two points, truckride's act along the parent's
 # axes at the child point (bushings): the two part at second order in the motion (a line
@@ -304,6 +358,9 @@ for step in STEPS_S:
 print(f"input: the bench's bump against truckride's plates, largest difference {input_error:.2e} m")
 print(f"converged runs (truckride 0.125 ms against MuJoCo RK4 {CONVERGED_S * 1e3:g} ms): "
       f"seat r.m.s. {100 * between[0]:+.4f} %, cabin pitch r.m.s. {100 * between[1]:+.4f} %")
+print(f"linear models: {len(mode_rows)} symmetric modes, the largest frequency difference "
+      f"{worst_mode['frequency_difference']:+.2e} ({worst_mode['mode']}, {worst_mode['truckride_hz']:.6f} Hz), "
+      f"damping ratios within {max(abs(r['damping_ratio_difference']) for r in mode_rows):.1e}")
 print(f"linear limit (both on {LIMIT:g} of the bump, scaled back): seat r.m.s. {100 * in_the_limit[0]:+.4f} %, "
       f"cabin pitch r.m.s. {100 * in_the_limit[1]:+.4f} %")
 print(f"each engine on the bump against its own linear limit: MuJoCo (line springs) seat {100 * mujoco_geometry[0]:+.4f} %, "
@@ -329,5 +386,5 @@ for engine, integrator in sorted({(r[0], r[1]) for r in rows}):
     else:
         print(f"  {engine:<10} {integrator:<17} none of {', '.join(f'{s * 1e3:g}' for s in STEPS_S)} ms")
 print(json.dumps({"input_error_m": input_error, "converged_difference": between,
-                  "linear_limit_difference": in_the_limit, "mujoco_against_its_linear_limit": mujoco_geometry,
+                  "modes": mode_rows, "linear_limit_difference": in_the_limit, "mujoco_against_its_linear_limit": mujoco_geometry,
                   "truckride_against_its_linear_limit": truckride_geometry, "runs": report}))

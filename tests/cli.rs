@@ -40,6 +40,43 @@ fn modes_json_has_the_contract_keys() {
     }
 }
 
+/// `modes --model multibody --no-preload-geometry`: the linearised 3D truck without the
+/// preloads' geometric stiffness, whose pendulum stiffness of the cab's weight above its
+/// mounts is negative, so that the cab pitches faster without it (the truck MuJoCo's
+/// unloaded springs model, `benches/mujoco_peer.py`); the half truck, which has no such
+/// term, refuses the option.
+#[test]
+fn modes_can_leave_out_the_preloads_geometry() {
+    let pitch_hz = |v: &Value| {
+        v["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == "cabin pitch")
+            .unwrap_or_else(|| panic!("no cabin pitch mode: {v}"))["undamped_hz"]
+            .as_f64()
+            .unwrap()
+    };
+    let with = pitch_hz(&json(&["modes", "--model", "multibody", "--json"]));
+    let without = pitch_hz(&json(&[
+        "modes",
+        "--model",
+        "multibody",
+        "--no-preload-geometry",
+        "--json",
+    ]));
+    assert!(
+        without > with * 1.001 && without < with * 1.02,
+        "cab pitch {without} Hz without, {with} Hz with the preloads' geometry"
+    );
+    let (code, out, err) = truckride(&["modes", "--no-preload-geometry"]);
+    assert_eq!(code, 2, "{out}");
+    assert!(
+        err.contains("--no-preload-geometry") && err.contains("--model multibody"),
+        "{err}"
+    );
+}
+
 #[test]
 fn set_changes_both_front_mounts_for_every_model() {
     // Scenario 12 written out as overrides gives the scenario's seat mode.

@@ -106,7 +106,7 @@ fn modes(
     let truck = truck_of(path, preset, scenario, set)?;
     let v = match model {
         "linear" => truckride::report::modal::linear_modes_json(&truck),
-        "multibody" => truckride::report::modal::multibody_modes_json(&truck),
+        "multibody" => truckride::report::modal::multibody_modes_json(&truck, true),
         other => {
             return Err(SceneError_::new_err(format!(
                 "model = '{other}': linear or multibody"

@@ -23,28 +23,48 @@ pub struct ModesArgs {
     /// Which model.
     #[arg(long, value_enum, default_value = "linear")]
     model: ModelArg,
+    /// The 3D truck without the preloads' geometric stiffness (a scene's `[multibody]
+    /// preload_geometry = false`: the weight's pendulum stiffness above the mounts left
+    /// out), to set beside a model whose springs carry no preload.
+    #[arg(long)]
+    no_preload_geometry: bool,
     /// Print JSON.
     #[arg(long)]
     json: bool,
 }
 
+/// The half truck has no preloads' geometry to leave out.
+fn check(a: &ModesArgs) -> Result<()> {
+    if a.no_preload_geometry && matches!(a.model, ModelArg::Linear) {
+        anyhow::bail!(
+            "--no-preload-geometry: the half truck has no preloads' geometry (a 3D truck's effect: add --model multibody)"
+        );
+    }
+    Ok(())
+}
+
 /// Exactly what `truckride modes --json` prints.
 pub fn json(a: &ModesArgs) -> Result<serde_json::Value> {
+    check(a)?;
     let (truck, _) = a.truck.build_with_description()?;
     Ok(match a.model {
-        ModelArg::Multibody => truckride::report::modal::multibody_modes_json(&truck)?,
+        ModelArg::Multibody => {
+            truckride::report::modal::multibody_modes_json(&truck, !a.no_preload_geometry)?
+        }
         ModelArg::Linear => truckride::report::modal::linear_modes_json(&truck)?,
     })
 }
 
 pub fn run(a: ModesArgs) -> Result<()> {
+    check(&a)?;
     if a.json {
         return print_json(&json(&a)?);
     }
     let (truck, _) = a.truck.build_with_description()?;
     if let ModelArg::Multibody = a.model {
-        return multibody(&truck);
+        return multibody(&truck, !a.no_preload_geometry);
     }
+
     let model = HalfTruck::from_truck(&truck)?;
     let modes = model.modes()?;
     // A heavily damped cabin suspension has no lightly damped seat mode: say so.
@@ -92,15 +112,9 @@ pub fn run(a: ModesArgs) -> Result<()> {
     Ok(())
 }
 
-fn multibody_modes(
-    truck: &truckride::vehicle::Truck,
-) -> Result<truckride::multibody::LinearisedModes> {
-    Ok(truckride::report::modal::multibody_modes(truck)?)
-}
-
 /// The modes of the linearised 3D truck: every mode with a name from its dominant motion.
-fn multibody(truck: &truckride::vehicle::Truck) -> Result<()> {
-    let modes = multibody_modes(truck)?;
+fn multibody(truck: &truckride::vehicle::Truck, preload_geometry: bool) -> Result<()> {
+    let modes = truckride::report::modal::multibody_modes(truck, preload_geometry)?;
     let names = truckride::report::mode_names::names(&modes);
     outln!(
         "Modes of the linearised 3D truck (preset {}{})",

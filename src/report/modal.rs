@@ -21,9 +21,17 @@ pub enum ModesError {
     Singular,
 }
 
-/// The linearised 3D truck's modes (every effect that is linear at rest on).
-pub fn multibody_modes(truck: &Truck) -> Result<LinearisedModes, ModesError> {
-    let model = MultibodyModel::from_truck(truck, NonlinearEffects::default())?;
+/// The linearised 3D truck's modes (every effect that is linear at rest on, the preloads'
+/// geometric stiffness when `preload_geometry`).
+pub fn multibody_modes(
+    truck: &Truck,
+    preload_geometry: bool,
+) -> Result<LinearisedModes, ModesError> {
+    let effects = NonlinearEffects {
+        preload_geometry,
+        ..NonlinearEffects::default()
+    };
+    let model = MultibodyModel::from_truck(truck, effects)?;
     model.modes().ok_or(ModesError::Singular)
 }
 
@@ -61,8 +69,8 @@ pub fn linear_modes_json(truck: &Truck) -> Result<Value, ModesError> {
 }
 
 /// The linearised 3D truck's modes, each named by its dominant motion.
-pub fn multibody_modes_json(truck: &Truck) -> Result<Value, ModesError> {
-    let modes = multibody_modes(truck)?;
+pub fn multibody_modes_json(truck: &Truck, preload_geometry: bool) -> Result<Value, ModesError> {
+    let modes = multibody_modes(truck, preload_geometry)?;
     let names = super::mode_names::names(&modes);
     let list: Vec<_> = modes
         .modes
