@@ -95,18 +95,26 @@ fn parameters(
 /// `modes --json` of a truck's half truck (`linear`) or linearised 3D truck
 /// (`multibody`).
 #[pyfunction]
-#[pyo3(signature = (model, path=None, preset=None, scenario=None, set=Vec::new()))]
+#[pyo3(signature = (model, path=None, preset=None, scenario=None, set=Vec::new(), preload_geometry=true))]
 fn modes(
     model: &str,
     path: Option<PathBuf>,
     preset: Option<String>,
     scenario: Option<u32>,
     set: Vec<String>,
+    preload_geometry: bool,
 ) -> PyResult<(String, Vec<String>)> {
     let truck = truck_of(path, preset, scenario, set)?;
     let v = match model {
+        "linear" if !preload_geometry => {
+            return Err(SceneError_::new_err(
+                "preload_geometry=False: the half truck has no preloads' geometry (a 3D truck's effect: model='multibody')",
+            ));
+        }
         "linear" => truckride::report::modal::linear_modes_json(&truck),
-        "multibody" => truckride::report::modal::multibody_modes_json(&truck, true),
+        "multibody" => {
+            truckride::report::modal::multibody_modes_json(&truck, preload_geometry)
+        }
         other => {
             return Err(SceneError_::new_err(format!(
                 "model = '{other}': linear or multibody"

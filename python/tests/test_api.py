@@ -58,6 +58,14 @@ def test_modes_are_modes_json(truck, model):
     assert truckride.Truck(ROOT / truck).modes(model) == expected
 
 
+def test_modes_without_the_preloads_geometry_are_modes_json():
+    expected = cli_json("modes", "--model", "multibody", "--no-preload-geometry", "--json")
+    assert truckride.Truck(ROOT / "models/truck.toml").modes("multibody", preload_geometry=False) == expected
+    assert expected != cli_json("modes", "--model", "multibody", "--json")
+    with pytest.raises(truckride.SceneError, match="preload_geometry"):
+        truckride.Truck(ROOT / "models/truck.toml").modes("linear", preload_geometry=False)
+
+
 @pytest.mark.parametrize(
     "args, kwargs",
     [

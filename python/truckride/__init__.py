@@ -92,10 +92,13 @@ class Truck:
         return json.loads(text)
 
 
-    def modes(self, model: str = "linear") -> Dict[str, Any]:
+    def modes(self, model: str = "linear", preload_geometry: bool = True) -> Dict[str, Any]:
         """The modes of the half truck (`linear`) or of the 3D truck linearised about its
-        static equilibrium (`multibody`): `truckride modes --json`."""
-        text, warnings = _truckride.modes(model, self.path, self.preset, self.scenario, self.set)
+        static equilibrium (`multibody`): `truckride modes --json`; `preload_geometry=False`
+        is `--no-preload-geometry` (the 3D truck only)."""
+        text, warnings = _truckride.modes(
+            model, self.path, self.preset, self.scenario, self.set, preload_geometry
+        )
         _warn(warnings)
         return json.loads(text)
 
