@@ -185,7 +185,7 @@ def mjcf(truck_file):
 
 
 def truckride_scene(step_s, scale=1.0):
-    text = (root / "scenes/bump-small-symmetric.toml").read_text()
+    text = SCENE_TEXT
     text = text.replace(f"height_m = {BUMP['height_m']}", f"height_m = {BUMP['height_m'] * scale}")
     text = text.replace("time_step_s = 0.002", f"time_step_s = {step_s}")
     text = text.replace("output_rate_hz = 500.0", f"output_rate_hz = {min(500.0, 1.0 / step_s)}")
@@ -212,7 +212,9 @@ def truckride_run(step_s, repeats=0, scale=1.0):
     return best, d["time_s"], seat, pitch, d
 
 
-BUMP = tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["excitation"][0]
+SCENE_TEXT = (root / "scenes/bump-small-symmetric.toml").read_text()
+SCENE = tomllib.loads(SCENE_TEXT)
+BUMP = SCENE["excitation"][0]
 JOINTS = urdf_model(root / "models/truck.urdf")[1]
 
 
@@ -282,7 +284,7 @@ def truckride_modes():
     """truckride's linearised 3D truck without the preloads' geometric stiffness, as the
     scene runs it: (name, undamped Hz, damping ratio) per mode."""
     out = subprocess.run([exe, "modes", "--truck", str(root / "models/truck.toml"), "--scenario",
-                          str(tomllib.loads((root / "scenes/bump-small-symmetric.toml").read_text())["scenario"]),
+                          str(SCENE["scenario"]),
                           "--model", "multibody", "--no-preload-geometry", "--json"],
                          check=True, capture_output=True, text=True)
     return [(m["name"], m["undamped_hz"], m["damping_ratio"]) for m in json.loads(out.stdout)["modes"]]

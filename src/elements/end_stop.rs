@@ -115,7 +115,7 @@ impl ForceLaw for EndStop {
         let mut force = *preload;
         let mut energy = -preload.dot(&x.deflection);
         if options.stops {
-            force.z += super::stop::force_over_step_n(
+            force.z += super::step_mean::mean_over_step(
                 d,
                 x.rate.z * x.step_s,
                 &[-self.travel_bump_m, self.travel_rebound_m],

@@ -17,6 +17,7 @@
 mod declare;
 mod preload;
 pub mod semi_active;
+mod step_mean;
 mod stop;
 
 use std::fmt;

@@ -9,6 +9,8 @@
 //!     V = k (e^2 / 2 + e^3 / (3 progression))
 //! ```
 
+use super::step_mean::mean_over_step;
+
 /// A progressive bump stop, both ways along an element's extension.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProgressiveStop {
@@ -34,9 +36,9 @@ impl ProgressiveStop {
     }
 
     /// The mean force over a physics step of `step_s` centred on deflection `d`, the
-    /// attachment moving at `rate_m_s` ([`force_over_step_n`] with the stop's two edges).
+    /// attachment moving at `rate_m_s` ([`mean_over_step`] with the stop's two edges).
     pub fn force_over_step_n(&self, d: f64, rate_m_s: f64, step_s: f64) -> f64 {
-        force_over_step_n(
+        mean_over_step(
             d,
             rate_m_s * step_s,
             &[-self.travel_m, self.travel_m],
@@ -59,31 +61,6 @@ impl ProgressiveStop {
     pub fn energy_j(&self, d: f64) -> f64 {
         let e = self.compression(d);
         self.stiffness_n_m * (0.5 * e * e + e * e * e / (3.0 * self.progression_m))
-    }
-}
-
-/// The mean force over a physics step of a law whose force has a kink at `edges` (a stop's
-/// clearance), for a deflection `d` at the step's middle sweeping `swept_m` (its rate times
-/// the step) over the step: where the step's straight path `d -+ swept / 2` crosses an
-/// edge, the exact mean along it from the law's energy, `-(V(d+) - V(d-)) / (d+ - d-)`;
-/// elsewhere the force at `d`. Symplectic Euler's velocity update at one instant is the
-/// impulse of the step centred on it: a stop met within the step then acts for the part of
-/// the step it is met in, where the force at the middle makes each engagement's impulse
-/// wrong by the stiffness jump times the rate times the step squared. `swept_m = 0` is the
-/// force at `d`.
-pub fn force_over_step_n(
-    d: f64,
-    swept_m: f64,
-    edges: &[f64],
-    force_n: impl Fn(f64) -> f64,
-    energy_j: impl Fn(f64) -> f64,
-) -> f64 {
-    let half = 0.5 * swept_m.abs();
-    let (low, high) = (d - half, d + half);
-    if edges.iter().any(|&edge| low < edge && edge < high) {
-        -(energy_j(high) - energy_j(low)) / (high - low)
-    } else {
-        force_n(d)
     }
 }
 

@@ -146,21 +146,17 @@ pub fn contact_force_over_step_n(
     damper_n: f64,
     step_s: f64,
 ) -> f64 {
+    // On the plate above the threshold, where the force is `spring - damper`: its
+    // antiderivative in the spring's force (negated) plays the law's energy.
     let threshold = damper_n.max(0.0);
-    let half = (0.5 * spring_rate_n_s * step_s).abs();
-    let (low, high) = (spring_n - half, spring_n + half);
-    if !(low < threshold && threshold < high) {
-        return if spring_n > threshold {
-            spring_n - damper_n
-        } else {
-            0.0
-        };
-    }
-    // The force is linear in time over the part of the step on the plate, from
-    // `threshold - damper` to `high - damper`: its integral over the spring's range there,
-    // over the whole range the step sweeps.
-    let (from, to) = (threshold - damper_n, high - damper_n);
-    0.5 * (to * to - from * from) / (high - low)
+    let on_plate = |s: f64| s.max(threshold) - damper_n;
+    super::step_mean::mean_over_step(
+        spring_n,
+        spring_rate_n_s * step_s,
+        &[threshold],
+        |s| if s > threshold { on_plate(s) } else { 0.0 },
+        |s| -0.5 * on_plate(s) * on_plate(s),
+    )
 }
 
 impl ForceLaw for Tyre {
@@ -174,12 +170,10 @@ impl ForceLaw for Tyre {
         let k = Vector3::from(self.stiffness_n_m);
         let c = Vector3::from(self.damping_n_s_m);
         let d = x.deflection;
-        let bilateral = preload - k.component_mul(&d) - c.component_mul(&x.rate);
-        let on_plate_energy = -preload.dot(&d) + 0.5 * k.component_mul(&d).dot(&d);
         if !options.one_sided {
             return LawOutput {
-                force: bilateral,
-                stored_energy_j: on_plate_energy,
+                force: preload - k.component_mul(&d) - c.component_mul(&x.rate),
+                stored_energy_j: -preload.dot(&d) + 0.5 * k.component_mul(&d).dot(&d),
                 engaged: true,
             };
         }
