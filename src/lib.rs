@@ -23,7 +23,9 @@
 #![warn(missing_docs)]
 
 pub mod cancel;
+pub mod cleanup;
 pub mod comfort;
+pub mod console;
 pub mod cosim;
 pub mod drive;
 pub mod dsp;

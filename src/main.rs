@@ -10,12 +10,28 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse_args();
+    // What an FMU's library prints goes to standard error, not into this output.
+    truckride::console::guard_stdout();
+    let code = run(args);
+    truckride::console::finish();
+    if truckride::fmi::any_given_up() {
+        // An FMU call that never returned still runs on its thread and may hold what the
+        // exit handlers wait for (Python's lock): end without them.
+        let _ = std::io::stderr().flush();
+        // SAFETY: ends the process at once; its output is written and flushed.
+        unsafe { libc::_exit(i32::from(code)) };
+    }
+    ExitCode::from(code)
+}
+
+/// Runs the command: its exit code.
+fn run(args: cli::Cli) -> u8 {
     // A failure to install the handler only loses the clean-up on a signal.
     if !args.handles_signals() {
         let _ = truckride::output::install_signal_cleanup();
     }
     match cli::run(args) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => 0,
         Err(e) => {
             truckride::output::remove_live_temporaries();
             let pipe = |k: std::io::ErrorKind| k == std::io::ErrorKind::BrokenPipe;
@@ -31,10 +47,10 @@ fn main() -> ExitCode {
             if broken_pipe {
                 let _ =
                     signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
-                return ExitCode::from(141);
+                return 141;
             }
             let _ = writeln!(std::io::stderr(), "error: {}", cli::message(&e));
-            ExitCode::from(2)
+            2
         }
     }
 }

@@ -115,13 +115,13 @@ fn column<'a>(csv: &'a (Vec<String>, Vec<Vec<f64>>), name: &str) -> &'a [f64] {
     &csv.1[i]
 }
 
-/// The relative r.m.s. difference of an FMU output and the run's channel: the output at
-/// the communication point after physics step n is the run's sample of step n.
+/// The relative r.m.s. difference of an FMU output and the run's channel at the same
+/// times: the output at the communication point of time `t` is the run's sample at `t`.
 fn difference(fmu: &[f64], run: &[f64], run_every: usize) -> f64 {
     let pairs: Vec<(f64, f64)> = run
         .iter()
         .enumerate()
-        .filter_map(|(j, r)| fmu.get(j * run_every + 1).map(|f| (*f, *r)))
+        .filter_map(|(j, r)| fmu.get(j * run_every).map(|f| (*f, *r)))
         .collect();
     assert!(pairs.len() > 100, "{} samples compared", pairs.len());
     let d: Vec<f64> = pairs.iter().map(|(f, r)| f - r).collect();
@@ -272,16 +272,20 @@ fn a_communication_step_of_ten_internal_steps_holds_the_inputs() {
     let fmu_seat = column(&fmu_out, "seat.acceleration_m_s2");
     let mut row = Vec::new();
     let mut replay = Vec::new();
-    for k in 0..fmu_seat.len() - 1 {
+    for k in 0..fmu_seat.len() {
+        // The outputs at the point: the step from there with its inputs, read ahead.
         let u = ex.plates_at(k as f64 * h);
-        for _ in 0..10 {
-            sim.advance(&u, &u).unwrap();
-        }
+        let here = sim.snapshot().unwrap();
+        sim.advance(&u, &u).unwrap();
         let o = sim.observe().unwrap();
         sim.row(&channels, &o, &mut row);
         replay.push(row[seat]);
+        sim.restore(&here).unwrap();
+        for _ in 0..10 {
+            sim.advance(&u, &u).unwrap();
+        }
     }
-    assert_eq!(&fmu_seat[1..], &replay[..]);
+    assert_eq!(fmu_seat, &replay[..]);
     assert!(rms(&replay) > 0.5, "the seat moved over the bump");
 }
 
@@ -397,8 +401,8 @@ fn bad_use_is_an_fmi_error_with_a_message_never_a_crash() {
 
 /// With `recording_path` set, the FMU writes on termination the recording `run --rrd`
 /// writes of the same scene: the same entities (the truck animated on the rig, the
-/// series, the summary), the series one sample shorter (the FMU's last reading is of the
-/// step before the end), the poses at 100 Hz. A folder as the path is refused.
+/// series, the summary), as many samples (the last at the end time, read ahead as the
+/// outputs are), the poses at 100 Hz. A folder as the path is refused.
 #[test]
 fn the_fmu_records_its_run_as_run_does() {
     if python_with_fmpy().is_none() {
@@ -446,9 +450,16 @@ fn the_fmu_records_its_run_as_run_does() {
             "{file}"
         );
         let seat = "plots/seat_acceleration/multibody";
-        assert_eq!(rows[seat] + 1, expected[seat], "{file}: {seat}");
+        assert_eq!(rows[seat], expected[seat], "{file}: {seat}");
         let chassis = truckride::recording::body_entity("chassis");
-        assert_eq!(rows[&chassis], 1000, "{file}: 10 s of poses at 100 Hz");
+        assert_eq!(
+            rows[&chassis], 1001,
+            "{file}: 10 s of poses at 100 Hz, both ends"
+        );
+        assert_eq!(
+            rows[&chassis], expected[&chassis],
+            "{file}: the run's poses"
+        );
     }
     // A path that is not a regular file (here a folder) is refused on termination, with
     // the FMI error the master sees; the folder is left as it was.
@@ -474,4 +485,113 @@ fn the_fmu_records_its_run_as_run_does() {
     );
     assert!(err.contains("fmi2Terminate"), "{err}");
     assert!(folder.is_dir() && std::fs::read_dir(&folder).unwrap().next().is_none());
+}
+
+/// A truck whose dampers are FMUs (the skyhook written in Python, four elements sharing
+/// one FMU file) exports with that file once, declares it can get and set its state (its
+/// FMUs can), runs in FMPy as `run` runs it (its outputs at their times, the inputs of
+/// each point set before they are read), runs in FMPy's own `simulate_fmu` (positions at
+/// their times as `run`'s: they do not depend on the inputs of the point) and rolls back.
+#[test]
+fn a_truck_with_fmu_elements_exports_runs_as_run_does_and_rolls_back() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let Some(built) = common::fmus_built() else {
+        return;
+    };
+    let dir = common::scratch("fmu-of-fmus");
+    let fmu = dir.join("sky.fmu");
+    let truck = built.join("models/truck-skyhook-fmu.toml");
+    let (code, _, err) = common::truckride_in(
+        built,
+        &[
+            "fmu",
+            "--truck",
+            truck.to_str().unwrap(),
+            "--out",
+            fmu.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    // The FMU the four elements share is in the archive once.
+    let archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+    let names: Vec<String> = archive
+        .file_names()
+        .map(|n| n.unwrap().into_owned())
+        .collect();
+    assert_eq!(
+        names
+            .iter()
+            .filter(|n| n.ends_with("skyhook_damper.fmu"))
+            .count(),
+        1,
+        "{names:?}"
+    );
+    let md = Command::new("unzip")
+        .args(["-p", fmu.to_str().unwrap(), "modelDescription.xml"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&md.stdout).contains("canGetAndSetFMUstate=\"true\""));
+
+    let mut scene =
+        Scene::load(&built.join("scenes/semi-active/class-c-60kmh-skyhook-fmu.toml")).unwrap();
+    scene.duration_s = 3.0;
+    let inputs = dir.join("inputs.csv");
+    let h = write_inputs(&scene, RigMode::Ideal, 1, &inputs);
+    let description = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+    let run = run_scene(&scene, &description, &[ModelKind::Multibody]).unwrap();
+    let series = &run.models[0].series;
+    let every = scene.steps_per_output();
+    let ran = |c: &str| {
+        series
+            .get(&format!("multibody.{c}"))
+            .or_else(|| series.get(c))
+            .unwrap_or_else(|| panic!("the run has no {c}"))
+            .to_vec()
+    };
+    let out = dir.join("out.csv");
+    driver(&[
+        "simulate",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        out.to_str().unwrap(),
+        &format!("{h:?}"),
+    ]);
+    let fmu_out = read_csv(&out);
+    for c in [
+        "seat.acceleration_m_s2",
+        "cabin_roll.angle_rad",
+        "tyre.tyre_rear_left.load_n",
+        "element.seat_driver.force_n",
+    ] {
+        let d = difference(column(&fmu_out, c), &ran(c), every);
+        assert!(d < 1e-9, "{c} differs from the run by {d:e}");
+    }
+    // FMPy's own loop reads the outputs before it sets the next point's inputs: the
+    // positions are the run's at their times all the same.
+    let plain = dir.join("plain.csv");
+    driver(&[
+        "plain",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        plain.to_str().unwrap(),
+        &format!("{h:?}"),
+    ]);
+    let plain = read_csv(&plain);
+    for c in ["seat.displacement_m", "cabin_roll.angle_rad"] {
+        let d = difference(column(&plain, c), &ran(c), every);
+        assert!(d < 1e-9, "simulate_fmu: {c} differs from the run by {d:e}");
+    }
+    let report: serde_json::Value = serde_json::from_str(&driver(&[
+        "rollback",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        "0.002",
+        "1.0",
+        "2.0",
+    ]))
+    .unwrap();
+    assert_eq!(report["identical"], true, "{report}");
+    assert!(report["moved"].as_f64().unwrap() > 1e-4, "{report}");
 }

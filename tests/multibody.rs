@@ -375,7 +375,8 @@ fn the_3d_summary_judges_the_seat_on_three_axes() {
 
 /// A snapshot taken mid-bump and restored gives the same continuation, bit for bit, as
 /// the run that went on (FMI's get and set FMU state rely on it), after the run has
-/// gone on past it; a snapshot of another simulation is refused.
+/// gone on past it; so does another simulation of the same truck it is set into (a
+/// co-simulation's second instance); a snapshot of another truck or step is refused.
 #[test]
 fn a_restored_snapshot_continues_exactly_as_the_run_did() {
     let truck = common::truck("table-4.2", Some(1), &[]);
@@ -397,7 +398,7 @@ fn a_restored_snapshot_continues_exactly_as_the_run_did() {
     for n in 0..300 {
         step(&mut sim, n);
     }
-    let snapshot = sim.snapshot();
+    let snapshot = sim.snapshot().unwrap();
     assert_eq!(snapshot.steps(), 300);
     let first: Vec<Vec<f64>> = (300..700).map(|n| step(&mut sim, n)).collect();
     sim.restore(&snapshot).unwrap();
@@ -411,8 +412,25 @@ fn a_restored_snapshot_continues_exactly_as_the_run_did() {
         .unwrap();
     let peak = first.iter().fold(0.0f64, |m, r| m.max(r[seat].abs()));
     assert!(peak > 0.5, "seat peak {peak} m/s2 over the bump");
-    let other = Simulation::new(&model, dt).unwrap();
-    let mut other = other;
-    let err = other.restore(&snapshot).unwrap_err().to_string();
-    assert!(err.contains("another simulation"), "{err}");
+    // The same truck built again, in a simulation of its own.
+    let twin = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
+    let mut other = Simulation::new(&twin, dt).unwrap();
+    other.restore(&snapshot).unwrap();
+    let on_twin: Vec<Vec<f64>> = (300..700).map(|n| step(&mut other, n)).collect();
+    assert_eq!(first, on_twin);
+    // Another truck (a softer seat), another step.
+    let softer = common::truck("table-4.2", Some(1), &["seat.k=50000"]);
+    let softer = MultibodyModel::from_truck(&softer, NonlinearEffects::default()).unwrap();
+    let err = Simulation::new(&softer, dt)
+        .unwrap()
+        .restore(&snapshot)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("another truck"), "{err}");
+    let err = Simulation::new(&model, 0.001)
+        .unwrap()
+        .restore(&snapshot)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("another physics step"), "{err}");
 }

@@ -13,8 +13,7 @@ mod common;
 #[path = "common/suite.rs"]
 mod suite;
 
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::Path;
 
 use truckride::elements::{
     Declared, ForceLaw, Law, LawInput, LawOptions, LawOutput, Parameter, ProgressiveStop, RoleUse,
@@ -25,50 +24,8 @@ use truckride::multibody::{MultibodyModel, MultibodyRun, NonlinearEffects, Simul
 use truckride::scene::Scene;
 use truckride::vehicle::{Description, ElementRole, Plate};
 
-/// A scratch copy of `models/` and `scenes/` with the FMUs built into `models/fmu/` and
-/// the test components into `components/`; `None` (skipped) without pythonfmu.
 fn built() -> Option<&'static Path> {
-    static BUILT: OnceLock<Option<PathBuf>> = OnceLock::new();
-    BUILT
-        .get_or_init(|| {
-            let have = std::process::Command::new("python3")
-                .args(["-c", "import pythonfmu, pythonfmu3"])
-                .status()
-                .is_ok_and(|s| s.success());
-            if !have {
-                assert!(
-                    std::env::var_os("TRUCKRIDE_REQUIRE_PYTHONFMU").is_none(),
-                    "TRUCKRIDE_REQUIRE_PYTHONFMU is set and python3 cannot import pythonfmu and pythonfmu3"
-                );
-                eprintln!("skipped: python3 has no pythonfmu/pythonfmu3 (pip install pythonfmu pythonfmu3)");
-                return None;
-            }
-            let dir = common::scratch("semi-active-fmu");
-            suite::copy_tree(&common::root().join("models"), &dir.join("models"));
-            suite::copy_tree(&common::root().join("scenes"), &dir.join("scenes"));
-            let build = |args: &[&str]| {
-                let out = std::process::Command::new("python3")
-                    .args(args)
-                    .current_dir(&dir)
-                    .output()
-                    .unwrap();
-                assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-            };
-            let script = common::root().join("models/fmu/build.py");
-            build(&[script.to_str().unwrap(), "models/fmu"]);
-            for c in [
-                "passive_damper",
-                "no_force",
-                "nan_force",
-                "failing_step",
-                "failing_init",
-            ] {
-                let source = common::root().join(format!("tests/fmu/components/{c}.py"));
-                build(&["-m", "pythonfmu", "build", "-f", source.to_str().unwrap(), "-d", "components"]);
-            }
-            Some(dir)
-        })
-        .as_deref()
+    common::fmus_built()
 }
 
 /// The 3D run of a scene with its truck from `truck` (a changed truck: `change`).

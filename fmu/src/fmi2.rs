@@ -3,7 +3,7 @@
 
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 
-use truckride::cosim::{CoSimError, InstanceState};
+use truckride::cosim::CoSimError;
 
 use truckride::cosim::Instance as TruckInstance;
 
@@ -314,50 +314,28 @@ pub unsafe extern "C" fn fmi2DoStep(
 }
 
 /// # Safety
-/// `c` is null or an instance of ours; `state` points at a state pointer (null or ours).
+/// `state` is null or points at a state pointer (null or one this instance gave).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut FmuState) -> c_int {
-    unsafe {
-        guard(handle(c), |s| {
-            if state.is_null() {
-                return Err(CoSimError::Use(
-                    "fmi2GetFMUstate: a null state pointer".into(),
-                ));
-            }
-            let saved = Box::new(s.instance.state()?);
-            if !(*state).is_null() {
-                // The master hands back a state to overwrite.
-                drop(Box::from_raw((*state).cast::<InstanceState>()));
-            }
-            *state = Box::into_raw(saved).cast();
-            Ok(Status::Ok)
-        }) as c_int
-    }
+    unsafe { guard(handle(c), |s| s.get_state(state, "fmi2GetFMUstate")) as c_int }
 }
 
 /// # Safety
-/// `state` is a state this instance's FMU gave.
+/// `c` is null or an instance of ours; `state` any pointer (one not given by this
+/// library, or freed, is refused).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: FmuState) -> c_int {
-    unsafe {
-        guard(handle(c), |s| {
-            if state.is_null() {
-                return Err(CoSimError::Use("fmi2SetFMUstate: a null state".into()));
-            }
-            s.instance.set_state(&*state.cast::<InstanceState>())?;
-            Ok(Status::Ok)
-        }) as c_int
-    }
+    unsafe { guard(handle(c), |s| s.set_state(state, "fmi2SetFMUstate")) as c_int }
 }
 
 /// # Safety
-/// `state` points at a state pointer (null or ours).
+/// `state` is null or points at a state pointer (null or one this instance gave).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut FmuState) -> c_int {
     unsafe {
-        guard(handle(c), |_| {
+        guard(handle(c), |s| {
             if !state.is_null() && !(*state).is_null() {
-                drop(Box::from_raw((*state).cast::<InstanceState>()));
+                s.free_state(*state as usize, "fmi2FreeFMUstate")?;
                 *state = std::ptr::null_mut();
             }
             Ok(Status::Ok)

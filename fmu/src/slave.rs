@@ -5,7 +5,21 @@ use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
-use truckride::cosim::{CoSimError, Instance, model_description};
+use std::collections::HashSet;
+use std::ffi::c_void;
+use std::sync::Mutex;
+
+use truckride::cosim::{CoSimError, Instance, InstanceState, model_description};
+
+/// Every state an instance of this library gave and did not yet free (its address): a
+/// state handed back is checked against it (one freed, or never ours, is refused, not
+/// read).
+static LIVE_STATES: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+
+fn live_states<T>(f: impl FnOnce(&mut HashSet<usize>) -> T) -> T {
+    let mut guard = LIVE_STATES.lock().unwrap_or_else(|p| p.into_inner());
+    f(guard.get_or_insert_with(HashSet::new))
+}
 
 /// An FMI status (the first five codes are the same in FMI 2 and 3).
 #[repr(i32)]
@@ -36,6 +50,19 @@ pub struct Slave {
     broken: bool,
     /// The strings last handed to the master (valid until its next call, as FMI asks).
     strings: Vec<std::ffi::CString>,
+    /// The states it gave and the master did not free: freed with it (FMI 2.0 section
+    /// 2.1.5: freeing an instance frees what its functions allocated).
+    states: Vec<usize>,
+}
+
+impl Drop for Slave {
+    fn drop(&mut self) {
+        for address in std::mem::take(&mut self.states) {
+            live_states(|l| l.remove(&address));
+            // SAFETY: a state this instance gave, not freed (it is in its list).
+            drop(unsafe { Box::from_raw(address as *mut InstanceState) });
+        }
+    }
 }
 
 impl Slave {
@@ -65,6 +92,7 @@ impl Slave {
                 log,
                 broken: false,
                 strings: Vec::new(),
+                states: Vec::new(),
             }),
             Ok(Err(e)) => {
                 log(Status::Error, "logStatusError", &e.to_string());
@@ -107,6 +135,62 @@ impl Slave {
             self.instance.set_string(*r, text)?;
         }
         Ok(())
+    }
+
+    /// Gives the master the instance's state at `*state` (a state it hands back there is
+    /// overwritten: freed, and a new one given).
+    ///
+    /// # Safety
+    /// `state` is null or points at a state pointer (null or one of ours).
+    pub unsafe fn get_state(
+        &mut self,
+        state: *mut *mut c_void,
+        call: &str,
+    ) -> Result<Status, CoSimError> {
+        if state.is_null() {
+            return Err(CoSimError::Use(format!("{call}: a null state pointer")));
+        }
+        let saved = self.instance.state()?;
+        // SAFETY: as the caller says.
+        let old = unsafe { *state } as usize;
+        if old != 0 {
+            self.free_state(old, call)?;
+        }
+        let address = Box::into_raw(Box::new(saved)) as usize;
+        live_states(|l| l.insert(address));
+        self.states.push(address);
+        // SAFETY: as the caller says.
+        unsafe { *state = address as *mut c_void };
+        Ok(Status::Ok)
+    }
+
+    /// Sets the instance to a state an instance of this library gave (this one, or
+    /// another of the same truck and parameters).
+    pub fn set_state(&mut self, state: *mut c_void, call: &str) -> Result<Status, CoSimError> {
+        let address = state as usize;
+        if !live_states(|l| l.contains(&address)) {
+            return Err(CoSimError::Use(format!(
+                "{call}: not a state this FMU gave, or one already freed"
+            )));
+        }
+        // SAFETY: a live state of this library (in the registry, so not freed).
+        let saved = unsafe { &*(address as *const InstanceState) };
+        self.instance.set_state(saved)?;
+        Ok(Status::Ok)
+    }
+
+    /// Frees a state this instance gave.
+    pub fn free_state(&mut self, address: usize, call: &str) -> Result<Status, CoSimError> {
+        let Some(at) = self.states.iter().position(|a| *a == address) else {
+            return Err(CoSimError::Use(format!(
+                "{call}: not a state this instance gave, or one already freed"
+            )));
+        };
+        self.states.swap_remove(at);
+        live_states(|l| l.remove(&address));
+        // SAFETY: a state this instance gave, not freed (it was in its list).
+        drop(unsafe { Box::from_raw(address as *mut InstanceState) });
+        Ok(Status::Ok)
     }
 
     /// Sends a message.

@@ -21,8 +21,10 @@ def main() -> int:
     for source, tool in SOURCES.items():
         subprocess.run(
             # The law both share goes into each FMU as a project file.
+            # --handle-state: the FMU can get and set its state, so that a truck holding it
+            # can be rolled back (a co-simulation master's get and set FMU state).
             [sys.executable, "-m", tool, "build", "-f", str(HERE / source), "-d", str(dest),
-             str(HERE / "skyhook_law.py")],
+             "--handle-state", str(HERE / "skyhook_law.py")],
             check=True,
             stdout=subprocess.DEVNULL,
         )

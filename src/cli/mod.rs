@@ -62,7 +62,6 @@ pub fn commit_with(mut set: OutputSet, print: impl FnOnce() -> Result<()>) -> Re
 
 /// Writes `text` to standard output (or to the capture, see [`capture`]).
 pub fn emit(text: &str) -> Result<()> {
-    use std::io::Write;
     let captured = CAPTURED.with(|c| {
         c.borrow_mut()
             .as_mut()
@@ -72,10 +71,7 @@ pub fn emit(text: &str) -> Result<()> {
     if captured {
         return Ok(());
     }
-    let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())
-        .and_then(|()| out.flush())
-        .map_err(|e| StdoutError(e).into())
+    truckride::console::write_stdout(text.as_bytes()).map_err(|e| StdoutError(e).into())
 }
 
 /// The error and its causes, each said once: a cause whose text the message already holds

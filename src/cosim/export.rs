@@ -42,12 +42,14 @@ pub fn export_fmu(
 ) -> Result<Exported, CoSimError> {
     let truck_file = config.truck.clone();
     let description = Description::load(&truck_file)?;
-    // Each file by its resolved path, once.
-    let files: Vec<(PathBuf, PathBuf)> = description
-        .files()
-        .iter()
-        .map(|(p, _)| Ok((p.clone(), absolute(p)?)))
-        .collect::<Result<_, CoSimError>>()?;
+    // Each file by its resolved path, once (four elements may share one FMU).
+    let mut files: Vec<(PathBuf, PathBuf)> = Vec::new();
+    for (p, _) in description.files() {
+        let abs = absolute(p)?;
+        if !files.iter().any(|(_, a)| *a == abs) {
+            files.push((p.clone(), abs));
+        }
+    }
     let root = common_folder(files.iter().map(|(_, a)| a.as_path()))?;
     let relative = |abs: &Path| -> PathBuf {
         abs.strip_prefix(&root)
@@ -56,14 +58,19 @@ pub fn export_fmu(
     };
     config.truck = relative(&absolute(&truck_file)?);
     // Refused here, not in the master, when it cannot run at its step on its rig.
-    let (variables, _) = layout(&config, &description)?;
+    let (variables, truck) = layout(&config, &description)?;
+    let can_get_and_set_state = truck.elements.iter().all(|e| {
+        e.law
+            .controller()
+            .is_none_or(|c| c.binding.fmu.description.can_get_and_set_state)
+    });
     let about = format!(
         "truckride's 3D truck ({}, preset {}) on a four-post {} rig",
         truck_file.display(),
         config.preset,
         config.rig.as_str()
     );
-    let xml = model_description::xml(version, &config, &variables, &about);
+    let xml = model_description::xml(version, &config, &variables, &about, can_get_and_set_state);
     let so = crate::source::read_bytes(library, MAX_LIBRARY_BYTES)
         .map_err(|e| CoSimError::Export(format!("the FMU library {}: {e}", library.display())))?;
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));

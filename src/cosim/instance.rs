@@ -38,6 +38,17 @@ enum Value {
     Text(String),
 }
 
+impl Value {
+    /// As a message shows it.
+    fn text(&self) -> String {
+        match self {
+            Value::Real(x) => format!("{x}"),
+            Value::Boolean(b) => format!("{b}"),
+            Value::Text(t) => format!("\"{t}\""),
+        }
+    }
+}
+
 /// The truck as a co-simulation slave.
 pub struct Instance {
     config: CoSimConfig,
@@ -60,8 +71,7 @@ struct Running {
     channels: Channels,
     /// The last reading, in `channels` order.
     outputs: Vec<f64>,
-    /// Whether `outputs` are of the inputs as they are (before the first step, a preview
-    /// of it; after, the last step's).
+    /// Whether `outputs` are of the instance's time with the inputs as they are.
     current: bool,
     /// Time since the start, s (whole physics steps).
     time_s: f64,
@@ -208,8 +218,10 @@ impl Instance {
         Ok(())
     }
 
-    /// A real: an output is the reading of the last physics step (before the first, of
-    /// the first step the inputs as they are would take).
+    /// A real. An output is the truck at the instance's time with the inputs as they are
+    /// set now (FMI's outputs at a communication point, with direct feedthrough): its
+    /// positions there, and its velocities and accelerations over the physics step that
+    /// starts there with these inputs, as `run` samples it at that time.
     pub fn get_real(&mut self, reference: u32) -> Result<f64, CoSimError> {
         let v = self.variable(reference)?;
         match (&v.role, &v.kind) {
@@ -282,8 +294,9 @@ impl Instance {
                     running.sim.advance(&command, &command)?;
                 }
             }
-            let o = running.sim.observe()?;
-            running.sim.row(&running.channels, &o, &mut running.outputs);
+            // The last step's watch (a divergence stops here, read or not); the outputs
+            // at the new time are read ahead of the next step when asked for.
+            running.sim.observe()?;
             Ok::<(), CoSimError>(())
         })();
         if let Err(e) = result {
@@ -291,7 +304,7 @@ impl Instance {
             return Err(e);
         }
         running.time_s += steps as f64 * dt;
-        running.current = true;
+        running.current = false;
         Ok(())
     }
 
@@ -301,12 +314,37 @@ impl Instance {
             &[Phase::Stepping, Phase::Failed, Phase::Initialising],
             "the instance is terminated",
         )?;
+        let stepped = self.phase == Phase::Stepping;
         self.phase = Phase::Terminated;
         let token = model_description::token(&self.config, &self.variables);
+        let command = self.command();
         if let Some(running) = self.running.as_mut()
-            && let Some(take) = running.take.take()
+            && let Some(mut take) = running.take.take()
             && !take.recorder.is_empty()
         {
+            // The sample at the end, as a run has it: the step from there with the inputs
+            // as set, read ahead and undone (a run that failed has none).
+            if stepped {
+                let n = running.sim.state().steps;
+                let before = running.sim.preview_snapshot();
+                let pose = n
+                    .is_multiple_of(take.animation_every)
+                    .then(|| running.sim.poses(&command));
+                let last = running
+                    .sim
+                    .advance(&command, &command)
+                    .and_then(|()| running.sim.observe());
+                if let Ok(o) = last {
+                    running.sim.record(&mut take.recorder, &o);
+                    if let Some(poses) = pose {
+                        take.frames.push(Frame {
+                            time_s: n as f64 * running.sim.time_step_s(),
+                            poses,
+                        });
+                    }
+                }
+                running.sim.restore(&before)?;
+            }
             let cx = Context {
                 config: &self.config,
                 description: &self.description,
@@ -319,14 +357,16 @@ impl Instance {
         Ok(())
     }
 
-    /// The instance's state, for a later [`Instance::set_state`].
-    pub fn state(&self) -> Result<InstanceState, CoSimError> {
+    /// The instance's state, for a later [`Instance::set_state`]; refused, naming the
+    /// element and its FMU, when the truck has an FMU element whose FMU cannot give its
+    /// state.
+    pub fn state(&mut self) -> Result<InstanceState, CoSimError> {
         let running = self
             .running
-            .as_ref()
+            .as_mut()
             .ok_or_else(|| CoSimError::Use("the state is taken after initialisation".into()))?;
         Ok(InstanceState {
-            snapshot: running.sim.snapshot(),
+            snapshot: running.sim.snapshot()?,
             values: self.values.clone(),
             outputs: running.outputs.clone(),
             current: running.current,
@@ -337,8 +377,22 @@ impl Instance {
     }
 
     /// Puts the instance back where `state` was taken (of this instance, or of another
-    /// of the same truck and parameters).
+    /// of the same truck and parameters: a parameter that differs is named).
     pub fn set_state(&mut self, state: &InstanceState) -> Result<(), CoSimError> {
+        if let Some((v, (was, is))) = self
+            .variables
+            .all()
+            .iter()
+            .zip(state.values.iter().zip(&self.values))
+            .find(|(v, (was, is))| v.causality == Causality::Parameter && was != is)
+        {
+            return Err(CoSimError::Use(format!(
+                "the state was taken with {} = {}, this instance has {}: a state is set on an instance of the same truck and parameters",
+                v.name,
+                was.text(),
+                is.text()
+            )));
+        }
         let running = self
             .running
             .as_mut()
@@ -400,15 +454,13 @@ impl Instance {
         }
     }
 
-    /// A set value changes the outputs before the first step (their preview); a
-    /// parameter, the truck built in initialisation.
+    /// A set input changes the outputs (direct feedthrough); a parameter, the truck built
+    /// in initialisation.
     fn changed(&mut self, causality: Causality) {
         match causality {
             Causality::Parameter => self.running = None,
             Causality::Input => {
-                if let Some(r) = self.running.as_mut()
-                    && r.time_s == 0.0
-                {
+                if let Some(r) = self.running.as_mut() {
                     r.current = false;
                 }
             }
@@ -488,8 +540,9 @@ impl Instance {
         Ok(())
     }
 
-    /// The outputs before the first step: the reading of the first physics step the
-    /// inputs as they are would take, the simulation put back after it.
+    /// The outputs at the instance's time: the reading of the physics step the inputs as
+    /// they are would take from there, the simulation put back after it (its FMU
+    /// elements, stepped once, give the same answer to the step taken for good).
     fn ensure_outputs(&mut self) -> Result<(), CoSimError> {
         self.ensure_running()?;
         let command = self.command();
@@ -497,7 +550,7 @@ impl Instance {
         if running.current {
             return Ok(());
         }
-        let before = running.sim.snapshot();
+        let before = running.sim.preview_snapshot();
         let preview = (|| {
             running.sim.advance(&command, &command)?;
             let o = running.sim.observe()?;

@@ -55,29 +55,33 @@ pub fn token(config: &CoSimConfig, variables: &Variables) -> String {
     format!("{{truckride-{hex}}}")
 }
 
-/// The XML text for `version`.
+/// The XML text for `version`; `can_get_and_set_state` where every FMU inside the truck
+/// (its `fmu` elements') can give its state too (a capability is declared only where it
+/// works).
 pub fn xml(
     version: FmiVersion,
     config: &CoSimConfig,
     variables: &Variables,
     about: &str,
+    can_get_and_set_state: bool,
 ) -> String {
     let token = token(config, variables);
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let tool = concat!("truckride ", env!("CARGO_PKG_VERSION"));
     let about = escape(about);
     let dt = config.time_step_s;
+    let state = can_get_and_set_state;
     match version {
         FmiVersion::Two => {
             let _ = writeln!(
                 s,
-                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"truckride\" guid=\"{token}\" description=\"{about}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"/>"
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"truckride\" guid=\"{token}\" description=\"{about}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"{state}\" canSerializeFMUstate=\"false\" providesDirectionalDerivative=\"false\"/>"
             );
         }
         FmiVersion::Three => {
             let _ = writeln!(
                 s,
-                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"truckride\" instantiationToken=\"{token}\" description=\"{about}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">\n  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"false\" providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" fixedInternalStepSize=\"{dt}\"/>"
+                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"truckride\" instantiationToken=\"{token}\" description=\"{about}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">\n  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUState=\"{state}\" canSerializeFMUState=\"false\" providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" fixedInternalStepSize=\"{dt}\"/>"
             );
         }
     }

@@ -97,6 +97,8 @@ pub struct Controller<'a> {
     pub binding: &'a FmuBinding,
     /// The communication step, s (0: the physics step).
     pub communication_step_s: f64,
+    /// The longest one call of the FMU may take, s.
+    pub timeout_s: f64,
 }
 
 impl FmuBinding {
@@ -125,6 +127,12 @@ impl FmuBinding {
         }
         if d.all.iter().any(|(n, c)| *c == Causality::Input && d.real(n, Causality::Input).is_none()) {
             return Err(format!("FMU {label}: an input is not real; {}", has()));
+        }
+        if let Some((input, _)) = inputs.iter().find(|(_, vr)| *vr == force_vr) {
+            return Err(format!(
+                "FMU {label}: its output '{FORCE_OUTPUT}' and its input '{}' share value reference {force_vr}: setting the input would overwrite the force",
+                input.name()
+            ));
         }
         if inputs.is_empty() {
             return Err(format!(
@@ -160,6 +168,8 @@ pub struct FmuLaw {
     pub tangent_c_n_s_m: f64,
     /// The communication step, s (0: the physics step).
     pub communication_step_s: f64,
+    /// The longest one call of the FMU may take, s.
+    pub timeout_s: f64,
     /// The FMU file.
     pub file: PathBuf,
     /// The FMU bound (none only in a blank law).
@@ -202,6 +212,7 @@ impl super::Declared for FmuLaw {
         "tangent_k" [tangent_k_n_m] "the rate the linear models add for the FMU's force" "N/m" = Some(0.0),
         "tangent_c" [tangent_c_n_s_m] "the damping the linear models use for the FMU's force" "N s/m" = None,
         "communication_step_s" [communication_step_s] "the FMU's communication step, a whole number of physics steps" "s" note "(0: the physics step)" = Some(0.0),
+        "fmu_timeout_s" [timeout_s] "the longest one call of the FMU may take; a call that takes longer stops the run, naming the element and the FMU" "s" note "(instantiation at least 30 s)" = Some(crate::fmi::DEFAULT_TIMEOUT_S),
         "k_lateral" [spring.stiffness_n_m[1]] "lateral rate" "N/m" = Some(0.0),
         "c_lateral" [spring.damping_n_s_m[1]] "lateral damping" "N s/m" = Some(0.0),
         "k_longitudinal" [spring.stiffness_n_m[0]] "longitudinal rate" "N/m" = Some(0.0),
@@ -223,6 +234,7 @@ impl super::Declared for FmuLaw {
             tangent_k_n_m: 0.0,
             tangent_c_n_s_m: 0.0,
             communication_step_s: 0.0,
+            timeout_s: crate::fmi::DEFAULT_TIMEOUT_S,
             file: PathBuf::new(),
             binding: None,
         }
@@ -244,6 +256,21 @@ impl super::Declared for FmuLaw {
     }
 
     fn check(&self) -> Result<(), LawError> {
+        if !(self.timeout_s.is_finite() && self.timeout_s > 0.0) {
+            return Err(format!(
+                "fmu_timeout_s = {} s must be positive and finite (the default is {} s)",
+                self.timeout_s,
+                crate::fmi::DEFAULT_TIMEOUT_S
+            )
+            .into());
+        }
+        if !(self.communication_step_s.is_finite() && self.communication_step_s >= 0.0) {
+            return Err(format!(
+                "communication_step_s = {} s must be zero (the physics step) or positive and finite",
+                self.communication_step_s
+            )
+            .into());
+        }
         <SpringDamper as super::Declared>::check(&self.spring)
     }
 
@@ -296,9 +323,11 @@ impl ForceLaw for FmuLaw {
         true
     }
 
-    /// The FMU's force, held between communication points, N.
+    /// The FMU's force, held between communication points, N; the attachments' axial
+    /// velocities at the last physics step's start (child, parent; m/s) and whether there
+    /// was one (1), for the accelerations it may be given.
     fn state_len(&self) -> usize {
-        1
+        4
     }
 
     fn files(&self) -> Vec<PathBuf> {
@@ -309,6 +338,7 @@ impl ForceLaw for FmuLaw {
         self.binding.as_ref().map(|binding| Controller {
             binding,
             communication_step_s: self.communication_step_s,
+            timeout_s: self.timeout_s,
         })
     }
 }

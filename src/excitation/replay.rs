@@ -183,19 +183,29 @@ impl Replay {
         })
     }
 
-    /// Plate motions at `t_s`.
+    /// Plate motions at `t_s`, for a step that starts there: the segment the step spans.
+    ///
+    /// A `t_s` within round-off of a row's time is that row's, so that a step on the rows'
+    /// grid (its time `n dt`, the row's a decimal read from the file: they differ in the
+    /// last bits) starts at the row and takes the slope of the segment after it, not the
+    /// one before; a step from the first row takes the first segment's slope.
     pub fn at(&self, t_s: f64) -> [PlateMotion; 4] {
         let n = self.time_s.len();
-        if t_s <= self.time_s[0] {
+        let j = self.time_s.partition_point(|&t| t <= t_s);
+        let j = if j < n && self.time_s[j] - t_s <= round_off_s(t_s, self.time_s[j]) {
+            j + 1
+        } else {
+            j
+        };
+        if j == 0 {
             return self.displacement_m[0].map(still);
         }
-        if t_s >= self.time_s[n - 1] {
+        if j >= n {
             return self.displacement_m[n - 1].map(still);
         }
-        let j = self.time_s.partition_point(|&t| t <= t_s);
         let i = j - 1;
         let (t0, t1) = (self.time_s[i], self.time_s[j]);
-        let u = (t_s - t0) / (t1 - t0);
+        let u = ((t_s - t0) / (t1 - t0)).clamp(0.0, 1.0);
         std::array::from_fn(|k| {
             let (a, b) = (self.displacement_m[i][k], self.displacement_m[j][k]);
             PlateMotion {
@@ -221,9 +231,87 @@ impl Replay {
     }
 }
 
+/// The round-off two times of about the size of `a` and `b` may carry from being
+/// computed differently (a product `n dt`, a decimal read from a file): a few units in
+/// their last place, s.
+fn round_off_s(a: f64, b: f64) -> f64 {
+    8.0 * f64::EPSILON * a.abs().max(b.abs())
+}
+
 fn still(z: f64) -> PlateMotion {
     PlateMotion {
         displacement_m: z,
         velocity_m_s: 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A replay whose every segment has its own slope, its times read as a file gives
+    /// them (decimals, `0.006` is not `3.0 * 0.002`).
+    fn zigzag(rows: usize, step_s: f64) -> Replay {
+        let time_s: Vec<f64> = (0..rows)
+            .map(|i| format!("{:.3}", i as f64 * step_s).parse().unwrap())
+            .collect();
+        let displacement_m = (0..rows)
+            .map(|i| [(i * i) as f64 * 1e-4, -(i as f64) * 1e-3, 0.0, 1e-3])
+            .collect();
+        Replay {
+            path: PathBuf::from("zigzag.csv"),
+            time_s,
+            displacement_m,
+        }
+    }
+
+    #[test]
+    fn a_step_on_the_rows_grid_takes_the_slope_of_the_segment_it_spans() {
+        let (rows, dt) = (2000, 0.002);
+        let r = zigzag(rows, dt);
+        // A run's step starts at the last one's time plus the step: a hair before the
+        // row on a share of the steps, where the segment before would be picked (the
+        // case the check is for).
+        let start = |n: usize| {
+            if n == 0 {
+                0.0
+            } else {
+                (n - 1) as f64 * dt + dt
+            }
+        };
+        let off_grid = (0..rows).filter(|&n| start(n) < r.time_s[n]).count();
+        assert!(
+            off_grid > rows / 10,
+            "{off_grid} steps fall before their row"
+        );
+        for n in 0..rows - 1 {
+            let m = r.at(start(n));
+            // Segment n's slope of plate 0: ((n+1)^2 - n^2) 1e-4 / dt.
+            let slope = (2 * n + 1) as f64 * 1e-4 / (r.time_s[n + 1] - r.time_s[n]);
+            assert!(
+                (m[0].velocity_m_s - slope).abs() <= 1e-9 * slope,
+                "step {n}: {} m/s, the segment's {slope}",
+                m[0].velocity_m_s
+            );
+            assert!(
+                (m[0].displacement_m - r.displacement_m[n][0]).abs()
+                    <= 1e-12 * (1.0 + r.displacement_m[n][0])
+            );
+        }
+    }
+
+    #[test]
+    fn before_the_first_row_and_from_the_last_the_plates_hold_still() {
+        let r = zigzag(10, 0.002);
+        let before = r.at(-0.001);
+        assert_eq!(before[1].velocity_m_s, 0.0);
+        assert_eq!(before[0].displacement_m, 0.0);
+        let last = r.at(r.time_s[9]);
+        assert_eq!(last[1].velocity_m_s, 0.0);
+        assert_eq!(last[1].displacement_m, r.displacement_m[9][1]);
+        // Mid-segment: the segment's slope and the straight line.
+        let mid = r.at(0.003);
+        assert!((mid[1].velocity_m_s + 0.5).abs() < 1e-9);
+        assert!((mid[1].displacement_m + 1.5e-3).abs() < 1e-15);
     }
 }

@@ -63,6 +63,18 @@ pub struct Fmi2 {
     pub do_step: unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int,
     pub terminate: unsafe extern "C" fn(*mut c_void) -> c_int,
     pub free_instance: unsafe extern "C" fn(*mut c_void),
+    /// Its state, where the FMU declares `canGetAndSetFMUstate`.
+    pub state: Option<StateFunctions>,
+}
+
+/// `GetFMUstate`, `SetFMUstate` and `FreeFMUstate`, the same in FMI 2.0 (section 2.1.8)
+/// and 3.0 (section 2.2.6, `fmi3...FMUState`): the instance, and the state's address.
+#[allow(missing_docs)]
+#[derive(Clone, Copy)]
+pub struct StateFunctions {
+    pub get: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int,
+    pub set: unsafe extern "C" fn(*mut c_void, *mut c_void) -> c_int,
+    pub free: unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int,
 }
 
 /// The FMI 3.0 co-simulation functions.
@@ -102,6 +114,18 @@ pub struct Fmi3 {
     ) -> c_int,
     pub terminate: unsafe extern "C" fn(*mut c_void) -> c_int,
     pub free_instance: unsafe extern "C" fn(*mut c_void),
+    /// Its state, where the FMU declares `canGetAndSetFMUState`.
+    pub state: Option<StateFunctions>,
+}
+
+impl Functions {
+    /// The state functions, where the FMU has them.
+    pub fn state(&self) -> Option<StateFunctions> {
+        match self {
+            Functions::Two(f) => f.state,
+            Functions::Three(f) => f.state,
+        }
+    }
 }
 
 /// The functions of one version.
@@ -112,8 +136,14 @@ pub enum Functions {
     Three(Fmi3),
 }
 
-/// Reads the functions a master calls from the library (`what` names the FMU).
-pub fn load(library: &Library, version: FmiVersion, what: &str) -> Result<Functions, FmiError> {
+/// Reads the functions a master calls from the library (`what` names the FMU); the state
+/// functions where `with_state` (the FMU declares that it can get and set its state).
+pub fn load(
+    library: &Library,
+    version: FmiVersion,
+    what: &str,
+    with_state: bool,
+) -> Result<Functions, FmiError> {
     macro_rules! get {
         ($name:literal) => {{
             // SAFETY: the symbol is an FMI function of the type the standard gives it,
@@ -139,6 +169,15 @@ pub fn load(library: &Library, version: FmiVersion, what: &str) -> Result<Functi
             do_step: get!("fmi2DoStep"),
             terminate: get!("fmi2Terminate"),
             free_instance: get!("fmi2FreeInstance"),
+            state: if with_state {
+                Some(StateFunctions {
+                    get: get!("fmi2GetFMUstate"),
+                    set: get!("fmi2SetFMUstate"),
+                    free: get!("fmi2FreeFMUstate"),
+                })
+            } else {
+                None
+            },
         }),
         FmiVersion::Three => Functions::Three(Fmi3 {
             instantiate_co_simulation: get!("fmi3InstantiateCoSimulation"),
@@ -149,6 +188,15 @@ pub fn load(library: &Library, version: FmiVersion, what: &str) -> Result<Functi
             do_step: get!("fmi3DoStep"),
             terminate: get!("fmi3Terminate"),
             free_instance: get!("fmi3FreeInstance"),
+            state: if with_state {
+                Some(StateFunctions {
+                    get: get!("fmi3GetFMUState"),
+                    set: get!("fmi3SetFMUState"),
+                    free: get!("fmi3FreeFMUState"),
+                })
+            } else {
+                None
+            },
         }),
     })
 }

@@ -1,213 +1,113 @@
-//! One co-simulation instance of an FMU: instantiated, its parameters set, initialised;
-//! then inputs set, a step done and outputs read each communication step; terminated and
-//! freed when dropped. Its log messages go to stderr with the FMU's name; the last one is
-//! kept for the error of a call that fails.
+//! One co-simulation instance of an FMU as a force element drives it: on a thread of its
+//! own ([`super::worker`]), every call within a time limit (`fmu_timeout_s`), so that a
+//! controller that never returns stops the run with the element's FMU and the call named.
+//! Its state can be got and set where the FMU declares it can (a rollback of the
+//! simulation that holds it). What it prints goes where [`crate::console`] says.
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, Weak};
+use std::time::Duration;
 
-use super::abi::{Fmi2Callbacks, Functions, status_name};
+use super::raw::Raw;
+use super::worker::{NoAnswer, Worker};
 use super::{FmiError, Fmu};
 
-/// Where an instance's log messages go: its label and the last message.
-struct Log {
-    label: String,
-    last: Mutex<Option<String>>,
-}
+/// The default limit on one call of an FMU, s (`fmu_timeout_s`): a controller's step
+/// takes microseconds to milliseconds; one that takes seconds is stuck.
+pub const DEFAULT_TIMEOUT_S: f64 = 5.0;
 
-impl Log {
-    fn write(&self, status: c_int, category: *const c_char, message: *const c_char) {
-        let text = |p: *const c_char| {
-            if p.is_null() {
-                String::new()
-            } else {
-                // SAFETY: the FMU passes NUL-terminated strings valid for the call.
-                unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-            }
-        };
-        let (category, message) = (text(category), text(message));
-        eprintln!(
-            "FMU {} [{}{}]: {message}",
-            self.label,
-            status_name(status),
-            if category.is_empty() {
-                String::new()
-            } else {
-                format!(", {category}")
-            }
-        );
-        *self.last.lock().unwrap_or_else(|p| p.into_inner()) = Some(message);
-    }
-}
+/// The least limit on instantiation and initialisation, s: the first instance of an FMU
+/// built with pythonfmu starts Python in the process.
+const LIFECYCLE_TIMEOUT_S: f64 = 30.0;
 
-unsafe extern "C" fn log2(
-    environment: *mut c_void,
-    _instance: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if environment.is_null() {
-        return;
-    }
-    // SAFETY: the environment is the instance's boxed `Log`, alive while the instance is.
-    unsafe { &*(environment as *const Log) }.write(status, category, message);
-}
+type Shared = Arc<Mutex<Worker<Raw>>>;
 
-unsafe extern "C" fn log3(
-    environment: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if environment.is_null() {
-        return;
-    }
-    // SAFETY: as `log2`.
-    unsafe { &*(environment as *const Log) }.write(status, category, message);
-}
-
-unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
-    // SAFETY: the C allocator, as FMI 2 asks of the master.
-    unsafe { libc::calloc(n, size) }
-}
-
-unsafe extern "C" fn free(p: *mut c_void) {
-    // SAFETY: memory from `allocate`.
-    unsafe { libc::free(p) }
-}
-
-/// Instantiation, initialisation and freeing are one at a time in the process: an FMU need
-/// not be safe to instantiate from several threads at once (one built by pythonfmu starts
-/// Python's interpreter in its first instance, which two threads must not do together),
-/// and a study runs its designs on several.
-static LIFECYCLE: Mutex<()> = Mutex::new(());
-
-/// A co-simulation instance.
+/// A co-simulation instance on a thread of its own.
 pub struct Instance {
     fmu: Arc<Fmu>,
-    raw: *mut c_void,
-    log: Box<Log>,
-    // FMI 2 keeps the callbacks' address for the instance's life.
-    _callbacks: Box<Fmi2Callbacks>,
-    _name: CString,
-    initialised: bool,
-    /// After a Fatal status nothing more may be called.
-    fatal: bool,
+    label: String,
+    worker: Shared,
+    limit: Duration,
+    limit_s: f64,
 }
-
-// SAFETY: an FMU instance may be used from any one thread at a time (FMI 2.0 section 2.1.5,
-// FMI 3.0 section 2.2.2); `Instance` is not `Sync`, so it is.
-unsafe impl Send for Instance {}
 
 impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Instance").field("fmu", &self.fmu).finish()
+        f.debug_struct("Instance")
+            .field("fmu", &self.fmu)
+            .field("label", &self.label)
+            .finish()
+    }
+}
+
+/// A state an instance gave ([`Instance::state`]), freed by it when dropped.
+pub struct FmuState {
+    address: usize,
+    owner: Weak<Mutex<Worker<Raw>>>,
+    limit: Duration,
+}
+
+impl std::fmt::Debug for FmuState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FmuState").finish_non_exhaustive()
+    }
+}
+
+impl Drop for FmuState {
+    fn drop(&mut self) {
+        let address = self.address;
+        if let Some(worker) = self.owner.upgrade() {
+            let mut w = worker.lock().unwrap_or_else(|p| p.into_inner());
+            let _ = w.call(self.limit, move |raw| raw.free_state(address));
+        }
     }
 }
 
 impl Instance {
-    /// Instantiates `fmu` as `name`, sets `parameters` (value reference, value), and
-    /// initialises it at `start_time_s`.
+    /// Instantiates `fmu` as `name` on a thread of its own, sets `parameters` (value
+    /// reference, value) and initialises it at `start_time_s`; each later call may take
+    /// `timeout_s` at most (instantiation and initialisation at least
+    /// `LIFECYCLE_TIMEOUT_S`).
     pub fn new(
         fmu: &Arc<Fmu>,
         name: &str,
         parameters: &[(u32, f64)],
         start_time_s: f64,
+        timeout_s: f64,
     ) -> Result<Self, FmiError> {
-        let _one_at_a_time = LIFECYCLE.lock().unwrap_or_else(|p| p.into_inner());
         let label = format!("{} ({name})", fmu.label());
-        let log = Box::new(Log {
-            label,
-            last: Mutex::new(None),
-        });
-        let environment = &*log as *const Log as *mut c_void;
-        let callbacks = Box::new(Fmi2Callbacks {
-            logger: log2,
-            allocate_memory: allocate,
-            free_memory: free,
-            step_finished: std::ptr::null(),
-            environment,
-        });
-        let c = |s: &str| CString::new(s).unwrap_or_default();
-        let name_c = c(name);
-        let token = c(&fmu.description.token);
-        let raw = match &fmu.functions {
-            Functions::Two(f) => {
-                let uri = c(&format!("file://{}", fmu.resources.display()));
-                // SAFETY: every pointer is valid for the call; the callbacks and the
-                // environment they carry live as long as the instance.
-                unsafe {
-                    (f.instantiate)(
-                        name_c.as_ptr(),
-                        1,
-                        token.as_ptr(),
-                        uri.as_ptr(),
-                        &*callbacks,
-                        0,
-                        1,
-                    )
-                }
-            }
-            Functions::Three(f) => {
-                let path = c(&format!("{}/", fmu.resources.display()));
-                // SAFETY: as above (FMI 3's callback takes the environment directly).
-                unsafe {
-                    (f.instantiate_co_simulation)(
-                        name_c.as_ptr(),
-                        token.as_ptr(),
-                        path.as_ptr(),
-                        false,
-                        true,
-                        false,
-                        false,
-                        std::ptr::null(),
-                        0,
-                        environment,
-                        Some(log3),
-                        std::ptr::null(),
-                    )
-                }
+        let limit = Duration::from_secs_f64(timeout_s);
+        let lifecycle_s = timeout_s.max(LIFECYCLE_TIMEOUT_S);
+        let made = {
+            let (fmu, name, label) = (fmu.clone(), name.to_string(), label.clone());
+            let parameters = parameters.to_vec();
+            Worker::start(
+                format!("fmu {name}"),
+                Duration::from_secs_f64(lifecycle_s),
+                move || {
+                    let _speaking = crate::console::speaking(&label);
+                    let made = Raw::new(&fmu, &name, &parameters, start_time_s);
+                    crate::console::after_foreign_call();
+                    made
+                },
+            )
+        };
+        let worker = match made {
+            Ok(Ok(w)) => w,
+            Ok(Err(e)) => return Err(e),
+            Err(why) => {
+                return Err(no_answer(why, &label, instantiate_call(fmu), lifecycle_s));
             }
         };
-        let mut instance = Instance {
-            fmu: fmu.clone(),
-            raw,
-            log,
-            _callbacks: callbacks,
-            _name: name_c,
-            initialised: false,
-            fatal: false,
-        };
-        if raw.is_null() {
-            return Err(instance.failed("Instantiate", 3));
+        if crate::console::diverted() {
+            super::python_host::line_buffered_stdout();
         }
-        let (vrs, values): (Vec<u32>, Vec<f64>) = parameters.iter().copied().unzip();
-        instance.set_reals(&vrs, &values)?;
-        let status = match &instance.fmu.functions {
-            // SAFETY: a live instance; the arguments are plain values.
-            Functions::Two(f) => unsafe {
-                let s = (f.setup_experiment)(raw, 0, 0.0, start_time_s, 0, 0.0);
-                if s > 1 {
-                    return Err(instance.failed("SetupExperiment", s));
-                }
-                (f.enter_initialization_mode)(raw)
-            },
-            // SAFETY: as above.
-            Functions::Three(f) => unsafe {
-                (f.enter_initialization_mode)(raw, false, 0.0, start_time_s, false, 0.0)
-            },
-        };
-        instance.check("EnterInitializationMode", status)?;
-        let status = match &instance.fmu.functions {
-            // SAFETY: a live instance in initialisation mode.
-            Functions::Two(f) => unsafe { (f.exit_initialization_mode)(raw) },
-            // SAFETY: as above.
-            Functions::Three(f) => unsafe { (f.exit_initialization_mode)(raw) },
-        };
-        instance.check("ExitInitializationMode", status)?;
-        instance.initialised = true;
-        Ok(instance)
+        Ok(Instance {
+            fmu: fmu.clone(),
+            label,
+            worker: Arc::new(Mutex::new(worker)),
+            limit,
+            limit_s: timeout_s,
+        })
     }
 
     /// The FMU it is an instance of.
@@ -215,152 +115,128 @@ impl Instance {
         &self.fmu
     }
 
+    /// Runs `f` on the instance's thread within the limit (`call` names the function in
+    /// the error).
+    fn call<R: Send + 'static>(
+        &self,
+        call: &str,
+        f: impl FnOnce(&mut Raw) -> Result<R, FmiError> + Send + 'static,
+    ) -> Result<R, FmiError> {
+        let label = self.label.clone();
+        let mut worker = self.worker.lock().unwrap_or_else(|p| p.into_inner());
+        worker
+            .call(self.limit, move |raw| {
+                let _speaking = crate::console::speaking(&label);
+                let r = f(raw);
+                crate::console::after_foreign_call();
+                r
+            })
+            .unwrap_or_else(|why| Err(no_answer(why, &self.label, self.name(call), self.limit_s)))
+    }
+
+    fn name(&self, call: &str) -> String {
+        match self.fmu.description.version {
+            super::FmiVersion::Two => format!("fmi2{call}"),
+            super::FmiVersion::Three => format!("fmi3{call}"),
+        }
+    }
+
     /// Sets real variables by value reference.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
-        if vrs.is_empty() {
-            return Ok(());
-        }
-        let status = match &self.fmu.functions {
-            // SAFETY: a live instance; the slices are as long as `vrs`.
-            Functions::Two(f) => unsafe {
-                (f.set_real)(self.raw, vrs.as_ptr(), vrs.len(), values.as_ptr())
-            },
-            // SAFETY: as above.
-            Functions::Three(f) => unsafe {
-                (f.set_float64)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    values.as_ptr(),
-                    values.len(),
-                )
-            },
-        };
-        self.check("SetReal", status)
+        let (vrs, values) = (vrs.to_vec(), values.to_vec());
+        self.call("SetReal", move |raw| raw.set_reals(&vrs, &values))
     }
 
     /// Reads real variables by value reference into `out`.
     pub fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
-        let status = match &self.fmu.functions {
-            // SAFETY: a live instance; `out` is as long as `vrs`.
-            Functions::Two(f) => unsafe {
-                (f.get_real)(self.raw, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-            },
-            // SAFETY: as above.
-            Functions::Three(f) => unsafe {
-                (f.get_float64)(
-                    self.raw,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    out.as_mut_ptr(),
-                    out.len(),
-                )
-            },
-        };
-        self.check("GetReal", status)
+        let (vrs, n) = (vrs.to_vec(), out.len());
+        let got = self.call("GetReal", move |raw| {
+            let mut values = vec![0.0; n];
+            raw.get_reals(&vrs, &mut values).map(|()| values)
+        })?;
+        out.copy_from_slice(&got);
+        Ok(())
     }
 
     /// One communication step from `time_s` over `step_s`.
     pub fn do_step(&mut self, time_s: f64, step_s: f64) -> Result<(), FmiError> {
-        match &self.fmu.functions {
-            Functions::Two(f) => {
-                // SAFETY: a live, initialised instance.
-                let status = unsafe { (f.do_step)(self.raw, time_s, step_s, 1) };
-                self.check("DoStep", status)
-            }
-            Functions::Three(f) => {
-                let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
-                // SAFETY: as above; the out-pointers are to locals.
-                let status = unsafe {
-                    (f.do_step)(
-                        self.raw,
-                        time_s,
-                        step_s,
-                        true,
-                        &mut event,
-                        &mut terminate,
-                        &mut early,
-                        &mut last,
-                    )
-                };
-                self.check("DoStep", status)?;
-                if terminate {
-                    return Err(FmiError::Call {
-                        fmu: self.log.label.clone(),
-                        call: "fmi3DoStep".into(),
-                        status: "terminateSimulation",
-                        log: self.last_log(),
-                    });
-                }
-                Ok(())
-            }
-        }
+        self.call("DoStep", move |raw| raw.do_step(time_s, step_s))
     }
 
-    fn check(&mut self, call: &'static str, status: c_int) -> Result<(), FmiError> {
-        if status <= 1 {
-            Ok(())
-        } else {
-            Err(self.failed(call, status))
-        }
+    /// One communication step as a force element takes it, in one call on the instance's
+    /// thread: the inputs set (`vrs`, `values`), the step from `time_s` over `step_s`, and
+    /// the real output `output_vr` read.
+    pub fn exchange(
+        &mut self,
+        vrs: &[u32],
+        values: &[f64],
+        time_s: f64,
+        step_s: f64,
+        output_vr: u32,
+    ) -> Result<f64, FmiError> {
+        let (vrs, values) = (vrs.to_vec(), values.to_vec());
+        self.call("DoStep", move |raw| {
+            raw.set_reals(&vrs, &values)?;
+            raw.do_step(time_s, step_s)?;
+            let mut out = [0.0];
+            raw.get_reals(&[output_vr], &mut out)?;
+            Ok(out[0])
+        })
     }
 
-    fn failed(&mut self, call: &'static str, status: c_int) -> FmiError {
-        if status == 4 {
-            self.fatal = true;
-        }
-        let call = match (self.fmu.description.version, call) {
-            (super::FmiVersion::Two, "Instantiate") => "fmi2Instantiate".to_string(),
-            (super::FmiVersion::Three, "Instantiate") => "fmi3InstantiateCoSimulation".into(),
-            (super::FmiVersion::Two, c) => format!("fmi2{c}"),
-            (super::FmiVersion::Three, "SetReal") => "fmi3SetFloat64".into(),
-            (super::FmiVersion::Three, "GetReal") => "fmi3GetFloat64".into(),
-            (super::FmiVersion::Three, c) => format!("fmi3{c}"),
-        };
-        FmiError::Call {
-            fmu: self.log.label.clone(),
-            call,
-            status: if self.raw.is_null() {
-                "no instance"
-            } else {
-                status_name(status)
-            },
-            log: self.last_log(),
-        }
+    /// Whether its FMU declares that it can get and set its state.
+    pub fn can_get_and_set_state(&self) -> bool {
+        self.fmu.description.can_get_and_set_state
     }
 
-    fn last_log(&self) -> String {
-        self.log
-            .last
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .as_ref()
-            .map_or(String::new(), |m| format!(": {m}"))
+    /// Its state now, for a later [`Instance::set_state`]; refused, naming the FMU, when
+    /// the FMU does not declare that it can give it.
+    pub fn state(&mut self) -> Result<FmuState, FmiError> {
+        if !self.can_get_and_set_state() {
+            return Err(FmiError::NoState {
+                fmu: self.label.clone(),
+            });
+        }
+        let address = self.call("GetFMUstate", |raw| raw.get_state())?;
+        Ok(FmuState {
+            address,
+            owner: Arc::downgrade(&self.worker),
+            limit: self.limit,
+        })
+    }
+
+    /// Puts the instance back to a state it gave; a state of another instance is refused.
+    pub fn set_state(&mut self, state: &FmuState) -> Result<(), FmiError> {
+        if !Weak::ptr_eq(&state.owner, &Arc::downgrade(&self.worker)) {
+            return Err(FmiError::Call {
+                fmu: self.label.clone(),
+                call: self.name("SetFMUstate"),
+                status: "refused",
+                log: ": the state is another instance's".into(),
+            });
+        }
+        let address = state.address;
+        self.call("SetFMUstate", move |raw| raw.set_state(address))
     }
 }
 
-impl Drop for Instance {
-    fn drop(&mut self) {
-        if self.raw.is_null() || self.fatal {
-            return;
-        }
-        let _one_at_a_time = LIFECYCLE.lock().unwrap_or_else(|p| p.into_inner());
-        // SAFETY: a live instance, freed once.
-        unsafe {
-            match &self.fmu.functions {
-                Functions::Two(f) => {
-                    if self.initialised {
-                        (f.terminate)(self.raw);
-                    }
-                    (f.free_instance)(self.raw);
-                }
-                Functions::Three(f) => {
-                    if self.initialised {
-                        (f.terminate)(self.raw);
-                    }
-                    (f.free_instance)(self.raw);
-                }
-            }
-        }
+fn instantiate_call(fmu: &Fmu) -> String {
+    match fmu.description.version {
+        super::FmiVersion::Two => "fmi2Instantiate".into(),
+        super::FmiVersion::Three => "fmi3InstantiateCoSimulation".into(),
+    }
+}
+
+fn no_answer(why: NoAnswer, label: &str, call: String, limit_s: f64) -> FmiError {
+    match why {
+        NoAnswer::TimedOut => FmiError::TimedOut {
+            fmu: label.to_string(),
+            call,
+            limit_s,
+        },
+        NoAnswer::Gone => FmiError::Gone {
+            fmu: label.to_string(),
+            call,
+        },
     }
 }

@@ -7,13 +7,16 @@ mod abi;
 pub mod description;
 mod instance;
 mod python_host;
+mod raw;
+mod worker;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, Weak};
 
 pub use description::{Causality, FmiVersion, ModelDescription, RealVariable};
-pub use instance::Instance;
+pub use instance::{DEFAULT_TIMEOUT_S, FmuState, Instance};
+pub use worker::any_given_up;
 
 /// What went wrong with an FMU, naming it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -54,6 +57,34 @@ pub enum FmiError {
         /// The last message it logged, if any (`: ...`).
         log: String,
     },
+    /// A call did not return within its limit (the instance is given up).
+    #[error(
+        "FMU {fmu}: {call} did not return within {limit_s} s (fmu_timeout_s); the run is stopped and the instance given up"
+    )]
+    TimedOut {
+        /// The FMU's file.
+        fmu: String,
+        /// The function.
+        call: String,
+        /// The limit, s.
+        limit_s: f64,
+    },
+    /// The instance is unusable: an earlier call did not return, or panicked.
+    #[error("FMU {fmu}: {call} cannot be called: an earlier call did not return")]
+    Gone {
+        /// The FMU's file.
+        fmu: String,
+        /// The function.
+        call: String,
+    },
+    /// Its state was asked for, and it does not declare that it can give it.
+    #[error(
+        "FMU {fmu} cannot get and set its state (its model description does not declare canGetAndSetFMUstate), so a simulation that holds it cannot be rolled back"
+    )]
+    NoState {
+        /// The FMU's file.
+        fmu: String,
+    },
 }
 
 /// An opened FMU: unpacked into a folder of its own (removed when the last user lets it
@@ -68,7 +99,16 @@ pub struct Fmu {
     resources: PathBuf,
     // Dropped after `functions` (fields drop in order): the library, then its folder.
     _library: libloading::Library,
-    _unpacked: tempfile::TempDir,
+    _unpacked: Unpacked,
+}
+
+/// The folder an FMU is unpacked into: removed when dropped, and on a signal before.
+struct Unpacked(tempfile::TempDir);
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        crate::cleanup::release_folder(self.0.path());
+    }
 }
 
 impl std::fmt::Debug for Fmu {
@@ -125,13 +165,17 @@ impl Fmu {
             .prefix("truckride-fmu-")
             .tempdir()
             .map_err(|e| archive(format!("cannot make a folder to unpack it: {e}")))?;
-        zip.extract(unpacked.path())
+        // Removed on a signal too (the run's end removes it with the last user).
+        crate::cleanup::register_folder(unpacked.path());
+        let unpacked = Unpacked(unpacked);
+        zip.extract(unpacked.0.path())
             .map_err(|e| archive(format!("cannot unpack it: {e}")))?;
-        let xml = std::fs::read_to_string(unpacked.path().join("modelDescription.xml"))
+        let xml = std::fs::read_to_string(unpacked.0.path().join("modelDescription.xml"))
             .map_err(|e| archive(format!("it has no readable modelDescription.xml: {e}")))?;
         let description = ModelDescription::parse(&xml, &what)?;
         let platform = description.version.platform();
         let library_path = unpacked
+            .0
             .path()
             .join("binaries")
             .join(platform)
@@ -149,6 +193,8 @@ impl Fmu {
             fmu: what.clone(),
             problem: format!("its library cannot be loaded: {e}"),
         };
+        // What the library prints goes where the binary wants it.
+        crate::console::before_foreign_code();
         // SAFETY: loading an FMU's library runs its initialisers; an FMU is code the user
         // chose to run, as a master that imports it always does.
         let load = || {
@@ -167,12 +213,17 @@ impl Fmu {
             }
             Err(e) => return Err(cannot(e)),
         };
-        let functions = abi::load(&library, description.version, &what)?;
+        let functions = abi::load(
+            &library,
+            description.version,
+            &what,
+            description.can_get_and_set_state,
+        )?;
         Ok(Fmu {
             path: path.to_path_buf(),
             description,
             functions,
-            resources: unpacked.path().join("resources"),
+            resources: unpacked.0.path().join("resources"),
             _library: library,
             _unpacked: unpacked,
         })

@@ -41,3 +41,43 @@ pub fn load_python() -> Result<(), String> {
         .map(|_| ())
         .map_err(Clone::clone)
 }
+
+/// Whether this process loaded Python's library for an FMU.
+pub fn loaded() -> bool {
+    PYTHON.get().is_some_and(Result::is_ok)
+}
+
+/// Makes Python's standard output line-buffered, once Python runs (started by an FMU's
+/// library): what an FMU's Python prints then reaches the pipe [`crate::console`] made of
+/// descriptor 1 line by line, not at the process's exit (a pipe is block-buffered).
+pub fn line_buffered_stdout() {
+    static DONE: OnceLock<()> = OnceLock::new();
+    if !loaded() {
+        return;
+    }
+    type IsInitialized = unsafe extern "C" fn() -> std::ffi::c_int;
+    type Ensure = unsafe extern "C" fn() -> std::ffi::c_int;
+    type Release = unsafe extern "C" fn(std::ffi::c_int);
+    type Run = unsafe extern "C" fn(*const std::ffi::c_char) -> std::ffi::c_int;
+    // SAFETY: Python's own functions, by the names and types of its C API, from the
+    // library loaded above with its symbols global; the GIL is taken around the run.
+    unsafe {
+        let this = libloading::os::unix::Library::this();
+        let (Ok(is_initialized), Ok(ensure), Ok(release), Ok(run)) = (
+            this.get::<IsInitialized>(b"Py_IsInitialized\0"),
+            this.get::<Ensure>(b"PyGILState_Ensure\0"),
+            this.get::<Release>(b"PyGILState_Release\0"),
+            this.get::<Run>(b"PyRun_SimpleString\0"),
+        ) else {
+            return;
+        };
+        if is_initialized() == 0 || DONE.get().is_some() {
+            return;
+        }
+        DONE.get_or_init(|| {
+            let gil = ensure();
+            run(c"import sys\ntry:\n    sys.stdout.reconfigure(line_buffering=True)\nexcept Exception:\n    pass\n".as_ptr());
+            release(gil);
+        });
+    }
+}

@@ -43,6 +43,12 @@ pub struct MultibodyModel {
 pub const TRUCK_EXCURSION_LIMITS: (f64, f64) = (2.0, 0.6);
 
 impl MultibodyModel {
+    /// A fingerprint of everything the model holds: two models built alike (the same
+    /// truck, values and effects, in two co-simulation instances) have the same one.
+    pub(crate) fn fingerprint(&self) -> String {
+        crate::fingerprint::fnv1a_hex(format!("{self:?}").as_bytes())
+    }
+
     /// Builds the model of a truck with some nonlinear effects on.
     pub fn from_truck(truck: &Truck, effects: NonlinearEffects) -> Result<Self, MultibodyError> {
         let mut model = Self::new(&Mechanism::from_truck(truck, effects)?, effects)?;

@@ -46,7 +46,8 @@ impl Simulation {
     }
 
     /// Why a run diverged, as far as the elements tell: the stops that are engaged with a
-    /// rate too stiff for the step (by [`stable_step_s`]).
+    /// rate too stiff for the step (by [`stable_step_s`]), and the force each FMU element
+    /// last gave (a controller's force is the likeliest cause where there is one).
     pub(crate) fn diagnose(&self) -> String {
         let mut causes = Vec::new();
         for (k, e) in self.model.elements.iter().enumerate() {
@@ -69,6 +70,23 @@ impl Simulation {
                 ));
             }
         }
+        let mut controllers: Vec<(f64, String)> = self
+            .controlled
+            .elements()
+            .into_iter()
+            .filter_map(|(name, fmu)| {
+                let k = self.model.elements.iter().position(|e| e.name == name)?;
+                let force = self.state.law_state[k].first().copied().unwrap_or(0.0);
+                Some((
+                    force.abs(),
+                    format!(
+                        "the fmu element '{name}' (FMU {fmu}) last gave force_n = {force:.4e} N"
+                    ),
+                ))
+            })
+            .collect();
+        controllers.sort_by(|a, b| b.0.total_cmp(&a.0));
+        causes.extend(controllers.into_iter().map(|(_, c)| c));
         if causes.is_empty() {
             String::new()
         } else {
@@ -103,7 +121,7 @@ impl Simulation {
                 return Err(MultibodyError::Diverged {
                     time_s: t,
                     body: name.clone(),
-                    what: "its state is not finite".into(),
+                    what: "its state is not finite".to_string() + &self.diagnose(),
                 });
             }
             let Some((max_m, max_rad)) = self.model.excursion_limits else {
@@ -119,7 +137,8 @@ impl Simulation {
                     time_s: t,
                     body: name.clone(),
                     what: format!(
-                        "it moved {moved:.2} m and turned {turned:.2} rad from its design pose"
+                        "it moved {moved:.2} m and turned {turned:.2} rad from its design pose{}",
+                        self.diagnose()
                     ),
                 });
             }

@@ -41,6 +41,7 @@ pub fn install_signal_cleanup() -> std::io::Result<()> {
                 for p in files.drain(..) {
                     let _ = std::fs::remove_file(p);
                 }
+                crate::cleanup::remove_folders();
                 std::process::exit(128 + sig);
             }
         })?;
@@ -386,10 +387,7 @@ impl OutputSet {
             }
         }
         if let Some(bytes) = self.stdout.take() {
-            let mut out = std::io::stdout().lock();
-            out.write_all(&bytes)
-                .and_then(|()| out.flush())
-                .map_err(OutputError::Stdout)?;
+            crate::console::write_stdout(&bytes).map_err(OutputError::Stdout)?;
         }
         for s in std::mem::take(&mut self.staged) {
             if let Staged::File { temp, target } = s {

@@ -187,3 +187,62 @@ pub fn largest_difference(reference: &[f64], other: &[f64]) -> (f64, f64) {
         .fold(0.0, f64::max);
     (diff, truckride::dsp::rms(reference))
 }
+
+/// A scratch copy of `models/` and `scenes/` with the FMUs built into `models/fmu/` and
+/// the test components into `components/`; `None` (skipped) without pythonfmu.
+pub fn fmus_built() -> Option<&'static Path> {
+    static BUILT: std::sync::OnceLock<Option<PathBuf>> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let have = std::process::Command::new("python3")
+                .args(["-c", "import pythonfmu, pythonfmu3"])
+                .status()
+                .is_ok_and(|s| s.success());
+            if !have {
+                assert!(
+                    std::env::var_os("TRUCKRIDE_REQUIRE_PYTHONFMU").is_none(),
+                    "TRUCKRIDE_REQUIRE_PYTHONFMU is set and python3 cannot import pythonfmu and pythonfmu3"
+                );
+                eprintln!("skipped: python3 has no pythonfmu/pythonfmu3 (pip install pythonfmu pythonfmu3)");
+                return None;
+            }
+            let dir = scratch("fmus-built");
+            copy_tree(&root().join("models"), &dir.join("models"));
+            copy_tree(&root().join("scenes"), &dir.join("scenes"));
+            let build = |args: &[&str]| {
+                let out = std::process::Command::new("python3")
+                    .args(args)
+                    .current_dir(&dir)
+                    .output()
+                    .unwrap();
+                assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+            };
+            let script = root().join("models/fmu/build.py");
+            build(&[script.to_str().unwrap(), "models/fmu"]);
+            for c in [
+                "passive_damper",
+                "no_force",
+                "nan_force",
+                "failing_step",
+                "failing_init",
+            ] {
+                let source = root().join(format!("tests/fmu/components/{c}.py"));
+                build(&["-m", "pythonfmu", "build", "-f", source.to_str().unwrap(), "-d", "components"]);
+            }
+            Some(dir)
+        })
+        .as_deref()
+}
+
+/// Copies a folder of the source tree (files and sub-folders).
+pub fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            copy_tree(&p, &to.join(e.file_name()));
+        } else {
+            std::fs::copy(&p, to.join(e.file_name())).unwrap();
+        }
+    }
+}

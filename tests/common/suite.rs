@@ -397,18 +397,7 @@ pub fn run_within(
     })
 }
 
-/// Copies a folder of the source tree (files and sub-folders).
-pub fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            copy_tree(&p, &to.join(e.file_name()));
-        } else {
-            std::fs::copy(&p, to.join(e.file_name())).unwrap();
-        }
-    }
-}
+pub use crate::common::copy_tree;
 
 /// Runs a category's cases and fails with every case that did not behave.
 pub fn check(category: &str, all: Vec<Case>) -> Counts {

@@ -3,7 +3,14 @@
     validate FMU                               -> JSON list of FMPy's problems
     simulate FMU INPUTS.csv OUT.csv STEP_S [NAME=VALUE ...]
                                                -> every output at every communication
-                                                  point, with parameters' start values
+                                                  point, the inputs of that point set
+                                                  before the outputs are read (direct
+                                                  feedthrough), with parameters' start
+                                                  values; FMI 2.0 and 3.0
+    plain FMU INPUTS.csv OUT.csv STEP_S [NAME=VALUE ...]
+                                               -> the same by FMPy's own simulate_fmu
+                                                  (which reads the outputs before it
+                                                  sets the next inputs)
     rollback FMU INPUTS.csv STEP_S SAVE_S END_S -> JSON: outputs after a state set back
     two FMU INPUTS.csv STEP_S NAME=VALUE OUT_A.csv OUT_B.csv
                                                -> two instances in one process, stepped
@@ -43,6 +50,58 @@ def start_values(pairs):
 
 
 def simulate(fmu, inputs_csv, out_csv, step, pairs):
+    """A master that sets each communication point's inputs before it reads the outputs
+    there (FMI's direct feedthrough), as `truckride run` samples the truck at that time."""
+    inputs = read_inputs(inputs_csv)
+    md = read_model_description(fmu)
+    unzipped = extract(fmu)
+    variables = {v.name: v for v in md.modelVariables}
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    out_refs = [variables[n].valueReference for n in outputs]
+    names = [n for n in inputs.dtype.names if n != "time"]
+    in_refs = [variables[n].valueReference for n in names]
+    starts = start_values(pairs)
+    two = md.fmiVersion == "2.0"
+    if two:
+        s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="feedthrough")
+        s.instantiate(loggingOn=True)
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        set_real, get_real = s.setReal, s.getReal
+    else:
+        from fmpy.fmi3 import FMU3Slave
+        s = FMU3Slave(guid=md.guid, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="feedthrough")
+        s.instantiate(loggingOn=True)
+        s.enterInitializationMode(startTime=0.0)
+        set_real, get_real = s.setFloat64, s.getFloat64
+    for name, value in starts.items():
+        vr = [variables[name].valueReference]
+        if isinstance(value, bool):
+            s.setBoolean(vr, [value])
+        elif isinstance(value, str):
+            s.setString(vr, [value])
+        else:
+            set_real(vr, [float(value)])
+    s.exitInitializationMode()
+    rows = []
+    for k in range(len(inputs)):
+        t = k * step
+        set_real(in_refs, [float(inputs[n][k]) for n in names])
+        rows.append([t] + list(get_real(out_refs)))
+        if k + 1 < len(inputs):
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+    s.terminate()
+    s.freeInstance()
+    shutil.rmtree(unzipped, ignore_errors=True)
+    with open(out_csv, "w") as f:
+        f.write(",".join(["time"] + outputs) + "\n")
+        for r in rows:
+            f.write(",".join(repr(float(x)) for x in r) + "\n")
+
+
+def plain(fmu, inputs_csv, out_csv, step, pairs):
     inputs = read_inputs(inputs_csv)
     md = read_model_description(fmu)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
@@ -84,7 +143,8 @@ class Slave:
 
 
 def drive(slave, inputs, step, t_from, t_to, rows):
-    """Steps from t_from to t_to with the input row at each point, keeping the outputs."""
+    """Steps from t_from to t_to with the input row at each point, keeping the outputs at
+    each point after the first, read with that point's inputs set (direct feedthrough)."""
     names = [n for n in inputs.dtype.names if n != "time"]
     refs = [slave.vr[n] for n in names]
     t = t_from
@@ -94,6 +154,8 @@ def drive(slave, inputs, step, t_from, t_to, rows):
         slave.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
         k += 1
         t = k * step
+        if k < len(inputs):
+            slave.fmu.setReal(refs, [float(inputs[n][k]) for n in names])
         rows.append(slave.outputs()[1])
     return t
 
@@ -244,6 +306,8 @@ if __name__ == "__main__":
         print(json.dumps(list(validate_fmu(fmu))))
     elif cmd == "simulate":
         simulate(fmu, sys.argv[3], sys.argv[4], float(sys.argv[5]), sys.argv[6:])
+    elif cmd == "plain":
+        plain(fmu, sys.argv[3], sys.argv[4], float(sys.argv[5]), sys.argv[6:])
     elif cmd == "rollback":
         rollback(fmu, sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6]))
     elif cmd == "two":

@@ -4,7 +4,7 @@
 
 use std::ffi::{CString, c_char, c_void};
 
-use truckride::cosim::{CoSimError, InstanceState};
+use truckride::cosim::CoSimError;
 
 use truckride::cosim::Instance as TruckInstance;
 
@@ -292,49 +292,28 @@ pub unsafe extern "C" fn fmi3DoStep(
 }
 
 /// # Safety
-/// `c` is null or an instance of ours; `state` points at a state pointer (null or ours).
+/// `state` is null or points at a state pointer (null or one this instance gave).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFMUState(c: Instance, state: *mut FmuState) -> i32 {
-    unsafe {
-        guard(handle(c), |s| {
-            if state.is_null() {
-                return Err(CoSimError::Use(
-                    "fmi3GetFMUState: a null state pointer".into(),
-                ));
-            }
-            let saved = Box::new(s.instance.state()?);
-            if !(*state).is_null() {
-                drop(Box::from_raw((*state).cast::<InstanceState>()));
-            }
-            *state = Box::into_raw(saved).cast();
-            Ok(Status::Ok)
-        }) as i32
-    }
+    unsafe { guard(handle(c), |s| s.get_state(state, "fmi3GetFMUState")) as i32 }
 }
 
 /// # Safety
-/// `state` is a state this FMU gave.
+/// `c` is null or an instance of ours; `state` any pointer (one not given by this
+/// library, or freed, is refused).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFMUState(c: Instance, state: FmuState) -> i32 {
-    unsafe {
-        guard(handle(c), |s| {
-            if state.is_null() {
-                return Err(CoSimError::Use("fmi3SetFMUState: a null state".into()));
-            }
-            s.instance.set_state(&*state.cast::<InstanceState>())?;
-            Ok(Status::Ok)
-        }) as i32
-    }
+    unsafe { guard(handle(c), |s| s.set_state(state, "fmi3SetFMUState")) as i32 }
 }
 
 /// # Safety
-/// `state` points at a state pointer (null or ours).
+/// `state` is null or points at a state pointer (null or one this instance gave).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeFMUState(c: Instance, state: *mut FmuState) -> i32 {
     unsafe {
-        guard(handle(c), |_| {
+        guard(handle(c), |s| {
             if !state.is_null() && !(*state).is_null() {
-                drop(Box::from_raw((*state).cast::<InstanceState>()));
+                s.free_state(*state as usize, "fmi3FreeFMUState")?;
                 *state = std::ptr::null_mut();
             }
             Ok(Status::Ok)
