@@ -4,9 +4,10 @@
 //! pythonfmu) may print to standard output. Where that output is a document (`run
 //! --json`, a CSV on standard output), one line of theirs breaks it. A binary asks for
 //! the guard ([`guard_stdout`]); when the first foreign library is then loaded
-//! ([`before_foreign_code`]), file descriptor 1 becomes a pipe whose lines go to standard
-//! error, each with the name of the FMU being called, and truckride's own output
-//! ([`write_stdout`]) goes to the standard output the process was given. A library user
+//! ([`before_foreign_code`]), file descriptor 1 becomes a pipe, drained after each
+//! foreign call ([`speaking`]) to standard error, each line with the name of the FMU that
+//! printed it; truckride's own output ([`write_stdout`]) goes to the standard output the
+//! process was given. A library user
 //! (the Python package) keeps its standard output as it is. A leaf module: it imports
 //! nothing of the project.
 
@@ -16,13 +17,22 @@ use std::sync::{Mutex, OnceLock};
 
 /// Whether the binary asked for the guard.
 static GUARD: AtomicBool = AtomicBool::new(false);
-/// The standard output the process was given, once diverted (`None`: diverting failed,
-/// and output goes to descriptor 1 as before).
-static SAVED: OnceLock<Option<std::fs::File>> = OnceLock::new();
-/// The forwarder of the pipe's lines, to be waited for at the end.
-static FORWARDER: Mutex<Option<std::thread::JoinHandle<()>>> = Mutex::new(None);
-/// Who is being called: the label the forwarded lines carry.
-static SPEAKER: Mutex<String> = Mutex::new(String::new());
+/// The standard output the process was given and the pipe's read end, once diverted
+/// (`None`: diverting failed, and output goes to descriptor 1 as before).
+static SAVED: OnceLock<Option<Diverted>> = OnceLock::new();
+/// One foreign call at a time while diverted: what the pipe holds after a call is that
+/// call's (Python's FMUs are one at a time under its lock anyway).
+static CALL: Mutex<()> = Mutex::new(());
+
+/// Descriptor 1 made a pipe: the output the process was given, and the pipe's read end.
+struct Diverted {
+    stdout: std::fs::File,
+    pipe: std::fs::File,
+}
+
+/// What a pipe of the diverted output holds at most, bytes: an FMU that prints more in
+/// one call waits until its call's limit ends it.
+const PIPE_BYTES: i32 = 1 << 20;
 
 /// Asks for standard output to be kept for truckride's own output once foreign code is
 /// loaded (binaries call it at their start).
@@ -44,7 +54,7 @@ pub fn before_foreign_code() {
     SAVED.get_or_init(divert);
 }
 
-fn divert() -> Option<std::fs::File> {
+fn divert() -> Option<Diverted> {
     use std::os::fd::FromRawFd;
     // Whatever truckride printed before goes first.
     let _ = std::io::stdout().flush();
@@ -60,55 +70,56 @@ fn divert() -> Option<std::fs::File> {
             libc::close(saved);
             return None;
         }
-        if libc::dup2(fds[1], 1) < 0 {
+        // A larger pipe than the default 64 KiB (where the system allows it), and a read
+        // end that never blocks: it is drained after each call.
+        libc::fcntl(fds[1], libc::F_SETPIPE_SZ, PIPE_BYTES);
+        let flags = libc::fcntl(fds[0], libc::F_GETFL);
+        if flags < 0
+            || libc::fcntl(fds[0], libc::F_SETFL, flags | libc::O_NONBLOCK) < 0
+            || libc::dup2(fds[1], 1) < 0
+        {
             libc::close(saved);
             libc::close(fds[0]);
             libc::close(fds[1]);
             return None;
         }
         libc::close(fds[1]);
-        let reader = std::fs::File::from_raw_fd(fds[0]);
-        let forwarder = std::thread::Builder::new()
-            .name("foreign-stdout".into())
-            .spawn(move || forward(reader));
-        match forwarder {
-            Ok(h) => *FORWARDER.lock().unwrap_or_else(|p| p.into_inner()) = Some(h),
-            Err(_) => {
-                libc::dup2(saved, 1);
-                libc::close(saved);
-                return None;
-            }
-        }
-        Some(std::fs::File::from_raw_fd(saved))
+        Some(Diverted {
+            stdout: std::fs::File::from_raw_fd(saved),
+            pipe: std::fs::File::from_raw_fd(fds[0]),
+        })
     }
 }
 
-/// Forwards the pipe's lines to standard error, each with the speaker's name.
-fn forward(reader: std::fs::File) {
-    use std::io::BufRead;
-    for line in std::io::BufReader::new(reader)
-        .split(b'\n')
-        .map_while(Result::ok)
-    {
-        let speaker = SPEAKER.lock().unwrap_or_else(|p| p.into_inner()).clone();
-        let who = if speaker.is_empty() {
-            "an FMU".to_string()
-        } else {
-            format!("FMU {speaker}")
-        };
-        let _ = writeln!(
-            std::io::stderr(),
-            "{who} printed: {}",
-            String::from_utf8_lossy(&line)
-        );
+/// Forwards what the pipe holds to standard error, line by line, each with `who`.
+fn drain(d: &Diverted, who: &str) {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    let mut chunk = [0u8; 8192];
+    let mut pipe = &d.pipe;
+    loop {
+        match pipe.read(&mut chunk) {
+            Ok(0) => break,
+            Ok(n) => bytes.extend_from_slice(&chunk[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(_) => break,
+        }
+    }
+    if bytes.is_empty() {
+        return;
+    }
+    let text = String::from_utf8_lossy(&bytes);
+    let mut err = std::io::stderr().lock();
+    for line in text.lines() {
+        let _ = writeln!(err, "{who} printed: {line}");
     }
 }
 
 /// Writes truckride's own output to the process's standard output, and flushes it.
 pub fn write_stdout(bytes: &[u8]) -> std::io::Result<()> {
     match SAVED.get() {
-        Some(Some(file)) => {
-            let mut f = file;
+        Some(Some(d)) => {
+            let mut f = &d.stdout;
             f.write_all(bytes).and_then(|()| f.flush())
         }
         _ => {
@@ -118,59 +129,44 @@ pub fn write_stdout(bytes: &[u8]) -> std::io::Result<()> {
     }
 }
 
-/// Names the FMU being called until the returned guard is dropped.
+/// Names the FMU being called until the returned guard is dropped; while diverted, calls
+/// are one at a time, and what the call printed is forwarded when the guard is dropped.
 pub fn speaking(label: &str) -> Speaking {
-    if diverted() {
-        let mut s = SPEAKER.lock().unwrap_or_else(|p| p.into_inner());
-        s.clear();
-        s.push_str(label);
+    let call = diverted().then(|| CALL.lock().unwrap_or_else(|p| p.into_inner()));
+    Speaking {
+        label: format!("FMU {label}"),
+        _call: call,
     }
-    Speaking
 }
 
-/// While it lives, the forwarded lines carry the name given to [`speaking`].
-pub struct Speaking;
+/// While it lives, foreign calls are this one's; dropped, what it printed is forwarded.
+pub struct Speaking {
+    label: String,
+    _call: Option<std::sync::MutexGuard<'static, ()>>,
+}
 
 impl Drop for Speaking {
     fn drop(&mut self) {
-        if diverted() {
-            SPEAKER.lock().unwrap_or_else(|p| p.into_inner()).clear();
+        if let Some(Some(d)) = SAVED.get() {
+            flush_c_streams();
+            drain(d, &self.label);
         }
     }
 }
 
-/// After a foreign call: what the C library buffered is written out now (to the pipe),
-/// not at the process's exit.
-pub fn after_foreign_call() {
-    if diverted() {
-        // SAFETY: flushes every C stream; no stream is closed.
-        unsafe { libc::fflush(std::ptr::null_mut()) };
-    }
+/// What the C library buffered is written out now (to the pipe), not at the exit.
+fn flush_c_streams() {
+    // SAFETY: flushes every C stream; no stream is closed.
+    unsafe { libc::fflush(std::ptr::null_mut()) };
 }
 
-/// At the end of the process: the pipe is closed and its last lines forwarded (waited for
-/// a second at most).
+/// At the end of the process: what is left in the pipe (printed outside a call) is
+/// forwarded, unless a call that never returned still holds the calls.
 pub fn finish() {
-    if !diverted() {
-        return;
-    }
-    after_foreign_call();
-    // SAFETY: descriptor 1 becomes /dev/null, closing the pipe's only write end.
-    unsafe {
-        let null = libc::open(c"/dev/null".as_ptr(), libc::O_WRONLY | libc::O_CLOEXEC);
-        if null >= 0 {
-            libc::dup2(null, 1);
-            libc::close(null);
-        }
-    }
-    let handle = FORWARDER.lock().unwrap_or_else(|p| p.into_inner()).take();
-    if let Some(h) = handle {
-        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(1);
-        while !h.is_finished() && std::time::Instant::now() < deadline {
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
-        if h.is_finished() {
-            let _ = h.join();
-        }
+    if let Some(Some(d)) = SAVED.get()
+        && let Ok(_call) = CALL.try_lock()
+    {
+        flush_c_streams();
+        drain(d, "an FMU's library");
     }
 }

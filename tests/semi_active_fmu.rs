@@ -287,6 +287,15 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
     rewrite_description(&components.join("PassiveDamper.fmu"), &me_fmu, |xml| {
         xml.replace("<CoSimulation", "<ModelExchange")
     });
+    // An output that shares an input's value reference: the passive damper's force_n
+    // given rate_m_s's.
+    let shared = components.join("SharedReference.fmu");
+    rewrite_description(&components.join("PassiveDamper.fmu"), &shared, |xml| {
+        xml.replace(
+            "name=\"force_n\" valueReference=\"2\"",
+            "name=\"force_n\" valueReference=\"0\"",
+        )
+    });
     // An input outside the element's contract: the passive damper's rate renamed.
     let foreign_input = components.join("ForeignInput.fmu");
     rewrite_description(
@@ -355,11 +364,40 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
             "stopped",
             "fmi2DoStep returned Discard: the valve model left its table",
         ),
+        (
+            with(&shared.display().to_string(), ""),
+            "refused",
+            "its output 'force_n' and its input 'rate_m_s' share value reference 0",
+        ),
+        (
+            with(
+                &component("PassiveDamper.fmu"),
+                "communication_step_s = 30.0",
+            ),
+            "refused",
+            "communication_step_s = 30 s is longer than the run (20 s)",
+        ),
+        (
+            with(&component("PassiveDamper.fmu"), "fmu_timeout_s = 0.0"),
+            "refused",
+            "fmu_timeout_s = 0 s must be positive and finite",
+        ),
+        (
+            with(&component("HangingStep.fmu"), "fmu_timeout_s = 1.0"),
+            "stopped",
+            "fmi2DoStep did not return within 1 s (fmu_timeout_s)",
+        ),
+        (
+            with(&component("HugeForce.fmu"), ""),
+            "stopped",
+            "(FMU HugeForce.fmu) last gave force_n = 1.0000e9 N",
+        ),
     ] {
         let file = dir.join("models/bad-fmu.toml");
         std::fs::write(&file, &truck).unwrap();
         let out = dir.join("bad-out");
         let _ = std::fs::remove_dir_all(&out);
+        let started = std::time::Instant::now();
         let (code, _, err) = common::truckride_in(
             dir,
             &[
@@ -386,7 +424,79 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
             !out.join("run.csv").exists() && !out.join("run.rrd").exists(),
             "{says}: output left"
         );
+        // A controller that never returns is given up after its limit, not waited for.
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(60),
+            "{says}: took {:?}",
+            started.elapsed()
+        );
     }
+    // The half truck alone does not step the FMU, and meets its errors all the same.
+    std::fs::write(
+        dir.join("models/bad-fmu.toml"),
+        with(&component("FailingInit.fmu"), ""),
+    )
+    .unwrap();
+    let (code, _, err) = common::truckride_in(
+        dir,
+        &[
+            "run",
+            "scenes/semi-active/class-c-60kmh-skyhook-fmu.toml",
+            "--truck",
+            "models/bad-fmu.toml",
+            "--model",
+            "linear",
+            "--no-rrd",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("bad-fmu.toml: element 'cabin_mount_rear_left'")
+            && err.contains("fmi2Instantiate returned no instance"),
+        "{err}"
+    );
+}
+
+/// A controller that prints in its step: its lines go to standard error with its FMU's
+/// and element's names, and `run --json` prints one JSON document.
+#[test]
+fn what_an_fmu_prints_goes_to_standard_error_with_its_name() {
+    let Some(dir) = built() else { return };
+    let text = std::fs::read_to_string(dir.join("models/truck-skyhook-fmu.toml")).unwrap();
+    let truck = text.replacen(
+        "fmu = \"fmu/skyhook_damper.fmu\"\nparameters = { c_sky = 4000.0, c_min = 300.0, c_max = 6000.0 }",
+        &format!(
+            "fmu = \"{}\"",
+            dir.join("components/PrintingStep.fmu").display()
+        ),
+        1,
+    );
+    std::fs::write(dir.join("models/printing-fmu.toml"), truck).unwrap();
+    let (code, out, err) = common::truckride_in(
+        dir,
+        &[
+            "run",
+            "scenes/semi-active/class-c-60kmh-skyhook-fmu.toml",
+            "--truck",
+            "models/printing-fmu.toml",
+            "--model",
+            "multibody",
+            "--json",
+            "--no-rrd",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out)
+        .unwrap_or_else(|e| panic!("run --json is not one JSON document ({e}):\n{out}"));
+    assert!(summary["models"]["multibody"].is_object());
+    assert!(
+        err.contains(
+            "FMU PrintingStep.fmu (cabin_mount_rear_left) printed: printing_step: t = 0.000 s"
+        ),
+        "{err}"
+    );
+    // Every step it printed in (t = 0 to 0.008 s), each line once.
+    assert_eq!(err.matches("printed: printing_step:").count(), 5, "{err}");
 }
 
 /// Copies an FMU with its model description changed.

@@ -85,9 +85,7 @@ impl Instance {
                 Duration::from_secs_f64(lifecycle_s),
                 move || {
                     let _speaking = crate::console::speaking(&label);
-                    let made = Raw::new(&fmu, &name, &parameters, start_time_s);
-                    crate::console::after_foreign_call();
-                    made
+                    Raw::new(&fmu, &name, &parameters, start_time_s)
                 },
             )
         };
@@ -127,9 +125,7 @@ impl Instance {
         worker
             .call(self.limit, move |raw| {
                 let _speaking = crate::console::speaking(&label);
-                let r = f(raw);
-                crate::console::after_foreign_call();
-                r
+                f(raw)
             })
             .unwrap_or_else(|why| Err(no_answer(why, &self.label, self.name(call), self.limit_s)))
     }

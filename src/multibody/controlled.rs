@@ -260,6 +260,45 @@ impl Controlled {
     }
 }
 
+/// Checks a truck's `fmu` elements against a run of `duration_s` at physics step `dt_s`
+/// before it starts: each communication step a whole number of physics steps and no
+/// longer than the run; with `instantiate`, each FMU instantiated and initialised once
+/// (a run whose models do not step the FMUs, the half truck's, meets the errors the 3D
+/// run would).
+pub fn check_controllers(
+    truck: &crate::vehicle::Truck,
+    dt_s: f64,
+    duration_s: f64,
+    instantiate: bool,
+) -> Result<(), MultibodyError> {
+    for e in &truck.elements {
+        let Some(c) = e.law.controller() else {
+            continue;
+        };
+        steps_per_communication(c.communication_step_s, dt_s).map_err(|p| failed(&e.name, p))?;
+        if c.communication_step_s > duration_s {
+            return Err(failed(
+                &e.name,
+                format!(
+                    "communication_step_s = {} s is longer than the run ({duration_s} s): its FMU would be stepped once and its force held throughout",
+                    c.communication_step_s
+                ),
+            ));
+        }
+        if instantiate {
+            let parameters: Vec<(u32, f64)> = c
+                .binding
+                .parameters
+                .iter()
+                .map(|(_, vr, v)| (*vr, *v))
+                .collect();
+            Instance::new(&c.binding.fmu, &e.name, &parameters, 0.0, c.timeout_s)
+                .map_err(|err| failed(&e.name, err))?;
+        }
+    }
+    Ok(())
+}
+
 /// Physics steps of `dt_s` in a communication step of `step_s` (0: the physics step);
 /// why not, when it is not a whole number of them.
 pub(crate) fn steps_per_communication(step_s: f64, dt_s: f64) -> Result<u64, String> {

@@ -37,6 +37,7 @@ mod state;
 pub mod step_stability;
 mod world;
 
+pub use controlled::check_controllers;
 pub use energy::{DivergenceMonitor, EnergyAccount};
 pub use linearised::{Linearised, LinearisedMode, LinearisedModes, ModeBody};
 pub use mechanism::{GuideSpec, Mechanism, MechanismBody, MechanismElement};

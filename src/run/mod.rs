@@ -41,6 +41,14 @@ pub enum RunError {
         /// Why not.
         error: MultibodyError,
     },
+    /// An `fmu` element does not suit the run (its communication step, its FMU).
+    #[error("{}: {error}", file.display())]
+    Controller {
+        /// The truck file.
+        file: std::path::PathBuf,
+        /// What is wrong, naming the element and its FMU.
+        error: MultibodyError,
+    },
     /// The multibody run diverged, and the input is implausible in a way that explains
     /// it.
     #[error("{error}; the input is implausible: {causes}")]
@@ -318,6 +326,19 @@ fn run_models<E: From<RunError>>(
     mut on_model: impl FnMut(&Truck, &ModelRun) -> Result<(), E>,
 ) -> Result<RunOutput, E> {
     let mut inputs = inputs(scene, description, drive)?;
+    // The FMU elements, before any model runs: a run of the half truck alone meets their
+    // errors too.
+    let steps_fmus = models.contains(&ModelKind::Multibody) || inputs.rig.mode == RigMode::Servo;
+    crate::multibody::check_controllers(
+        &inputs.truck,
+        scene.time_step_s,
+        scene.duration_s,
+        !steps_fmus,
+    )
+    .map_err(|error| RunError::Controller {
+        file: inputs.truck.truck_file.clone(),
+        error,
+    })?;
     // Behind a servo rig, the half truck and the linearised truck are driven with the
     // plate motion the rig achieved in the 3D run: the 3D run goes first.
     let servo = inputs.rig.mode == RigMode::Servo;

@@ -225,6 +225,9 @@ pub fn fmus_built() -> Option<&'static Path> {
                 "nan_force",
                 "failing_step",
                 "failing_init",
+                "hanging_step",
+                "printing_step",
+                "huge_force",
             ] {
                 let source = root().join(format!("tests/fmu/components/{c}.py"));
                 build(&["-m", "pythonfmu", "build", "-f", source.to_str().unwrap(), "-d", "components"]);
