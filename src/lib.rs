@@ -33,6 +33,7 @@ pub mod elements;
 pub mod excitation;
 pub mod fingerprint;
 pub mod fmi;
+pub mod format;
 pub mod kinds;
 pub mod limits;
 pub mod linear;

@@ -476,7 +476,7 @@ fn truck_cases() -> Vec<Case> {
             format!("{name}: unknown key"),
             vec![with(&format!("{line}\nstiffness = 1.0"))],
             FRF,
-            refused(&["truck.toml:", &element, "no parameter 'stiffness'"]),
+            refused(&["truck.toml:", &element, "unknown key 'stiffness'"]),
         ));
         let parent = block
             .lines()

@@ -25,12 +25,24 @@ fn config() -> CoSimConfig {
     }
 }
 
-/// Exports the FMU (with a stand-in for the library: the export only copies it) and
-/// unpacks it into `dir`; the resources folder.
+/// The FMU library `cargo build` put beside the binary (the export checks and copies it).
+fn library() -> PathBuf {
+    let bin = Path::new(env!("CARGO_BIN_EXE_truckride"));
+    let dir = bin.parent().unwrap();
+    [
+        dir.join("libtruckride_fmu.so"),
+        dir.join("deps/libtruckride_fmu.so"),
+    ]
+    .into_iter()
+    .filter_map(|p| Some((std::fs::metadata(&p).ok()?.modified().ok()?, p)))
+    .max()
+    .expect("the FMU library is built with the tests")
+    .1
+}
+
+/// Exports the FMU and unpacks it into `dir`; the resources folder.
 fn unpacked(dir: &Path, version: FmiVersion) -> (PathBuf, String) {
-    let library = dir.join("stand-in.so");
-    std::fs::write(&library, b"not a library").unwrap();
-    let exported = export_fmu(version, config(), &library).unwrap();
+    let exported = export_fmu(version, config(), &library()).unwrap();
     let mut zip = zip::ZipArchive::new(std::io::Cursor::new(exported.bytes)).unwrap();
     zip.extract(dir).unwrap();
     let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();

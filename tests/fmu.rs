@@ -387,6 +387,16 @@ fn bad_use_is_an_fmi_error_with_a_message_never_a_crash() {
         ),
         ("divergence", "diverged"),
         ("missing_resource", "truck.urdf"),
+        (
+            "stop_before_start",
+            "the experiment's stop time 0.5 s is before its start time 1 s",
+        ),
+        ("huge_step", "more than a run may last (3600 s"),
+        ("past_stop", "ends after the experiment's stop time 0.01 s"),
+        (
+            "small_time_step",
+            "time_step_s = 1e-9 s: the physics step must be at least 1e-6 s",
+        ),
     ] {
         let r = &report[case];
         let result = r["result"].as_str().unwrap();
@@ -396,6 +406,17 @@ fn bad_use_is_an_fmi_error_with_a_message_never_a_crash() {
         );
         let messages = r["messages"].to_string();
         assert!(messages.contains(says), "{case}: {messages}");
+    }
+    // A command beyond the rig's stroke: the warnings a run gives, through the logger,
+    // before the step (a plate thrown 1 m in one step then diverges, as a run would).
+    let r = &report["beyond_stroke"];
+    let messages = r["messages"].to_string();
+    for says in [
+        "rig: plate front_left's command asks for a displacement of 1.000 m",
+        "plate.front_left asks for 1 m at t = 0 s, more than a rig's stroke",
+        "are the values in mm?",
+    ] {
+        assert!(messages.contains(says), "beyond_stroke: {messages}");
     }
 }
 

@@ -54,8 +54,12 @@ fn comparison_values_are_the_models_values() {
         for m in models {
             assert_eq!(c[row][m], path(m, keys), "{row} of {m}");
         }
+        // Below the row's floor two values are round-off: no difference is given.
+        let floor = truckride::report::comparison::difference_floor(row);
         let d = |a: &Value, b: &Value| match (a.as_f64(), b.as_f64()) {
-            (Some(a), Some(b)) => Value::from(100.0 * (a - b) / b.abs()),
+            (Some(a), Some(b)) if a.abs() >= floor || b.abs() >= floor => {
+                Value::from(100.0 * (a - b) / b.abs())
+            }
             _ => Value::Null,
         };
         assert_eq!(
@@ -69,6 +73,11 @@ fn comparison_values_are_the_models_values() {
             "{row}"
         );
     }
+    // The symmetric bump rolls neither 3D truck beyond round-off (1e-17 rad against
+    // 1e-15): their difference is not a percentage.
+    let roll = &c["cabin_roll_rms_rad"];
+    assert!(roll["multibody"].as_f64().unwrap() < 1e-12, "{roll}");
+    assert_eq!(roll["difference_vs_linearised_percent"], Value::Null);
     // The half truck has no roll and no a_v: said, not zero.
     assert_eq!(c["cabin_roll_rms_rad"]["linear"], Value::Null);
     assert_eq!(

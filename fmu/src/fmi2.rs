@@ -135,12 +135,13 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _tolerance_defined: Boolean,
     _tolerance: f64,
     start_time: f64,
-    _stop_time_defined: Boolean,
-    _stop_time: f64,
+    stop_time_defined: Boolean,
+    stop_time: f64,
 ) -> c_int {
     unsafe {
         guard(handle(c), |s| {
-            s.instance.set_start_time(start_time)?;
+            s.instance
+                .set_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))?;
             Ok(Status::Ok)
         }) as c_int
     }

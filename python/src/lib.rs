@@ -14,48 +14,41 @@ use truckride::comfort::Weighting;
 use truckride::output::OutputSet;
 use truckride::recording::{self, RecordingOptions};
 use truckride::run::RunError;
-use truckride::scene::{ModelKind, Scene, SceneError};
+use truckride::scene::{ModelKind, Scene, SceneError as SceneFileError};
 use truckride::vehicle::{DEFAULT_PRESET, Description, Override, Variant};
 
-create_exception!(_truckride, Error, PyException, "An error of truckride.");
+create_exception!(truckride, Error, PyException, "An error of truckride.");
 create_exception!(
-    _truckride,
+    truckride,
     DescriptionError,
     Error,
     "A truck description is wrong."
 );
-create_exception!(_truckride, SceneError_, Error, "A scene is wrong.");
+create_exception!(truckride, SceneError, Error, "A scene is wrong.");
+create_exception!(truckride, ExcitationError, Error, "An excitation is wrong.");
+create_exception!(truckride, SimulationError, Error, "A simulation failed.");
 create_exception!(
-    _truckride,
-    ExcitationError,
-    Error,
-    "An excitation is wrong."
-);
-create_exception!(_truckride, SimulationError, Error, "A simulation failed.");
-create_exception!(
-    _truckride,
+    truckride,
     OutputError,
     Error,
     "An output cannot be written."
 );
-create_exception!(_truckride, SignalError, Error, "A signal is wrong.");
+create_exception!(truckride, SignalError, Error, "A signal is wrong.");
 
 /// An error of a kind, with its message.
 fn error_of(e: &RunError) -> PyErr {
     let text = e.to_string();
     match e {
         RunError::Model(_) => DescriptionError::new_err(text),
-        RunError::Scene(SceneError::Excitation { .. }) => ExcitationError::new_err(text),
-        RunError::Scene(SceneError::Model(_)) => DescriptionError::new_err(text),
-        RunError::Scene(_) => SceneError_::new_err(text),
+        RunError::Scene(SceneFileError::Excitation { .. }) => ExcitationError::new_err(text),
+        RunError::Scene(SceneFileError::Model(_)) => DescriptionError::new_err(text),
+        RunError::Scene(_) => SceneError::new_err(text),
         _ => SimulationError::new_err(text),
     }
 }
 
 fn overrides(set: &[String]) -> PyResult<Vec<Override>> {
-    set.iter()
-        .map(|s| Override::parse(s, "set").map_err(|e| DescriptionError::new_err(e.to_string())))
-        .collect()
+    Override::parse_all(set, "set").map_err(|e| DescriptionError::new_err(e.to_string()))
 }
 
 /// A truck from its file, preset, scenario and overrides.
@@ -75,6 +68,19 @@ fn truck_of(
             overrides: overrides(&set)?,
         })
         .map_err(|e| DescriptionError::new_err(e.to_string()))
+}
+
+/// Reads and checks a truck as `Truck(...)` is made (as `mujoco.MjModel.from_xml_path`
+/// reads its file): the description, the variant and every check; its warnings.
+#[pyfunction]
+#[pyo3(signature = (path=None, preset=None, scenario=None, set=Vec::new()))]
+fn check_truck(
+    path: Option<PathBuf>,
+    preset: Option<String>,
+    scenario: Option<u32>,
+    set: Vec<String>,
+) -> PyResult<Vec<String>> {
+    Ok(truck_of(path, preset, scenario, set)?.warnings)
 }
 
 /// `params --json` of a truck.
@@ -107,7 +113,7 @@ fn modes(
     let truck = truck_of(path, preset, scenario, set)?;
     let v = match model {
         "linear" if !preload_geometry => {
-            return Err(SceneError_::new_err(
+            return Err(SceneError::new_err(
                 "preload_geometry=False: the half truck has no preloads' geometry (a 3D truck's effect: model='multibody')",
             ));
         }
@@ -116,7 +122,7 @@ fn modes(
             truckride::report::modal::multibody_modes_json(&truck, preload_geometry)
         }
         other => {
-            return Err(SceneError_::new_err(format!(
+            return Err(SceneError::new_err(format!(
                 "model = '{other}': linear or multibody"
             )));
         }
@@ -146,7 +152,7 @@ fn frf(
 ) -> PyResult<String> {
     use truckride::linear::Quantity;
     use truckride::report::frf::{FrfModel, FrfRequest};
-    let request_error = |t: String| SceneError_::new_err(t);
+    let request_error = |t: String| SceneError::new_err(t);
     let truck = truck_of(path, preset, scenario, set)?;
     let frf_model = match model {
         "linear" => FrfModel::Linear,
@@ -252,7 +258,7 @@ fn rig_frf(
     let (frf, warnings) = py
         .detach(|| rig_frf::on_scene(&scene, &description, &request))
         .map_err(|e| match e {
-            StudyError::Argument(t) => SceneError_::new_err(t),
+            StudyError::Argument(t) => SceneError::new_err(t),
             StudyError::Run(r) => error_of(&r),
             other => SimulationError::new_err(other.to_string()),
         })?;
@@ -262,21 +268,21 @@ fn rig_frf(
 /// The scene: a file, or a scene's TOML structure as JSON text (relative paths from the
 /// current folder).
 fn scene_of(path: Option<PathBuf>, json: Option<String>) -> PyResult<Scene> {
-    let wrap = |e: SceneError| error_of(&RunError::Scene(e));
+    let wrap = |e: SceneFileError| error_of(&RunError::Scene(e));
     match (path, json) {
         (Some(p), None) => Scene::load(&p).map_err(wrap),
         (None, Some(text)) => {
             let value: serde_json::Value = serde_json::from_str(&text)
-                .map_err(|e| SceneError_::new_err(format!("the scene dict: {e}")))?;
+                .map_err(|e| SceneError::new_err(format!("the scene dict: {e}")))?;
             let table = toml::Value::try_from(value)
-                .map_err(|e| SceneError_::new_err(format!("the scene dict: {e}")))?;
+                .map_err(|e| SceneError::new_err(format!("the scene dict: {e}")))?;
             let text = toml::to_string(&table)
-                .map_err(|e| SceneError_::new_err(format!("the scene dict: {e}")))?;
+                .map_err(|e| SceneError::new_err(format!("the scene dict: {e}")))?;
             let here = std::env::current_dir().unwrap_or_default();
             Scene::parse(&text, &here.join("<scene dict>.toml")).map_err(wrap)
         }
         (None, None) => Scene::load(&Scene::default_path()).map_err(wrap),
-        (Some(_), Some(_)) => Err(SceneError_::new_err(
+        (Some(_), Some(_)) => Err(SceneError::new_err(
             "a scene file or a scene dict, not both",
         )),
     }
@@ -307,7 +313,7 @@ fn models_of(model: Option<&str>, scene: &Scene) -> PyResult<Vec<ModelKind>> {
         Some("both") => vec![ModelKind::Linear, ModelKind::Multibody],
         Some("all") => ModelKind::ALL.to_vec(),
         Some(other) => {
-            return Err(SceneError_::new_err(format!(
+            return Err(SceneError::new_err(format!(
                 "model = '{other}': one of linear, linearised, multibody, both, all"
             )));
         }
@@ -482,11 +488,12 @@ fn _truckride(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("Error", py.get_type::<Error>())?;
     m.add("DescriptionError", py.get_type::<DescriptionError>())?;
-    m.add("SceneError", py.get_type::<SceneError_>())?;
+    m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("ExcitationError", py.get_type::<ExcitationError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("OutputError", py.get_type::<OutputError>())?;
     m.add("SignalError", py.get_type::<SignalError>())?;
+    m.add_function(wrap_pyfunction!(check_truck, m)?)?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;

@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use truckride::run::RunError;
 use truckride::scene::ModelKind;
 
-use crate::{Error, SceneError_, SimulationError, error_of, scene_and_description};
+use crate::{Error, SceneError, SimulationError, error_of, scene_and_description};
 
 /// `scenarios --json`: the twelve design scenarios of Table 4.3 (or `only` some, with
 /// scenario 1, the reference) through `models`, the GIL released.
@@ -31,7 +31,7 @@ pub fn scenarios(
             "linear" => ModelKind::Linear,
             "multibody" => ModelKind::Multibody,
             other => {
-                return Err(SceneError_::new_err(format!(
+                return Err(SceneError::new_err(format!(
                     "models: unknown model '{other}'; use linear, multibody or both"
                 )));
             }
@@ -84,7 +84,7 @@ pub fn compare(
             "disc" => TyreEnvelope::Disc,
             "flexible" => TyreEnvelope::Flexible,
             other => {
-                return Err(SceneError_::new_err(format!(
+                return Err(SceneError::new_err(format!(
                     "tyre_envelope = '{other}': point, disc or flexible"
                 )));
             }
@@ -116,7 +116,7 @@ fn road_of(
 ) -> PyResult<truckride::study::sweep::Road> {
     use truckride::excitation::TrackCoherence;
     use truckride::study::sweep::{IsoRoad, Road};
-    let bad = |t: String| SceneError_::new_err(t);
+    let bad = |t: String| SceneError::new_err(t);
     Ok(match road {
         "scene" => Road::Scene,
         "iso8608" => {
@@ -147,7 +147,7 @@ fn parameters_of(texts: &[String]) -> PyResult<Vec<truckride::study::design::Par
         .iter()
         .map(|p| {
             truckride::study::design::Parameter::parse(p, "parameters")
-                .map_err(|e| SceneError_::new_err(e.to_string()))
+                .map_err(|e| SceneError::new_err(e.to_string()))
         })
         .collect()
 }
@@ -158,7 +158,7 @@ fn constraints_of(texts: &[String]) -> PyResult<Vec<truckride::study::design::Co
         .iter()
         .map(|c| {
             truckride::study::design::Constraint::parse(c)
-                .map_err(|e| SceneError_::new_err(e.to_string()))
+                .map_err(|e| SceneError::new_err(e.to_string()))
         })
         .collect()
 }
@@ -168,7 +168,7 @@ fn sweep_model(model: &str) -> PyResult<truckride::study::sweep::SweepModel> {
     match model {
         "linear" => Ok(SweepModel::Linear),
         "multibody" => Ok(SweepModel::Multibody),
-        other => Err(SceneError_::new_err(format!(
+        other => Err(SceneError::new_err(format!(
             "model = '{other}': linear or multibody"
         ))),
     }
@@ -203,7 +203,7 @@ pub fn optimise(
 ) -> PyResult<(String, Vec<String>)> {
     use truckride::study::design::DEFAULT_OBJECTIVE;
     use truckride::study::optimise::OptimiseSpec;
-    let bad = |t: String| SceneError_::new_err(t);
+    let bad = |t: String| SceneError::new_err(t);
     let (scene, description) =
         scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     if parameters.is_empty() {
@@ -263,7 +263,7 @@ pub fn sweep(
 ) -> PyResult<String> {
     use truckride::study::GridAxis;
     use truckride::study::sweep::{Constraints, Mounts, SweepSpec};
-    let bad = |t: String| SceneError_::new_err(t);
+    let bad = |t: String| SceneError::new_err(t);
     let (scene, description) =
         scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     let model = sweep_model(model)?;
@@ -325,7 +325,7 @@ pub fn study(
     set: Vec<String>,
 ) -> PyResult<(String, Vec<String>)> {
     use truckride::study::design::{self, DEFAULT_OBJECTIVE, Sampling, Shard, StudySpec};
-    let bad = |t: String| SceneError_::new_err(t);
+    let bad = |t: String| SceneError::new_err(t);
     let (scene, description) =
         scene_and_description(scene, scene_json, truck, preset, scenario, &set)?;
     if parameters.is_empty() {

@@ -259,6 +259,15 @@ def test_errors_are_exceptions_of_their_kind(tmp_path):
         truckride.comfort([0.0, float("nan"), 1.0], 500.0)
     assert "sample 1" in str(e.value)
     assert issubclass(truckride.SimulationError, truckride.Error)
+    # A truck is read and checked when it is made, and its errors are truckride's.
+    with pytest.raises(truckride.DescriptionError) as e:
+        truckride.Truck(tmp_path / "missing.toml")
+    assert "missing.toml" in str(e.value)
+    assert type(e.value).__module__ == "truckride"
+    assert type(e.value).__qualname__ == "DescriptionError"
+    with pytest.raises(truckride.DescriptionError) as e:
+        truckride.Truck(set=["seat.k=60000", "seat.k=62000"])
+    assert "seat.k is given twice (60000 and 62000)" in str(e.value)
     # The interpreter carries on.
     assert truckride.comfort(np.zeros(1000), 500.0)["a_w_m_s2"] == 0.0
 

@@ -84,6 +84,9 @@ class Truck:
         self.preset = preset
         self.scenario = scenario
         self.set = list(set or [])
+        # Read and checked now, as the CLI reads it: a missing file or a bad value is an
+        # error here, not at the first use.
+        _warn(_truckride.check_truck(self.path, self.preset, self.scenario, self.set))
 
     def parameters(self) -> Dict[str, Any]:
         """The 7-DOF parameters derived from the truck: `truckride params --json`."""

@@ -95,8 +95,12 @@ pub fn run(a: FmuArgs) -> Result<()> {
         time_step_s: a.time_step,
         multibody: NonlinearEffects::default(),
     };
-    if !(a.time_step.is_finite() && a.time_step > 0.0) {
-        bail!("--time-step {} s must be positive and finite", a.time_step);
+    if !(a.time_step.is_finite() && a.time_step >= truckride::limits::MIN_TIME_STEP_S) {
+        bail!(
+            "--time-step {:e} s: the physics step must be at least {:e} s (as a run's)",
+            a.time_step,
+            truckride::limits::MIN_TIME_STEP_S
+        );
     }
     let version = match a.fmi {
         Fmi::Two => FmiVersion::Two,

@@ -211,10 +211,7 @@ pub struct TruckArgs {
 
 impl TruckArgs {
     pub fn overrides(&self) -> Result<Vec<Override>> {
-        self.set
-            .iter()
-            .map(|s| Override::parse(s, "--set").map_err(Into::into))
-            .collect()
+        Ok(Override::parse_all(&self.set, "--set")?)
     }
 
     pub fn description(&self, default: Option<PathBuf>) -> Result<Description> {

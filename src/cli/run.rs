@@ -51,7 +51,7 @@ pub struct RunArgs {
     no_rrd: bool,
     /// Rerun recording id [default: derived from the run's inputs, so that identical runs
     /// record identically; the viewer merges recordings that share an id].
-    #[arg(long, value_name = "ID")]
+    #[arg(long, value_name = "ID", conflicts_with = "no_rrd")]
     recording_id: Option<String>,
     /// Also split the difference between the half truck's and the 3D truck's seat r.m.s.
     /// into structure (the linearised 3D truck against the half truck), each nonlinear
@@ -230,6 +230,16 @@ impl Paths {
         }
         if let Some(p) = &json {
             set.declare(p, "the scene's [outputs] json")?;
+        }
+        if rrd.is_none() {
+            // Options about the recording, where there is none: said, not ignored.
+            let none = "this run writes no recording (the scene's [outputs] rrd = false); give --rrd PATH to write one";
+            if a.spawn {
+                anyhow::bail!("--spawn opens the recording in the viewer, and {none}");
+            }
+            if a.recording_id.is_some() {
+                anyhow::bail!("--recording-id names the recording, and {none}");
+            }
         }
         if let Some((p, what)) = &rrd {
             set.declare(p, *what)?;

@@ -33,13 +33,24 @@ pub fn simulation(
     effects: NonlinearEffects,
     dt_s: f64,
 ) -> Result<Built, CoSimError> {
+    if !(dt_s.is_finite() && dt_s >= crate::limits::MIN_TIME_STEP_S) {
+        return Err(CoSimError::Use(format!(
+            "time_step_s = {dt_s:e} s: the physics step must be at least {:e} s (as a run's)",
+            crate::limits::MIN_TIME_STEP_S
+        )));
+    }
     let truck: Truck = config.truck(description, overrides)?;
     let rig_file = description.rig_file().map(RigFile::load).transpose()?;
     let rig = Rig::build(&truck, rig_file.as_ref(), &config.rig_spec())?;
     let warnings = rig.warnings.iter().map(|w| format!("rig: {w}")).collect();
     let model = Arc::new(MultibodyModel::from_truck(&truck, effects)?);
-    let sim = Simulation::on_rig_shared(model, &rig, dt_s)
-        .map_err(|e| CoSimError::Use(format!("time_step_s = {dt_s} s: {e}")))?;
+    let sim = Simulation::on_rig_shared(model, &rig, dt_s).map_err(|e| {
+        if e.is_about_the_step() {
+            CoSimError::Use(format!("time_step_s = {dt_s} s: {e}"))
+        } else {
+            CoSimError::Multibody(e)
+        }
+    })?;
     Ok(Built {
         sim,
         truck,

@@ -76,11 +76,7 @@ impl CoSimConfig {
 
     /// The variant: the preset, the scenario, the export's overrides then `more`.
     pub fn variant(&self, more: Vec<Override>) -> Result<Variant, CoSimError> {
-        let mut overrides = self
-            .set
-            .iter()
-            .map(|s| Override::parse(s, "the FMU's export (--set)"))
-            .collect::<Result<Vec<_>, _>>()?;
+        let mut overrides = Override::parse_all(&self.set, "the FMU's export (--set)")?;
         overrides.extend(more);
         Ok(Variant {
             preset: self.preset.clone(),

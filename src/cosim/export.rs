@@ -73,6 +73,8 @@ pub fn export_fmu(
     let xml = model_description::xml(version, &config, &variables, &about, can_get_and_set_state);
     let so = crate::source::read_bytes(library, MAX_LIBRARY_BYTES)
         .map_err(|e| CoSimError::Export(format!("the FMU library {}: {e}", library.display())))?;
+    check_library(&so, version)
+        .map_err(|e| CoSimError::Export(format!("the FMU library {}: {e}", library.display())))?;
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
@@ -116,6 +118,41 @@ pub fn export_fmu(
         token: model_description::token(&config, &variables),
         warnings: description.warnings().to_vec(),
     })
+}
+
+/// Whether `bytes` are an FMU library for `version`: a shared object for Linux x86-64
+/// that exports the functions a master calls first (FMI 2.0 `fmi2Instantiate`, FMI 3.0
+/// `fmi3InstantiateCoSimulation`); why not.
+pub fn check_library(bytes: &[u8], version: FmiVersion) -> Result<(), String> {
+    use object::{Object, ObjectSymbol};
+    let file = object::File::parse(bytes)
+        .map_err(|e| format!("it is not a shared library (an ELF file): {e}"))?;
+    if file.architecture() != object::Architecture::X86_64 {
+        return Err(format!(
+            "it is for {:?}, not Linux x86-64",
+            file.architecture()
+        ));
+    }
+    if file.kind() != object::ObjectKind::Dynamic {
+        return Err(format!(
+            "it is an ELF {:?} file, not a shared library",
+            file.kind()
+        ));
+    }
+    let first = match version {
+        FmiVersion::Two => "fmi2Instantiate",
+        FmiVersion::Three => "fmi3InstantiateCoSimulation",
+    };
+    let exported = file
+        .dynamic_symbols()
+        .any(|s| s.is_definition() && s.name() == Ok(first));
+    if !exported {
+        return Err(format!(
+            "it does not export {first}: it is not an FMI {} library (truckride's is lib{MODEL_IDENTIFIER}.so, beside the program)",
+            version.as_str()
+        ));
+    }
+    Ok(())
 }
 
 fn absolute(p: &Path) -> Result<PathBuf, CoSimError> {

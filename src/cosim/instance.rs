@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 use super::build::{layout, simulation, whole_steps};
 use super::config::CoSimConfig;
 use super::recording::{Context, Take};
+use super::running::Running;
 use super::variables::{Causality, Kind, Role, Variables};
 use super::{CoSimError, model_description};
 use crate::excitation::PlateMotion;
-use crate::multibody::{Channels, Frame, NonlinearEffects, Simulation, Snapshot};
-use crate::rig::Rig;
-use crate::vehicle::{Description, Override, Truck};
+use crate::multibody::{NonlinearEffects, Snapshot};
+use crate::vehicle::{Description, Override};
 
 /// Where an instance is in FMI's lifecycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,24 +57,10 @@ pub struct Instance {
     values: Vec<Value>,
     phase: Phase,
     start_time_s: f64,
+    /// The experiment's stop time, if the master gave one, s.
+    stop_time_s: Option<f64>,
     running: Option<Running>,
     warnings: Vec<String>,
-}
-
-/// What a running instance has: its simulation, its outputs and the time.
-struct Running {
-    sim: Simulation,
-    truck: Truck,
-    rig: Rig,
-    /// The recording being taken, if `recording_path` is set.
-    take: Option<Take>,
-    channels: Channels,
-    /// The last reading, in `channels` order.
-    outputs: Vec<f64>,
-    /// Whether `outputs` are of the instance's time with the inputs as they are.
-    current: bool,
-    /// Time since the start, s (whole physics steps).
-    time_s: f64,
 }
 
 /// What [`Instance::state`] saves: the simulation and every value.
@@ -106,6 +92,7 @@ impl Instance {
             values,
             phase: Phase::Instantiated,
             start_time_s: 0.0,
+            stop_time_s: None,
             running: None,
             warnings,
         })
@@ -132,8 +119,14 @@ impl Instance {
         std::mem::take(&mut self.warnings)
     }
 
-    /// The experiment's start time, s (FMI 2's setup, FMI 3's initialisation argument).
-    pub fn set_start_time(&mut self, start_time_s: f64) -> Result<(), CoSimError> {
+    /// The experiment's start time and, if the master gives one, its stop time, s (FMI 2's
+    /// setup, FMI 3's initialisation arguments). A stop before the start, or further from
+    /// it than a run may last ([`crate::limits::MAX_DURATION_S`]), is refused.
+    pub fn set_experiment(
+        &mut self,
+        start_time_s: f64,
+        stop_time_s: Option<f64>,
+    ) -> Result<(), CoSimError> {
         self.expect(
             &[Phase::Instantiated, Phase::Initialising],
             "the start time is set",
@@ -143,8 +136,28 @@ impl Instance {
                 "start time {start_time_s} s must be finite"
             )));
         }
+        if let Some(stop) = stop_time_s {
+            if !(stop.is_finite() && stop >= start_time_s) {
+                return Err(CoSimError::Use(format!(
+                    "the experiment's stop time {stop} s is before its start time {start_time_s} s"
+                )));
+            }
+            if stop - start_time_s > crate::limits::MAX_DURATION_S {
+                return Err(CoSimError::Use(format!(
+                    "the experiment runs {} s, more than a run may ({} s, an hour of rig time): split longer tests",
+                    stop - start_time_s,
+                    crate::limits::MAX_DURATION_S
+                )));
+            }
+        }
         self.start_time_s = start_time_s;
+        self.stop_time_s = stop_time_s;
         Ok(())
+    }
+
+    /// The experiment's start time, s (no stop time given).
+    pub fn set_start_time(&mut self, start_time_s: f64) -> Result<(), CoSimError> {
+        self.set_experiment(start_time_s, None)
     }
 
     /// Enters initialisation: parameters and inputs may still be set.
@@ -168,6 +181,7 @@ impl Instance {
         self.values = start_values(&self.variables);
         self.phase = Phase::Instantiated;
         self.start_time_s = 0.0;
+        self.stop_time_s = None;
         self.running = None;
         self.warnings.clear();
     }
@@ -277,28 +291,29 @@ impl Instance {
             )));
         }
         let steps = whole_steps(step_s, dt)?;
-        let result = (|| {
-            for _ in 0..steps {
-                if let Some(take) = running.take.as_mut() {
-                    let n = running.sim.state().steps;
-                    if n.is_multiple_of(take.animation_every) {
-                        take.frames.push(Frame {
-                            time_s: n as f64 * dt,
-                            poses: running.sim.poses(&command),
-                        });
-                    }
-                    running.sim.advance(&command, &command)?;
-                    let o = running.sim.observe()?;
-                    running.sim.record(&mut take.recorder, &o);
-                } else {
-                    running.sim.advance(&command, &command)?;
-                }
+        let end = now + steps as f64 * dt;
+        if let Some(stop) = self.stop_time_s
+            && end > stop + 1e-6 * dt
+        {
+            return Err(CoSimError::Use(format!(
+                "the communication step from {now} s over {step_s} s ends after the experiment's stop time {stop} s"
+            )));
+        }
+        if end - start > crate::limits::MAX_DURATION_S + 1e-6 * dt {
+            return Err(CoSimError::Use(format!(
+                "the communication step from {now} s over {step_s} s ends {} s after the start, more than a run may last ({} s, an hour of rig time): split longer tests",
+                end - start,
+                crate::limits::MAX_DURATION_S
+            )));
+        }
+        match running.watch_command(&command, now) {
+            Ok(warnings) => self.warnings.extend(warnings),
+            Err(e) => {
+                self.phase = Phase::Failed;
+                return Err(CoSimError::Use(e));
             }
-            // The last step's watch (a divergence stops here, read or not); the outputs
-            // at the new time are read ahead of the next step when asked for.
-            running.sim.observe()?;
-            Ok::<(), CoSimError>(())
-        })();
+        }
+        let result = running.advance_by(&command, steps);
         if let Err(e) = result {
             self.phase = Phase::Failed;
             return Err(e);
@@ -322,28 +337,9 @@ impl Instance {
             && let Some(mut take) = running.take.take()
             && !take.recorder.is_empty()
         {
-            // The sample at the end, as a run has it: the step from there with the inputs
-            // as set, read ahead and undone (a run that failed has none).
+            // The sample at the end, as a run has it (a run that failed has none).
             if stepped {
-                let n = running.sim.state().steps;
-                let before = running.sim.preview_snapshot();
-                let pose = n
-                    .is_multiple_of(take.animation_every)
-                    .then(|| running.sim.poses(&command));
-                let last = running
-                    .sim
-                    .advance(&command, &command)
-                    .and_then(|()| running.sim.observe());
-                if let Ok(o) = last {
-                    running.sim.record(&mut take.recorder, &o);
-                    if let Some(poses) = pose {
-                        take.frames.push(Frame {
-                            time_s: n as f64 * running.sim.time_step_s(),
-                            poses,
-                        });
-                    }
-                }
-                running.sim.restore(&before)?;
+                running.record_last(&mut take, &command)?;
             }
             let cx = Context {
                 config: &self.config,
@@ -522,21 +518,10 @@ impl Instance {
             return Ok(());
         }
         let (overrides, effects, dt) = self.parameters()?;
-        let built = simulation(&self.config, &self.description, overrides, effects, dt)?;
-        self.warnings.extend(built.warnings);
-        let sim = built.sim;
-        let channels = sim.channels();
-        let take = self.recording_path().map(|p| Take::new(p, &sim));
-        self.running = Some(Running {
-            outputs: vec![0.0; channels.names().len()],
-            sim,
-            truck: built.truck,
-            rig: built.rig,
-            take,
-            channels,
-            current: false,
-            time_s: 0.0,
-        });
+        let mut built = simulation(&self.config, &self.description, overrides, effects, dt)?;
+        self.warnings.append(&mut built.warnings);
+        let take = self.recording_path().map(|p| Take::new(p, &built.sim));
+        self.running = Some(Running::new(built, take));
         Ok(())
     }
 
@@ -550,17 +535,7 @@ impl Instance {
         if running.current {
             return Ok(());
         }
-        let before = running.sim.preview_snapshot();
-        let preview = (|| {
-            running.sim.advance(&command, &command)?;
-            let o = running.sim.observe()?;
-            running.sim.row(&running.channels, &o, &mut running.outputs);
-            Ok::<(), CoSimError>(())
-        })();
-        running.sim.restore(&before)?;
-        preview?;
-        running.current = true;
-        Ok(())
+        running.read_ahead(&command)
     }
 }
 

@@ -10,6 +10,7 @@ pub mod export;
 mod instance;
 pub mod model_description;
 mod recording;
+mod running;
 pub mod units;
 mod variables;
 

@@ -112,12 +112,14 @@ pub enum LawError {
         known: String,
     },
     /// The law has no such parameter.
-    #[error("the law '{law}' has no parameter '{name}'; its parameters are: {known}")]
+    #[error("the law '{law}' has no parameter '{name}'{suggestion}; its parameters are: {known}")]
     UnknownParameter {
         /// The law.
         law: &'static str,
         /// The name given.
         name: String,
+        /// ` (did you mean 'k'?)`, where a parameter is near the name.
+        suggestion: String,
         /// Its parameters, described.
         known: String,
     },
@@ -368,9 +370,19 @@ pub fn parse<L: Declared + ForceLaw>(table: &toml::Table) -> Result<Law, LawErro
             for (name, meaning) in L::OTHER {
                 known += &format!(", {name} ({meaning})");
             }
+            let suggestion = crate::format::nearest(
+                key,
+                L::PARAMETERS
+                    .iter()
+                    .map(|p| p.name)
+                    .chain(L::OTHER.iter().map(|o| o.0)),
+            )
+            .map(|k| format!(" (did you mean '{k}'?)"))
+            .unwrap_or_default();
             return Err(LawError::UnknownParameter {
                 law: L::NAME,
                 name: key.clone(),
+                suggestion,
                 known,
             });
         }

@@ -71,6 +71,20 @@ pub fn laws_for(role: ElementRole) -> Vec<&'static str> {
         .collect()
 }
 
+/// Every key law `law` takes (its numbers and its other parameters).
+pub fn parameter_names(law: &str) -> Vec<&'static str> {
+    LAWS.iter()
+        .find(|l| l.name == law)
+        .map(|l| {
+            (l.parameters)()
+                .iter()
+                .map(|p| p.name)
+                .chain(l.other.iter().map(|o| o.0))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 /// The parameters of law `law` that name a file (given relative to the truck file).
 pub fn file_parameters(law: &str) -> &'static [&'static str] {
     LAWS.iter().find(|l| l.name == law).map_or(&[], |l| l.files)

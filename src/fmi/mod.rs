@@ -134,7 +134,26 @@ impl Fmu {
             fmu: what.clone(),
             problem,
         };
-        let meta = std::fs::metadata(path).map_err(|e| archive(format!("cannot read it: {e}")))?;
+        let meta = std::fs::metadata(path).map_err(|e| {
+            // A shipped FMU is built from its source by the script beside it (one that
+            // names it).
+            let build = path.parent().map(|d| d.join("build.py"));
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+            let builds_it = |b: &Path| {
+                stem.as_ref().is_some_and(|stem| {
+                    std::fs::read_to_string(b).is_ok_and(|t| t.contains(&format!("\"{stem}.py\"")))
+                })
+            };
+            match build {
+                Some(b) if e.kind() == std::io::ErrorKind::NotFound && builds_it(&b) => archive(
+                    format!(
+                        "it is not there: it is built from its source, with `python3 {}` (needs `pip install pythonfmu pythonfmu3`)",
+                        b.display()
+                    ),
+                ),
+                _ => archive(format!("cannot read it: {e}")),
+            }
+        })?;
         if !meta.is_file() {
             return Err(archive("it is not a regular file".into()));
         }

@@ -190,6 +190,21 @@ impl NonlinearEffects {
     }
 }
 
+impl MultibodyError {
+    /// Whether the error is about the physics step (too large for a mode, a stop, the
+    /// servo loop; not a positive number).
+    pub fn is_about_the_step(&self) -> bool {
+        matches!(
+            self,
+            MultibodyError::StepTooLarge { .. }
+                | MultibodyError::StepUnstable { .. }
+                | MultibodyError::StopTooStiff { .. }
+                | MultibodyError::ServoStepTooLarge { .. }
+                | MultibodyError::BadArgument(_)
+        )
+    }
+}
+
 /// Errors of the multibody model.
 #[derive(Debug, thiserror::Error)]
 pub enum MultibodyError {
@@ -210,7 +225,8 @@ pub enum MultibodyError {
     },
     /// The step is too large for the stiffest mode.
     #[error(
-        "time step {step_s} s is too large for the multibody model: its fastest mode ({rate_1_s:.0} 1/s, mostly body '{body}' on element '{element}') needs time_step_s <= {limit_s:.5} s"
+        "time step {step_s} s is too large for the multibody model: its fastest mode ({rate_1_s:.0} 1/s, mostly body '{body}' on element '{element}') needs time_step_s <= {} s",
+        crate::format::significant(*limit_s, 4)
     )]
     StepTooLarge {
         /// The step asked for, s.
@@ -228,7 +244,8 @@ pub enum MultibodyError {
     /// (the dampers' extrapolated velocity): a damped mode that the fastest rate's limit
     /// admits.
     #[error(
-        "time step {step_s} s is unstable for the multibody model: its dampers' extrapolated velocity makes a damped mode grow by {radius:.4} per step (mostly body '{body}'); it needs time_step_s <= {limit_s:.5} s"
+        "time step {step_s} s is unstable for the multibody model: its dampers' extrapolated velocity makes a damped mode grow by {radius:.4} per step (mostly body '{body}'); it needs time_step_s <= {} s",
+        crate::format::significant(*limit_s, 4)
     )]
     StepUnstable {
         /// The step asked for, s.
@@ -243,7 +260,8 @@ pub enum MultibodyError {
     /// A bump stop is too stiff for the step: even its initial rate makes the explicit
     /// integrator unstable once the stop is reached.
     #[error(
-        "element '{element}': its bump stop (stop_k = {stop_k_n_m} N/m) is too stiff for time step {step_s} s: with the bodies it connects it needs time_step_s <= {limit_s:.5} s (or a softer stop_k)"
+        "element '{element}': its bump stop (stop_k = {stop_k_n_m} N/m) is too stiff for time step {step_s} s: with the bodies it connects it needs time_step_s <= {} s (or a softer stop_k)",
+        crate::format::significant(*limit_s, 4)
     )]
     StopTooStiff {
         /// The element.
@@ -308,7 +326,8 @@ pub enum MultibodyError {
     },
     /// The servo's position loop is too fast for the step.
     #[error(
-        "time step {step_s} s is too large for the servo rig: its position loop (position_gain_1_s = {gain_1_s}) is sampled every step and needs time_step_s <= {limit_s:.5} s"
+        "time step {step_s} s is too large for the servo rig: its position loop (position_gain_1_s = {gain_1_s}) is sampled every step and needs time_step_s <= {} s",
+        crate::format::significant(*limit_s, 4)
     )]
     ServoStepTooLarge {
         /// The step asked for, s.

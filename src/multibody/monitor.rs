@@ -64,9 +64,10 @@ impl Simulation {
             let limit = stable_step_s(((k_el + rate) / m).sqrt());
             if self.dt_s > limit {
                 causes.push(format!(
-                    "element '{}' is {:.1} mm into its bump stop, whose rate there ({rate:.3e} N/m) needs time_step_s <= {limit:.5} s",
+                    "element '{}' is {:.1} mm into its bump stop, whose rate there ({rate:.3e} N/m) needs time_step_s <= {} s",
                     e.name,
                     1e3 * (ext.abs() - stop.travel_m),
+                    crate::format::significant(limit, 4),
                 ));
             }
         }

@@ -26,6 +26,17 @@ pub const ROWS: [(&str, &str); 11] = [
     ("tyre_lift_off_first_s", "first tyre lift-off, s"),
 ];
 
+/// Below these magnitudes (SI, the row's unit) two values are round-off, not results (a
+/// symmetric run's roll, 1e-17 rad against 1e-15): their difference is not given (JSON
+/// `null`, text `-`). Accelerations 1e-6 m/s^2, angles 1e-9 rad, travels 1e-7 m.
+pub fn difference_floor(key: &str) -> f64 {
+    match key {
+        "cabin_pitch_rms_rad" | "cabin_roll_rms_rad" => 1e-9,
+        "cab_mount_max_travel_m" => 1e-7,
+        _ => 1e-6,
+    }
+}
+
 /// One quantity in every model that ran.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComparisonRow {
@@ -34,7 +45,8 @@ pub struct ComparisonRow {
     pub values: BTreeMap<String, Option<f64>>,
     /// The 3D truck's value against the half truck's, `100 (3D - 7-DOF) / |7-DOF|`, %:
     /// the nonlinear 3D truck when it ran, else the linearised one. `None` when either
-    /// value is missing or the half truck's is zero, and for the lift-off (a time).
+    /// value is missing, the half truck's is zero, both are below the row's
+    /// [`difference_floor`], and for the lift-off (a time).
     pub difference_percent: Option<f64>,
     /// The nonlinear 3D truck against the linearised 3D truck, %, when both ran.
     pub difference_vs_linearised_percent: Option<f64>,
@@ -145,9 +157,13 @@ pub fn compare(
         }
         let relative = key != "tyre_lift_off_first_s";
         let of = |model: Option<&str>| model.and_then(|m| values.get(m).copied().flatten());
+        let floor = difference_floor(key);
         let difference = |value: &str, reference: &str| {
-            if relative && value != reference {
-                difference_percent(of(Some(value)), of(Some(reference)))
+            let (v, r) = (of(Some(value)), of(Some(reference)));
+            let above_floor =
+                v.is_some_and(|v| v.abs() >= floor) || r.is_some_and(|r| r.abs() >= floor);
+            if relative && value != reference && above_floor {
+                difference_percent(v, r)
             } else {
                 None
             }

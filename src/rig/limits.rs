@@ -150,11 +150,7 @@ impl LimitExceeded {
 
 /// A value with four significant digits.
 fn significant(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    format!("{v:.digits$}")
+    crate::format::significant(v, 4)
 }
 
 /// Keeps watch on the four actuators' limits.

@@ -206,10 +206,16 @@ fn run_multibody(
     let model = std::sync::Arc::new(MultibodyModel::from_truck(&inputs.truck, scene.effects)?);
     let sim =
         Simulation::on_rig_shared(model, &inputs.rig, scene.time_step_s).map_err(|error| {
-            RunError::Step {
-                scene: scene.path.clone(),
-                step_s: scene.time_step_s,
-                error,
+            // What is about the step says the scene's step; the rest (an FMU element that
+            // cannot be instantiated) is not the step's.
+            if error.is_about_the_step() {
+                RunError::Step {
+                    scene: scene.path.clone(),
+                    step_s: scene.time_step_s,
+                    error,
+                }
+            } else {
+                RunError::Multibody(error)
             }
         })?;
     let excitation = {

@@ -44,6 +44,14 @@ impl TryFrom<toml::Value> for RrdOutput {
     fn try_from(v: toml::Value) -> Result<Self, String> {
         match v {
             toml::Value::Boolean(b) => Ok(RrdOutput::Write(b)),
+            toml::Value::String(s)
+                if ["true", "false", "yes", "no", "on", "off", "none"]
+                    .contains(&s.trim().to_ascii_lowercase().as_str()) =>
+            {
+                Err(format!(
+                    "rrd = \"{s}\" is a string, so it would name a file '{s}': write rrd = false (no quotes) for no recording, rrd = true for out/<scene>.rrd, or a path such as \"out/run.rrd\""
+                ))
+            }
             toml::Value::String(s) if !s.is_empty() => Ok(RrdOutput::At(PathBuf::from(s))),
             other => Err(format!(
                 "rrd = {other}: a recording's path (a non-empty string), true (the default path) or false (none)"

@@ -190,6 +190,20 @@ pub(crate) fn read_element(
             _ => (k.clone(), v.clone()),
         })
         .collect();
+    // A key neither the element's nor its law's (a misspelt `k`) is said before what it
+    // leaves missing.
+    let law_keys = crate::elements::parameter_names(&law_name);
+    if let Some(key) = params.keys().find(|k| !law_keys.contains(&k.as_str())) {
+        return Err(bad(format!(
+            "{}: an element takes {} and its law's ({law_name}: {})",
+            crate::format::unknown_key(
+                key,
+                law_keys.iter().copied().chain(ELEMENT_KEYS.iter().copied())
+            ),
+            ELEMENT_KEYS.join(", "),
+            law_keys.join(", ")
+        )));
+    }
     for key in crate::elements::required_for(&law_name, role) {
         if !params.contains_key(*key) {
             return Err(bad(format!("a {} needs '{key}'", role.as_str())));

@@ -10,6 +10,7 @@ mod catalogue;
 mod element;
 mod error;
 mod overrides;
+mod plausible;
 mod urdf;
 mod urdf_schema;
 mod validate;

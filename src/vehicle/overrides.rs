@@ -112,6 +112,31 @@ impl Override {
         Self::from_key(key.trim(), value, origin)
     }
 
+    /// Parses a list of `NAME.FIELD=VALUE` texts from one origin (the `--set` options of one
+    /// command): a field given twice is refused, naming both values (which would win is
+    /// not for the tool to guess).
+    pub fn parse_all(texts: &[String], origin: &str) -> Result<Vec<Self>, ModelError> {
+        let mut out: Vec<Override> = Vec::with_capacity(texts.len());
+        for text in texts {
+            let o = Self::parse(text, origin)?;
+            if let Some(first) = out
+                .iter()
+                .find(|p| p.target == o.target && p.field == o.field)
+            {
+                return Err(ModelError::BadOverride {
+                    origin: origin.to_string(),
+                    text: text.clone(),
+                    problem: format!(
+                        "{}.{} is given twice ({} and {}): give each field once",
+                        o.target, o.field, first.value, o.value
+                    ),
+                });
+            }
+            out.push(o);
+        }
+        Ok(out)
+    }
+
     /// Builds an override from `NAME.FIELD` and a value.
     pub fn from_key(key: &str, value: f64, origin: &str) -> Result<Self, ModelError> {
         let (target, field) = key

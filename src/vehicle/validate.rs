@@ -37,6 +37,7 @@ pub(crate) fn warnings(t: &Truck) -> Vec<String> {
             ));
         }
     }
+    out.extend(super::plausible::warnings(t));
     let g = t.gravity_m_s2;
     if g < EARTH_GRAVITY_M_S2.0 || g > EARTH_GRAVITY_M_S2.1 {
         out.push(format!(
@@ -58,6 +59,7 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
     others_held(t)?;
     lumps(t)?;
     constraints(t)?;
+    super::plausible::refusals(t)?;
     Ok(())
 }
 

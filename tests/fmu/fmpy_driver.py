@@ -297,6 +297,44 @@ def bad(fmu):
         s.instantiate(callbacks=callbacks, loggingOn=True)
 
     case("missing_resource", missing_resource)
+
+    def stop_before_start(m):
+        s = fresh(m, "s")
+        s.setupExperiment(startTime=1.0, stopTime=0.5)
+
+    case("stop_before_start", stop_before_start)
+
+    def huge_step(m):
+        initialised(m, "h").doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0e9)
+
+    case("huge_step", huge_step)
+
+    def past_stop(m):
+        s = fresh(m, "p")
+        s.setupExperiment(startTime=0.0, stopTime=0.01)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.02)
+
+    case("past_stop", past_stop)
+
+    def small_time_step(m):
+        s = fresh(m, "t")
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr["time_step_s"]], [1.0e-9])
+        s.exitInitializationMode()
+
+    case("small_time_step", small_time_step)
+
+    def beyond_stroke(m):
+        s = initialised(m, "b")
+        # 1 m of command, where the rig's stroke is +-0.125 m: warnings through the logger
+        # before the step (a run warns of both).
+        s.setReal([vr["plate.front_left.displacement_m"]], [1.0])
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.002)
+
+    case("beyond_stroke", beyond_stroke)
     print(json.dumps(report))
 
 

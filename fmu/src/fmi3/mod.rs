@@ -109,12 +109,13 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     _tolerance_defined: bool,
     _tolerance: f64,
     start_time: f64,
-    _stop_time_defined: bool,
-    _stop_time: f64,
+    stop_time_defined: bool,
+    stop_time: f64,
 ) -> i32 {
     unsafe {
         guard(handle(c), |s| {
-            s.instance.set_start_time(start_time)?;
+            s.instance
+                .set_experiment(start_time, stop_time_defined.then_some(stop_time))?;
             s.instance.enter_initialisation()?;
             Ok(Status::Ok)
         }) as i32
