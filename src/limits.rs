@@ -32,6 +32,9 @@ pub const MIN_COMFORT_DURATION_S: f64 = 5.0;
 /// A plate displacement beyond this is more than any shaker rig's stroke, m (road
 /// simulators for trucks have strokes of about +-0.1 to +-0.15 m): a file in mm?
 pub const PLAUSIBLE_PLATE_DISPLACEMENT_M: f64 = 0.5;
+/// A plate displacement beyond this is refused, m: no rig moves a plate a metre, and a
+/// value of 10 or 100 is millimetres typed as metres.
+pub const MAX_PLATE_DISPLACEMENT_M: f64 = 1.0;
 /// A plate velocity beyond this is more than a servo-hydraulic rig's plates reach, m/s.
 pub const PLAUSIBLE_PLATE_VELOCITY_M_S: f64 = 3.0;
 /// A driving speed beyond this is implausible for a heavy truck, km/h.

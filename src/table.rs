@@ -112,6 +112,17 @@ impl Table {
             .headers()
             .map_err(|e| error(Some(1), format!("cannot read the header row: {e}")))?
             .clone();
+        // A table of another locale: one column whose header holds semicolons (and its
+        // numbers, decimal commas).
+        if headers.len() == 1 && headers[0].contains(';') {
+            return Err(error(
+                Some(1),
+                format!(
+                    "the header '{}' separates its columns with ';': truckride reads comma-separated values with decimal points (1.25, not 1,25); export the file as CSV with ',' between columns",
+                    &headers[0]
+                ),
+            ));
+        }
         for (i, h) in headers.iter().enumerate() {
             if h.is_empty() {
                 return Err(error(Some(1), format!("column {} has no name", i + 1)));

@@ -1209,6 +1209,22 @@ fn csv_cases() -> Vec<Case> {
         &warn_run,
         warned(&["rig.csv", "its times reach 10000 s", "in ms"]),
     ));
+    // Beyond any rig's stroke but under a metre: a warning; 10 (mm typed as m): refused.
+    out.push(case(
+        c,
+        "values past any stroke",
+        replay_scene(&format!("{header}{}", rows(2001, 0.005, 0.7))),
+        &[
+            "run",
+            "scenes/replay.toml",
+            "--model",
+            "linear",
+            "--json",
+            "--rrd",
+            "out/x.rrd",
+        ],
+        warned(&["are the values in mm"]),
+    ));
     out.push(case(
         c,
         "values in mm",
@@ -1222,7 +1238,7 @@ fn csv_cases() -> Vec<Case> {
             "--rrd",
             "out/x.rrd",
         ],
-        warned(&["are the values in mm"]),
+        refused(&["replay.toml", "are the values in mm?", "plate front_left"]),
     ));
     out.push(case(
         c,

@@ -31,6 +31,9 @@ enum Spacing {
     Linear,
 }
 
+/// The highest frequency a response is given at, Hz.
+pub const MAX_FRF_HZ: f64 = 1000.0;
+
 /// Upper limit on `--points`.
 const MAX_POINTS: usize = 1_000_000;
 
@@ -112,6 +115,11 @@ fn band(a: &FrfArgs, default: (f64, f64)) -> Result<(f64, f64)> {
     let (fmin, fmax) = (a.fmin.unwrap_or(default.0), a.fmax.unwrap_or(default.1));
     if !(fmin.is_finite() && fmax.is_finite() && fmin >= 0.0 && fmax > fmin) {
         bail!("--fmin {fmin} and --fmax {fmax}: need 0 <= fmin < fmax, both finite");
+    }
+    if fmax > MAX_FRF_HZ {
+        bail!(
+            "--fmax {fmax} Hz: at most {MAX_FRF_HZ} Hz (ISO 2631-1 weights to 80 Hz, and the models' bodies are rigid far below a kilohertz)"
+        );
     }
     Ok((fmin, fmax))
 }

@@ -293,6 +293,14 @@ impl Rig {
             } else {
                 (-upper, -lower)
             };
+            // The design height (0) within a stroke of some length: a plate of zero
+            // stroke, or one whose design height is outside its stroke, cannot move.
+            if !(lower < 0.0 && upper > 0.0) {
+                return Err(missing(format!(
+                    "joint '{}': its <limit> lower = {lower} m, upper = {upper} m leaves the plate no stroke about its design height (lower < 0 < upper, e.g. -0.125 and 0.125)",
+                    joint.name
+                )));
+            }
             let limits = ActuatorLimits {
                 lower_m: lower,
                 upper_m: upper,

@@ -43,6 +43,36 @@ pub fn static_checks(truck: &Truck, half: Option<&HalfTruck>) -> Result<Vec<Stri
     Ok(warnings)
 }
 
+/// Refuses plate motions no rig could make, as the unit mistake they are: a
+/// displacement beyond [`crate::limits::MAX_PLATE_DISPLACEMENT_M`].
+pub fn plate_refusals(
+    plates: &crate::excitation::PlateSamples,
+    scene: &std::path::Path,
+) -> Result<(), RunError> {
+    use crate::limits::MAX_PLATE_DISPLACEMENT_M;
+    for p in Plate::ALL {
+        let k = p.index();
+        let worst = plates
+            .displacement_m
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (i, v[k]))
+            .fold(
+                (0, 0.0f64),
+                |a, b| if b.1.abs() > a.1.abs() { b } else { a },
+            );
+        if worst.1.abs() > MAX_PLATE_DISPLACEMENT_M {
+            return Err(RunError::PlateBeyondAnyRig {
+                scene: scene.to_path_buf(),
+                plate: p.as_str(),
+                displacement_m: worst.1,
+                time_s: worst.0 as f64 * plates.step_s,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Warnings on plate motions that look like a unit mistake: a displacement more than any
 /// rig's stroke (the rig's own limits are checked by [`crate::rig::check_command`]).
 pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {

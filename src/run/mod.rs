@@ -5,7 +5,7 @@ mod checks;
 mod linear;
 pub mod output;
 
-pub use checks::{plate_warnings, static_checks};
+pub use checks::{plate_refusals, plate_warnings, static_checks};
 pub use linear::{linear_series, road_samples};
 pub use output::{ModelRun, RunOutput};
 
@@ -69,6 +69,22 @@ pub enum RunError {
         scene: std::path::PathBuf,
         /// Each limit, described.
         exceeded: Vec<String>,
+    },
+    /// The excitation moves a plate further than any rig could: a unit mistake.
+    #[error(
+        "{}: the excitation moves plate {plate} by {displacement_m} m (at t = {time_s:.3} s): are the values in mm? No rig's plate moves more than {} m (strokes are about +-0.1 to +-0.15 m)",
+        scene.display(),
+        crate::limits::MAX_PLATE_DISPLACEMENT_M
+    )]
+    PlateBeyondAnyRig {
+        /// The scene file.
+        scene: std::path::PathBuf,
+        /// The plate.
+        plate: &'static str,
+        /// Its largest displacement, m.
+        displacement_m: f64,
+        /// When, s.
+        time_s: f64,
     },
     /// A model's series lacks a channel its summary needs.
     #[error(transparent)]
@@ -153,6 +169,7 @@ fn inputs(
     };
     warnings.extend(excitation.warnings().iter().map(here));
     let plates = excitation.sample(step, scene.output_samples());
+    plate_refusals(&plates, &scene.path)?;
     let plate = plate_warnings(&plates);
     causes.extend(plate.iter().cloned());
     warnings.extend(plate.iter().map(here));

@@ -122,6 +122,23 @@ pub fn measure(
             o.period_s, o.start_hz, o.end_hz
         )));
     }
+    // The multisine's peak within every measured plate's stroke: beyond it the servo
+    // meets its end stops, and what is measured is not the rig's response.
+    let peak_m = multisine_peak_m(&components, o.period_s);
+    for (k, a) in rig.actuators.iter().enumerate() {
+        if !o.plates[k] {
+            continue;
+        }
+        let room = a.limits.upper_m.min(-a.limits.lower_m);
+        if peak_m > room {
+            return Err(MultibodyError::BadArgument(format!(
+                "amplitude {} m (r.m.s.) peaks at {peak_m:.4} m, beyond plate {}'s stroke of +-{room} m: lower the amplitude (about {:.4} m r.m.s. fits)",
+                o.amplitude_m,
+                a.plate.as_str(),
+                o.amplitude_m * room / peak_m
+            )));
+        }
+    }
     let frequency_hz: Vec<f64> = components.iter().map(|c| c.1).collect();
     let command = Excitation::signal(
         TimeSignal::Multisine {
@@ -335,6 +352,13 @@ pub fn on_scene(
             "fmin {fmin} Hz and fmax {fmax} Hz: need 0 <= fmin < fmax, both finite"
         )));
     }
+    let nyquist = 0.5 / scene.time_step_s;
+    if fmax > nyquist {
+        return Err(Argument(format!(
+            "fmax {fmax} Hz: above the physics step's Nyquist frequency ({nyquist} Hz at time_step_s = {} s), the rig's response is not measured",
+            scene.time_step_s
+        )));
+    }
     let (amplitude_m, period_s) = (request.amplitude_m, request.period_s);
     if !(amplitude_m.is_finite() && amplitude_m > 0.0) {
         return Err(Argument(format!(
@@ -368,6 +392,23 @@ pub fn on_scene(
     let frf =
         measure(&model, &rig, scene.time_step_s, &options).map_err(crate::run::RunError::from)?;
     Ok((frf, truck.warnings.clone()))
+}
+
+/// The largest displacement of a multisine (amplitude, frequency, phase of each line)
+/// over one period, m, sampled finely enough for its highest line.
+fn multisine_peak_m(components: &[(f64, f64, f64)], period_s: f64) -> f64 {
+    let fmax = components.iter().map(|c| c.1).fold(0.0, f64::max);
+    let n = ((period_s * fmax * 32.0).ceil() as usize).clamp(64, 1 << 20);
+    (0..n)
+        .map(|i| {
+            let t = period_s * i as f64 / n as f64;
+            components
+                .iter()
+                .map(|(a, f, ph)| a * (std::f64::consts::TAU * f * t + ph).sin())
+                .sum::<f64>()
+                .abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// `frf --rig --json`: the response, the scene and the truck's warnings.

@@ -178,6 +178,14 @@ pub(crate) fn read_element(
         )));
     }
     let files = crate::elements::file_parameters(&law_name);
+    if let Some(key) = files
+        .iter()
+        .find(|f| matches!(table.get(**f), Some(toml::Value::String(s)) if s.trim().is_empty()))
+    {
+        return Err(bad(format!(
+            "{key} = \"\" names no file (give the file, relative to the truck file)"
+        )));
+    }
     let params: toml::Table = table
         .iter()
         .filter(|(k, _)| !ELEMENT_KEYS.contains(&k.as_str()))

@@ -294,6 +294,13 @@ pub fn design(
     let road = iso_road(&d)?;
     let k = GridAxis::parse(&d.k, "k").map_err(anyhow::Error::from)?;
     let c = GridAxis::parse(&d.c, "c").map_err(anyhow::Error::from)?;
+    // The map's axes, whichever endpoint is given them: said, not taken in silence.
+    if k.n > MAX_MAP_SIDE || c.n > MAX_MAP_SIDE {
+        return Err(ApiError::bad(format!(
+            "the design map is at most {MAX_MAP_SIDE} x {MAX_MAP_SIDE} here, not {} x {} (the CLI's sweep takes more)",
+            k.n, c.n
+        )));
+    }
     let path = match &d.scene {
         Some(name) => scene_path(state, name)?,
         None => scene_path(state, "bump-10kmh.toml").unwrap_or_else(|_| Scene::default_path()),
@@ -400,12 +407,6 @@ pub async fn map(Shared(state): Shared<Arc<State>>, RawQuery(q): RawQuery) -> Ap
         description,
         ..
     } = design(&state, "map", &pairs(q))?;
-    if k.n > MAX_MAP_SIDE || c.n > MAX_MAP_SIDE {
-        return Err(ApiError::bad(format!(
-            "the design map is at most {MAX_MAP_SIDE} x {MAX_MAP_SIDE} here, not {} x {} (the CLI's sweep takes more)",
-            k.n, c.n
-        )));
-    }
     blocking(move || {
         let truck = scene.truck(&description).map_err(anyhow::Error::from)?;
         let spec = SweepSpec {

@@ -30,6 +30,15 @@ pub struct BumpSpec {
 
 impl BumpSpec {
     fn build_road(&self, c: &Check, ctx: &BuildContext<'_>) -> Result<BuiltSource, ExcitationError> {
+        if self.height_m.is_finite() && self.height_m <= 0.0 {
+            return Err(c.bad(
+                "height_m",
+                format!(
+                    "{} must be positive (a bump's height above the road); a dip is type = \"pothole\" with its depth_m",
+                    self.height_m
+                ),
+            ));
+        }
         let profile = RoadProfile::Bump {
             height_m: c.finite("height_m", self.height_m)?,
             length_m: c.positive("length_m", self.length_m)?,

@@ -119,13 +119,46 @@ impl Check {
         }
     }
 
-    /// At least one plate.
+    /// At least one plate, each once.
     pub fn plates(&self, p: &PlateSelection) -> Result<PlateSelection, ExcitationError> {
         if p.0.is_empty() {
-            Err(self.bad("plates", "select at least one plate".into()))
-        } else {
-            Ok(p.clone())
+            return Err(self.bad("plates", "select at least one plate".into()));
         }
+        if let Some((i, twice)) = p.0.iter().enumerate().find(|(i, q)| p.0[..*i].contains(q)) {
+            return Err(self.bad(
+                "plates",
+                format!(
+                    "'{}' is listed twice (at {} and {}): a source drives each plate once",
+                    twice.as_str(),
+                    p.0.iter().position(|q| q == twice).unwrap_or(0) + 1,
+                    i + 1
+                ),
+            ));
+        }
+        Ok(p.clone())
+    }
+
+    /// An amplitude taper that ends within the run: one that ends after it (from
+    /// `start_s`, over `taper_s`) would leave the signal short of its amplitude for the
+    /// whole run (`what` says where the taper's length comes from).
+    pub fn taper_within_run(
+        &self,
+        start_s: f64,
+        taper_s: f64,
+        what: &str,
+        ctx: &BuildContext<'_>,
+    ) -> Result<(), ExcitationError> {
+        // A source that starts after the run has its own warning.
+        if start_s < ctx.duration_s && start_s + taper_s > ctx.duration_s {
+            return Err(self.bad(
+                "taper_s",
+                format!(
+                    "{what} {taper_s} s from start_s = {start_s} s ends after the run's {} s: the signal would never reach its amplitude",
+                    ctx.duration_s
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// A road profile driven over at `speed_kmh`, the front plates meeting it at

@@ -38,7 +38,7 @@ impl SourceSpec for MultisineSpec {
         "multisine"
     }
 
-    fn build(&self, c: &Check, _ctx: BuildContext<'_>) -> Result<BuiltSource, ExcitationError> {
+    fn build(&self, c: &Check, ctx: BuildContext<'_>) -> Result<BuiltSource, ExcitationError> {
         let period = c.positive("period_s", self.period_s)?;
         let start_hz = c.positive("start_hz", self.start_hz)?;
         let end_hz = c.positive("end_hz", self.end_hz)?;
@@ -61,6 +61,15 @@ impl SourceSpec for MultisineSpec {
                     "no line k / {period} s between {start_hz} and {end_hz} Hz: widen the band or lengthen the period"
                 ),
             ));
+        }
+        match self.taper_s {
+            Some(t) => c.taper_within_run(self.start_s, t, "taper_s =", &ctx)?,
+            None => c.taper_within_run(
+                self.start_s,
+                period,
+                "the taper (by default one period_s)",
+                &ctx,
+            )?,
         }
         let components = crate::excitation::multisine_components(
             c.non_negative("amplitude_m", self.amplitude_m)?,

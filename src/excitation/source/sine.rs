@@ -32,8 +32,9 @@ impl SourceSpec for SineSpec {
         "sine"
     }
 
-    fn build(&self, c: &Check, _ctx: BuildContext<'_>) -> Result<BuiltSource, ExcitationError> {
+    fn build(&self, c: &Check, ctx: BuildContext<'_>) -> Result<BuiltSource, ExcitationError> {
         let f = c.positive("frequency_hz", self.frequency_hz)?;
+        c.taper_within_run(self.start_s, self.taper_s, "taper_s =", &ctx)?;
         let sig = TimeSignal::Sine {
             amplitude_m: c.non_negative("amplitude_m", self.amplitude_m)?,
             frequency_hz: f,

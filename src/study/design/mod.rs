@@ -497,6 +497,37 @@ pub fn text(r: &StudyResult) -> String {
         "designs evaluated: {} of {}, feasible: {}",
         r.evaluated, h.designs_total, r.feasible
     );
+    // Why designs failed, where they did (the first few; every one is in the JSON).
+    let failed: Vec<&Design> = r
+        .designs
+        .iter()
+        .filter(|d| d.verdict.objective.is_none())
+        .collect();
+    const SHOWN: usize = 5;
+    for d in failed.iter().take(SHOWN) {
+        let _ = writeln!(
+            s,
+            "  design {} failed: {}",
+            d.parameters
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", crate::plot::tick(*v)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            d.verdict
+                .violations
+                .iter()
+                .map(|v| v.trim_start_matches("failed: "))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    }
+    if failed.len() > SHOWN {
+        let _ = writeln!(
+            s,
+            "  and {} more designs failed (each with its reason in --json)",
+            failed.len() - SHOWN
+        );
+    }
     let fmt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.5}"));
     let _ = writeln!(
         s,

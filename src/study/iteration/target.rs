@@ -18,6 +18,28 @@ pub struct Target {
     pub channels: Vec<(String, Vec<f64>)>,
 }
 
+/// The widest sample interval a target may have, s: its Nyquist frequency (25 Hz) must
+/// hold the ride band the drive is iterated over (ISO 2631-1's Wk weights to 80 Hz).
+pub const MAX_TARGET_STEP_S: f64 = 0.02;
+
+/// Refuses a target sampled too coarsely for ride (times in ms read as s, most often).
+fn check_sampling(path: &Path, step_s: f64) -> Result<(), StudyError> {
+    if !(step_s.is_finite() && step_s > 0.0) {
+        return Err(StudyError::Argument(format!(
+            "{}: a sample interval of {step_s} s: the times must increase, in s",
+            path.display()
+        )));
+    }
+    if step_s > MAX_TARGET_STEP_S {
+        return Err(StudyError::Argument(format!(
+            "{}: samples {step_s} s apart (a Nyquist frequency of {} Hz) cannot hold the ride band: are the times in ms? (a target needs samples at most {MAX_TARGET_STEP_S} s apart)",
+            path.display(),
+            0.5 / step_s
+        )));
+    }
+    Ok(())
+}
+
 impl Target {
     /// Reads a CSV or an RPC III file (by extension), keeping `wanted` channels (all
     /// but time when empty).
@@ -46,11 +68,25 @@ impl Target {
         } else {
             Self::read_csv(path)?
         };
+        let written: Vec<String> = t.channels.iter().map(|c| c.0.clone()).collect();
         for (name, _) in &mut t.channels {
             if let Some(rest) = name.strip_prefix("multibody.") {
                 *name = rest.to_string();
             }
         }
+        // `multibody.X` and `X` are one channel of the 3D truck: given twice, which is
+        // the target is not for the tool to guess.
+        for (i, (name, _)) in t.channels.iter().enumerate() {
+            if let Some(j) = t.channels[..i].iter().position(|(n, _)| n == name) {
+                return Err(StudyError::Argument(format!(
+                    "{}: columns '{}' and '{}' are one channel (the 3D truck's {name}): give it once",
+                    path.display(),
+                    written[j],
+                    written[i]
+                )));
+            }
+        }
+        check_sampling(path, t.step_s)?;
         if !wanted.is_empty() {
             let mut kept = Vec::new();
             for w in wanted {
@@ -117,6 +153,15 @@ impl Target {
             )));
         }
         let step = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+        if let Some((i, w)) = time.windows(2).enumerate().find(|(_, w)| w[1] <= w[0]) {
+            return Err(StudyError::Argument(format!(
+                "{}: the time column does not increase: {} s then {} s at row {} (times must increase, in s)",
+                path.display(),
+                w[0],
+                w[1],
+                i + 2
+            )));
+        }
         if let Some((i, w)) = time
             .windows(2)
             .enumerate()

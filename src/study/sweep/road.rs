@@ -84,6 +84,13 @@ impl IsoRoad {
                 r.duration_s
             )));
         }
+        if r.duration_s > crate::limits::MAX_DURATION_S {
+            return Err(StudyError::Argument(format!(
+                "{duration_name} {} s: a run lasts at most {} s (an hour of rig time)",
+                r.duration_s,
+                crate::limits::MAX_DURATION_S
+            )));
+        }
         Ok(r)
     }
 
