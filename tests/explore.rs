@@ -196,8 +196,17 @@ fn hundreds_of_malformed_requests_get_a_4xx_with_a_message_and_the_server_keeps_
         "model=flexible",
         "speed_kmh=-5",
         "points=abc",
+        // Round 3: a band far past the ride's.
+        "fmax=1e9",
+        "fmax=1001",
     ] {
         requests.push(("GET", format!("/api/frf?{q}")));
+    }
+    // Round 3: a design map of 1e12 points, on every endpoint that takes its axes.
+    for e in ["comfort", "map", "export"] {
+        for q in ["k=1:2:1000000&c=1:2:1000000", "k=20000:200000:61"] {
+            requests.push(("GET", format!("/api/{e}?{q}")));
+        }
     }
     for e in ["comfort", "map", "export", "run3d"] {
         let method = if e == "run3d" { "POST" } else { "GET" };

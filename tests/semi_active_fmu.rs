@@ -420,6 +420,8 @@ fn bad_fmus_are_refused_or_stop_the_run_where_they_are() {
         if stage == "refused" {
             assert!(err.contains("bad-fmu.toml:"), "{err}");
         }
+        // An FMU's failure is not put down to the scene's physics step.
+        assert!(!err.contains("time_step_s = 0.002:"), "{says}: {err}");
         assert!(
             !out.join("run.csv").exists() && !out.join("run.rrd").exists(),
             "{says}: output left"

@@ -341,3 +341,28 @@ pub enum MultibodyError {
     #[error("rig limit exceeded, run stopped (on_limit = \"abort\"): {0}")]
     RigLimit(String),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::MultibodyError;
+
+    #[test]
+    fn a_step_limit_is_printed_with_its_significant_digits() {
+        let e = MultibodyError::StepTooLarge {
+            step_s: 0.002,
+            limit_s: 2.5e-10,
+            rate_1_s: 4e9,
+            body: "cabin".into(),
+            element: "cabin_mount_front_left".into(),
+        };
+        let text = e.to_string();
+        assert!(text.contains("needs time_step_s <= 2.500e-10 s"), "{text}");
+        let e = MultibodyError::StepUnstable {
+            step_s: 0.004,
+            radius: 1.02,
+            limit_s: 0.00375,
+            body: "chassis".into(),
+        };
+        assert!(e.to_string().contains("needs time_step_s <= 0.003750 s"));
+    }
+}

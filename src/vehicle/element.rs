@@ -200,18 +200,7 @@ pub(crate) fn read_element(
         .collect();
     // A key neither the element's nor its law's (a misspelt `k`) is said before what it
     // leaves missing.
-    let law_keys = crate::elements::parameter_names(&law_name);
-    if let Some(key) = params.keys().find(|k| !law_keys.contains(&k.as_str())) {
-        return Err(bad(format!(
-            "{}: an element takes {} and its law's ({law_name}: {})",
-            crate::format::unknown_key(
-                key,
-                law_keys.iter().copied().chain(ELEMENT_KEYS.iter().copied())
-            ),
-            ELEMENT_KEYS.join(", "),
-            law_keys.join(", ")
-        )));
-    }
+    unknown_keys(&params, &law_name).map_err(bad)?;
     for key in crate::elements::required_for(&law_name, role) {
         if !params.contains_key(*key) {
             return Err(bad(format!("a {} needs '{key}'", role.as_str())));
@@ -244,6 +233,24 @@ pub(crate) fn read_element(
         line: None,
         name,
     })
+}
+
+/// Refuses a key of an element's law table that its law does not take, with the nearest
+/// key the element or its law takes.
+fn unknown_keys(params: &toml::Table, law_name: &str) -> Result<(), String> {
+    let law_keys = crate::elements::parameter_names(law_name);
+    match params.keys().find(|k| !law_keys.contains(&k.as_str())) {
+        None => Ok(()),
+        Some(key) => Err(format!(
+            "{}: an element takes {} and its law's ({law_name}: {})",
+            crate::format::unknown_key(
+                key,
+                law_keys.iter().copied().chain(ELEMENT_KEYS.iter().copied())
+            ),
+            ELEMENT_KEYS.join(", "),
+            law_keys.join(", ")
+        )),
+    }
 }
 
 /// One `[[constraint]]` entry of the truck file.

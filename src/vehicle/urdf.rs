@@ -258,9 +258,9 @@ impl Reader<'_> {
                         "no <limit>: a plate's actuator has a stroke (lower, upper, m), a velocity (m/s) and a force (effort, N); URDF requires <limit> on a prismatic joint".into(),
                     ));
                 }
-                if l.lower > l.upper {
+                if !(l.lower < 0.0 && l.upper > 0.0) {
                     return Err(bad(format!(
-                        "<limit> lower {} m is above upper {} m",
+                        "<limit> lower = {} m, upper = {} m leaves the plate no stroke about its design height (lower < 0 < upper, e.g. -0.125 and 0.125)",
                         l.lower, l.upper
                     )));
                 }

@@ -49,6 +49,8 @@ pub enum Edit {
     },
     /// A FIFO (named pipe) at a path.
     Fifo { path: String },
+    /// No file at a path (removed if the copy has one).
+    Remove { path: String },
 }
 
 #[derive(Debug, Clone)]
@@ -179,6 +181,11 @@ pub fn apply(dir: &Path, e: &Edit) {
         Edit::HardLink { link, target } => {
             std::fs::hard_link(dir.join(target), dir.join(link)).unwrap()
         }
+        Edit::Remove { path } => match std::fs::remove_file(dir.join(path)) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => panic!("removing {path}: {e}"),
+        },
         Edit::Fifo { path } => {
             let p = dir.join(path);
             std::fs::create_dir_all(p.parent().unwrap()).unwrap();
