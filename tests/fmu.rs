@@ -616,3 +616,100 @@ fn a_truck_with_fmu_elements_exports_runs_as_run_does_and_rolls_back() {
     assert_eq!(report["identical"], true, "{report}");
     assert!(report["moved"].as_f64().unwrap() > 1e-4, "{report}");
 }
+
+/// A state of one instance set into a second of the same truck and parameters gives the
+/// first's run exactly; into one with another parameter value it is refused naming the
+/// parameter (and both values).
+#[test]
+fn a_state_moves_between_instances_of_the_same_truck() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let dir = common::scratch("fmu-cross");
+    let fmu = export(&dir, "truck.fmu", &[]);
+    let mut scene = Scene::load(&common::scene_path("bump-10kmh.toml")).unwrap();
+    scene.duration_s = 3.0;
+    let inputs = dir.join("inputs.csv");
+    write_inputs(&scene, RigMode::Ideal, 1, &inputs);
+    let report: serde_json::Value = serde_json::from_str(&driver(&[
+        "cross",
+        fmu.to_str().unwrap(),
+        inputs.to_str().unwrap(),
+        "0.002",
+        "1.0",
+        "2.0",
+        "seat.c=400.0",
+    ]))
+    .unwrap();
+    assert_eq!(report["samples"], 500, "{report}");
+    assert_eq!(report["identical"], true, "{report}");
+    assert!(report["moved"].as_f64().unwrap() > 1e-3, "{report}");
+    assert!(
+        report["other_parameters"]
+            .as_str()
+            .unwrap()
+            .contains("status 3"),
+        "{report}"
+    );
+    let messages = report["other_messages"].to_string();
+    assert!(
+        messages.contains("the state was taken with seat.c = ")
+            && messages.contains("this instance has 400"),
+        "{messages}"
+    );
+}
+
+/// An instance freed with states the master took and never freed takes them with it:
+/// no unpacked FMU is left in the temporary folder (the truck's own FMU elements'
+/// included).
+#[test]
+fn an_instance_freed_with_its_states_leaves_no_unpacked_fmus() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let Some(built) = common::fmus_built() else {
+        return;
+    };
+    let dir = common::scratch("fmu-leak");
+    let fmu = dir.join("sky.fmu");
+    let truck = built.join("models/truck-skyhook-fmu.toml");
+    let (code, _, err) = common::truckride_in(
+        built,
+        &[
+            "fmu",
+            "--truck",
+            truck.to_str().unwrap(),
+            "--out",
+            fmu.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let scene =
+        Scene::load(&built.join("scenes/semi-active/class-c-60kmh-skyhook-fmu.toml")).unwrap();
+    let inputs = dir.join("inputs.csv");
+    let mut short = scene.clone();
+    short.duration_s = 0.5;
+    write_inputs(&short, RigMode::Ideal, 1, &inputs);
+    let tmp = dir.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let out = Command::new("python3")
+        .arg(common::root().join("tests/fmu/fmpy_driver.py"))
+        .args([
+            "leak",
+            fmu.to_str().unwrap(),
+            inputs.to_str().unwrap(),
+            "0.002",
+        ])
+        .env("TMPDIR", &tmp)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // While it runs, its element FMU is unpacked; after, nothing is left.
+    assert!(report["during"].as_u64().unwrap() >= 1, "{report}");
+    assert_eq!(report["after"], 0, "{report}");
+}

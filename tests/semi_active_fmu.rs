@@ -553,3 +553,48 @@ fn a_study_runs_fmu_designs_in_parallel_as_the_built_in_law() {
     assert_eq!(fmu.as_array().unwrap().len(), 4);
     assert_eq!(fmu, built_in);
 }
+
+/// A run stopped by Ctrl-C removes the FMU it unpacked, as it removes its staged outputs
+/// (exit 130).
+#[test]
+fn a_run_stopped_by_ctrl_c_leaves_no_unpacked_fmu() {
+    let Some(dir) = built() else { return };
+    let tmp = common::scratch("fmu-ctrl-c-tmp");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_truckride"))
+        .args([
+            "run",
+            "scenes/semi-active/class-c-60kmh-skyhook-fmu.toml",
+            "--model",
+            "multibody",
+            "--no-rrd",
+        ])
+        .current_dir(dir)
+        .env("TMPDIR", &tmp)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let unpacked = || {
+        std::fs::read_dir(&tmp)
+            .unwrap()
+            .flatten()
+            .filter(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .starts_with("truckride-fmu-")
+            })
+            .count()
+    };
+    let started = std::time::Instant::now();
+    while unpacked() == 0 && started.elapsed() < std::time::Duration::from_secs(30) {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(unpacked() >= 1, "the run never unpacked its FMU");
+    // Into the run (the FMU instantiated and stepping), then Ctrl-C.
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    // SAFETY: a signal to a child of this test.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(unpacked(), 0, "unpacked FMUs left in {}", tmp.display());
+}

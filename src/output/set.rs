@@ -42,7 +42,11 @@ pub fn install_signal_cleanup() -> std::io::Result<()> {
                     let _ = std::fs::remove_file(p);
                 }
                 crate::cleanup::remove_folders();
-                std::process::exit(128 + sig);
+                // At once, without the exit handlers: a foreign library's (an FMU's
+                // Python) may not be finalised from this thread while another runs in it
+                // (glibc aborts); nothing of this process is left to flush.
+                // SAFETY: ends the process; the clean-up above is all it must do.
+                unsafe { libc::_exit(128 + sig) };
             }
         })?;
     Ok(())

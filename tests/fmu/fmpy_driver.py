@@ -16,6 +16,13 @@
                                                -> two instances in one process, stepped
                                                   in turn, the second with NAME=VALUE
     bad FMU                                    -> JSON: status and messages of bad uses
+    cross FMU INPUTS.csv STEP_S SAVE_S END_S NAME=VALUE
+                                               -> JSON: a state of one instance set into
+                                                  a second (same parameters) and a third
+                                                  (NAME=VALUE): their runs from it
+    leak FMU INPUTS.csv STEP_S                 -> JSON: the unpacked FMU folders left in
+                                                  the temporary folder after an instance
+                                                  whose state was never freed is freed
 
 INPUTS.csv has a `time` column and one column per input, at the communication points.
 """
@@ -131,10 +138,18 @@ class Slave:
             instanceName=name,
         )
 
+        from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
         def logger(env, instance, status, category, message):
             messages.append((status, message.decode()))
 
-        self.fmu.instantiate(callbacks=None, loggingOn=True)
+        self._keep_logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = self._keep_logger
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, size: None)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
+        self.fmu.instantiate(callbacks=callbacks, loggingOn=True)
         self.messages = messages
 
     def outputs(self):
@@ -219,6 +234,66 @@ def two(fmu, inputs_csv, step, pair, out_a, out_b):
         s.fmu.terminate()
         s.fmu.freeInstance()
     shutil.rmtree(unzipped, ignore_errors=True)
+
+
+def cross(fmu, inputs_csv, step, save_s, end_s, pair):
+    inputs = read_inputs(inputs_csv)
+    md = read_model_description(fmu)
+    unzipped = extract(fmu)
+    name, value = pair.split("=", 1)
+    slaves = {}
+    for key in ("a", "b", "c"):
+        messages = []
+        s = Slave(unzipped, md, key, messages)
+        s.fmu.setupExperiment(startTime=0.0)
+        s.fmu.enterInitializationMode()
+        if key == "c":
+            s.fmu.setReal([s.vr[name]], [float(value)])
+        s.fmu.exitInitializationMode()
+        slaves[key] = s
+    a, b, c = slaves["a"], slaves["b"], slaves["c"]
+    drive(a, inputs, step, 0.0, save_s, [])
+    state = a.fmu.getFMUstate()
+    b.fmu.setFMUstate(state)
+    from_a, from_b = [], []
+    drive(a, inputs, step, save_s, end_s, from_a)
+    drive(b, inputs, step, save_s, end_s, from_b)
+    refused = status_of(lambda: c.fmu.setFMUstate(state))
+    a.fmu.freeFMUstate(state)
+    for s in slaves.values():
+        s.fmu.terminate()
+        s.fmu.freeInstance()
+    shutil.rmtree(unzipped, ignore_errors=True)
+    x, y = np.array(from_a), np.array(from_b)
+    print(json.dumps({
+        "samples": len(from_b),
+        "identical": bool(x.shape == y.shape and np.array_equal(x, y)),
+        "moved": float(np.max(np.abs(x[-1] - x[0]))),
+        "other_parameters": refused,
+        "other_messages": [m for _, m in c.messages],
+    }))
+
+
+def leak(fmu, inputs_csv, step):
+    """Takes a state and never frees it, frees the instance, and lists what is left."""
+    import glob
+    import os
+    inputs = read_inputs(inputs_csv)
+    md = read_model_description(fmu)
+    unzipped = extract(fmu)
+    s = Slave(unzipped, md, "leak", [])
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.exitInitializationMode()
+    drive(s, inputs, step, 0.0, 0.2, [])
+    during = len(glob.glob(os.path.join(tempfile.gettempdir(), "truckride-fmu-*")))
+    s.fmu.getFMUstate()
+    s.fmu.getFMUstate()
+    s.fmu.terminate()
+    s.fmu.freeInstance()
+    shutil.rmtree(unzipped, ignore_errors=True)
+    after = len(glob.glob(os.path.join(tempfile.gettempdir(), "truckride-fmu-*")))
+    print(json.dumps({"during": during, "after": after}))
 
 
 def status_of(call):
@@ -352,5 +427,9 @@ if __name__ == "__main__":
         two(fmu, sys.argv[3], float(sys.argv[4]), sys.argv[5], sys.argv[6], sys.argv[7])
     elif cmd == "bad":
         bad(fmu)
+    elif cmd == "cross":
+        cross(fmu, sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6]), sys.argv[7])
+    elif cmd == "leak":
+        leak(fmu, sys.argv[3], float(sys.argv[4]))
     else:
         sys.exit(f"unknown command {cmd}")
