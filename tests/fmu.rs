@@ -713,3 +713,117 @@ fn an_instance_freed_with_its_states_leaves_no_unpacked_fmus() {
     assert!(report["during"].as_u64().unwrap() >= 1, "{report}");
     assert_eq!(report["after"], 0, "{report}");
 }
+
+/// fmi-sim (crates.io, rust-fmi's simulator), or `None` (the test says it skips; it fails
+/// when TRUCKRIDE_REQUIRE_FMI_SIM is set, as CI sets it). `TRUCKRIDE_FMI_SIM` names it, else
+/// the `fmi-sim` on PATH.
+fn fmi_sim() -> Option<PathBuf> {
+    let named = std::env::var_os("TRUCKRIDE_FMI_SIM").map(PathBuf::from);
+    let on_path = || {
+        std::env::var_os("PATH").and_then(|p| {
+            std::env::split_paths(&p)
+                .map(|d| d.join("fmi-sim"))
+                .find(|f| f.is_file())
+        })
+    };
+    let found = named.filter(|p| p.is_file()).or_else(on_path);
+    if found.is_none() {
+        assert!(
+            std::env::var_os("TRUCKRIDE_REQUIRE_FMI_SIM").is_none(),
+            "TRUCKRIDE_REQUIRE_FMI_SIM is set and fmi-sim is not found (cargo install fmi-sim)"
+        );
+        eprintln!("skipped: no fmi-sim (cargo install fmi-sim; it needs libclang)");
+    }
+    found
+}
+
+/// A second FMI master no one here wrote (fmi-sim, in Rust over its own FMI bindings):
+/// the truck's outputs at their time stamps are `run`'s samples there (FMI 2.0: fmi-sim
+/// 0.7.0 refuses FMI 3.0 descriptions whose `<Float64>` has a `unit`, an attribute the
+/// standard gives it and FMPy's validator accepts). fmi-sim reads the outputs of a point before it sets that point's inputs, so
+/// the channels compared are those the plates' motion at the point does not enter
+/// directly (positions, the seat's and cab's motion); FMPy's own loop does the same, and
+/// `a_truck_with_fmu_elements_...` holds the others with inputs set first.
+#[test]
+fn a_second_master_gives_the_runs_samples_at_their_times() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let Some(sim) = fmi_sim() else { return };
+    let dir = common::scratch("fmu-fmi-sim");
+    let mut scene = Scene::load(&common::scene_path("bump-10kmh.toml")).unwrap();
+    scene.duration_s = 4.0;
+    let description = truckride::vehicle::Description::load(&scene.truck_file).unwrap();
+    let run = run_scene(&scene, &description, &[ModelKind::Multibody]).unwrap();
+    let series = &run.models[0].series;
+    let every = scene.steps_per_output();
+    // The inputs as arrow's CSV reader takes them: every number a float.
+    let inputs = dir.join("inputs.csv");
+    write_inputs(&scene, RigMode::Ideal, 1, &inputs);
+    let text = std::fs::read_to_string(&inputs).unwrap();
+    let floats: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return format!("{l}\n");
+            }
+            let cells: Vec<String> = l
+                .split(',')
+                .map(|c| format!("{:?}", c.parse::<f64>().unwrap()))
+                .collect();
+            format!("{}\n", cells.join(","))
+        })
+        .collect();
+    std::fs::write(&inputs, floats).unwrap();
+    for file in ["t2.fmu"] {
+        let fmu = export(&dir, file, &[]);
+        let out = dir.join(format!("{file}.csv"));
+        let status = Command::new(&sim)
+            .arg("--model")
+            .arg(&fmu)
+            .arg("-i")
+            .arg(&inputs)
+            .arg("-o")
+            .arg(&out)
+            .args([
+                "co-simulation",
+                "--step",
+                "0.002",
+                "-s",
+                "0",
+                "-f",
+                "4.0",
+                "-n",
+                "0",
+            ])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "fmi-sim {file}: {}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let got = read_csv(&out);
+        for c in [
+            "seat.acceleration_m_s2",
+            "seat.displacement_m",
+            "cabin.acceleration_m_s2",
+            "cabin_pitch.angle_rad",
+            "chassis.displacement_m",
+        ] {
+            let ran = series
+                .get(&format!("multibody.{c}"))
+                .or_else(|| series.get(c))
+                .unwrap_or_else(|| panic!("the run has no {c}"));
+            let d = difference(column(&got, c), ran, every);
+            assert!(
+                d < 1e-9,
+                "fmi-sim {file}: {c} differs from the run by {d:e}"
+            );
+            assert!(rms(ran) > 1e-5, "{c} barely moves");
+        }
+    }
+}
