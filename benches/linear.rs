@@ -37,7 +37,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 m.frequency_response(
-                    RoadInput::Both { delay_s: 0.0 },
+                    RoadInput::InPhase,
                     FrfOutput::Dof(HalfTruckDof::Seat),
                     Quantity::Displacement,
                     black_box(&f),
@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
     let a = m.state_matrix();
     c.bench_function(
         "linear modes: Schur eigenvalues alone (part of the above)",
-        |b| b.iter(|| black_box(black_box(a).complex_eigenvalues())),
+        |b| b.iter(|| black_box(black_box(&a).complex_eigenvalues())),
     );
 }
 

@@ -87,11 +87,11 @@ fn matrices_equal_the_thesis_equations_of_motion() {
     let k = build(p.k_n_m);
     let c = build(p.c_n_s_m);
     assert!(
-        (k - m.stiffness).amax() < 1e-6,
+        (k - &m.stiffness).amax() < 1e-6,
         "K differs:\n{k}\n{}",
         m.stiffness
     );
-    assert!((c - m.damping).amax() < 1e-9, "C differs");
+    assert!((c - &m.damping).amax() < 1e-9, "C differs");
     // The erratum: K(th3, x4) is negative.
     assert!(m.stiffness[(3, 4)] < 0.0);
 }
@@ -107,7 +107,7 @@ fn transmissibility_tends_to_one_at_low_frequency() {
     ] {
         let h = m
             .frequency_response(
-                RoadInput::Both { delay_s: 0.0 },
+                RoadInput::InPhase,
                 FrfOutput::Dof(dof),
                 Quantity::Displacement,
                 &[1e-4],
@@ -146,10 +146,10 @@ fn static_tyre_loads_sum_to_the_weight() {
 fn sine_response_settles_to_the_frf() {
     let m = half_truck("table-4.2", Some(12), &[]);
     for (f_hz, input, plates) in [
-        (1.3, RoadInput::Both { delay_s: 0.0 }, PlateSelection::all()),
+        (1.3, RoadInput::InPhase, PlateSelection::all()),
         (
             4.7,
-            RoadInput::Front,
+            RoadInput::Axle(0),
             PlateSelection(vec![
                 truckride::vehicle::Plate::FrontLeft,
                 truckride::vehicle::Plate::FrontRight,

@@ -120,13 +120,13 @@ fn a_road_that_does_not_start_at_zero() {
         displacement_m: (0..n)
             .map(|i| {
                 let t = i as f64 * step_s;
-                [0.01 + 0.02 * (7.0 * t).sin(), 0.005 * (3.0 * t).cos()]
+                vec![0.01 + 0.02 * (7.0 * t).sin(), 0.005 * (3.0 * t).cos()]
             })
             .collect(),
         velocity_m_s: (0..n)
             .map(|i| {
                 let t = i as f64 * step_s;
-                [0.14 * (7.0 * t).cos(), -0.015 * (3.0 * t).sin()]
+                vec![0.14 * (7.0 * t).cos(), -0.015 * (3.0 * t).sin()]
             })
             .collect(),
     };

@@ -82,7 +82,7 @@ fn sweep_frf_matches_the_analytic_half_truck() {
         let freqs: Vec<f64> = picked.iter().map(|p| p.0).collect();
         let exact = model
             .frequency_response(
-                RoadInput::Both { delay_s: 0.0 },
+                RoadInput::InPhase,
                 FrfOutput::Dof(HalfTruckDof::Seat),
                 Quantity::Displacement,
                 &freqs,

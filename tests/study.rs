@@ -194,7 +194,7 @@ fn bump_sweep_optimum_meets_the_constraints_and_no_feasible_design_beats_it() {
 fn mount_sweep_equals_the_direct_frequency_response() {
     let half = common::half_truck("table-4.2", Some(1), &[]);
     let f = frequency_grid(0.2, 40.0, 200, true);
-    let input = RoadInput::at_speed(half.wheelbase_m, 60.0 / 3.6).unwrap();
+    let input = RoadInput::at_speed(60.0 / 3.6).unwrap();
     let sweep = MountSweep::new(&half, input, &f).unwrap();
     for (k5, c5, k6, c6) in [
         (25000.0, 1500.0, 25000.0, 1500.0),

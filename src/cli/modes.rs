@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::Args;
-use truckride::linear::{HalfTruck, HalfTruckDof};
+use truckride::linear::HalfTruck;
 use truckride::report::modes::ModeRow;
 
 use super::{TruckArgs, print_json};
@@ -70,7 +70,8 @@ pub fn run(a: ModesArgs) -> Result<()> {
     // A heavily damped cabin suspension has no lightly damped seat mode: say so.
     let seat_hz = modes.seat_damped_hz();
     outln!(
-        "Modes of the 7-DOF half truck (preset {}{})",
+        "Modes of the {}-DOF half truck (preset {}{})",
+        model.n_dof(),
         truck.variant.preset,
         truck
             .variant
@@ -97,8 +98,11 @@ pub fn run(a: ModesArgs) -> Result<()> {
         })
         .collect();
     outln!("  mode shapes over q, the largest component 1:");
-    let detail = HalfTruckDof::ALL
-        .map(|d| format!("{:>6}", d.symbol()))
+    let detail = model
+        .dofs()
+        .into_iter()
+        .map(|d| format!("{:>6}", model.dof_symbol(d)))
+        .collect::<Vec<_>>()
         .join(" ");
     super::emit(&truckride::report::modes::table(&detail, &rows))?;
     match seat_hz {

@@ -1,35 +1,52 @@
-//! A small dense complex solver for the 7x7 systems of the frequency response and the
-//! mode shapes: Gaussian elimination with partial pivoting on stack arrays (several times
-//! faster than a generic LU at this size, which matters at 1000 frequencies).
+//! A small dense complex solver for the systems of the frequency response and the mode
+//! shapes: Gaussian elimination with partial pivoting on flat row-major storage (several
+//! times faster than a generic LU at this size, which matters at 1000 frequencies).
 
 use nalgebra::Complex;
 
-use super::{DofMatrix, N_DOF};
+use super::DofMatrix;
 
 type C64 = Complex<f64>;
 
-/// The dynamic stiffness `K + s C + s^2 M` at a complex `s`, as an array.
+/// A square complex matrix, row by row.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Square {
+    n: usize,
+    a: Vec<C64>,
+}
+
+impl Square {
+    fn at(&self, r: usize, c: usize) -> C64 {
+        self.a[r * self.n + c]
+    }
+}
+
+/// The dynamic stiffness `K + s C + s^2 M` at a complex `s`.
 pub(crate) fn pencil(
     mass: &DofMatrix,
     damping: &DofMatrix,
     stiffness: &DofMatrix,
     s: C64,
-) -> [[C64; N_DOF]; N_DOF] {
+) -> Square {
+    let n = mass.nrows();
     let s2 = s * s;
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            C64::new(stiffness[(i, j)], 0.0) + s * damping[(i, j)] + s2 * mass[(i, j)]
-        })
-    })
+    let mut a = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            a.push(C64::new(stiffness[(i, j)], 0.0) + s * damping[(i, j)] + s2 * mass[(i, j)]);
+        }
+    }
+    Square { n, a }
 }
 
-/// Solves `a x = b` in place; `None` when `a` is singular to working precision.
-pub(crate) fn solve(mut a: [[C64; N_DOF]; N_DOF], mut b: [C64; N_DOF]) -> Option<[C64; N_DOF]> {
-    for col in 0..N_DOF {
+/// Solves `a x = b`; `None` when `a` is singular to working precision.
+pub(crate) fn solve(mut a: Square, mut b: Vec<C64>) -> Option<Vec<C64>> {
+    let n = a.n;
+    for col in 0..n {
         let mut piv = col;
-        let mut best = a[col][col].norm_sqr();
-        for (r, row) in a.iter().enumerate().skip(col + 1) {
-            let v = row[col].norm_sqr();
+        let mut best = a.at(col, col).norm_sqr();
+        for r in col + 1..n {
+            let v = a.at(r, col).norm_sqr();
             if v > best {
                 best = v;
                 piv = r;
@@ -39,30 +56,32 @@ pub(crate) fn solve(mut a: [[C64; N_DOF]; N_DOF], mut b: [C64; N_DOF]) -> Option
             return None;
         }
         if piv != col {
-            a.swap(piv, col);
+            for c in 0..n {
+                a.a.swap(piv * n + c, col * n + c);
+            }
             b.swap(piv, col);
         }
-        let inv = a[col][col].inv();
-        for r in col + 1..N_DOF {
-            let f = a[r][col] * inv;
+        let inv = a.at(col, col).inv();
+        for r in col + 1..n {
+            let f = a.at(r, col) * inv;
             if f == C64::new(0.0, 0.0) {
                 continue;
             }
-            let (top, bottom) = a.split_at_mut(r);
-            let pivot_row = &top[col];
-            for (x, p) in bottom[0][col + 1..].iter_mut().zip(&pivot_row[col + 1..]) {
-                *x -= f * p;
+            for c in col + 1..n {
+                let p = a.a[col * n + c];
+                a.a[r * n + c] -= f * p;
             }
-            b[r] -= f * b[col];
+            let bc = b[col];
+            b[r] -= f * bc;
         }
     }
-    let mut x = [C64::new(0.0, 0.0); N_DOF];
-    for r in (0..N_DOF).rev() {
+    let mut x = vec![C64::new(0.0, 0.0); n];
+    for r in (0..n).rev() {
         let mut s = b[r];
-        for c in r + 1..N_DOF {
-            s -= a[r][c] * x[c];
+        for (c, xc) in x.iter().enumerate().skip(r + 1) {
+            s -= a.at(r, c) * xc;
         }
-        x[r] = s / a[r][r];
+        x[r] = s / a.at(r, r);
     }
     x.iter()
         .all(|z| z.re.is_finite() && z.im.is_finite())

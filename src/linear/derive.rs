@@ -1,14 +1,15 @@
-//! The half truck derived from a truck (Chapter 2's 7-DOF model, Table 4.2's names): each
-//! of its bodies with those lumped into it, each element group's deflection per unit of
-//! the coordinates `q = [x1, x2, x3, th3, x4, th4, x5]` from its attachment points, its
-//! rates as its laws' tangents, and the static equilibrium under gravity (iterated with
-//! the rates of laws whose rate depends on their load).
+//! The half truck derived from a truck (Chapter 2's 7-DOF model, Table 4.2's names, for
+//! any number of axles): each of its bodies with those lumped into it, each element
+//! group's deflection per unit of the coordinates `q = [x1 .. xN, x(N+1), th(N+1), x(N+2),
+//! th(N+2), x(N+3)]` (for two axles the thesis' `[x1, x2, x3, th3, x4, th4, x5]`) from its
+//! attachment points, its rates as its laws' tangents, and the static equilibrium under
+//! gravity (iterated with the rates of laws whose rate depends on their load).
 
-use nalgebra::SMatrix;
+use nalgebra::DMatrix;
 
 use super::{
-    Axle, DofMatrix, DofVector, HalfElement, HalfTruck, HalfTruckDof, HalfTruckParameters,
-    LinearError, N_DOF, STATIC_PASSES, THESIS_GROUPS,
+    DofMatrix, DofVector, HalfAxle, HalfElement, HalfTruck, HalfTruckDof, HalfTruckParameters,
+    LinearError, STATIC_PASSES, THESIS_GROUPS,
 };
 use crate::vehicle::{Body, BodyRole, ElementRole, Truck};
 
@@ -23,7 +24,7 @@ enum Place {
         pitch: Option<usize>,
         cg_x_m: f64,
     },
-    Road(Axle),
+    Road(usize),
 }
 
 /// A body's CG x with the bodies lumped into it, m.
@@ -49,12 +50,25 @@ fn check_placed(truck: &Truck) -> Result<(), LinearError> {
     Ok(())
 }
 
-/// Where a link's motion enters `q` (after [`check_placed`]).
-fn place(truck: &Truck, link: &str) -> Place {
+/// The truck's axles, front first: their bodies and names (the link's name without its
+/// `_axle`).
+fn axles(truck: &Truck) -> Vec<(&Body, String)> {
+    [BodyRole::FrontAxle, BodyRole::RearAxle]
+        .into_iter()
+        .map(|role| {
+            let b = truck.body_with_role(role);
+            let name = b.name.strip_suffix("_axle").unwrap_or(&b.name).to_string();
+            (b, name)
+        })
+        .collect()
+}
+
+/// Where a link's motion enters `q` (after [`check_placed`]), for a truck of `n_axles`.
+fn place(truck: &Truck, link: &str, n_axles: usize) -> Place {
     let b = truck.body(truck.half_truck_body(link)).expect("validated");
     let (bounce, pitch) = match b.role {
-        BodyRole::FrontAxle => (HalfTruckDof::FrontAxle, None),
-        BodyRole::RearAxle => (HalfTruckDof::RearAxle, None),
+        BodyRole::FrontAxle => (HalfTruckDof::Axle(0), None),
+        BodyRole::RearAxle => (HalfTruckDof::Axle(1), None),
         BodyRole::Chassis => (
             HalfTruckDof::ChassisBounce,
             Some(HalfTruckDof::ChassisPitch),
@@ -62,28 +76,24 @@ fn place(truck: &Truck, link: &str) -> Place {
         BodyRole::Cabin => (HalfTruckDof::CabinBounce, Some(HalfTruckDof::CabinPitch)),
         BodyRole::DriverSeat | BodyRole::CodriverSeat => (HalfTruckDof::Seat, None),
         BodyRole::Plate(p) => {
-            return Place::Road(if p.is_front() {
-                Axle::Front
-            } else {
-                Axle::Rear
-            });
+            return Place::Road(if p.is_front() { 0 } else { 1 });
         }
         BodyRole::Ground | BodyRole::Other => {
             unreachable!("every element's bodies were placed before")
         }
     };
     Place::Body {
-        bounce: bounce.index(),
-        pitch: pitch.map(HalfTruckDof::index),
+        bounce: bounce.index(n_axles),
+        pitch: pitch.map(|p| p.index(n_axles)),
         cg_x_m: cg_x(truck, b),
     }
 }
 
-/// The vertical displacement of a point of `link` at `x_m` per unit of each coordinate,
-/// or the road input it is on.
-fn point_row(truck: &Truck, link: &str, x_m: f64) -> (DofVector, Option<Axle>) {
-    let mut row = DofVector::zeros();
-    match place(truck, link) {
+/// The vertical displacement of a point of `link` at `x_m` per unit of each coordinate
+/// (of a truck of `n_axles`), or the road input it is on.
+fn point_row(truck: &Truck, link: &str, x_m: f64, n_axles: usize) -> (DofVector, Option<usize>) {
+    let mut row = DofVector::zeros(n_axles + super::BODY_DOF);
+    match place(truck, link, n_axles) {
         Place::Body {
             bounce,
             pitch,
@@ -101,28 +111,33 @@ fn point_row(truck: &Truck, link: &str, x_m: f64) -> (DofVector, Option<Axle>) {
 
 /// The element of group `g` (its members all alike, left and right), per side: its rates
 /// the sum of its members' tangents.
-fn group_element(truck: &Truck, g: &str, role: &'static str) -> Result<HalfElement, LinearError> {
+fn group_element(
+    truck: &Truck,
+    g: &str,
+    role: &str,
+    n_axles: usize,
+) -> Result<HalfElement, LinearError> {
     let members: Vec<_> = truck.group(g).collect();
     if members.is_empty() {
         return Err(LinearError::MissingGroup {
             file: truck.truck_file.clone(),
             group: g.to_string(),
-            role,
+            role: role.to_string(),
         });
     }
-    let mut first: Option<(DofVector, Option<Axle>, &str)> = None;
+    let mut first: Option<(DofVector, Option<usize>, &str)> = None;
     for e in &members {
         let (up_link, low_link) = e.upper_lower_links();
         let (up, low) = e.upper_lower_points();
-        let (ru, au) = point_row(truck, up_link, up.x);
-        let (rl, al) = point_row(truck, low_link, low.x);
+        let (ru, au) = point_row(truck, up_link, up.x, n_axles);
+        let (rl, al) = point_row(truck, low_link, low.x, n_axles);
         let b = ru - rl;
         // A plate at the lower end enters as -y (d = b.q - y).
         let road = al.or(au);
         match &first {
             None => first = Some((b, road, &e.name)),
             Some((b0, road0, name0)) => {
-                if (b - b0).amax() > 1e-6 || road != *road0 {
+                if (&b - b0).amax() > 1e-6 || road != *road0 {
                     return Err(LinearError::Asymmetric {
                         file: truck.truck_file.clone(),
                         group: g.to_string(),
@@ -149,68 +164,98 @@ fn group_element(truck: &Truck, g: &str, role: &'static str) -> Result<HalfEleme
     })
 }
 
-/// The elements: the thesis' seven, then the other groups between two of its bodies. An
-/// element inside one lump (an engine mount, the frame's torsion spring, a seat cushion)
-/// deflects only when the lump does not move as one: the half truck has no such motion,
-/// so it has no such element.
-fn elements(truck: &Truck) -> Result<Vec<HalfElement>, LinearError> {
-    let mut groups: Vec<&str> = THESIS_GROUPS.to_vec();
+/// The groups every half truck has, with what each is: each axle's tyres, then each
+/// axle's suspension (`tyre_NAME`, `suspension_NAME`), then the cabin mounts and the seat;
+/// for two axles the thesis' seven, in the order of k1..k7.
+fn required_groups(axles: &[(&Body, String)]) -> Vec<(String, String)> {
+    if axles.len() == 2 && axles[0].1 == "front" && axles[1].1 == "rear" {
+        return THESIS_GROUPS
+            .iter()
+            .zip(crate::kinds::groups::THESIS_ROLES)
+            .map(|(g, r)| (g.to_string(), r.to_string()))
+            .collect();
+    }
+    let mut out: Vec<(String, String)> = axles
+        .iter()
+        .map(|(_, a)| (format!("tyre_{a}"), format!("the {a} axle's tyres")))
+        .collect();
+    out.extend(axles.iter().map(|(_, a)| {
+        (
+            format!("suspension_{a}"),
+            format!("the {a} axle's suspension"),
+        )
+    }));
+    for (g, r) in [
+        (
+            crate::kinds::groups::CABIN_MOUNT_FRONT,
+            "the front cabin mounts",
+        ),
+        (
+            crate::kinds::groups::CABIN_MOUNT_REAR,
+            "the rear cabin mounts",
+        ),
+        (crate::kinds::groups::SEAT, "the seat"),
+    ] {
+        out.push((g.to_string(), r.to_string()));
+    }
+    out
+}
+
+/// The elements: the required groups (the thesis' seven for two axles), then the other
+/// groups between two of its bodies. An element inside one lump (an engine mount, the
+/// frame's torsion spring, a seat cushion) deflects only when the lump does not move as
+/// one: the half truck has no such motion, so it has no such element.
+fn elements(truck: &Truck, axles: &[(&Body, String)]) -> Result<Vec<HalfElement>, LinearError> {
+    let mut groups = required_groups(axles);
     for g in truck.half_truck_groups() {
-        if !groups.contains(&g) {
-            groups.push(g);
+        if !groups.iter().any(|(h, _)| h == g) {
+            groups.push((g.to_string(), "extra".to_string()));
         }
     }
-    let roles = crate::kinds::groups::THESIS_ROLES;
     groups
         .iter()
-        .enumerate()
-        .map(|(gi, g)| group_element(truck, g, roles.get(gi).copied().unwrap_or("extra")))
+        .map(|(g, role)| group_element(truck, g, role, axles.len()))
         .collect()
 }
 
 /// The masses and pitch inertias of `q`, per side: each body with the ones lumped into
 /// it, its pitch inertia with that of the bodies whose pitch rides on it (the axles on
 /// the frame, the seats in the cabin).
-fn masses(truck: &Truck) -> [f64; N_DOF] {
+fn masses(truck: &Truck, axles: &[(&Body, String)]) -> Vec<f64> {
     let body = |role| truck.body_with_role(role);
     let mass = |b: &Body| truck.lumped_mass_and_cg(&b.name).0;
     let pitch_inertia = |b: &Body| truck.lumped_pitch_inertia_kg_m2(&b.name);
     let half = 1.0 / N_SIDES;
-    [
-        mass(body(BodyRole::FrontAxle)) * half,
-        mass(body(BodyRole::RearAxle)) * half,
+    let mut m: Vec<f64> = axles.iter().map(|(b, _)| mass(b) * half).collect();
+    m.extend([
         mass(body(BodyRole::Chassis)) * half,
         pitch_inertia(body(BodyRole::Chassis)) * half,
         mass(body(BodyRole::Cabin)) * half,
         pitch_inertia(body(BodyRole::Cabin)) * half,
         (mass(body(BodyRole::DriverSeat)) + mass(body(BodyRole::CodriverSeat))) * half,
-    ]
+    ]);
+    m
 }
 
 /// The matrices of the elements: `K = sum k b b^T`, `C = sum c b b^T`, and the road's
-/// columns (`d = b.q - y`: an element's force -(k d + c d') b contributes +k b y).
-type Matrices = (
-    DofMatrix,
-    DofMatrix,
-    SMatrix<f64, N_DOF, 2>,
-    SMatrix<f64, N_DOF, 2>,
-);
+/// columns, one per axle (`d = b.q - y`: an element's force -(k d + c d') b contributes
+/// +k b y).
+type Matrices = (DofMatrix, DofMatrix, DMatrix<f64>, DMatrix<f64>);
 
-fn assemble(elements: &[HalfElement]) -> Matrices {
-    let mut stiffness = DofMatrix::zeros();
-    let mut damping = DofMatrix::zeros();
-    let mut road_stiffness = SMatrix::<f64, N_DOF, 2>::zeros();
-    let mut road_damping = SMatrix::<f64, N_DOF, 2>::zeros();
+fn assemble(elements: &[HalfElement], n: usize, n_axles: usize) -> Matrices {
+    let mut stiffness = DofMatrix::zeros(n, n);
+    let mut damping = DofMatrix::zeros(n, n);
+    let mut road_stiffness = DMatrix::<f64>::zeros(n, n_axles);
+    let mut road_damping = DMatrix::<f64>::zeros(n, n_axles);
     for e in elements {
-        let bbt = e.b * e.b.transpose();
-        stiffness += bbt * e.stiffness_n_m;
-        damping += bbt * e.damping_n_s_m;
-        if let Some(axle) = e.road {
-            let col = axle as usize;
+        let bbt = &e.b * e.b.transpose();
+        stiffness += &bbt * e.stiffness_n_m;
+        damping += &bbt * e.damping_n_s_m;
+        if let Some(col) = e.road {
             let mut ks = road_stiffness.column_mut(col);
-            ks += e.b * e.stiffness_n_m;
+            ks += &e.b * e.stiffness_n_m;
             let mut cs = road_damping.column_mut(col);
-            cs += e.b * e.damping_n_s_m;
+            cs += &e.b * e.damping_n_s_m;
         }
     }
     (stiffness, damping, road_stiffness, road_damping)
@@ -227,12 +272,15 @@ fn assemble(elements: &[HalfElement]) -> Matrices {
 fn static_equilibrium(
     truck: &Truck,
     elements: &mut [HalfElement],
-    m: &[f64; N_DOF],
+    m: &[f64],
+    axle_names: &[String],
 ) -> Result<(Matrices, Vec<f64>), LinearError> {
-    let mut weight = DofVector::zeros();
-    for d in HalfTruckDof::ALL {
+    let n = m.len();
+    let n_axles = axle_names.len();
+    let mut weight = DofVector::zeros(n);
+    for d in HalfTruckDof::all(n_axles) {
         if !d.is_rotation() {
-            weight[d.index()] = -m[d.index()] * truck.gravity_m_s2;
+            weight[d.index(n_axles)] = -m[d.index(n_axles)] * truck.gravity_m_s2;
         }
     }
     let carries: Vec<bool> = elements
@@ -247,13 +295,14 @@ fn static_equilibrium(
             .filter(|(_, c)| **c)
             .map(|(e, _)| e.clone())
             .collect();
-        let (stiffness, ..) = assemble(&carrying);
+        let (stiffness, ..) = assemble(&carrying, n, n_axles);
         let sag = stiffness
+            .clone()
             .lu()
             .solve(&weight)
             .filter(|v| v.iter().all(|x| x.is_finite()))
             .ok_or_else(|| LinearError::NoEquilibrium {
-                free: free_coordinate(&stiffness, &carrying),
+                free: free_coordinate(&stiffness, &carrying, axle_names),
             })?;
         let static_force_n: Vec<f64> = elements
             .iter()
@@ -268,7 +317,7 @@ fn static_equilibrium(
             .collect();
         change = retangent(truck, elements, &static_force_n);
         if change <= 1e-12 {
-            return Ok((assemble(elements), static_force_n));
+            return Ok((assemble(elements, n, n_axles), static_force_n));
         }
     }
     Err(LinearError::NoEquilibrium {
@@ -304,7 +353,7 @@ fn mean_x(truck: &Truck, group: &str) -> f64 {
 }
 
 /// Table 4.2's parameters of the half truck.
-fn parameters(truck: &Truck, m: &[f64; N_DOF], elements: &[HalfElement]) -> HalfTruckParameters {
+fn parameters(truck: &Truck, m: &[f64], elements: &[HalfElement]) -> HalfTruckParameters {
     let body = |role| truck.body_with_role(role);
     let x = |role| cg_x(truck, body(role));
     let k = |i: usize| elements[i].stiffness_n_m;
@@ -330,13 +379,28 @@ impl HalfTruck {
     /// Derives the half truck from a validated truck.
     pub fn from_truck(truck: &Truck) -> Result<Self, LinearError> {
         check_placed(truck)?;
-        let mut elements = elements(truck)?;
-        let m = masses(truck);
+        let axles = axles(truck);
+        let mut elements = elements(truck, &axles)?;
+        let m = masses(truck, &axles);
         let ((stiffness, damping, road_stiffness, road_damping), static_force_n) =
-            static_equilibrium(truck, &mut elements, &m)?;
+            static_equilibrium(
+                truck,
+                &mut elements,
+                &m,
+                &axles.iter().map(|a| a.1.clone()).collect::<Vec<_>>(),
+            )?;
+        let front_x = axles[0].0.cg_m.x;
         Ok(HalfTruck {
+            axles: axles
+                .iter()
+                .map(|(b, name)| HalfAxle {
+                    name: name.clone(),
+                    link: b.name.clone(),
+                    behind_front_m: front_x - b.cg_m.x,
+                })
+                .collect(),
             parameters: parameters(truck, &m, &elements),
-            mass: DofMatrix::from_diagonal(&DofVector::from(m)),
+            mass: DofMatrix::from_diagonal(&DofVector::from_vec(m)),
             elements,
             damping,
             stiffness,
@@ -350,9 +414,11 @@ impl HalfTruck {
 
 /// What a singular stiffness leaves free in the half truck: the coordinate that holds most
 /// of its null vector, and the element groups that act on it with their rates.
-fn free_coordinate(stiffness: &SMatrix<f64, N_DOF, N_DOF>, elements: &[HalfElement]) -> String {
-    let eig = stiffness.symmetric_eigen();
-    let smallest = (0..N_DOF)
+fn free_coordinate(stiffness: &DofMatrix, elements: &[HalfElement], axles: &[String]) -> String {
+    let n = stiffness.nrows();
+    let n_axles = axles.len();
+    let eig = stiffness.clone().symmetric_eigen();
+    let smallest = (0..n)
         .min_by(|a, b| {
             eig.eigenvalues[*a]
                 .abs()
@@ -360,10 +426,10 @@ fn free_coordinate(stiffness: &SMatrix<f64, N_DOF, N_DOF>, elements: &[HalfEleme
         })
         .unwrap_or(0);
     let v = eig.eigenvectors.column(smallest);
-    let dof = (0..N_DOF)
+    let dof = (0..n)
         .max_by(|a, b| v[*a].abs().total_cmp(&v[*b].abs()))
         .unwrap_or(0);
-    let d = HalfTruckDof::ALL[dof];
+    let d = HalfTruckDof::all(n_axles)[dof];
     let on: Vec<String> = elements
         .iter()
         .filter(|e| e.b[dof] != 0.0)
@@ -371,12 +437,24 @@ fn free_coordinate(stiffness: &SMatrix<f64, N_DOF, N_DOF>, elements: &[HalfEleme
         .collect();
     format!(
         "its stiffness is singular: nothing holds {} ({}); the element groups on it are {}: is a rate zero?",
-        d.symbol(),
-        d.name(),
+        d.symbol(n_axles),
+        dof_name(d, axles),
         if on.is_empty() {
             "none".to_string()
         } else {
             on.join(", ")
         }
     )
+}
+
+/// A coordinate's name in messages (as [`HalfTruck::dof_name`]).
+fn dof_name(d: HalfTruckDof, axles: &[String]) -> String {
+    match d {
+        HalfTruckDof::Axle(i) => format!("{}_axle", axles[i]),
+        HalfTruckDof::ChassisBounce => "chassis".into(),
+        HalfTruckDof::ChassisPitch => "chassis_pitch".into(),
+        HalfTruckDof::CabinBounce => "cabin".into(),
+        HalfTruckDof::CabinPitch => "cabin_pitch".into(),
+        HalfTruckDof::Seat => "seat".into(),
+    }
 }

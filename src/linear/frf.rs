@@ -1,51 +1,64 @@
 //! Frequency response of the half truck to road displacement at the front, the rear or
 //! both axles, with the wheelbase delay of a truck driving at a speed.
 
-use nalgebra::{Complex, SVector};
+use nalgebra::{Complex, DVector};
 
 use super::complex_solve::{pencil, solve};
-use super::{HalfTruck, HalfTruckDof, LinearError, N_DOF};
+use super::{HalfAxle, HalfTruck, HalfTruckDof, LinearError};
 
 type C64 = Complex<f64>;
 
-/// Which road inputs move, per unit displacement of the front input (of the rear input
-/// for [`RoadInput::Rear`]).
+/// Which road inputs move, per unit displacement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RoadInput {
-    /// y1 only (both front plates).
-    Front,
-    /// y2 only (both rear plates).
-    Rear,
-    /// y1 and y2 with y2 delayed by `delay_s` (0 for in phase; wheelbase / speed on the
-    /// road).
-    Both {
-        /// Delay of the rear input, s.
-        delay_s: f64,
+    /// One axle's input (its index from the front: 0, the front plates), the others still.
+    Axle(usize),
+    /// Every axle's, in phase.
+    InPhase,
+    /// Every axle's at a driving speed: each the front one later by its distance behind
+    /// the front axle over the speed.
+    AtSpeed {
+        /// The speed, m/s.
+        speed_m_s: f64,
     },
 }
 
 impl RoadInput {
-    /// Both axles at a driving speed: the rear input is the front one a wheelbase later.
-    pub fn at_speed(wheelbase_m: f64, speed_m_s: f64) -> Result<Self, LinearError> {
+    /// Every axle at a driving speed (see [`RoadInput::AtSpeed`]).
+    pub fn at_speed(speed_m_s: f64) -> Result<Self, LinearError> {
         if !(speed_m_s.is_finite() && speed_m_s > 0.0) {
             return Err(LinearError::BadArgument(format!(
                 "speed {speed_m_s} m/s must be positive and finite"
             )));
         }
-        Ok(RoadInput::Both {
-            delay_s: wheelbase_m / speed_m_s,
-        })
+        Ok(RoadInput::AtSpeed { speed_m_s })
     }
 
-    /// The complex amplitudes `[y1, y2]` at angular frequency `omega`, rad/s.
-    pub(crate) fn amplitudes(self, omega: f64) -> [C64; 2] {
-        match self {
-            RoadInput::Front => [C64::new(1.0, 0.0), C64::new(0.0, 0.0)],
-            RoadInput::Rear => [C64::new(0.0, 0.0), C64::new(1.0, 0.0)],
-            RoadInput::Both { delay_s } => {
-                [C64::new(1.0, 0.0), C64::from_polar(1.0, -omega * delay_s)]
-            }
-        }
+    /// The complex amplitudes, one per axle, at angular frequency `omega`, rad/s.
+    pub(crate) fn amplitudes(self, omega: f64, axles: &[HalfAxle]) -> Vec<C64> {
+        let one = C64::new(1.0, 0.0);
+        let zero = C64::new(0.0, 0.0);
+        axles
+            .iter()
+            .enumerate()
+            .map(|(i, a)| match self {
+                RoadInput::Axle(k) => {
+                    if i == k {
+                        one
+                    } else {
+                        zero
+                    }
+                }
+                RoadInput::InPhase => one,
+                RoadInput::AtSpeed { speed_m_s } => {
+                    if a.behind_front_m == 0.0 {
+                        one
+                    } else {
+                        C64::from_polar(1.0, -omega * (a.behind_front_m / speed_m_s))
+                    }
+                }
+            })
+            .collect()
     }
 }
 
@@ -78,28 +91,31 @@ impl HalfTruck {
         &self,
         input: RoadInput,
         frequency_hz: f64,
-    ) -> (SVector<C64, N_DOF>, [C64; 2]) {
+    ) -> (DVector<C64>, Vec<C64>) {
+        let n = self.n_dof();
         let w = std::f64::consts::TAU * frequency_hz;
-        let y = input.amplitudes(w);
+        let y = input.amplitudes(w, &self.axles);
         let dynamic = pencil(&self.mass, &self.damping, &self.stiffness, C64::new(0.0, w));
-        let q =
-            solve(dynamic, self.road_force(w, &y)).unwrap_or([C64::new(f64::NAN, f64::NAN); N_DOF]);
-        (SVector::from(q), y)
+        let q = solve(dynamic, self.road_force(w, &y))
+            .unwrap_or_else(|| vec![C64::new(f64::NAN, f64::NAN); n]);
+        (DVector::from_vec(q), y)
     }
 
-    /// The generalised force of road amplitudes `y` at angular frequency `w`:
-    /// `(E_k + j w E_c) Y`.
-    pub(crate) fn road_force(&self, w: f64, y: &[C64; 2]) -> [C64; N_DOF] {
-        std::array::from_fn(|i| {
-            (0..2)
-                .map(|col| {
-                    C64::new(
-                        self.road_stiffness[(i, col)],
-                        w * self.road_damping[(i, col)],
-                    ) * y[col]
-                })
-                .sum()
-        })
+    /// The generalised force of road amplitudes `y` (one per axle) at angular frequency
+    /// `w`: `(E_k + j w E_c) Y`.
+    pub(crate) fn road_force(&self, w: f64, y: &[C64]) -> Vec<C64> {
+        (0..self.n_dof())
+            .map(|i| {
+                (0..self.n_axles())
+                    .map(|col| {
+                        C64::new(
+                            self.road_stiffness[(i, col)],
+                            w * self.road_damping[(i, col)],
+                        ) * y[col]
+                    })
+                    .sum()
+            })
+            .collect()
     }
 
     /// Frequency response of one output, per unit road displacement, at each frequency.
@@ -129,7 +145,7 @@ impl HalfTruck {
                 let w = std::f64::consts::TAU * f;
                 let (q, y) = self.harmonic_response(input, f);
                 let x = match output {
-                    FrfOutput::Dof(d) => q[d.index()],
+                    FrfOutput::Dof(d) => q[self.index(d)],
                     FrfOutput::Deflection(i) => self.deflection(i, &q, &y),
                     FrfOutput::Force(i) => {
                         let e = &self.elements[i];
@@ -145,14 +161,14 @@ impl HalfTruck {
             .collect())
     }
 
-    fn deflection(&self, i: usize, q: &SVector<C64, N_DOF>, y: &[C64; 2]) -> C64 {
+    fn deflection(&self, i: usize, q: &DVector<C64>, y: &[C64]) -> C64 {
         let e = &self.elements[i];
         let mut d = C64::new(0.0, 0.0);
-        for k in 0..N_DOF {
+        for k in 0..self.n_dof() {
             d += q[k] * e.b[k];
         }
         if let Some(axle) = e.road {
-            d -= y[axle as usize];
+            d -= y[axle];
         }
         d
     }

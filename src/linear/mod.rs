@@ -15,6 +15,7 @@
 
 mod complex_solve;
 mod derive;
+mod expm;
 mod frf;
 mod lumping;
 pub mod modal;
@@ -23,7 +24,7 @@ mod mount_sweep;
 mod response;
 mod streamed;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
 
 use crate::vehicle::Plate;
 
@@ -36,12 +37,15 @@ pub use streamed::{
     LANES, MAX_ELEMENTS, MODAL_TOLERANCE, StudyResponse, StudyRoad, hold_gains, study_responses,
 };
 
-/// Number of degrees of freedom.
-pub const N_DOF: usize = 7;
-/// A vector over the seven DOFs.
-pub type DofVector = SVector<f64, N_DOF>;
-/// A 7x7 matrix over the DOFs.
-pub type DofMatrix = SMatrix<f64, N_DOF, N_DOF>;
+/// The thesis' half truck's number of degrees of freedom (two axles).
+pub const THESIS_DOF: usize = 7;
+/// The coordinates that are not an axle's: chassis bounce and pitch, cabin bounce and
+/// pitch, seat.
+pub const BODY_DOF: usize = 5;
+/// A vector over the coordinates.
+pub type DofVector = DVector<f64>;
+/// A matrix over the coordinates.
+pub type DofMatrix = DMatrix<f64>;
 
 /// The element groups of the thesis, in the order of k1..k7 and c1..c7.
 pub const THESIS_GROUPS: [&str; 7] = crate::kinds::groups::THESIS;
@@ -49,30 +53,27 @@ pub const THESIS_GROUPS: [&str; 7] = crate::kinds::groups::THESIS;
 /// Most passes of the static equilibrium with load-dependent rates.
 const STATIC_PASSES: usize = 50;
 
-/// A degree of freedom of the half truck.
+/// A degree of freedom of the half truck: a heave per axle (from the front), then the
+/// chassis' and the cabin's heave and pitch and the seat's heave.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum HalfTruckDof {
-    /// x1, front axle bounce, m.
-    FrontAxle = 0,
-    /// x2, rear axle bounce, m.
-    RearAxle = 1,
-    /// x3, chassis bounce, m.
-    ChassisBounce = 2,
-    /// th3, chassis pitch, rad (positive lifts the front).
-    ChassisPitch = 3,
-    /// x4, cabin bounce, m.
-    CabinBounce = 4,
-    /// th4, cabin pitch, rad (positive lifts the front).
-    CabinPitch = 5,
-    /// x5, seat bounce, m.
-    Seat = 6,
+    /// An axle's bounce (0: the front axle), m.
+    Axle(usize),
+    /// Chassis bounce, m.
+    ChassisBounce,
+    /// Chassis pitch, rad (positive lifts the front).
+    ChassisPitch,
+    /// Cabin bounce, m.
+    CabinBounce,
+    /// Cabin pitch, rad (positive lifts the front).
+    CabinPitch,
+    /// Seat bounce, m.
+    Seat,
 }
 
 impl HalfTruckDof {
-    /// All DOFs in coordinate order.
-    pub const ALL: [HalfTruckDof; N_DOF] = [
-        HalfTruckDof::FrontAxle,
-        HalfTruckDof::RearAxle,
+    /// The coordinates that are not an axle's, in their order after the axles.
+    pub const BODIES: [HalfTruckDof; BODY_DOF] = [
         HalfTruckDof::ChassisBounce,
         HalfTruckDof::ChassisPitch,
         HalfTruckDof::CabinBounce,
@@ -80,27 +81,35 @@ impl HalfTruckDof {
         HalfTruckDof::Seat,
     ];
 
-    /// Index in `q`.
-    pub fn index(self) -> usize {
-        self as usize
+    /// Every coordinate of a half truck of `axles` axles, in the order of `q`.
+    pub fn all(axles: usize) -> Vec<HalfTruckDof> {
+        (0..axles)
+            .map(HalfTruckDof::Axle)
+            .chain(Self::BODIES)
+            .collect()
     }
 
-    /// The thesis' symbol.
-    pub fn symbol(self) -> &'static str {
-        ["x1", "x2", "x3", "th3", "x4", "th4", "x5"][self.index()]
+    /// Its index in `q` of a half truck of `axles` axles: the axles first (the thesis'
+    /// `x1, x2`), then `x3, th3, x4, th4, x5`.
+    pub fn index(self, axles: usize) -> usize {
+        match self {
+            HalfTruckDof::Axle(i) => i,
+            other => axles + Self::BODIES.iter().position(|d| *d == other).unwrap_or(0),
+        }
     }
 
-    /// A readable name.
-    pub fn name(self) -> &'static str {
-        [
-            "front_axle",
-            "rear_axle",
-            "chassis",
-            "chassis_pitch",
-            "cabin",
-            "cabin_pitch",
-            "seat",
-        ][self.index()]
+    /// The thesis' symbol: `x1 .. xN` for the axles, then `x(N+1)`, `th(N+1)` (chassis),
+    /// `x(N+2)`, `th(N+2)` (cabin), `x(N+3)` (seat): for two axles `x1, x2, x3, th3, x4, th4,
+    /// x5`.
+    pub fn symbol(self, axles: usize) -> String {
+        match self {
+            HalfTruckDof::Axle(i) => format!("x{}", i + 1),
+            HalfTruckDof::ChassisBounce => format!("x{}", axles + 1),
+            HalfTruckDof::ChassisPitch => format!("th{}", axles + 1),
+            HalfTruckDof::CabinBounce => format!("x{}", axles + 2),
+            HalfTruckDof::CabinPitch => format!("th{}", axles + 2),
+            HalfTruckDof::Seat => format!("x{}", axles + 3),
+        }
     }
 
     /// Whether the coordinate is a rotation (rad) rather than a displacement (m).
@@ -109,13 +118,17 @@ impl HalfTruckDof {
     }
 }
 
-/// An axle's road input: the mean of its two plates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Axle {
-    /// y1, the front plates.
-    Front = 0,
-    /// y2, the rear plates.
-    Rear = 1,
+/// An axle of the half truck: the name the description gives it (`front`, `rear`,
+/// `drive_1`, ...), its link, and how far behind the front axle it rides, m (a road event
+/// reaches it that much later).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct HalfAxle {
+    /// Its name.
+    pub name: String,
+    /// Its link.
+    pub link: String,
+    /// Distance behind the front axle, m (0 for the front axle).
+    pub behind_front_m: f64,
 }
 
 /// The half truck's parameters in the thesis' names (Table 4.2), derived from the truck.
@@ -161,8 +174,9 @@ pub struct HalfElement {
     pub damping_n_s_m: f64,
     /// Deflection (extension) per unit of each coordinate: `d = b . q - y_axle`.
     pub b: DofVector,
-    /// The axle whose road input acts on this element (tyres only).
-    pub road: Option<Axle>,
+    /// The axle (its index from the front) whose road input acts on this element (tyres
+    /// only).
+    pub road: Option<usize>,
     /// Whether it is a tyre (its force is the road-holding load).
     pub is_tyre: bool,
 }
@@ -178,7 +192,7 @@ pub enum LinearError {
         /// The group.
         group: String,
         /// What it is in the thesis.
-        role: &'static str,
+        role: String,
     },
     /// The instances of a group sit at different longitudinal positions, so one half
     /// truck element cannot represent them.
@@ -216,9 +230,12 @@ pub enum LinearError {
     BadArgument(String),
 }
 
-/// The linear 7-DOF half truck: an immutable model built from a [`Truck`].
+/// The linear half truck: the thesis' 7-DOF model for a two-axle truck, `5 + N` DOF for
+/// N axles; an immutable model built from a [`Truck`].
 #[derive(Debug, Clone)]
 pub struct HalfTruck {
+    /// Its axles, front first.
+    pub axles: Vec<HalfAxle>,
     /// Parameters in the thesis' names.
     pub parameters: HalfTruckParameters,
     /// Elements: the seven of the thesis first (k1..k7), then any other vertical
@@ -230,14 +247,15 @@ pub struct HalfTruck {
     pub damping: DofMatrix,
     /// Stiffness matrix K.
     pub stiffness: DofMatrix,
-    /// Road input matrices: generalised force `F = E_k y + E_c y'`, y = [y1, y2].
-    pub road_stiffness: SMatrix<f64, N_DOF, 2>,
+    /// Road input matrices: generalised force `F = E_k y + E_c y'`, `y` one input per
+    /// axle (`[y1, y2]` for two axles).
+    pub road_stiffness: DMatrix<f64>,
     /// See `road_stiffness`.
-    pub road_damping: SMatrix<f64, N_DOF, 2>,
+    pub road_damping: DMatrix<f64>,
     /// Each element's static load (compression positive) when the truck stands at its
     /// design geometry under gravity, N.
     pub static_force_n: Vec<f64>,
-    /// Wheelbase, m: the rear plates see a road event this far behind the front.
+    /// Wheelbase, m: the last axle's distance behind the front axle.
     pub wheelbase_m: f64,
 }
 
@@ -256,9 +274,9 @@ impl HalfTruck {
         })?;
         let mut m = self.clone();
         let e = &mut m.elements[i];
-        let bbt = e.b * e.b.transpose();
-        m.stiffness += bbt * (stiffness_n_m - e.stiffness_n_m);
-        m.damping += bbt * (damping_n_s_m - e.damping_n_s_m);
+        let bbt = &e.b * e.b.transpose();
+        m.stiffness += &bbt * (stiffness_n_m - e.stiffness_n_m);
+        m.damping += &bbt * (damping_n_s_m - e.damping_n_s_m);
         e.stiffness_n_m = stiffness_n_m;
         e.damping_n_s_m = damping_n_s_m;
         if let Some(k) = THESIS_GROUPS.iter().position(|g| *g == name) {
@@ -273,10 +291,53 @@ impl HalfTruck {
         self.elements.iter().position(|e| e.name == name)
     }
 
-    /// The axle input `[y1, y2]` of four plate values: the mean of each axle's plates.
-    pub fn axle_inputs(plates: &[f64; 4]) -> [f64; 2] {
+    /// Number of coordinates.
+    pub fn n_dof(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// Number of axles (road inputs).
+    pub fn n_axles(&self) -> usize {
+        self.axles.len()
+    }
+
+    /// The index of a coordinate in `q`.
+    pub fn index(&self, dof: HalfTruckDof) -> usize {
+        dof.index(self.n_axles())
+    }
+
+    /// Every coordinate, in the order of `q`.
+    pub fn dofs(&self) -> Vec<HalfTruckDof> {
+        HalfTruckDof::all(self.n_axles())
+    }
+
+    /// A coordinate's name (`front_axle`, `chassis`, `chassis_pitch`, `cabin`,
+    /// `cabin_pitch`, `seat`: the names the 3D truck's channels use).
+    pub fn dof_name(&self, dof: HalfTruckDof) -> String {
+        match dof {
+            HalfTruckDof::Axle(i) => format!("{}_axle", self.axles[i].name),
+            HalfTruckDof::ChassisBounce => "chassis".into(),
+            HalfTruckDof::ChassisPitch => "chassis_pitch".into(),
+            HalfTruckDof::CabinBounce => "cabin".into(),
+            HalfTruckDof::CabinPitch => "cabin_pitch".into(),
+            HalfTruckDof::Seat => "seat".into(),
+        }
+    }
+
+    /// The coordinate of a name (see [`HalfTruck::dof_name`]).
+    pub fn dof_of(&self, name: &str) -> Option<HalfTruckDof> {
+        self.dofs().into_iter().find(|d| self.dof_name(*d) == name)
+    }
+
+    /// The thesis' symbol of a coordinate.
+    pub fn dof_symbol(&self, dof: HalfTruckDof) -> String {
+        dof.symbol(self.n_axles())
+    }
+
+    /// The axle inputs of four plate values: the mean of each axle's plates.
+    pub fn axle_inputs(plates: &[f64; 4]) -> Vec<f64> {
         let at = |p: Plate| plates[p.index()];
-        [
+        vec![
             0.5 * (at(Plate::FrontLeft) + at(Plate::FrontRight)),
             0.5 * (at(Plate::RearLeft) + at(Plate::RearRight)),
         ]

@@ -2,10 +2,10 @@
 //! ([`super::modal`]): eigenvalues of the state matrix, shapes as null vectors of the
 //! quadratic pencil, and the one seat-mode rule.
 
-use nalgebra::{Complex, DMatrix, SMatrix, SVector};
+use nalgebra::{Complex, DMatrix, DVector};
 
 use super::modal::{self, SeatModeFacts};
-use super::{HalfTruck, HalfTruckDof, LinearError, N_DOF};
+use super::{HalfTruck, HalfTruckDof, LinearError};
 
 type C64 = Complex<f64>;
 
@@ -21,7 +21,7 @@ pub struct Mode {
     /// Damping ratio -Re(lambda) / |lambda|.
     pub damping_ratio: f64,
     /// Mode shape over `q`, scaled so that its largest component is 1 + 0j.
-    pub shape: SVector<C64, N_DOF>,
+    pub shape: DVector<C64>,
     /// Whether the eigenvalue is real (no oscillation).
     pub overdamped: bool,
     /// An overdamped mode's time constant `-1 / lambda`, s (`None` when it oscillates).
@@ -46,37 +46,24 @@ impl Modes {
     }
 }
 
-fn dynamic(m: &SMatrix<f64, N_DOF, N_DOF>) -> DMatrix<f64> {
-    DMatrix::from_column_slice(N_DOF, N_DOF, m.as_slice())
-}
-
 impl HalfTruck {
     /// The state matrix `A = [[0, I], [-M^-1 K, -M^-1 C]]` (by the shared builder).
-    pub fn state_matrix(&self) -> SMatrix<f64, 14, 14> {
-        let a = modal::state_matrix(
-            &dynamic(&self.mass),
-            &dynamic(&self.damping),
-            &dynamic(&self.stiffness),
-        )
-        .expect("the half truck's mass matrix is diagonal and positive");
-        SMatrix::<f64, 14, 14>::from_column_slice(a.as_slice())
+    pub fn state_matrix(&self) -> DMatrix<f64> {
+        modal::state_matrix(&self.mass, &self.damping, &self.stiffness)
+            .expect("the half truck's mass matrix is diagonal and positive")
     }
 
     /// Modes, refined, with the seat mode marked.
     pub fn modes(&self) -> Result<Modes, LinearError> {
-        let (m, c, k) = (
-            dynamic(&self.mass),
-            dynamic(&self.damping),
-            dynamic(&self.stiffness),
-        );
-        let pairs = modal::modes(&m, &c, &k)
+        let pairs = modal::modes(&self.mass, &self.damping, &self.stiffness)
             .ok_or_else(|| LinearError::BadArgument("the mass matrix is singular".into()))?;
-        let seat = HalfTruckDof::Seat.index();
+        let seat = self.index(HalfTruckDof::Seat);
+        let n = self.n_dof();
         let modes: Vec<Mode> = pairs
             .into_iter()
             .map(|p| {
-                let shape = SVector::<C64, N_DOF>::from_iterator(p.shape.iter().copied());
-                let energy: f64 = (0..N_DOF)
+                let shape = DVector::<C64>::from_iterator(n, p.shape.iter().copied());
+                let energy: f64 = (0..n)
                     .map(|i| self.mass[(i, i)] * shape[i].norm_sqr())
                     .sum();
                 Mode {
@@ -101,6 +88,6 @@ impl HalfTruck {
     }
 }
 
-pub(crate) fn inverse_diagonal(m: &SMatrix<f64, N_DOF, N_DOF>) -> SMatrix<f64, N_DOF, N_DOF> {
-    SMatrix::from_diagonal(&m.diagonal().map(|v| 1.0 / v))
+pub(crate) fn inverse_diagonal(m: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_diagonal(&m.diagonal().map(|v| 1.0 / v))
 }

@@ -6,10 +6,10 @@
 //! `D^-1 F = z0 - U (I + A G)^-1 A h`, where `z0 = D0^-1 F`, `U = D0^-1 B`, `G = B^T U`,
 //! `h = B^T z0`. Per design and frequency this costs a 2x2 complex solve.
 
-use nalgebra::{Complex, SVector};
+use nalgebra::Complex;
 
 use super::complex_solve::{pencil, solve};
-use super::{HalfTruck, HalfTruckDof, LinearError, N_DOF, RoadInput};
+use super::{DofVector, HalfTruck, HalfTruckDof, LinearError, RoadInput};
 
 type C64 = Complex<f64>;
 
@@ -66,30 +66,33 @@ impl MountSweep {
         let mut bare = model.clone();
         for i in [front, rear] {
             let e = &bare.elements[i];
-            let bbt = e.b * e.b.transpose();
-            bare.stiffness -= bbt * e.stiffness_n_m;
-            bare.damping -= bbt * e.damping_n_s_m;
+            let bbt = &e.b * e.b.transpose();
+            bare.stiffness -= &bbt * e.stiffness_n_m;
+            bare.damping -= &bbt * e.damping_n_s_m;
         }
-        let b = [model.elements[front].b, model.elements[rear].b];
-        let seat = HalfTruckDof::Seat.index();
-        let dot = |b: &SVector<f64, N_DOF>, x: &[C64; N_DOF]| -> C64 {
-            (0..N_DOF).map(|k| x[k] * b[k]).sum()
-        };
+        let b = [
+            model.elements[front].b.clone(),
+            model.elements[rear].b.clone(),
+        ];
+        let seat = model.index(HalfTruckDof::Seat);
+        let n = model.n_dof();
+        let dot = |b: &DofVector, x: &[C64]| -> C64 { (0..n).map(|k| x[k] * b[k]).sum() };
         let mut at = Vec::with_capacity(frequencies_hz.len());
         for &f in frequencies_hz {
             let w = std::f64::consts::TAU * f;
             // The cabin mounts do not touch the road: the road force is the truck's.
-            let force = model.road_force(w, &input.amplitudes(w));
+            let force = model.road_force(w, &input.amplitudes(w, &model.axles));
             let d0 = pencil(&bare.mass, &bare.damping, &bare.stiffness, C64::new(0.0, w));
             let fail = || {
                 LinearError::BadArgument(format!(
                     "the truck without cabin mounts is singular at {f} Hz"
                 ))
             };
-            let z0 = solve(d0, force).ok_or_else(fail)?;
-            let u: [[C64; N_DOF]; 2] = [
-                solve(d0, b[0].map(|v| C64::new(v, 0.0)).into()).ok_or_else(fail)?,
-                solve(d0, b[1].map(|v| C64::new(v, 0.0)).into()).ok_or_else(fail)?,
+            let z0 = solve(d0.clone(), force).ok_or_else(fail)?;
+            let complex = |b: &DofVector| b.iter().map(|v| C64::new(*v, 0.0)).collect();
+            let u: [Vec<C64>; 2] = [
+                solve(d0.clone(), complex(&b[0])).ok_or_else(fail)?,
+                solve(d0, complex(&b[1])).ok_or_else(fail)?,
             ];
             at.push(AtFrequency {
                 omega: w,

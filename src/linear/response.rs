@@ -2,47 +2,46 @@
 //! the matrix exponential with a first-order hold on the road input, so the response at
 //! the samples is exact for a road input that is linear between them.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector};
 
 use super::modes::inverse_diagonal;
-use super::{HalfElement, HalfTruck, HalfTruckDof, LinearError, N_DOF};
+use super::{HalfElement, HalfTruck, HalfTruckDof, LinearError};
 
-const NX: usize = 2 * N_DOF;
-const NU: usize = 4;
-type State = SVector<f64, NX>;
-type Input = SVector<f64, NU>;
+type State = DVector<f64>;
+type Input = DVector<f64>;
 
-/// The road input of the half truck at a fixed step: front (y1) and rear (y2) axle,
-/// each the mean of its two plates.
+/// The road input of the half truck at a fixed step: each axle's (front first), each the
+/// mean of its two plates.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RoadSamples {
     /// Sample interval, s.
     pub step_s: f64,
-    /// `[y1, y2]` per sample, m.
-    pub displacement_m: Vec<[f64; 2]>,
-    /// `[y1', y2']` per sample, m/s.
-    pub velocity_m_s: Vec<[f64; 2]>,
+    /// `[y1, y2, ...]` per sample, one per axle, m.
+    pub displacement_m: Vec<Vec<f64>>,
+    /// `[y1', y2', ...]` per sample, m/s.
+    pub velocity_m_s: Vec<Vec<f64>>,
 }
 
 /// The exact one-step map `x[n+1] = Phi x[n] + G0 u[n] + G1 u[n+1]`, with
-/// `u = [y1, y2, y1', y2']` held first-order between samples.
+/// `u = [y1 .. yN, y1' .. yN']` held first-order between samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Discretisation {
     /// Step, s.
     pub step_s: f64,
     /// `[Phi | G0 | G1]`.
-    pub step_matrix: SMatrix<f64, NX, { NX + 2 * NU }>,
+    pub step_matrix: DMatrix<f64>,
 }
 
 impl HalfTruck {
-    /// The input matrix `B` of `x' = A x + B u`, `u = [y1, y2, y1', y2']`.
-    pub fn input_matrix(&self) -> SMatrix<f64, NX, NU> {
+    /// The input matrix `B` of `x' = A x + B u`, `u = [y1 .. yN, y1' .. yN']`.
+    pub fn input_matrix(&self) -> DMatrix<f64> {
+        let (n, na) = (self.n_dof(), self.n_axles());
         let minv = inverse_diagonal(&self.mass);
-        let mut b = SMatrix::<f64, NX, NU>::zeros();
-        b.fixed_view_mut::<N_DOF, 2>(N_DOF, 0)
-            .copy_from(&(minv * self.road_stiffness));
-        b.fixed_view_mut::<N_DOF, 2>(N_DOF, 2)
-            .copy_from(&(minv * self.road_damping));
+        let mut b = DMatrix::<f64>::zeros(2 * n, 2 * na);
+        b.view_mut((n, 0), (n, na))
+            .copy_from(&(&minv * &self.road_stiffness));
+        b.view_mut((n, na), (n, na))
+            .copy_from(&(&minv * &self.road_damping));
         b
     }
 
@@ -55,25 +54,26 @@ impl HalfTruck {
                 "time step {step_s} s must be positive and finite"
             )));
         }
-        const NA: usize = NX + 2 * NU;
-        let mut aug = SMatrix::<f64, NA, NA>::zeros();
-        aug.fixed_view_mut::<NX, NX>(0, 0)
+        let (nx, nu) = (2 * self.n_dof(), 2 * self.n_axles());
+        let na = nx + 2 * nu;
+        let mut aug = DMatrix::<f64>::zeros(na, na);
+        aug.view_mut((0, 0), (nx, nx))
             .copy_from(&self.state_matrix());
-        aug.fixed_view_mut::<NX, NU>(0, NX)
+        aug.view_mut((0, nx), (nx, nu))
             .copy_from(&self.input_matrix());
-        aug.fixed_view_mut::<NU, NU>(NX, NX + NU)
-            .copy_from(&SMatrix::<f64, NU, NU>::identity());
-        let e = (aug * step_s).exp();
-        let phi = e.fixed_view::<NX, NX>(0, 0);
-        let gamma_a = e.fixed_view::<NX, NU>(0, NX);
-        let gamma_b = e.fixed_view::<NX, NU>(0, NX + NU) / step_s;
-        let mut step_matrix = SMatrix::<f64, NX, NA>::zeros();
-        step_matrix.fixed_view_mut::<NX, NX>(0, 0).copy_from(&phi);
+        aug.view_mut((nx, nx + nu), (nu, nu))
+            .copy_from(&DMatrix::<f64>::identity(nu, nu));
+        let e = super::expm::exp(&(aug * step_s));
+        let phi = e.view((0, 0), (nx, nx));
+        let gamma_a = e.view((0, nx), (nx, nu));
+        let gamma_b = e.view((0, nx + nu), (nx, nu)) / step_s;
+        let mut step_matrix = DMatrix::<f64>::zeros(nx, na);
+        step_matrix.view_mut((0, 0), (nx, nx)).copy_from(&phi);
         step_matrix
-            .fixed_view_mut::<NX, NU>(0, NX)
-            .copy_from(&(gamma_a - gamma_b));
+            .view_mut((0, nx), (nx, nu))
+            .copy_from(&(gamma_a - &gamma_b));
         step_matrix
-            .fixed_view_mut::<NX, NU>(0, NX + NU)
+            .view_mut((0, nx + nu), (nx, nu))
             .copy_from(&gamma_b);
         if !step_matrix.iter().all(|v| v.is_finite()) {
             return Err(LinearError::BadArgument(format!(
@@ -94,25 +94,35 @@ impl HalfTruck {
                 "road displacement and velocity have different lengths".into(),
             ));
         }
+        let (nd, na) = (self.n_dof(), self.n_axles());
+        let (nx, nu) = (2 * nd, 2 * na);
+        if let Some(bad) = road
+            .displacement_m
+            .iter()
+            .chain(&road.velocity_m_s)
+            .find(|y| y.len() != na)
+        {
+            return Err(LinearError::BadArgument(format!(
+                "a road sample has {} axle inputs; the half truck has {na} axles",
+                bad.len()
+            )));
+        }
         let disc = self.discretise(road.step_s)?;
         let input: Vec<Input> = road
             .displacement_m
             .iter()
             .zip(&road.velocity_m_s)
-            .map(|(y, v)| Input::new(y[0], y[1], v[0], v[1]))
+            .map(|(y, v)| Input::from_iterator(nu, y.iter().chain(v).copied()))
             .collect();
         let mut state = Vec::with_capacity(n);
-        let mut x = State::zeros();
-        let phi = disc.step_matrix.fixed_view::<NX, NX>(0, 0).into_owned();
-        let g0 = disc.step_matrix.fixed_view::<NX, NU>(0, NX).into_owned();
-        let g1 = disc
-            .step_matrix
-            .fixed_view::<NX, NU>(0, NX + NU)
-            .into_owned();
+        let mut x = State::zeros(nx);
+        let phi = disc.step_matrix.view((0, 0), (nx, nx)).into_owned();
+        let g0 = disc.step_matrix.view((0, nx), (nx, nu)).into_owned();
+        let g1 = disc.step_matrix.view((0, nx + nu), (nx, nu)).into_owned();
         for i in 0..n {
-            state.push(x);
+            state.push(x.clone());
             if i + 1 < n {
-                x = phi * x + g0 * input[i] + g1 * input[i + 1];
+                x = &phi * &x + &g0 * &input[i] + &g1 * &input[i + 1];
             }
         }
         let a = self.state_matrix();
@@ -121,9 +131,10 @@ impl HalfTruck {
             step_s: road.step_s,
             state,
             input,
-            accel_from_state: a.fixed_view::<N_DOF, NX>(N_DOF, 0).into_owned(),
-            accel_from_input: b.fixed_view::<N_DOF, NU>(N_DOF, 0).into_owned(),
+            accel_from_state: a.view((nd, 0), (nd, nx)).into_owned(),
+            accel_from_input: b.view((nd, 0), (nd, nu)).into_owned(),
             elements: self.elements.clone(),
+            n_axles: na,
         })
     }
 }
@@ -135,12 +146,13 @@ pub struct LinearResponse {
     /// Sample interval, s.
     pub step_s: f64,
     /// `x = [q, q']` per sample, from the static equilibrium.
-    pub state: Vec<SVector<f64, NX>>,
-    /// `u = [y1, y2, y1', y2']` per sample.
-    pub input: Vec<SVector<f64, NU>>,
-    accel_from_state: SMatrix<f64, N_DOF, NX>,
-    accel_from_input: SMatrix<f64, N_DOF, NU>,
+    pub state: Vec<DVector<f64>>,
+    /// `u = [y1 .. yN, y1' .. yN']` per sample.
+    pub input: Vec<DVector<f64>>,
+    accel_from_state: DMatrix<f64>,
+    accel_from_input: DMatrix<f64>,
     elements: Vec<HalfElement>,
+    n_axles: usize,
 }
 
 impl LinearResponse {
@@ -159,23 +171,27 @@ impl LinearResponse {
         (0..self.len()).map(|i| i as f64 * self.step_s).collect()
     }
 
+    fn n_dof(&self) -> usize {
+        self.accel_from_state.nrows()
+    }
+
     /// Displacement of a coordinate from equilibrium (m or rad).
     pub fn displacement(&self, dof: HalfTruckDof) -> Vec<f64> {
-        self.state.iter().map(|x| x[dof.index()]).collect()
+        let i = dof.index(self.n_axles);
+        self.state.iter().map(|x| x[i]).collect()
     }
 
     /// Velocity of a coordinate (m/s or rad/s).
     pub fn velocity(&self, dof: HalfTruckDof) -> Vec<f64> {
-        self.state.iter().map(|x| x[N_DOF + dof.index()]).collect()
+        let i = self.n_dof() + dof.index(self.n_axles);
+        self.state.iter().map(|x| x[i]).collect()
     }
 
     /// Acceleration of a coordinate from the equations of motion at each sample
     /// (m/s^2 or rad/s^2).
     pub fn acceleration(&self, dof: HalfTruckDof) -> Vec<f64> {
-        let (ra, rb) = (
-            self.accel_from_state.row(dof.index()),
-            self.accel_from_input.row(dof.index()),
-        );
+        let i = dof.index(self.n_axles);
+        let (ra, rb) = (self.accel_from_state.row(i), self.accel_from_input.row(i));
         self.state
             .iter()
             .zip(&self.input)
@@ -190,8 +206,8 @@ impl LinearResponse {
             .iter()
             .zip(&self.input)
             .map(|(x, u)| {
-                let q = x.fixed_rows::<N_DOF>(0);
-                e.b.dot(&q) - e.road.map_or(0.0, |a| u[a as usize])
+                let q = x.rows(0, self.n_dof());
+                e.b.dot(&q) - e.road.map_or(0.0, |a| u[a])
             })
             .collect()
     }
@@ -203,8 +219,8 @@ impl LinearResponse {
             .iter()
             .zip(&self.input)
             .map(|(x, u)| {
-                let v = x.fixed_rows::<N_DOF>(N_DOF);
-                e.b.dot(&v) - e.road.map_or(0.0, |a| u[2 + a as usize])
+                let v = x.rows(self.n_dof(), self.n_dof());
+                e.b.dot(&v) - e.road.map_or(0.0, |a| u[self.n_axles + a])
             })
             .collect()
     }

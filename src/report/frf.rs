@@ -92,10 +92,10 @@ fn linear(truck: &Truck, r: &FrfRequest) -> Result<Response, FrfError> {
     let model = HalfTruck::from_truck(truck)?;
     let (output, unit) = half_truck_output(r.output, &model)?;
     let input = match (r.input, r.speed_kmh) {
-        ("front", None) => RoadInput::Front,
-        ("rear", None) => RoadInput::Rear,
-        ("both", None) => RoadInput::Both { delay_s: 0.0 },
-        ("both", Some(v)) => RoadInput::at_speed(model.wheelbase_m, v * KMH_TO_M_S)?,
+        ("front", None) => RoadInput::Axle(0),
+        ("rear", None) => RoadInput::Axle(model.n_axles() - 1),
+        ("both", None) => RoadInput::InPhase,
+        ("both", Some(v)) => RoadInput::at_speed(v * KMH_TO_M_S)?,
         ("front" | "rear", Some(_)) => {
             return Err(bad("--speed-kmh applies to --input both".into()));
         }
@@ -148,16 +148,19 @@ fn three_d(truck: &Truck, r: &FrfRequest) -> Result<Response, FrfError> {
 
 /// A half-truck output by name, with its unit.
 fn half_truck_output(text: &str, model: &HalfTruck) -> Result<(FrfOutput, &'static str), FrfError> {
-    for d in HalfTruckDof::ALL {
-        if d.name() == text {
-            return Ok((FrfOutput::Dof(d), if d.is_rotation() { "rad" } else { "m" }));
-        }
+    if let Some(d) = model.dof_of(text) {
+        return Ok((FrfOutput::Dof(d), if d.is_rotation() { "rad" } else { "m" }));
     }
     let (group, what) = text.split_once('.').unwrap_or((text, "deflection"));
     let Some(i) = model.element_index(group) else {
         return Err(bad(format!(
             "--output '{text}': not a coordinate ({}) or an element group ({})",
-            HalfTruckDof::ALL.map(|d| d.name()).join(", "),
+            model
+                .dofs()
+                .into_iter()
+                .map(|d| model.dof_name(d))
+                .collect::<Vec<_>>()
+                .join(", "),
             model
                 .elements
                 .iter()
@@ -200,10 +203,25 @@ pub fn plates_of(text: &str) -> Result<[bool; 4], FrfError> {
     Ok(mask)
 }
 
+/// The half truck's coordinate of a name, for the 3D truck's channel of the same name
+/// (the thesis truck's names: each axle `NAME_axle`, `chassis`, `chassis_pitch`, `cabin`,
+/// `cabin_pitch`, `seat`).
+fn thesis_dof(text: &str) -> Option<HalfTruckDof> {
+    Some(match text {
+        "chassis" => HalfTruckDof::ChassisBounce,
+        "chassis_pitch" => HalfTruckDof::ChassisPitch,
+        "cabin" => HalfTruckDof::CabinBounce,
+        "cabin_pitch" => HalfTruckDof::CabinPitch,
+        "seat" => HalfTruckDof::Seat,
+        t if t.ends_with("_axle") => HalfTruckDof::Axle(0),
+        _ => return None,
+    })
+}
+
 /// The 3D channel of an output name: the half truck's names, or a channel itself.
 pub fn channel_of(text: &str, truck: &Truck) -> String {
-    if let Some(d) = HalfTruckDof::ALL.iter().find(|d| d.name() == text) {
-        return names::dof(d.name(), d.is_rotation())[0].clone();
+    if let Some(d) = thesis_dof(text) {
+        return names::dof(text, d.is_rotation())[0].clone();
     }
     let (group, what) = text.split_once('.').unwrap_or((text, "deflection"));
     if let Some(e) = truck.group(group).next() {

@@ -3,7 +3,7 @@
 
 use serde_json::{Value, json};
 
-use crate::linear::{HalfTruck, HalfTruckDof, LinearError};
+use crate::linear::{HalfTruck, LinearError};
 use crate::multibody::{LinearisedModes, MultibodyError, MultibodyModel, NonlinearEffects};
 use crate::vehicle::Truck;
 
@@ -62,7 +62,7 @@ pub fn linear_modes_json(truck: &Truck) -> Result<Value, ModesError> {
         "scenario": truck.variant.scenario,
         "seat_damped_hz": seat_hz,
         "seat_mode": modes.seat,
-        "dofs": HalfTruckDof::ALL.iter().map(|d| d.symbol()).collect::<Vec<_>>(),
+        "dofs": model.dofs().into_iter().map(|d| model.dof_symbol(d)).collect::<Vec<_>>(),
         "modes": list,
         "warnings": truck.warnings,
     }))

@@ -1,7 +1,7 @@
 //! The half truck driven by the plates: each axle's input the mean of its two plates,
 //! its series in the shape every model's has.
 
-use crate::linear::{HalfTruck, HalfTruckDof, LinearError, LinearResponse, RoadSamples};
+use crate::linear::{HalfTruck, LinearError, LinearResponse, RoadSamples};
 use crate::series::{Series, names};
 use crate::vehicle::Plate;
 
@@ -32,8 +32,8 @@ pub fn linear_series(
         time_s: response.time_s(),
         ..Series::default()
     };
-    for dof in HalfTruckDof::ALL {
-        let [d, v, a] = names::dof(dof.name(), dof.is_rotation());
+    for dof in model.dofs() {
+        let [d, v, a] = names::dof(&model.dof_name(dof), dof.is_rotation());
         s.push(d, response.displacement(dof));
         s.push(v, response.velocity(dof));
         s.push(a, response.acceleration(dof));

@@ -114,7 +114,7 @@ pub fn run(
             let summary = out.summary();
             let half = HalfTruck::from_truck(&out.truck)?;
             let h = half.frequency_response(
-                RoadInput::Both { delay_s: 0.0 },
+                RoadInput::InPhase,
                 FrfOutput::Dof(HalfTruckDof::Seat),
                 Quantity::Displacement,
                 &f,

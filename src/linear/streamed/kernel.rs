@@ -4,13 +4,15 @@
 // The lane loops index several arrays by one lane index: the form the compiler vectorises.
 #![allow(clippy::needless_range_loop)]
 
-use super::{MAX_ELEMENTS, ModalDesign, NOUT, NU, NX};
+use super::{MAX_ELEMENTS, ModalDesign, NOUT};
 use crate::comfort::{WeightingFilter, WeightingLanes};
 
 /// [`LANES`] designs laid out lane-innermost: the oscillating modes' numbers as
-/// `[mode][re, im][lane]`, the real (overdamped) modes' as `[mode][lane]` (half the work).
+/// `[mode][re, im][lane]`, the real (overdamped) modes' as `[mode][lane]` (half the work),
+/// for a half truck of `NX` states and `NU` inputs (its sizes fixed at compile time: the
+/// loops over them are unrolled and vectorised as they were for the thesis truck's).
 #[derive(Clone)]
-pub(crate) struct Kernel<const L: usize> {
+pub(crate) struct Kernel<const L: usize, const NX: usize, const NU: usize> {
     pub(crate) outputs: usize,
     out_direct: [[[f64; L]; NU]; NOUT],
     modes: usize,
@@ -25,7 +27,7 @@ pub(crate) struct Kernel<const L: usize> {
     real_out: [[[f64; L]; NX]; NOUT],
 }
 
-impl<const L: usize> Default for Kernel<L> {
+impl<const L: usize, const NX: usize, const NU: usize> Default for Kernel<L, NX, NU> {
     fn default() -> Self {
         Kernel {
             outputs: 0,
@@ -44,7 +46,7 @@ impl<const L: usize> Default for Kernel<L> {
     }
 }
 
-impl<const L: usize> Kernel<L> {
+impl<const L: usize, const NX: usize, const NU: usize> Kernel<L, NX, NU> {
     pub(crate) fn set_lane(&mut self, l: usize, d: &ModalDesign) {
         let (mut jc, mut jr) = (0, 0);
         for (m, &real) in d.real.iter().enumerate() {
@@ -125,8 +127,8 @@ impl MulAdd for Fused {
     }
 }
 
-pub(crate) fn run_kernel<const L: usize>(
-    k: &Kernel<L>,
+pub(crate) fn run_kernel<const L: usize, const NX: usize, const NU: usize>(
+    k: &Kernel<L, NX, NU>,
     input: &[[f64; NU]],
     filter: &WeightingFilter,
 ) -> Sums<L> {
@@ -135,22 +137,22 @@ pub(crate) fn run_kernel<const L: usize>(
         // SAFETY: the CPU supports AVX2 and FMA, checked just above.
         return unsafe { run_kernel_avx2(k, input, filter) };
     }
-    kernel_body::<L, Separate>(k, input, filter)
+    kernel_body::<L, NX, NU, Separate>(k, input, filter)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn run_kernel_avx2<const L: usize>(
-    k: &Kernel<L>,
+unsafe fn run_kernel_avx2<const L: usize, const NX: usize, const NU: usize>(
+    k: &Kernel<L, NX, NU>,
     input: &[[f64; NU]],
     filter: &WeightingFilter,
 ) -> Sums<L> {
-    kernel_body::<L, Fused>(k, input, filter)
+    kernel_body::<L, NX, NU, Fused>(k, input, filter)
 }
 
 #[inline(always)]
-fn kernel_body<const L: usize, M: MulAdd>(
-    k: &Kernel<L>,
+fn kernel_body<const L: usize, const NX: usize, const NU: usize, M: MulAdd>(
+    k: &Kernel<L, NX, NU>,
     input: &[[f64; NU]],
     filter: &WeightingFilter,
 ) -> Sums<L> {
@@ -278,13 +280,13 @@ mod tests {
             displacement_m: (0..n)
                 .map(|i| {
                     let t = i as f64 * step_s;
-                    [0.02 * (9.0 * t).sin(), 0.02 * (9.0 * t - 1.0).sin()]
+                    vec![0.02 * (9.0 * t).sin(), 0.02 * (9.0 * t - 1.0).sin()]
                 })
                 .collect(),
             velocity_m_s: (0..n)
                 .map(|i| {
                     let t = i as f64 * step_s;
-                    [0.18 * (9.0 * t).cos(), 0.18 * (9.0 * t - 1.0).cos()]
+                    vec![0.18 * (9.0 * t).cos(), 0.18 * (9.0 * t - 1.0).cos()]
                 })
                 .collect(),
         };
@@ -292,15 +294,16 @@ mod tests {
         let mounts = [h.element_index("cabin_mount_front").unwrap()];
         let modes = h.modes().unwrap();
         let design = ModalDesign::new(&h, &modes, step_s, &mounts).unwrap();
-        let mut k = Kernel::<4> {
+        let mut k = Kernel::<4, 14, 4> {
             outputs: 2,
             ..Default::default()
         };
         for l in 0..4 {
             k.set_lane(l, &design);
         }
-        let baseline = kernel_body::<4, Separate>(&k, &road.input, &road.filter);
-        let chosen = run_kernel(&k, &road.input, &road.filter);
+        let input = road.input::<4>();
+        let baseline = kernel_body::<4, 14, 4, Separate>(&k, input, &road.filter);
+        let chosen = run_kernel(&k, input, &road.filter);
         for l in 0..4 {
             let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
             assert!(baseline.weighted_square[l] > 0.0);

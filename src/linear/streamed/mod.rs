@@ -16,17 +16,15 @@
 //! double eigenvalue at critical damping) takes the dense step of
 //! [`HalfTruck::simulate`] instead.
 
-use nalgebra::{Complex, SMatrix, SVector};
+use nalgebra::{Complex, DMatrix, DVector};
 
 mod kernel;
 
-use super::{HalfTruck, HalfTruckDof, LinearError, Modes, N_DOF, RoadSamples};
+use super::{HalfTruck, HalfTruckDof, LinearError, Modes, RoadSamples};
 use crate::comfort::{Weighting, WeightingFilter};
 use kernel::{Kernel, Sums, run_kernel};
 
 type C64 = Complex<f64>;
-pub(crate) const NX: usize = 2 * N_DOF;
-pub(crate) const NU: usize = 4;
 /// Designs stepped together.
 pub const LANES: usize = 8;
 /// Most elements whose deflection a study follows.
@@ -58,7 +56,10 @@ pub struct StudyResponse {
 #[derive(Debug, Clone)]
 pub struct StudyRoad {
     samples: RoadSamples,
-    input: Vec<[f64; NU]>,
+    /// `u = [y1 .. yN, y1' .. yN']` per sample, one after the other.
+    input: Vec<f64>,
+    /// Inputs per sample (`2 N`).
+    nu: usize,
     filter: WeightingFilter,
 }
 
@@ -72,15 +73,20 @@ impl StudyRoad {
         }
         let filter = WeightingFilter::new(Weighting::Wk, 1.0 / samples.step_s)
             .map_err(|e| LinearError::BadArgument(e.to_string()))?;
-        let input = samples
-            .displacement_m
-            .iter()
-            .zip(&samples.velocity_m_s)
-            .map(|(y, v)| [y[0], y[1], v[0], v[1]])
-            .collect();
+        let nu = 2 * samples.displacement_m.first().map_or(0, Vec::len);
+        let mut input = Vec::with_capacity(nu * samples.displacement_m.len());
+        for (y, v) in samples.displacement_m.iter().zip(&samples.velocity_m_s) {
+            if 2 * y.len() != nu || v.len() != y.len() {
+                return Err(LinearError::BadArgument(
+                    "the road's samples do not all have one input per axle".into(),
+                ));
+            }
+            input.extend(y.iter().chain(v));
+        }
         Ok(StudyRoad {
             samples,
             input,
+            nu,
             filter,
         })
     }
@@ -88,6 +94,16 @@ impl StudyRoad {
     /// The samples.
     pub fn samples(&self) -> &RoadSamples {
         &self.samples
+    }
+
+    /// The inputs per sample, as the kernel of `NU` inputs reads them.
+    pub(crate) fn input<const NU: usize>(&self) -> &[[f64; NU]] {
+        self.input.as_chunks::<NU>().0
+    }
+
+    /// Samples.
+    fn len(&self) -> usize {
+        self.input.len() / self.nu.max(1)
     }
 }
 
@@ -131,6 +147,23 @@ pub fn study_responses(
     out
 }
 
+/// The lanes' sums of `designs` (each its modal design, or none for the dense step) on the
+/// kernel of a half truck of `NX` states and `NU` inputs.
+fn modal_sums<const NX: usize, const NU: usize>(
+    designs: &[Option<ModalDesign>],
+    road: &StudyRoad,
+    outputs: usize,
+) -> Sums<LANES> {
+    let mut kernel = Box::new(Kernel::<LANES, NX, NU>::default());
+    kernel.outputs = outputs;
+    for (l, d) in designs.iter().enumerate() {
+        if let Some(d) = d {
+            kernel.set_lane(l, d);
+        }
+    }
+    run_kernel(&kernel, road.input::<NU>(), &road.filter)
+}
+
 fn chunk_responses(
     chunk: &[&HalfTruck],
     road: &StudyRoad,
@@ -140,25 +173,36 @@ fn chunk_responses(
         .iter()
         .map(|h| h.modes().map_err(|e| e.to_string()))
         .collect();
-    let mut kernel = Box::new(Kernel::<LANES>::default());
-    kernel.outputs = 1 + elements.len();
-    let mut modal = [false; LANES];
-    for (l, (h, m)) in chunk.iter().zip(&modes).enumerate() {
-        if let Some(d) = m
-            .as_ref()
-            .ok()
-            .and_then(|m| ModalDesign::new(h, m, road.samples.step_s, elements))
-        {
-            kernel.set_lane(l, &d);
-            modal[l] = true;
-        }
-    }
-    let sums = if modal.iter().any(|m| *m) {
-        run_kernel(&kernel, &road.input, &road.filter)
-    } else {
+    // The kernel's sizes are fixed at compile time: a truck of two, three or four axles
+    // (and its road) is stepped in modal coordinates, another densely.
+    let sizes = chunk.first().map(|h| (2 * h.n_dof(), 2 * h.n_axles()));
+    let kernel_fits = matches!(sizes, Some((14, 4) | (16, 6) | (18, 8)))
+        && sizes.is_some_and(|(_, nu)| nu == road.nu)
+        && chunk
+            .iter()
+            .all(|h| Some((2 * h.n_dof(), 2 * h.n_axles())) == sizes);
+    let designs: Vec<Option<ModalDesign>> = chunk
+        .iter()
+        .zip(&modes)
+        .map(|(h, m)| {
+            m.as_ref()
+                .ok()
+                .filter(|_| kernel_fits)
+                .and_then(|m| ModalDesign::new(h, m, road.samples.step_s, elements))
+        })
+        .collect();
+    let modal: Vec<bool> = designs.iter().map(Option::is_some).collect();
+    let outputs = 1 + elements.len();
+    let sums = if !modal.iter().any(|m| *m) {
         Sums::default()
+    } else {
+        match sizes {
+            Some((14, 4)) => modal_sums::<14, 4>(&designs, road, outputs),
+            Some((16, 6)) => modal_sums::<16, 6>(&designs, road, outputs),
+            _ => modal_sums::<18, 8>(&designs, road, outputs),
+        }
     };
-    let n = road.input.len().max(1) as f64;
+    let n = road.len().max(1) as f64;
     chunk
         .iter()
         .zip(modes)
@@ -209,10 +253,10 @@ pub(crate) struct ModalDesign {
     /// Whether each mode is real (its numbers then have no imaginary part).
     pub(crate) real: Vec<bool>,
     pub(crate) mu: Vec<C64>,
-    pub(crate) drive: Vec<[C64; NU]>,
-    pub(crate) start: Vec<[C64; NU]>,
+    pub(crate) drive: Vec<Vec<C64>>,
+    pub(crate) start: Vec<Vec<C64>>,
     pub(crate) out_modal: Vec<Vec<C64>>,
-    pub(crate) out_direct: Vec<[f64; NU]>,
+    pub(crate) out_direct: Vec<Vec<f64>>,
 }
 
 impl ModalDesign {
@@ -222,48 +266,49 @@ impl ModalDesign {
             .iter()
             .map(|m| if m.overdamped { 1 } else { 2 })
             .sum();
-        if kept != NX || modes.modes.iter().any(|m| m.eigenvalue.norm() == 0.0) {
+        let (nd, nx, nu) = (h.n_dof(), 2 * h.n_dof(), 2 * h.n_axles());
+        if kept != nx || modes.modes.iter().any(|m| m.eigenvalue.norm() == 0.0) {
             return None;
         }
         let a = h.state_matrix();
         let b = h.input_matrix();
-        let mut rows: Vec<(SMatrix<f64, 1, NX>, [f64; NU])> = Vec::with_capacity(NOUT);
-        let seat = N_DOF + HalfTruckDof::Seat.index();
+        let mut rows: Vec<(DMatrix<f64>, Vec<f64>)> = Vec::with_capacity(NOUT);
+        let seat = nd + h.index(HalfTruckDof::Seat);
         rows.push((
-            a.fixed_view::<1, NX>(seat, 0).into_owned(),
-            std::array::from_fn(|i| b[(seat, i)]),
+            a.view((seat, 0), (1, nx)).into_owned(),
+            (0..nu).map(|i| b[(seat, i)]).collect(),
         ));
         for &i in elements {
             let e = h.elements.get(i)?;
-            let mut c = SMatrix::<f64, 1, NX>::zeros();
-            c.fixed_view_mut::<1, N_DOF>(0, 0)
-                .copy_from(&e.b.transpose());
-            let mut d = [0.0; NU];
+            let mut c = DMatrix::<f64>::zeros(1, nx);
+            c.view_mut((0, 0), (1, nd)).copy_from(&e.b.transpose());
+            let mut d = vec![0.0; nu];
             if let Some(axle) = e.road {
-                d[axle as usize] = -1.0;
+                d[axle] = -1.0;
             }
             rows.push((c, d));
         }
-        let mut identity = SMatrix::<f64, NX, NX>::zeros();
+        let mut identity = DMatrix::<f64>::zeros(nx, nx);
         let mut design = ModalDesign {
-            real: Vec::with_capacity(NX),
-            mu: Vec::with_capacity(NX),
-            drive: Vec::with_capacity(NX),
-            start: Vec::with_capacity(NX),
-            out_modal: vec![Vec::with_capacity(NX); rows.len()],
-            out_direct: rows.iter().map(|r| r.1).collect(),
+            real: Vec::with_capacity(nx),
+            mu: Vec::with_capacity(nx),
+            drive: Vec::with_capacity(nx),
+            start: Vec::with_capacity(nx),
+            out_modal: vec![Vec::with_capacity(nx); rows.len()],
+            out_direct: rows.iter().map(|r| r.1.clone()).collect(),
         };
         for m in &modes.modes {
             let weight = if m.overdamped { 1.0 } else { 2.0 };
             let lam = m.eigenvalue;
             let (v, r) = eigenvector_pair(h, lam, &m.shape)?;
-            let vr = v * r;
+            let vr = &v * &r;
             identity += vr.map(|z| z.re * weight);
-            let beta: [C64; NU] =
-                std::array::from_fn(|i| (0..NX).map(|k| r[k] * b[(k, i)]).sum::<C64>());
+            let beta: Vec<C64> = (0..nu)
+                .map(|i| (0..nx).map(|k| r[k] * b[(k, i)]).sum::<C64>())
+                .collect();
             let (mu, g_a, g_b) = hold_gains(lam, step_s);
             for (o, (c, _)) in rows.iter().enumerate() {
-                let cv: C64 = (0..NX).map(|k| v[k] * c[k]).sum::<C64>() * weight;
+                let cv: C64 = (0..nx).map(|k| v[k] * c[k]).sum::<C64>() * weight;
                 design.out_modal[o].push(cv);
                 for (i, bi) in beta.iter().enumerate() {
                     design.out_direct[o][i] += (cv * bi * g_b / step_s).re;
@@ -271,12 +316,16 @@ impl ModalDesign {
             }
             design.real.push(m.overdamped);
             design.mu.push(mu);
-            design.start.push(beta.map(|bi| bi * g_b / step_s));
             design
-                .drive
-                .push(beta.map(|bi| bi * (mu * g_b / step_s + g_a - g_b / step_s)));
+                .start
+                .push(beta.iter().map(|bi| bi * g_b / step_s).collect());
+            design.drive.push(
+                beta.iter()
+                    .map(|bi| bi * (mu * g_b / step_s + g_a - g_b / step_s))
+                    .collect(),
+            );
         }
-        let error = (identity - SMatrix::<f64, NX, NX>::identity()).abs().max();
+        let error = (identity - DMatrix::<f64>::identity(nx, nx)).abs().max();
         let finite = design.drive.iter().flatten().all(|z| z.is_finite());
         (error <= MODAL_TOLERANCE && finite).then_some(design)
     }
@@ -291,31 +340,29 @@ impl ModalDesign {
 fn eigenvector_pair(
     h: &HalfTruck,
     lam: C64,
-    shape: &SVector<C64, N_DOF>,
-) -> Option<(SVector<C64, NX>, SMatrix<C64, 1, NX>)> {
-    let c = |m: &SMatrix<f64, N_DOF, N_DOF>| m.map(|v| C64::new(v, 0.0));
+    shape: &DVector<C64>,
+) -> Option<(DVector<C64>, DMatrix<C64>)> {
+    let n = h.n_dof();
+    let c = |m: &DMatrix<f64>| m.map(|v| C64::new(v, 0.0));
     let (m, cd, k) = (c(&h.mass), c(&h.damping), c(&h.stiffness));
     let shift = lam * (1.0 + 1e-13);
-    let p = m * (shift * shift) + cd * shift + k;
-    let phi = null_vector(p, *shape)?;
-    let psi = null_vector(p.transpose(), SVector::from_element(C64::new(1.0, 0.0)))?;
-    let mut v = SVector::<C64, NX>::zeros();
-    v.fixed_rows_mut::<N_DOF>(0).copy_from(&phi);
-    v.fixed_rows_mut::<N_DOF>(N_DOF).copy_from(&(phi * lam));
-    let mut y = SMatrix::<C64, 1, NX>::zeros();
-    y.fixed_columns_mut::<N_DOF>(0)
-        .copy_from(&(-(k.transpose() * psi) / lam).transpose());
-    y.fixed_columns_mut::<N_DOF>(N_DOF)
-        .copy_from(&(m.transpose() * psi).transpose());
-    let norm = (y * v)[(0, 0)];
+    let p = &m * (shift * shift) + &cd * shift + &k;
+    let phi = null_vector(p.clone(), shape.clone())?;
+    let psi = null_vector(p.transpose(), DVector::from_element(n, C64::new(1.0, 0.0)))?;
+    let mut v = DVector::<C64>::zeros(2 * n);
+    v.rows_mut(0, n).copy_from(&phi);
+    v.rows_mut(n, n).copy_from(&(&phi * lam));
+    let mut y = DMatrix::<C64>::zeros(1, 2 * n);
+    y.columns_mut(0, n)
+        .copy_from(&(-(k.transpose() * &psi) / lam).transpose());
+    y.columns_mut(n, n)
+        .copy_from(&(m.transpose() * &psi).transpose());
+    let norm = (&y * &v)[(0, 0)];
     (norm.norm() > 0.0).then(|| (v, y / norm))
 }
 
 /// Two steps of inverse iteration on the nearly singular `p` from `start`.
-fn null_vector(
-    p: SMatrix<C64, N_DOF, N_DOF>,
-    start: SVector<C64, N_DOF>,
-) -> Option<SVector<C64, N_DOF>> {
+fn null_vector(p: DMatrix<C64>, start: DVector<C64>) -> Option<DVector<C64>> {
     let lu = p.lu();
     let mut x = start;
     for _ in 0..2 {

@@ -182,7 +182,7 @@ fn frequency_domain(
     wk2: &[f64],
 ) -> Result<Metrics, String> {
     let v = road.speed_m_s().map_err(|e| e.to_string())?;
-    let input = RoadInput::at_speed(half.wheelbase_m, v).map_err(|e| e.to_string())?;
+    let input = RoadInput::at_speed(v).map_err(|e| e.to_string())?;
     let n_el = half.elements.len();
     let (mut a2, mut aw2) = (0.0, 0.0);
     let mut d2 = vec![0.0; n_el];
@@ -193,14 +193,14 @@ fn frequency_domain(
         }
         let omega = std::f64::consts::TAU * f;
         let (q, y) = half.harmonic_response(input, f);
-        let seat = q[HalfTruckDof::Seat.index()] * (-omega * omega);
+        let seat = q[half.index(HalfTruckDof::Seat)] * (-omega * omega);
         let s = seat.norm_sqr() * w;
         a2 += s;
         aw2 += s * wk;
         for (i, e) in half.elements.iter().enumerate() {
             let mut d: Complex<f64> = (0..q.len()).map(|j| q[j] * e.b[j]).sum();
             if let Some(axle) = e.road {
-                d -= y[axle as usize];
+                d -= y[axle];
             }
             let force = d * Complex::new(e.stiffness_n_m, omega * e.damping_n_s_m);
             d2[i] += d.norm_sqr() * w;

@@ -217,7 +217,7 @@ fn transmissibility_families(
                 let v = mount_values(result.mounts, base_values, k, c);
                 let h = with_mounts(&half, v)?;
                 let t = h.frequency_response(
-                    RoadInput::Both { delay_s: 0.0 },
+                    RoadInput::InPhase,
                     FrfOutput::Dof(HalfTruckDof::Seat),
                     Quantity::Displacement,
                     &f,

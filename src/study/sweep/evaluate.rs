@@ -74,11 +74,7 @@ impl FrequencyDomain {
     pub(super) fn new(half: &HalfTruck, road: &IsoRoad) -> Result<Self, StudyError> {
         let v = road.speed_m_s()?;
         let q = road.quadrature()?;
-        let sweep = MountSweep::new(
-            half,
-            RoadInput::at_speed(half.wheelbase_m, v)?,
-            &q.frequencies_hz,
-        )?;
+        let sweep = MountSweep::new(half, RoadInput::at_speed(v)?, &q.frequencies_hz)?;
         let (weight_m2, wk2) = (q.weight_m2, q.wk2);
         Ok(FrequencyDomain {
             sweep,
