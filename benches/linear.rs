@@ -18,7 +18,7 @@ fn model() -> HalfTruck {
 fn bench(c: &mut Criterion) {
     let m = model();
     let ex = Excitation::thesis_bump(m.wheelbase_m);
-    let road = road_samples(&ex.sample(1e-3, 10_001));
+    let road = road_samples(&ex.sample(&truckride::vehicle::Plates::default(), 1e-3, 10_001));
     c.bench_function("linear bump response 10 s at 1 kHz (simulate)", |b| {
         b.iter(|| black_box(m.simulate(black_box(&road)).unwrap()))
     });
@@ -26,7 +26,8 @@ fn bench(c: &mut Criterion) {
         "linear bump response 10 s at 1 kHz (sample road, simulate, seat acceleration)",
         |b| {
             b.iter(|| {
-                let road = road_samples(&ex.sample(1e-3, 10_001));
+                let road =
+                    road_samples(&ex.sample(&truckride::vehicle::Plates::default(), 1e-3, 10_001));
                 let r = m.simulate(&road).unwrap();
                 black_box(r.acceleration(HalfTruckDof::Seat))
             })

@@ -26,9 +26,9 @@ fn envelope(specs: &[ExcitationSpec], ctx: BuildContext<'_>) -> f64 {
 fn bench(c: &mut Criterion) {
     let d = Description::load(&Description::default_path()).unwrap();
     let truck = d.truck(&Variant::default()).unwrap();
-    let tyres = Plate::ALL.map(|p| {
+    let tyres: truckride::vehicle::PerPlate<_> = std::array::from_fn(|k| {
         truck
-            .tyre_on(p)
+            .tyre_on(Plate::at(k % truck.plates.len()))
             .unwrap()
             .1
             .with_static_load(12_000.0, 900_000.0)
@@ -57,7 +57,8 @@ fn bench(c: &mut Criterion) {
             TyreEnvelope::Disc,
             TyreEnvelope::Flexible,
         ] {
-            let mut ctx = BuildContext::new(truck.wheelbase_m(), 10.0, Path::new("."));
+            let behind = truck.axles_behind_front_m();
+            let mut ctx = BuildContext::new(&truck.plates, &behind, 10.0, Path::new("."));
             ctx.tyres = tyres;
             ctx.tyre_envelope = envelope_kind;
             group.bench_function(

@@ -6,17 +6,15 @@
 use crate::excitation::PlateSamples;
 use crate::rpc3::{Channel, Rpc3, TimeType};
 use crate::series::{MissingChannel, Series};
-use crate::vehicle::Plate;
 
 /// The drive file of the plates' commands.
 pub fn drive_file(plates: &PlateSamples) -> Rpc3 {
     Rpc3 {
         delta_t_s: plates.step_s,
         time_type: TimeType::Drive,
-        channels: Plate::ALL
-            .iter()
+        channels: (plates.plates.iter())
             .map(|p| Channel {
-                name: p.as_str().to_string(),
+                name: plates.plates.name(p),
                 unit: "m".into(),
                 values: plates.displacement_m.iter().map(|d| d[p.index()]).collect(),
             })

@@ -51,6 +51,19 @@ impl Series {
             .map(|c| c.values.as_slice())
     }
 
+    /// The plates whose displacement is a channel (`plate.NAME.displacement_m`), by name in
+    /// the series' order (the rig's).
+    pub fn plate_names(&self) -> Vec<&str> {
+        self.channels
+            .iter()
+            .filter_map(|c| {
+                c.name
+                    .strip_prefix("plate.")?
+                    .strip_suffix(".displacement_m")
+            })
+            .collect()
+    }
+
     /// Adds a channel.
     pub fn push(&mut self, name: impl Into<String>, values: Vec<f64>) {
         debug_assert_eq!(values.len(), self.time_s.len());

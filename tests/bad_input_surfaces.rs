@@ -65,9 +65,12 @@ fn drive_bytes(duration_s: f64) -> Vec<u8> {
     let n = (duration_s / step_s).round() as usize + 1;
     let z = |i: usize| 0.01 * (std::f64::consts::TAU * i as f64 * step_s).sin();
     let plates = PlateSamples {
+        plates: Default::default(),
         step_s,
-        displacement_m: (0..n).map(|i| [z(i), z(i), -z(i), -z(i)]).collect(),
-        velocity_m_s: vec![[0.0; 4]; n],
+        displacement_m: (0..n)
+            .map(|i| [z(i), z(i), -z(i), -z(i), 0.0, 0.0, 0.0, 0.0])
+            .collect(),
+        velocity_m_s: vec![[0.0; truckride::vehicle::MAX_PLATES]; n],
     };
     truckride::drive::drive_file(&plates)
         .to_bytes(DataType::FloatingPoint)

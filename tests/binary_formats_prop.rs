@@ -52,11 +52,12 @@ fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
 
 fn drive(samples: usize, data_type: DataType) -> Vec<u8> {
     let plates = PlateSamples {
+        plates: Default::default(),
         step_s: 0.002,
         displacement_m: (0..samples)
-            .map(|i| [0.01 * (i as f64 * 0.01).sin(); 4])
+            .map(|i| [0.01 * (i as f64 * 0.01).sin(); truckride::vehicle::MAX_PLATES])
             .collect(),
-        velocity_m_s: vec![[0.0; 4]; samples],
+        velocity_m_s: vec![[0.0; truckride::vehicle::MAX_PLATES]; samples],
     };
     truckride::drive::drive_file(&plates)
         .to_bytes(data_type)

@@ -5,7 +5,7 @@
 
 mod common;
 
-use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile, TimeSignal};
+use truckride::excitation::{Excitation, KMH_TO_M_S, RoadProfile, TimeSignal};
 use truckride::multibody::{MultibodyError, MultibodyModel, NonlinearEffects, Simulation};
 use truckride::run::run_scene;
 use truckride::scene::{ModelKind, Scene};
@@ -18,8 +18,10 @@ fn bump(height_m: f64, speed_kmh: f64, wheelbase_m: f64) -> Excitation {
         },
         speed_kmh * KMH_TO_M_S,
         0.5,
-        wheelbase_m,
-        PlateSelection::all(),
+        &[0.0, wheelbase_m],
+        &truckride::vehicle::Plates::default()
+            .iter()
+            .collect::<Vec<_>>(),
     )
 }
 
@@ -76,7 +78,7 @@ fn a_non_finite_excitation_is_caught_with_the_plate_named() {
             start_s: 1.0,
             taper_s: 0.0,
         },
-        PlateSelection(vec![truckride::vehicle::Plate::RearRight]),
+        &[truckride::vehicle::Plate::REAR_RIGHT],
     );
     let err = Simulation::new(&model, 0.002)
         .unwrap()

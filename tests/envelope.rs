@@ -39,8 +39,9 @@ fn excitation(toml_text: &str, duration_s: f64, envelope: TyreEnvelope) -> Excit
         excitation: Vec<ExcitationSpec>,
     }
     let specs = toml::from_str::<F>(toml_text).unwrap().excitation;
-    let mut ctx = BuildContext::new(4.198, duration_s, Path::new("."));
-    ctx.tyres = [TYRE; 4];
+    let plates = truckride::vehicle::Plates::default();
+    let mut ctx = BuildContext::new(&plates, &[0.0, 4.198], duration_s, Path::new("."));
+    ctx.tyres = [TYRE; truckride::vehicle::MAX_PLATES];
     ctx.tyre_envelope = envelope;
     Excitation::build(&specs, ctx).unwrap()
 }

@@ -7,10 +7,10 @@ use std::path::Path;
 
 use truckride::dsp::welch_psd;
 use truckride::excitation::{
-    BuildContext, Excitation, ExcitationError, ExcitationSpec, KMH_TO_M_S, PlateSelection,
-    RoadClass, RoadProfile, SweepLaw, TimeSignal, TrackCoherence, reference_psd_m3,
+    BuildContext, Excitation, ExcitationError, ExcitationSpec, KMH_TO_M_S, RoadClass, RoadProfile,
+    SweepLaw, TimeSignal, TrackCoherence, reference_psd_m3,
 };
-use truckride::vehicle::Plate;
+use truckride::vehicle::{Plate, Plates};
 
 const WHEELBASE_M: f64 = 4.198;
 
@@ -22,8 +22,10 @@ fn bump(height_m: f64) -> Excitation {
         },
         10.0 * KMH_TO_M_S,
         0.5,
-        WHEELBASE_M,
-        PlateSelection::all(),
+        &[0.0, WHEELBASE_M],
+        &truckride::vehicle::Plates::default()
+            .iter()
+            .collect::<Vec<_>>(),
     )
 }
 
@@ -40,7 +42,12 @@ fn specs(toml_text: &str) -> Vec<ExcitationSpec> {
 fn build(toml_text: &str, duration_s: f64) -> Result<Excitation, ExcitationError> {
     Excitation::build(
         &specs(toml_text),
-        BuildContext::new(WHEELBASE_M, duration_s, Path::new(".")),
+        BuildContext::new(
+            &Plates::default(),
+            &[0.0, WHEELBASE_M],
+            duration_s,
+            Path::new("."),
+        ),
     )
 }
 
@@ -71,7 +78,7 @@ fn bump_peak_equals_its_height_and_pothole_its_depth() {
     let mid = ex.plates_at(0.5 + 0.25 / v);
     assert!((mid[0].displacement_m - 0.1).abs() < 1e-12);
     assert!(mid[0].velocity_m_s.abs() < 1e-12);
-    let samples = ex.sample(1e-4, 30_000);
+    let samples = ex.sample(&Plates::default(), 1e-4, 30_000);
     let max = samples
         .displacement_m
         .iter()
@@ -84,7 +91,7 @@ fn bump_peak_equals_its_height_and_pothole_its_depth() {
     )
     .unwrap();
     let min = pothole
-        .sample(1e-4, 30_000)
+        .sample(&Plates::default(), 1e-4, 30_000)
         .displacement_m
         .iter()
         .map(|d| d[2])
@@ -173,7 +180,7 @@ fn cleat_is_flat_topped_with_finite_ramps() {
     let v = 10.0 * KMH_TO_M_S;
     assert!((ex.plates_at(0.15 / v)[0].displacement_m - 0.02).abs() < 1e-15);
     let peak_v = ex
-        .sample(1e-5, 20_000)
+        .sample(&Plates::default(), 1e-5, 20_000)
         .velocity_m_s
         .iter()
         .map(|p| p[0].abs())
@@ -193,7 +200,7 @@ fn one_plate_and_twist_drive_only_their_plates() {
         3.0,
     )
     .unwrap();
-    let s = one.sample(1e-3, 3000);
+    let s = one.sample(&Plates::default(), 1e-3, 3000);
     let moved: Vec<bool> = (0..4)
         .map(|p| s.displacement_m.iter().any(|d| d[p] != 0.0))
         .collect();
@@ -217,11 +224,11 @@ plates = ["front_right", "rear_left"]
     )
     .unwrap();
     let m = twist.plates_at(0.25);
-    let fl = Plate::FrontLeft.index();
+    let fl = Plate::FRONT_LEFT.index();
     assert!((m[fl].displacement_m - 0.01).abs() < 1e-12);
-    assert!((m[Plate::RearRight.index()].displacement_m - 0.01).abs() < 1e-12);
-    assert!((m[Plate::FrontRight.index()].displacement_m + 0.01).abs() < 1e-12);
-    assert!((m[Plate::RearLeft.index()].displacement_m + 0.01).abs() < 1e-12);
+    assert!((m[Plate::REAR_RIGHT.index()].displacement_m - 0.01).abs() < 1e-12);
+    assert!((m[Plate::FRONT_RIGHT.index()].displacement_m + 0.01).abs() < 1e-12);
+    assert!((m[Plate::REAR_LEFT.index()].displacement_m + 0.01).abs() < 1e-12);
 }
 
 /// A sweep runs through as many cycles as its frequency law integrates to:
@@ -357,7 +364,7 @@ fn replay_interpolates_and_refuses_time_that_does_not_increase() {
     .unwrap();
     let ex = Excitation::build(
         &specs("[[excitation]]\ntype = \"replay\"\nfile = \"good.csv\""),
-        BuildContext::new(WHEELBASE_M, 2.0, &dir),
+        BuildContext::new(&Plates::default(), &[0.0, WHEELBASE_M], 2.0, &dir),
     )
     .unwrap();
     let m = ex.plates_at(0.5);
@@ -372,7 +379,7 @@ fn replay_interpolates_and_refuses_time_that_does_not_increase() {
     .unwrap();
     let err = Excitation::build(
         &specs("[[excitation]]\ntype = \"replay\"\nfile = \"bad.csv\""),
-        BuildContext::new(WHEELBASE_M, 2.0, &dir),
+        BuildContext::new(&Plates::default(), &[0.0, WHEELBASE_M], 2.0, &dir),
     )
     .unwrap_err()
     .to_string();

@@ -67,9 +67,9 @@ fn write_inputs(scene: &Scene, rig: RigMode, every: usize, path: &Path) -> f64 {
         RigMode::Ideal => ("displacement_m", "velocity_m_s"),
         RigMode::Servo => ("command_m", "command_velocity_m_s"),
     };
-    let plates = ["front_left", "front_right", "rear_left", "rear_right"];
+    let plates = truck.plates.names();
     let mut text = String::from("time");
-    for p in plates {
+    for p in &plates {
         text += &format!(",plate.{p}.{d},plate.{p}.{v}");
     }
     text.push('\n');
@@ -79,7 +79,7 @@ fn write_inputs(scene: &Scene, rig: RigMode, every: usize, path: &Path) -> f64 {
         let t = k as f64 * h;
         let m = ex.plates_at(t);
         text += &format!("{t:?}");
-        for p in &m {
+        for p in &m[..plates.len()] {
             text += &format!(",{:?},{:?}", p.displacement_m, p.velocity_m_s);
         }
         text.push('\n');

@@ -49,8 +49,8 @@ fn scene(name: &str) -> Scene {
 /// by its CG's place along the wheelbase (the truck is symmetric, so left and right
 /// share equally), N: (front, rear).
 fn weight_split(t: &Truck) -> (f64, f64) {
-    let xf = t.body_with_role(BodyRole::FrontAxle).cg_m.x;
-    let xr = t.body_with_role(BodyRole::RearAxle).cg_m.x;
+    let xf = t.body_with_role(BodyRole::Axle(0)).cg_m.x;
+    let xr = t.body_with_role(BodyRole::Axle(1)).cg_m.x;
     let mut front = 0.0;
     let mut total = 0.0;
     for b in t.bodies.iter().filter(|b| b.role.is_dynamic()) {
@@ -266,7 +266,7 @@ fn frame_torsion_and_cab_modes_match_hand_models() {
     let t = truck_of(&d, &set_ref);
     let model = MultibodyModel::from_truck(&t, NonlinearEffects::default()).unwrap();
     let rf = t.body("rear_frame").unwrap();
-    let axle = t.body_with_role(BodyRole::RearAxle);
+    let axle = t.body_with_role(BodyRole::Axle(1));
     let axis_z = rf.vehicle_from_link.translation.z; // the joint is at the link's origin
     let axle_below = axis_z - axle.cg_m.z;
     let frame_roll_inertia =

@@ -33,7 +33,7 @@ fn servo_scene(duration_s: f64) -> Scene {
 /// sample whether every tyre was on its plate.
 struct Made {
     target: Target,
-    drive: Vec<[f64; 4]>,
+    drive: Vec<truckride::vehicle::PerPlate<f64>>,
     touching: Vec<bool>,
 }
 
@@ -126,7 +126,7 @@ fn the_iteration_reproduces_what_the_truck_felt_on_the_road() {
     assert!(kept.len() > judged / 2);
     let mut worst_drive: f64 = 0.0;
     for p in 0..4 {
-        let column = |d: &[[f64; 4]]| -> Vec<f64> {
+        let column = |d: &[truckride::vehicle::PerPlate<f64>]| -> Vec<f64> {
             band_pass(
                 &d.iter().map(|x| x[p]).collect::<Vec<_>>(),
                 target.step_s,

@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Vector3};
 use truckride::elements::{
     Damper, Law, LawInput, LawOptions, ProgressiveStop, SpringDamper, TorsionBar, Tyre,
 };
-use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
+use truckride::excitation::{Excitation, KMH_TO_M_S, RoadProfile};
 use truckride::multibody::{
     GuideSpec, Mechanism, MechanismBody, MechanismElement, MultibodyModel, MultibodyRun,
     NonlinearEffects, Simulation,
@@ -62,8 +62,8 @@ fn bump_of(height_m: f64) -> Excitation {
         },
         10.0 * KMH_TO_M_S,
         0.2,
-        4.0,
-        PlateSelection(vec![Plate::FrontLeft]),
+        &[0.0, 4.0],
+        &[Plate::FRONT_LEFT],
     )
 }
 
@@ -202,7 +202,7 @@ fn tyre_one_mass_lifts_off_and_lands() {
                 channels: Default::default(),
             },
         )],
-        truckride::excitation::BuildContext::new(4.0, 3.0, &dir),
+        truckride::excitation::BuildContext::new(&Default::default(), &[0.0, 4.0], 3.0, &dir),
     )
     .unwrap();
     let dt = 0.0005;
@@ -249,6 +249,7 @@ fn torsion_bar_one_body() {
         free_rotations: vec![Vector3::x()],
     });
     let mech = Mechanism {
+        plates: Default::default(),
         bodies: vec![
             MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
             body,
@@ -341,6 +342,7 @@ fn progressive_stop_one_mass() {
 fn a_free_body_tumbles_about_its_intermediate_axis() {
     let inertia = Vector3::new(1.0, 2.0, 3.0);
     let mech = Mechanism {
+        plates: Default::default(),
         bodies: vec![
             MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
             MechanismBody::free(

@@ -6,8 +6,9 @@ mod common;
 
 use common::half_truck;
 use nalgebra::SMatrix;
-use truckride::excitation::{Excitation, PlateSelection, TimeSignal};
+use truckride::excitation::{Excitation, TimeSignal};
 use truckride::linear::{FrfOutput, HalfTruckDof, Quantity, RoadInput};
+use truckride::vehicle::{Plate, Plates};
 
 #[test]
 fn matrices_are_symmetric_and_stiffness_positive_definite() {
@@ -146,14 +147,11 @@ fn static_tyre_loads_sum_to_the_weight() {
 fn sine_response_settles_to_the_frf() {
     let m = half_truck("table-4.2", Some(12), &[]);
     for (f_hz, input, plates) in [
-        (1.3, RoadInput::InPhase, PlateSelection::all()),
+        (1.3, RoadInput::InPhase, Plates::default().iter().collect()),
         (
             4.7,
             RoadInput::Axle(0),
-            PlateSelection(vec![
-                truckride::vehicle::Plate::FrontLeft,
-                truckride::vehicle::Plate::FrontRight,
-            ]),
+            vec![Plate::FRONT_LEFT, Plate::FRONT_RIGHT],
         ),
     ] {
         let amp = 0.01;
@@ -165,12 +163,16 @@ fn sine_response_settles_to_the_frf() {
                 start_s: 0.0,
                 taper_s: 0.0,
             },
-            plates,
+            &plates,
         );
         let dt = 1e-3;
         let n = 60_001;
         let r = m
-            .simulate(&truckride::run::road_samples(&ex.sample(dt, n)))
+            .simulate(&truckride::run::road_samples(&ex.sample(
+                &Plates::default(),
+                dt,
+                n,
+            )))
             .unwrap();
         let acc = r.acceleration(HalfTruckDof::Seat);
         // Fit a sin + b cos over the last 20 whole periods.

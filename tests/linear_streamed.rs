@@ -16,7 +16,11 @@ fn bump_road() -> RoadSamples {
     let scene = Scene::load(&common::root().join("scenes/bump-10kmh.toml")).unwrap();
     let truck = scene.truck(&common::description()).unwrap();
     let ex = scene.excitation(&truck, scene.output_step_s()).unwrap();
-    road_samples(&ex.sample(scene.output_step_s(), scene.output_samples()))
+    road_samples(&ex.sample(
+        &truckride::vehicle::Plates::default(),
+        scene.output_step_s(),
+        scene.output_samples(),
+    ))
 }
 
 fn mounts(h: &HalfTruck) -> Vec<usize> {

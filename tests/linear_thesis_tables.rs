@@ -140,7 +140,7 @@ fn scenario_6_as_printed_would_miss_table_4_4() {
 fn bump_seat_rms(scenario: u32) -> f64 {
     let model = half_truck("table-4.2", Some(scenario), &[]);
     let ex = Excitation::thesis_bump(model.wheelbase_m);
-    let plates = ex.sample(1e-3, 10_001);
+    let plates = ex.sample(&Default::default(), 1e-3, 10_001);
     let r = model
         .simulate(&truckride::run::road_samples(&plates))
         .unwrap();

@@ -8,12 +8,12 @@
 mod common;
 
 use truckride::dsp::{rms, spectrum_ratio};
-use truckride::excitation::{Excitation, PlateSelection, SweepLaw, TimeSignal};
+use truckride::excitation::{Excitation, SweepLaw, TimeSignal};
 use truckride::multibody::{FrfInput, MultibodyModel, NonlinearEffects, Quantity, Simulation};
 use truckride::run::run_scene;
 use truckride::scene::{ModelKind, Scene};
 use truckride::series::names;
-use truckride::vehicle::Plate;
+use truckride::vehicle::{MAX_PLATES, Plate, Plates};
 
 fn scene(name: &str) -> Scene {
     Scene::load(&common::root().join("scenes").join(name)).unwrap()
@@ -37,7 +37,7 @@ fn sweep(plates: Vec<Plate>) -> Excitation {
             sweep_s: 60.0,
             taper_s: 2.0,
         },
-        PlateSelection(plates),
+        &plates,
     )
 }
 
@@ -84,7 +84,7 @@ fn peaks(f: &[f64], h: &[f64], lo: f64, hi: f64) -> Vec<f64> {
 #[test]
 fn the_linearised_seat_frf_is_the_simulated_one() {
     let (_, model) = model();
-    let ex = sweep(Plate::ALL.to_vec());
+    let ex = sweep(Plates::default().iter().collect());
     let (f, h) = simulated_frf(
         &model,
         &ex,
@@ -100,10 +100,7 @@ fn the_linearised_seat_frf_is_the_simulated_one() {
     let freqs: Vec<f64> = picked.iter().map(|p| p.0).collect();
     let lin = model
         .frequency_response(
-            FrfInput {
-                plates: [true; 4],
-                rear_delay_s: 0.0,
-            },
+            FrfInput::in_phase([true; MAX_PLATES]),
             names::SEAT_DISPLACEMENT,
             Quantity::Displacement,
             &freqs,
@@ -129,16 +126,14 @@ fn the_linearised_seat_frf_is_the_simulated_one() {
 fn the_linearised_resonances_are_at_the_simulated_peaks() {
     let (_, model) = model();
     let modes = model.modes().unwrap();
+    let all: Vec<Plate> = Plates::default().iter().collect();
+    let both = [true; MAX_PLATES];
     let cases = [
-        (Plate::ALL.to_vec(), [true; 4], names::SEAT_DISPLACEMENT),
+        (all.clone(), both, names::SEAT_DISPLACEMENT),
+        (all, both, names::FRONT_AXLE_DISPLACEMENT),
         (
-            Plate::ALL.to_vec(),
-            [true; 4],
-            names::FRONT_AXLE_DISPLACEMENT,
-        ),
-        (
-            vec![Plate::FrontLeft, Plate::RearLeft],
-            [true, false, true, false],
+            vec![Plate::FRONT_LEFT, Plate::REAR_LEFT],
+            std::array::from_fn(|k| k == 0 || k == 2),
             "cabin_roll.angle_rad",
         ),
     ];
@@ -153,10 +148,7 @@ fn the_linearised_resonances_are_at_the_simulated_peaks() {
         let hb: Vec<f64> = band.iter().map(|&i| h[i]).collect();
         let lin: Vec<f64> = model
             .frequency_response(
-                FrfInput {
-                    plates: mask,
-                    rear_delay_s: 0.0,
-                },
+                FrfInput::in_phase(mask),
                 output,
                 Quantity::Displacement,
                 &fb,
@@ -350,9 +342,14 @@ fn without_the_preloads_geometry_a_body_on_its_springs_has_no_pendulum_stiffness
         })
         .collect();
     let mechanism = Mechanism {
+        plates: Default::default(),
         bodies: vec![
             MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
-            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
+            MechanismBody::fixed(
+                "plate",
+                BodyRole::Plate(Plate::FRONT_LEFT),
+                Vector3::zeros(),
+            ),
             body,
         ],
         elements,

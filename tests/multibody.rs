@@ -4,7 +4,7 @@
 mod common;
 
 use truckride::dsp::{rms, spectrum_ratio};
-use truckride::excitation::{Excitation, KMH_TO_M_S, PlateSelection, RoadProfile};
+use truckride::excitation::{Excitation, KMH_TO_M_S, RoadProfile};
 use truckride::linear::{FrfOutput, HalfTruck, HalfTruckDof, Quantity, RoadInput};
 use truckride::multibody::{MultibodyModel, NonlinearEffects, Simulation};
 use truckride::run::{RunOutput, run_scene};
@@ -136,8 +136,10 @@ fn bump(height_m: f64, speed_kmh: f64, wheelbase_m: f64) -> Excitation {
         },
         speed_kmh * KMH_TO_M_S,
         0.5,
-        wheelbase_m,
-        PlateSelection::all(),
+        &[0.0, wheelbase_m],
+        &truckride::vehicle::Plates::default()
+            .iter()
+            .collect::<Vec<_>>(),
     )
 }
 
@@ -189,7 +191,7 @@ fn thesis_bump_lifts_the_tyres_and_the_models_part_only_through_the_effects() {
             run.lift_off["tyre_front_right"]
         );
         if speed == 10.0 {
-            let plates = ex.sample(0.002, 4001);
+            let plates = ex.sample(&truck.plates, 0.002, 4001);
             let lin = half
                 .simulate(&truckride::run::road_samples(&plates))
                 .unwrap();

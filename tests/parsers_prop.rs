@@ -270,7 +270,7 @@ proptest! {
         let dir = common::scratch("prop-replay");
         let file = dir.join("rig.csv");
         std::fs::write(&file, &text).unwrap();
-        if let Err(e) = truckride::excitation::Replay::read(&file) {
+        if let Err(e) = truckride::excitation::Replay::read(&file, &Default::default()) {
             let msg = e.to_string();
             prop_assert!(located(&msg, "rig.csv"), "{msg}");
         }

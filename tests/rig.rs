@@ -8,7 +8,7 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 use truckride::elements::{Law, Tyre};
-use truckride::excitation::{Excitation, PlateSelection, TimeSignal};
+use truckride::excitation::{Excitation, TimeSignal};
 use truckride::multibody::{
     GuideSpec, Mechanism, MechanismBody, MechanismElement, MultibodyModel, NonlinearEffects,
     Simulation,
@@ -21,7 +21,7 @@ use truckride::run::run_scene;
 use truckride::scene::{ModelKind, Scene};
 use truckride::series::names;
 use truckride::study::rig_frf::{self, RigFrfOptions};
-use truckride::vehicle::{BodyRole, ElementRole, Plate};
+use truckride::vehicle::{BodyRole, ElementRole, Plate, Plates};
 
 const PLATE_KG: f64 = 150.0;
 
@@ -45,12 +45,13 @@ fn one_servo(limits: ActuatorLimits) -> Rig {
         joint: String::new(),
         moving_mass_kg: PLATE_KG,
         limits,
-        servo: (plate == Plate::FrontLeft).then_some(servo),
+        servo: (plate == Plate::FRONT_LEFT).then_some(servo),
     };
     Rig {
         mode: RigMode::Servo,
         on_limit: OnLimit::Warn,
-        actuators: Plate::ALL.map(actuator),
+        plates: Plates::default(),
+        actuators: Plates::default().iter().map(actuator).collect(),
         warnings: Vec::new(),
     }
 }
@@ -80,9 +81,14 @@ fn quarter_car() -> MultibodyModel {
         free_rotations: vec![],
     });
     let mechanism = Mechanism {
+        plates: Default::default(),
         bodies: vec![
             MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
-            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
+            MechanismBody::fixed(
+                "plate",
+                BodyRole::Plate(Plate::FRONT_LEFT),
+                Vector3::zeros(),
+            ),
             mass,
         ],
         elements: vec![MechanismElement {
@@ -113,7 +119,7 @@ fn sine(amplitude_m: f64, frequency_hz: f64) -> Excitation {
             start_s: 0.0,
             taper_s: 1.0,
         },
-        PlateSelection(vec![Plate::FrontLeft]),
+        &[Plate::FRONT_LEFT],
     )
 }
 
@@ -143,7 +149,7 @@ fn a_servo_under_a_quarter_car_responds_as_its_analytic_model() {
     let model = quarter_car();
     let rig = one_servo(shipped_limits());
     let options = RigFrfOptions {
-        plates: [true, false, false, false],
+        plates: std::array::from_fn(|k| k == 0),
         ..RigFrfOptions::default()
     };
     let frf = rig_frf::measure(&model, &rig, 0.001, &options).unwrap();
@@ -207,7 +213,7 @@ fn a_command_within_the_limits_is_tracked_as_the_model_says() {
     // After the taper and the transient: the error's amplitude is |1 - H| of the command's.
     let steady = &e[3000..];
     let peak = steady.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let h = rig_frf::analytic(&model, &rig, &[f], [true, false, false, false]).unwrap()[0][0];
+    let h = rig_frf::analytic(&model, &rig, &[f], std::array::from_fn(|k| k == 0)).unwrap()[0][0];
     let expected = (1.0 - h).norm() * amp;
     assert!(
         (peak / expected - 1.0).abs() < 0.05,
@@ -228,7 +234,7 @@ fn a_command_beyond_the_velocity_limit_saturates_at_it_and_is_reported() {
     let rig = one_servo(shipped_limits());
     // 40 mm at 16 Hz asks for 4.0 m/s (twice the valve's flow) and 404 m/s^2.
     let ex = sine(0.04, 16.0);
-    let command = truckride::rig::check_command(&rig.limits(), &ex, 0.0005, 3.0);
+    let command = truckride::rig::check_command(&rig.plates, &rig.limits(), &ex, 0.0005, 3.0);
     let velocity = command
         .iter()
         .find(|e| e.quantity == LimitQuantity::Velocity && e.plate == "front_left")

@@ -304,7 +304,11 @@ fn replay(dir: &Path, extra: &str) -> Result<Excitation, String> {
     let specs = toml::from_str::<F>(&text)
         .map_err(|e| e.to_string())?
         .excitation;
-    Excitation::build(&specs, BuildContext::new(4.198, 5.0, dir)).map_err(|e| e.to_string())
+    Excitation::build(
+        &specs,
+        BuildContext::new(&Default::default(), &[0.0, 4.198], 5.0, dir),
+    )
+    .map_err(|e| e.to_string())
 }
 
 fn write_drive(dir: &Path, names: [&str; 4], unit: &str, scale: f64) -> PathBuf {

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 use nalgebra::Vector3;
 use truckride::elements::semi_active::{SemiActiveDamper, SemiActiveParts};
 use truckride::elements::{ForceLaw, Groundhook, Law, LawInput, LawOptions, Skyhook, SpringDamper};
-use truckride::excitation::{Excitation, PlateSelection, TimeSignal};
+use truckride::excitation::{Excitation, TimeSignal};
 use truckride::multibody::{MultibodyModel, NonlinearEffects, Simulation};
 use truckride::vehicle::{ElementRole, Plate};
 
@@ -104,7 +104,7 @@ fn transmissibility(model: &MultibodyModel, hz: f64) -> f64 {
             start_s: 0.0,
             taper_s: 1.0,
         },
-        PlateSelection(vec![Plate::FrontLeft]),
+        &[Plate::FRONT_LEFT],
     );
     let seconds = 12.0 + 4.0 / hz;
     let run = Simulation::new(model, 0.0005)

@@ -19,7 +19,7 @@ use truckride::elements::{
     Declared, ForceLaw, Law, LawInput, LawOptions, LawOutput, Parameter, ProgressiveStop, RoleUse,
     Skyhook, Tangent,
 };
-use truckride::excitation::{Excitation, PlateSelection, TimeSignal};
+use truckride::excitation::{Excitation, TimeSignal};
 use truckride::multibody::{MultibodyModel, MultibodyRun, NonlinearEffects, Simulation};
 use truckride::scene::Scene;
 use truckride::vehicle::{Description, ElementRole, Plate};
@@ -259,7 +259,7 @@ fn a_passive_damper_fmu_is_the_spring_damper_of_its_damping() {
             start_s: 0.0,
             taper_s: 1.0,
         },
-        PlateSelection(vec![Plate::FrontLeft]),
+        &[Plate::FRONT_LEFT],
     );
     let run = |m: &MultibodyModel| {
         Simulation::new(m, 0.002)

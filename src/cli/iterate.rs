@@ -136,19 +136,25 @@ impl Outputs {
 }
 
 /// Stages the drive as an RPC III drive file and as CSV (a replay file).
-fn stage_drive(set: &mut OutputSet, out: &Outputs, drive: &[[f64; 4]], step_s: f64) -> Result<()> {
-    let plates = truckride::excitation::PlateSamples {
+fn stage_drive(
+    set: &mut OutputSet,
+    out: &Outputs,
+    outcome: &iteration::IterationOutcome,
+) -> Result<()> {
+    let (drive, step_s) = (&outcome.drive, outcome.report.drive_step_s);
+    let samples = truckride::excitation::PlateSamples {
+        plates: outcome.plates.clone(),
         step_s,
         displacement_m: drive.to_vec(),
-        velocity_m_s: vec![[0.0; 4]; drive.len()],
+        velocity_m_s: vec![[0.0; truckride::vehicle::MAX_PLATES]; drive.len()],
     };
-    let file = truckride::drive::drive_file(&plates);
+    let file = truckride::drive::drive_file(&samples);
     set.stage(&out.drive_out, &file.to_bytes(DataType::FloatingPoint)?)?;
     let t: Vec<f64> = (0..drive.len()).map(|i| i as f64 * step_s).collect();
     let columns: Vec<(String, Vec<f64>)> = std::iter::once(("t".to_string(), t))
-        .chain(truckride::vehicle::Plate::ALL.iter().map(|p| {
+        .chain(outcome.plates.iter().map(|p| {
             (
-                p.as_str().to_string(),
+                outcome.plates.name(p),
                 drive.iter().map(|d| d[p.index()]).collect(),
             )
         }))
@@ -173,6 +179,7 @@ fn final_run(
 ) -> Result<(truckride::report::RunSummary, recording::Recording)> {
     let report = &outcome.report;
     let excitation = Excitation::from_samples(
+        &outcome.plates,
         report.drive_step_s,
         outcome.drive.clone(),
         "the iterated drive",
@@ -232,7 +239,7 @@ pub fn run(a: IterateArgs) -> Result<()> {
     let target = Target::read(&a.target, &a.channels)?;
     let outcome = iteration::iterate(&scene, &description, &target, &spec)?;
     let report = &outcome.report;
-    stage_drive(&mut set, &out, &outcome.drive, report.drive_step_s)?;
+    stage_drive(&mut set, &out, &outcome)?;
     let (summary, recording) = final_run(&a, &scene, &description, &outcome, &target, &out.rrd)?;
     set.stage(&out.rrd, &recording.bytes)?;
     let charts = match &a.plot {

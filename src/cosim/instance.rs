@@ -13,7 +13,7 @@ use super::variables::{Causality, Kind, Role, Variables};
 use super::{CoSimError, model_description};
 use crate::excitation::PlateMotion;
 use crate::multibody::{NonlinearEffects, Snapshot};
-use crate::vehicle::{Description, Override};
+use crate::vehicle::{Description, MAX_PLATES, Override, PerPlate};
 
 /// Where an instance is in FMI's lifecycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -465,8 +465,8 @@ impl Instance {
     }
 
     /// The plates' command from the inputs.
-    fn command(&self) -> [PlateMotion; 4] {
-        let mut out = [PlateMotion::default(); 4];
+    fn command(&self) -> PerPlate<PlateMotion> {
+        let mut out = [PlateMotion::default(); MAX_PLATES];
         for (i, v) in self.variables.plate_inputs() {
             if let (Role::Plate { plate, velocity }, Value::Real(x)) = (&v.role, &self.values[i]) {
                 if *velocity {

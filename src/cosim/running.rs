@@ -9,7 +9,7 @@ use crate::excitation::PlateMotion;
 use crate::limits::PLAUSIBLE_PLATE_DISPLACEMENT_M;
 use crate::multibody::{Channels, Frame, Simulation};
 use crate::rig::{LimitMonitor, LimitSource, OnLimit, Rig};
-use crate::vehicle::{Plate, Truck};
+use crate::vehicle::{MAX_PLATES, PerPlate, Plate, Truck};
 
 /// What a running instance has: its simulation, its outputs and the time.
 pub(super) struct Running {
@@ -28,7 +28,7 @@ pub(super) struct Running {
     /// The command against the rig's limits, as a run checks its command.
     pub(super) command_limits: LimitMonitor,
     /// Whether a plate's input was said to look like millimetres.
-    pub(super) implausible: [bool; 4],
+    pub(super) implausible: PerPlate<bool>,
 }
 
 impl Running {
@@ -38,12 +38,12 @@ impl Running {
     /// whether the values are in mm.
     pub(super) fn watch_command(
         &mut self,
-        command: &[PlateMotion; 4],
+        command: &PerPlate<PlateMotion>,
         t_s: f64,
     ) -> Result<Vec<String>, String> {
         let mut warnings = Vec::new();
-        for (k, m) in command.iter().enumerate() {
-            let plate = Plate::ALL[k].as_str();
+        for (k, m) in command.iter().enumerate().take(self.rig.plates.len()) {
+            let plate = self.rig.plates.name(Plate::at(k));
             let first = self.command_limits.observe(
                 k,
                 t_s,
@@ -81,7 +81,8 @@ impl Running {
     /// A simulation just built, at rest at the start.
     pub(super) fn new(built: Built, take: Option<Take>) -> Self {
         let channels = built.sim.channels();
-        let command_limits = LimitMonitor::new(built.rig.limits(), LimitSource::Command);
+        let command_limits =
+            LimitMonitor::new(&built.rig.plates, built.rig.limits(), LimitSource::Command);
         Running {
             outputs: vec![0.0; channels.names().len()],
             sim: built.sim,
@@ -92,7 +93,7 @@ impl Running {
             current: false,
             time_s: 0.0,
             command_limits,
-            implausible: [false; 4],
+            implausible: [false; MAX_PLATES],
         }
     }
 
@@ -100,7 +101,7 @@ impl Running {
     /// taken; the last step's watch (a divergence stops here, the outputs read or not).
     pub(super) fn advance_by(
         &mut self,
-        command: &[PlateMotion; 4],
+        command: &PerPlate<PlateMotion>,
         steps: u64,
     ) -> Result<(), CoSimError> {
         let dt = self.sim.time_step_s();
@@ -127,7 +128,7 @@ impl Running {
     /// The outputs at the instance's time: the reading of the physics step `command`
     /// would take from there, the simulation put back after it (its FMU elements, stepped
     /// once, give the same answer to the step taken for good).
-    pub(super) fn read_ahead(&mut self, command: &[PlateMotion; 4]) -> Result<(), CoSimError> {
+    pub(super) fn read_ahead(&mut self, command: &PerPlate<PlateMotion>) -> Result<(), CoSimError> {
         let before = self.sim.preview_snapshot();
         let preview = (|| {
             self.sim.advance(command, command)?;
@@ -146,7 +147,7 @@ impl Running {
     pub(super) fn record_last(
         &mut self,
         take: &mut Take,
-        command: &[PlateMotion; 4],
+        command: &PerPlate<PlateMotion>,
     ) -> Result<(), CoSimError> {
         let n = self.sim.state().steps;
         let before = self.sim.preview_snapshot();

@@ -7,7 +7,7 @@
 use super::units::{self, Unit};
 use crate::multibody::{Channels, NonlinearEffects};
 use crate::rig::RigMode;
-use crate::vehicle::{Plate, Settable};
+use crate::vehicle::{Plates, Settable};
 
 /// What a variable is to the master (FMI's causality).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,7 +52,7 @@ pub enum Role {
     Time,
     /// A plate's input: its command's displacement (m) or velocity (m/s).
     Plate {
-        /// The plate, in [`Plate::ALL`] order.
+        /// The plate's place in the rig's order.
         plate: usize,
         /// The velocity (else the displacement).
         velocity: bool,
@@ -113,7 +113,7 @@ impl Variables {
             role: Role::Time,
         }];
         let first = all.len();
-        all.extend(plate_inputs(rig));
+        all.extend(plate_inputs(rig, channels.plates()));
         let inputs = first..all.len();
         let input_names: Vec<String> = all[inputs.clone()].iter().map(|v| v.name.clone()).collect();
         for (k, name) in channels.names().iter().enumerate() {
@@ -204,7 +204,7 @@ impl Variables {
 
 /// The plates' inputs: on an ideal rig the plates' displacement and velocity, on the servo
 /// rig the command's (the servo's feedforward takes its velocity).
-fn plate_inputs(rig: RigMode) -> Vec<Variable> {
+fn plate_inputs(rig: RigMode, plates: &Plates) -> Vec<Variable> {
     let (d, v) = match rig {
         RigMode::Ideal => (
             (
@@ -225,9 +225,10 @@ fn plate_inputs(rig: RigMode) -> Vec<Variable> {
         ),
     };
     let mut out = Vec::new();
-    for (k, p) in Plate::ALL.iter().enumerate() {
+    for p in plates.iter() {
+        let k = p.index();
         for (velocity, (suffix, meaning)) in [(false, d), (true, v)] {
-            let name = format!("plate.{}.{suffix}", p.as_str());
+            let name = format!("plate.{}.{suffix}", plates.name(p));
             out.push(Variable {
                 kind: Kind::Real {
                     unit: units::of_channel(&name),

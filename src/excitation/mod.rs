@@ -1,7 +1,8 @@
-//! Road and rig excitation: four plate channels (front-left, front-right, rear-left,
-//! rear-right), each a displacement and a velocity at any time. The excitation is a pure
-//! signal source (like a rig driver) and knows nothing of the truck but its wheelbase,
-//! which delays a road event from the front plates to the rear ones.
+//! Road and rig excitation: a channel per plate (two per axle: front_left, front_right,
+//! rear_left, rear_right for a two-axle truck), each a displacement and a velocity at any
+//! time. The excitation is a pure signal source (like a rig driver) and knows nothing of
+//! the truck but its plates and its axles' distances behind the front axle, which delay a
+//! road event from the front plates to each axle's.
 
 mod envelope;
 mod iso8608;
@@ -27,7 +28,7 @@ pub use source::{
     SweepSpec,
 };
 
-use crate::vehicle::Plate;
+use crate::vehicle::{MAX_PLATES, PerPlate, Plate, Plates};
 
 /// Conversion from km/h to m/s.
 pub const KMH_TO_M_S: f64 = 1.0 / 3.6;
@@ -83,14 +84,15 @@ pub enum ExcitationError {
 #[derive(Debug, Clone)]
 pub(crate) enum Signal {
     /// A road profile driven over at a speed: the front plates meet distance 0 at
-    /// `start_s`, the rear plates one wheelbase later. With a disc envelope, each plate
-    /// follows its tyre's enveloped track instead of the road under the contact point.
+    /// `start_s`, each axle's plates their distance behind the front axle later
+    /// (`behind_m`, per plate). With a disc envelope, each plate follows its tyre's
+    /// enveloped track instead of the road under the contact point.
     Road {
         profile: RoadProfile,
         speed_m_s: f64,
         start_s: f64,
-        wheelbase_m: f64,
-        envelope: Option<[Option<Arc<EnvelopedTrack>>; 4]>,
+        behind_m: PerPlate<f64>,
+        envelope: Option<PerPlate<Option<Arc<EnvelopedTrack>>>>,
     },
     /// A rig signal in time, the same on every selected plate.
     Time(TimeSignal),
@@ -100,7 +102,7 @@ pub(crate) enum Signal {
 
 #[derive(Debug, Clone)]
 struct Source {
-    plates: [bool; 4],
+    plates: PerPlate<bool>,
     signal: Signal,
 }
 
@@ -118,40 +120,69 @@ pub struct Excitation {
 /// Plate motions sampled at a fixed step.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PlateSamples {
+    /// The plates (their names, in the rig's order).
+    pub plates: Plates,
     /// Sample interval, s.
     pub step_s: f64,
-    /// Displacement of the four plates per sample, m.
-    pub displacement_m: Vec<[f64; 4]>,
-    /// Velocity of the four plates per sample, m/s.
-    pub velocity_m_s: Vec<[f64; 4]>,
+    /// Displacement of each plate per sample, m (the entries past the plates unused).
+    pub displacement_m: Vec<PerPlate<f64>>,
+    /// Velocity of each plate per sample, m/s.
+    pub velocity_m_s: Vec<PerPlate<f64>>,
 }
 
 /// What building an excitation needs to know of the run.
 #[derive(Debug, Clone, Copy)]
 pub struct BuildContext<'a> {
-    /// Wheelbase of the truck, m.
-    pub wheelbase_m: f64,
+    /// The truck's plates.
+    pub plates: &'a Plates,
+    /// Each axle's distance behind the front axle, m, front first (`[0, wheelbase]` for
+    /// a two-axle truck).
+    pub axles_behind_m: &'a [f64],
     /// Duration of the run, s (random roads are generated this long).
     pub duration_s: f64,
     /// Folder that relative file names (replay CSV) are taken from.
     pub base_dir: &'a Path,
-    /// The tyre on each plate, in [`Plate::ALL`] order (for a disc envelope).
-    pub tyres: [TyreGeometry; 4],
+    /// The tyre on each plate, in the rig's order (for a disc envelope).
+    pub tyres: PerPlate<TyreGeometry>,
     /// The envelope of road sources that do not name their own.
     pub tyre_envelope: TyreEnvelope,
 }
 
 impl<'a> BuildContext<'a> {
-    /// A context with the thesis truck's tyres and point contact.
-    pub fn new(wheelbase_m: f64, duration_s: f64, base_dir: &'a Path) -> Self {
+    /// A context with the thesis truck's tyres and point contact, for a truck of
+    /// `plates` whose axles ride `axles_behind_m` behind the front one.
+    pub fn new(
+        plates: &'a Plates,
+        axles_behind_m: &'a [f64],
+        duration_s: f64,
+        base_dir: &'a Path,
+    ) -> Self {
         BuildContext {
-            wheelbase_m,
+            plates,
+            axles_behind_m,
             duration_s,
             base_dir,
-            tyres: [TyreGeometry::default(); 4],
+            tyres: [TyreGeometry::default(); MAX_PLATES],
             tyre_envelope: TyreEnvelope::Point,
         }
     }
+
+    /// The longest distance an axle rides behind the front one, m (the last axle's).
+    pub fn longest_behind_m(&self) -> f64 {
+        self.axles_behind_m.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Each plate's distance behind the front axle (its axle's), m.
+pub fn behind_per_plate(axles_behind_m: &[f64]) -> PerPlate<f64> {
+    let mut out = [0.0; MAX_PLATES];
+    for (k, b) in out.iter_mut().enumerate() {
+        *b = axles_behind_m
+            .get(Plate::at(k).axle())
+            .copied()
+            .unwrap_or(0.0);
+    }
+    out
 }
 
 impl Excitation {
@@ -171,11 +202,16 @@ impl Excitation {
             } = s.build(i + 1, ctx)?;
             ex.warnings
                 .extend(timing::check_timing(i + 1, s.kind(), &signal, ctx)?);
+            let mask = Check {
+                index: i + 1,
+                kind: s.kind(),
+            }
+            .mask(&plates, ctx.plates)?;
             if let Signal::Road {
                 profile,
                 speed_m_s,
                 start_s,
-                wheelbase_m,
+                behind_m,
                 envelope,
             } = &mut signal
             {
@@ -189,8 +225,8 @@ impl Excitation {
                         profile,
                         *speed_m_s,
                         *start_s,
-                        *wheelbase_m,
-                        plates.mask(),
+                        behind_m,
+                        mask,
                         ctx,
                     )?);
                     // The tyre rounds what the road has sharper than itself: the plate
@@ -209,7 +245,10 @@ impl Excitation {
                     }
                 }
             }
-            ex.push(plates, signal);
+            ex.sources.push(Source {
+                plates: mask,
+                signal,
+            });
             if let Some((t, what)) = feature
                 && ex.shortest_feature_s.as_ref().is_none_or(|(t0, _)| t < *t0)
             {
@@ -219,16 +258,20 @@ impl Excitation {
         Ok(ex)
     }
 
-    fn push(&mut self, plates: PlateSelection, signal: Signal) {
+    fn push(&mut self, plates: &[Plate], signal: Signal) {
+        let mut mask = [false; MAX_PLATES];
+        for p in plates {
+            mask[p.index()] = true;
+        }
         self.sources.push(Source {
-            plates: plates.mask(),
+            plates: mask,
             signal,
         });
     }
 
     /// The thesis bump (Section 4.3.1, Table 5.2; `scenes/bump-10kmh.toml`): a cosine
-    /// bump 0.1 m high and 0.5 m long driven over at 10 km/h on all four plates, the front
-    /// plates meeting it at 0.5 s.
+    /// bump 0.1 m high and 0.5 m long driven over at 10 km/h on a two-axle truck's four
+    /// plates, the front plates meeting it at 0.5 s, the rear ones a wheelbase later.
     pub fn thesis_bump(wheelbase_m: f64) -> Self {
         Excitation::road(
             RoadProfile::Bump {
@@ -237,18 +280,19 @@ impl Excitation {
             },
             10.0 * KMH_TO_M_S,
             0.5,
-            wheelbase_m,
-            PlateSelection::all(),
+            &[0.0, wheelbase_m],
+            &Plates::default().iter().collect::<Vec<_>>(),
         )
     }
 
-    /// A single road profile driven over at `speed_m_s` on the selected plates.
+    /// A single road profile driven over at `speed_m_s` on `plates`, each axle's plates
+    /// `axles_behind_m` behind the front ones.
     pub fn road(
         profile: RoadProfile,
         speed_m_s: f64,
         start_s: f64,
-        wheelbase_m: f64,
-        plates: PlateSelection,
+        axles_behind_m: &[f64],
+        plates: &[Plate],
     ) -> Self {
         let mut ex = Excitation::default();
         ex.push(
@@ -257,7 +301,7 @@ impl Excitation {
                 profile,
                 speed_m_s,
                 start_s,
-                wheelbase_m,
+                behind_m: behind_per_plate(axles_behind_m),
                 envelope: None,
             },
         );
@@ -265,15 +309,20 @@ impl Excitation {
         ex
     }
 
-    /// Plate displacements sampled every `step_s` (a drive), replayed by linear
-    /// interpolation; `name` says where they come from in messages.
-    pub fn from_samples(step_s: f64, displacement_m: Vec<[f64; 4]>, name: &str) -> Self {
+    /// Plate displacements of `plates` sampled every `step_s` (a drive), replayed by
+    /// linear interpolation; `name` says where they come from in messages.
+    pub fn from_samples(
+        plates: &Plates,
+        step_s: f64,
+        displacement_m: Vec<PerPlate<f64>>,
+        name: &str,
+    ) -> Self {
         let mut ex = Excitation::default();
         let time_s = (0..displacement_m.len())
             .map(|i| i as f64 * step_s)
             .collect();
         ex.push(
-            PlateSelection::all(),
+            &plates.iter().collect::<Vec<_>>(),
             Signal::Replay(Replay {
                 path: std::path::PathBuf::from(name),
                 time_s,
@@ -283,8 +332,8 @@ impl Excitation {
         ex
     }
 
-    /// A single time signal on the selected plates.
-    pub fn signal(signal: TimeSignal, plates: PlateSelection) -> Self {
+    /// A single time signal on `plates`.
+    pub fn signal(signal: TimeSignal, plates: &[Plate]) -> Self {
         let mut ex = Excitation::default();
         ex.push(plates, Signal::Time(signal));
         ex
@@ -320,23 +369,24 @@ impl Excitation {
             .map(|(t, w)| (*t, w.as_str()))
     }
 
-    /// The motion of each plate at `t_s`, in [`Plate::ALL`] order.
-    pub fn plates_at(&self, t_s: f64) -> [PlateMotion; 4] {
-        let mut out = [PlateMotion::default(); 4];
+    /// The motion of each plate at `t_s`, in the rig's order (the entries past the
+    /// truck's plates still).
+    pub fn plates_at(&self, t_s: f64) -> PerPlate<PlateMotion> {
+        let mut out = [PlateMotion::default(); MAX_PLATES];
         for src in &self.sources {
             match &src.signal {
                 Signal::Road {
                     profile,
                     speed_m_s,
                     start_s,
-                    wheelbase_m,
+                    behind_m,
                     envelope,
                 } => {
-                    for p in Plate::ALL {
+                    for p in (0..MAX_PLATES).map(Plate::at) {
                         if !src.plates[p.index()] {
                             continue;
                         }
-                        let behind = if p.is_front() { 0.0 } else { *wheelbase_m };
+                        let behind = behind_m[p.index()];
                         let s = speed_m_s * (t_s - start_s) - behind;
                         let (z, slope) = match envelope {
                             Some(tracks) => tracks[p.index()]
@@ -352,17 +402,17 @@ impl Excitation {
                 }
                 Signal::Time(sig) => {
                     let m = sig.at(t_s);
-                    for p in Plate::ALL {
-                        if src.plates[p.index()] {
-                            out[p.index()] += m;
+                    for (o, on) in out.iter_mut().zip(&src.plates) {
+                        if *on {
+                            *o += m;
                         }
                     }
                 }
                 Signal::Replay(r) => {
                     let m = r.at(t_s);
-                    for p in Plate::ALL {
-                        if src.plates[p.index()] {
-                            out[p.index()] += m[p.index()];
+                    for ((o, on), mk) in out.iter_mut().zip(&src.plates).zip(m) {
+                        if *on {
+                            *o += mk;
                         }
                     }
                 }
@@ -371,8 +421,8 @@ impl Excitation {
         out
     }
 
-    /// Samples the four plates at `t = i * step_s`, `i = 0..n`.
-    pub fn sample(&self, step_s: f64, n: usize) -> PlateSamples {
+    /// Samples the plates at `t = i * step_s`, `i = 0..n`.
+    pub fn sample(&self, plates: &Plates, step_s: f64, n: usize) -> PlateSamples {
         let mut d = Vec::with_capacity(n);
         let mut v = Vec::with_capacity(n);
         for i in 0..n {
@@ -381,6 +431,7 @@ impl Excitation {
             v.push(m.map(|p| p.velocity_m_s));
         }
         PlateSamples {
+            plates: plates.clone(),
             step_s,
             displacement_m: d,
             velocity_m_s: v,
@@ -401,10 +452,10 @@ fn envelope_plates(
     profile: &RoadProfile,
     speed_m_s: f64,
     start_s: f64,
-    wheelbase_m: f64,
-    plates: [bool; 4],
+    behind_m: &PerPlate<f64>,
+    plates: PerPlate<bool>,
     ctx: BuildContext<'_>,
-) -> Result<[Option<Arc<EnvelopedTrack>>; 4], ExcitationError> {
+) -> Result<PerPlate<Option<Arc<EnvelopedTrack>>>, ExcitationError> {
     let spacing = profile.surface_spacing_m();
     let flexible = envelope == TyreEnvelope::Flexible;
     // The plates that run on one track with one radius, and the distances they cover.
@@ -417,7 +468,7 @@ fn envelope_plates(
         plates: Vec<(usize, f64)>,
     }
     let mut groups: Vec<Group> = Vec::new();
-    for p in Plate::ALL {
+    for p in ctx.plates.iter() {
         if !plates[p.index()] {
             continue;
         }
@@ -429,14 +480,14 @@ fn envelope_plates(
                 key: "tyre_envelope",
                 problem: format!(
                     "the tyre on plate {} has no radius and width for a disc (radius {} m, width {} m)",
-                    p.as_str(),
+                    ctx.plates.name(p),
                     tyre.radius_m,
                     tyre.width_m
                 ),
             });
         }
         let contact = if flexible { tyre.contact_length_m } else { 0.0 };
-        let behind = if p.is_front() { 0.0 } else { wheelbase_m };
+        let behind = behind_m[p.index()];
         // One step of margin each side for the plates read half a step ahead, and half
         // the contact for the tread's average.
         let margin = spacing + 0.5 * contact;
@@ -471,7 +522,7 @@ fn envelope_plates(
             }),
         }
     }
-    let mut out: [Option<Arc<EnvelopedTrack>>; 4] = Default::default();
+    let mut out: PerPlate<Option<Arc<EnvelopedTrack>>> = Default::default();
     for g in groups {
         let samples = (g.to - g.from) / spacing;
         if samples > crate::limits::MAX_ENVELOPE_SAMPLES {

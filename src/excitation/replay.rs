@@ -1,5 +1,6 @@
 //! Replay of plate motions from a CSV file (a header row, a time column `t` or `time_s`
-//! and one column per plate, `front_left`, `front_right`, `rear_left`, `rear_right`, in m)
+//! and one column per plate of the truck, named as its plates are: `front_left`,
+//! `front_right`, `rear_left`, `rear_right` for a two-axle truck, in m)
 //! or from an MTS RPC III file (a drive file: its channels mapped to the plates by their
 //! descriptions or by a table, their units converted to m). Linear interpolation between
 //! samples; the velocity is the slope of the segment; before the first and after the last
@@ -9,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use super::{ExcitationError, PlateMotion};
 use crate::table::Table;
-use crate::vehicle::Plate;
+use crate::vehicle::{MAX_PLATES, PerPlate, Plates};
 
 /// A channel of an RPC III file, by description or by number (from 1).
 #[derive(Debug, Clone, PartialEq, Eq, serde::Deserialize)]
@@ -28,13 +29,13 @@ pub struct Replay {
     pub path: PathBuf,
     /// Times, s, strictly increasing.
     pub time_s: Vec<f64>,
-    /// Displacements of the four plates per row, m.
-    pub displacement_m: Vec<[f64; 4]>,
+    /// Displacements of each plate per row, m (the entries past the plates 0).
+    pub displacement_m: Vec<PerPlate<f64>>,
 }
 
 impl Replay {
-    /// Reads and checks a replay file.
-    pub fn read(path: &Path) -> Result<Self, ExcitationError> {
+    /// Reads and checks a replay file of a truck of `plates`.
+    pub fn read(path: &Path, plates: &Plates) -> Result<Self, ExcitationError> {
         let mut table = Table::open(path)?;
         let find = |names: &[&str]| table.headers().iter().position(|h| names.contains(&h));
         let t_col = find(&["t", "time_s"]).ok_or_else(|| {
@@ -44,18 +45,19 @@ impl Replay {
                 "no time column: name it 't' or 'time_s'".into(),
             )
         })?;
-        let mut plate_cols = [0usize; 4];
-        for p in Plate::ALL {
-            plate_cols[p.index()] = find(&[p.as_str()]).ok_or_else(|| {
+        let mut plate_cols = Vec::with_capacity(plates.len());
+        for p in plates.iter() {
+            let name = plates.name(p);
+            plate_cols.push(find(&[name.as_str()]).ok_or_else(|| {
                 table.error(
                     Some(1),
                     None,
                     format!(
-                        "no column '{}'; the columns must be t, front_left, front_right, rear_left, rear_right",
-                        p.as_str()
+                        "no column '{name}'; the columns must be t, {} (one per plate of the truck)",
+                        plates.names().join(", ")
                     ),
                 )
-            })?;
+            })?);
         }
         let mut time_s = Vec::new();
         let mut displacement_m = Vec::new();
@@ -71,7 +73,7 @@ impl Replay {
                     )
                     .into());
             }
-            let mut row = [0.0; 4];
+            let mut row = [0.0; MAX_PLATES];
             for (k, c) in plate_cols.iter().enumerate() {
                 row[k] = table.number(*c)?;
             }
@@ -101,7 +103,8 @@ impl Replay {
     /// description is the plate's name), in a length unit (m, mm, cm, in).
     pub fn read_rpc3(
         path: &Path,
-        map: &std::collections::BTreeMap<Plate, ChannelRef>,
+        map: &std::collections::BTreeMap<String, ChannelRef>,
+        plates: &Plates,
     ) -> Result<Self, ExcitationError> {
         let file = crate::rpc3::Rpc3::read(path)?;
         let bad = |problem: String| ExcitationError::Rpc3Mapping {
@@ -116,14 +119,15 @@ impl Replay {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let mut columns: Vec<Vec<f64>> = Vec::with_capacity(4);
-        for p in Plate::ALL {
-            let (index, how) = match map.get(&p) {
+        let mut columns: Vec<Vec<f64>> = Vec::with_capacity(plates.len());
+        for p in plates.iter() {
+            let plate = plates.name(p);
+            let (index, how) = match map.get(&plate) {
                 Some(ChannelRef::Number(n)) => {
                     if *n == 0 || *n > file.channels.len() {
                         return Err(bad(format!(
                             "plate {}: channel {n} is not among its {} channels ({})",
-                            p.as_str(),
+                            plate,
                             file.channels.len(),
                             names()
                         )));
@@ -134,7 +138,7 @@ impl Replay {
                     file.channels.iter().position(|c| &c.name == name).ok_or_else(|| {
                         bad(format!(
                             "plate {}: no channel '{name}' (its channels: {})",
-                            p.as_str(),
+                            plate,
                             names()
                         ))
                     })?,
@@ -143,16 +147,16 @@ impl Replay {
                 None => (
                     file.channels
                         .iter()
-                        .position(|c| c.name.eq_ignore_ascii_case(p.as_str()))
+                        .position(|c| c.name.eq_ignore_ascii_case(&plate))
                         .ok_or_else(|| {
                             bad(format!(
                                 "no channel is described '{}' (its channels: {}): map the plates with [excitation] channels = {{ {} = \"...\" }}",
-                                p.as_str(),
+                                plate,
                                 names(),
-                                p.as_str()
+                                plate
                             ))
                         })?,
-                    format!("channel '{}'", p.as_str()),
+                    format!("channel '{}'", plate),
                 ),
             };
             let c = &file.channels[index];
@@ -164,8 +168,7 @@ impl Replay {
                 .ok_or_else(|| {
                     bad(format!(
                         "plate {}: {how} is in '{}', not a length (m, mm, cm, in)",
-                        p.as_str(),
-                        c.unit
+                        plate, c.unit
                     ))
                 })?;
             columns.push(c.values.iter().map(|v| v * factor).collect());
@@ -178,7 +181,7 @@ impl Replay {
             path: path.to_path_buf(),
             time_s: (0..n).map(|i| i as f64 * file.delta_t_s).collect(),
             displacement_m: (0..n)
-                .map(|i| std::array::from_fn(|k| columns[k][i]))
+                .map(|i| std::array::from_fn(|k| columns.get(k).map_or(0.0, |c| c[i])))
                 .collect(),
         })
     }
@@ -189,7 +192,7 @@ impl Replay {
     /// grid (its time `n dt`, the row's a decimal read from the file: they differ in the
     /// last bits) starts at the row and takes the slope of the segment after it, not the
     /// one before; a step from the first row takes the first segment's slope.
-    pub fn at(&self, t_s: f64) -> [PlateMotion; 4] {
+    pub fn at(&self, t_s: f64) -> PerPlate<PlateMotion> {
         let n = self.time_s.len();
         let j = self.time_s.partition_point(|&t| t <= t_s);
         let j = if j < n && self.time_s[j] - t_s <= round_off_s(t_s, self.time_s[j]) {
@@ -256,7 +259,11 @@ mod tests {
             .map(|i| format!("{:.3}", i as f64 * step_s).parse().unwrap())
             .collect();
         let displacement_m = (0..rows)
-            .map(|i| [(i * i) as f64 * 1e-4, -(i as f64) * 1e-3, 0.0, 1e-3])
+            .map(|i| {
+                let mut r = [0.0; MAX_PLATES];
+                r[..4].copy_from_slice(&[(i * i) as f64 * 1e-4, -(i as f64) * 1e-3, 0.0, 1e-3]);
+                r
+            })
             .collect();
         Replay {
             path: PathBuf::from("zigzag.csv"),

@@ -47,11 +47,15 @@ pub(super) fn check_timing(
                     "excitation {index} (replay) {}: it ends at {last} s, before the run does at {} s: the plates hold its last row ({} m) for the last {:.3} s",
                     r.path.display(),
                     ctx.duration_s,
-                    held.map(|z| format!("{z:.4}")).join(", "),
+                    held[..ctx.plates.len()]
+                        .iter()
+                        .map(|z| format!("{z:.4}"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     ctx.duration_s - last
                 ));
             }
-            if let Some((k, z)) = r.displacement_m[0]
+            if let Some((k, z)) = r.displacement_m[0][..ctx.plates.len()]
                 .iter()
                 .enumerate()
                 .find(|(_, z)| z.abs() > 1e-3)
@@ -59,7 +63,7 @@ pub(super) fn check_timing(
                 warnings.push(format!(
                     "excitation {index} (replay) {}: plate {} starts at {z} m, not at its design height: the plates jump there at t = 0",
                     r.path.display(),
-                    crate::vehicle::Plate::ALL[k].as_str()
+                    ctx.plates.name(crate::vehicle::Plate::at(k))
                 ));
             }
             first

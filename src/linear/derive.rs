@@ -53,13 +53,12 @@ fn check_placed(truck: &Truck) -> Result<(), LinearError> {
 /// The truck's axles, front first: their bodies and names (the link's name without its
 /// `_axle`).
 fn axles(truck: &Truck) -> Vec<(&Body, String)> {
-    [BodyRole::FrontAxle, BodyRole::RearAxle]
-        .into_iter()
-        .map(|role| {
-            let b = truck.body_with_role(role);
-            let name = b.name.strip_suffix("_axle").unwrap_or(&b.name).to_string();
-            (b, name)
-        })
+    truck
+        .plates
+        .axles()
+        .iter()
+        .enumerate()
+        .map(|(i, name)| (truck.body_with_role(BodyRole::Axle(i)), name.clone()))
         .collect()
 }
 
@@ -67,17 +66,14 @@ fn axles(truck: &Truck) -> Vec<(&Body, String)> {
 fn place(truck: &Truck, link: &str, n_axles: usize) -> Place {
     let b = truck.body(truck.half_truck_body(link)).expect("validated");
     let (bounce, pitch) = match b.role {
-        BodyRole::FrontAxle => (HalfTruckDof::Axle(0), None),
-        BodyRole::RearAxle => (HalfTruckDof::Axle(1), None),
+        BodyRole::Axle(i) => (HalfTruckDof::Axle(i), None),
         BodyRole::Chassis => (
             HalfTruckDof::ChassisBounce,
             Some(HalfTruckDof::ChassisPitch),
         ),
         BodyRole::Cabin => (HalfTruckDof::CabinBounce, Some(HalfTruckDof::CabinPitch)),
         BodyRole::DriverSeat | BodyRole::CodriverSeat => (HalfTruckDof::Seat, None),
-        BodyRole::Plate(p) => {
-            return Place::Road(if p.is_front() { 0 } else { 1 });
-        }
+        BodyRole::Plate(p) => return Place::Road(p.axle()),
         BodyRole::Ground | BodyRole::Other => {
             unreachable!("every element's bodies were placed before")
         }
@@ -368,8 +364,8 @@ fn parameters(truck: &Truck, m: &[f64], elements: &[HalfElement]) -> HalfTruckPa
         m5_kg: m[6],
         k_n_m: std::array::from_fn(k),
         c_n_s_m: std::array::from_fn(c),
-        l1_m: x(BodyRole::FrontAxle) - x(BodyRole::Chassis),
-        l3_m: x(BodyRole::Chassis) - x(BodyRole::RearAxle),
+        l1_m: x(BodyRole::Axle(0)) - x(BodyRole::Chassis),
+        l3_m: x(BodyRole::Chassis) - x(BodyRole::Axle(truck.plates.axles().len() - 1)),
         l2_m: mean_x(truck, crate::kinds::groups::CABIN_MOUNT_FRONT) - x(BodyRole::Cabin),
         l4_m: x(BodyRole::Cabin) - mean_x(truck, crate::kinds::groups::CABIN_MOUNT_REAR),
     }

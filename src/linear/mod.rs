@@ -26,7 +26,7 @@ mod streamed;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::vehicle::Plate;
+use crate::vehicle::{PerPlate, Plate, Side};
 
 pub use frf::{FrfOutput, Quantity, RoadInput};
 pub use modal::{SEAT_MODE_MAX_DAMPING_RATIO, SEAT_MODE_MIN_ENERGY_FRACTION};
@@ -334,12 +334,14 @@ impl HalfTruck {
         dof.symbol(self.n_axles())
     }
 
-    /// The axle inputs of four plate values: the mean of each axle's plates.
-    pub fn axle_inputs(plates: &[f64; 4]) -> Vec<f64> {
-        let at = |p: Plate| plates[p.index()];
-        vec![
-            0.5 * (at(Plate::FrontLeft) + at(Plate::FrontRight)),
-            0.5 * (at(Plate::RearLeft) + at(Plate::RearRight)),
-        ]
+    /// The axle inputs of plate values (in the rig's order) of a truck of `n_axles`: the
+    /// mean of each axle's two plates.
+    pub fn axle_inputs(plates: &PerPlate<f64>, n_axles: usize) -> Vec<f64> {
+        (0..n_axles)
+            .map(|a| {
+                0.5 * (plates[Plate::of(a, Side::Left).index()]
+                    + plates[Plate::of(a, Side::Right).index()])
+            })
+            .collect()
     }
 }

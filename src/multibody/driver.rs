@@ -21,7 +21,7 @@ use super::state::State;
 use super::world;
 use crate::excitation::{Excitation, PlateMotion};
 use crate::rig::{LimitMonitor, LimitSource, OnLimit, Rig, RigMode};
-use crate::vehicle::{BodyRole, ElementRole, Plate};
+use crate::vehicle::{BodyRole, ElementRole, PerPlate, Plate};
 
 /// How often a run looks whether it is asked to stop, steps (a few milliseconds of the
 /// slowest truck).
@@ -31,14 +31,18 @@ impl Simulation {
     /// Builds rapier's world for a model at its design pose, at rest, on an ideal rig
     /// without limits.
     pub fn new(model: &MultibodyModel, dt_s: f64) -> Result<Self, MultibodyError> {
-        let masses = Plate::ALL.map(|p| {
-            model
-                .bodies
-                .iter()
-                .find(|b| b.role == BodyRole::Plate(p))
-                .map_or(0.0, |b| b.mass_kg)
-        });
-        Self::on_rig(model, &Rig::ideal_unlimited(masses), dt_s)
+        let masses: Vec<f64> = model
+            .plates
+            .iter()
+            .map(|p| {
+                model
+                    .bodies
+                    .iter()
+                    .find(|b| b.role == BodyRole::Plate(p))
+                    .map_or(0.0, |b| b.mass_kg)
+            })
+            .collect();
+        Self::on_rig(model, &Rig::ideal_unlimited(&model.plates, &masses), dt_s)
     }
 
     /// Builds rapier's world for a model on a rig: in servo mode each plate a dynamic
@@ -71,11 +75,18 @@ impl Simulation {
         if let Some(stop) = model.stiffest_stop(dt_s) {
             return Err(stop);
         }
-        let plate_body = Plate::ALL.map(|p| {
+        if rig.plates != model.plates || rig.actuators.len() != model.plates.len() {
+            return Err(MultibodyError::BadArgument(format!(
+                "the rig's plates ({}) are not the truck's ({})",
+                rig.plates.names().join(", "),
+                model.plates.names().join(", ")
+            )));
+        }
+        let plate_body: PerPlate<Option<usize>> = std::array::from_fn(|k| {
             model
                 .bodies
                 .iter()
-                .position(|b| b.role == BodyRole::Plate(p))
+                .position(|b| b.role == BodyRole::Plate(Plate::at(k)))
         });
         let servo_plates: Vec<usize> = if rig.mode == RigMode::Servo {
             for a in &rig.actuators {
@@ -130,7 +141,7 @@ impl Simulation {
             state,
             designs,
             monitors: Monitors {
-                limits: LimitMonitor::new(rig.limits(), LimitSource::Run),
+                limits: LimitMonitor::new(&rig.plates, rig.limits(), LimitSource::Run),
                 divergence: DivergenceMonitor::default(),
             },
             dt_s,
@@ -201,16 +212,16 @@ impl Simulation {
     /// and the tyres' contact.
     pub fn advance(
         &mut self,
-        command: &[PlateMotion; 4],
-        next: &[PlateMotion; 4],
+        command: &PerPlate<PlateMotion>,
+        next: &PerPlate<PlateMotion>,
     ) -> Result<(), MultibodyError> {
         let t = self.state.steps as f64 * self.dt_s;
         let first = self.state.steps == 0;
         if first {
-            check_plates(command, t)?;
+            check_plates(&self.model.plates, command, t)?;
             self.state.previous_command = *command;
         }
-        check_plates(next, t + self.dt_s)?;
+        check_plates(&self.model.plates, next, t + self.dt_s)?;
         let achieved = self.achieved(command);
         self.integrate(command)?;
         let previous = self.state.previous_command;
@@ -218,7 +229,7 @@ impl Simulation {
         // In ideal mode the plates' motion is the command's, checked before the run: only
         // the force is new. Servo plates are watched in everything.
         let servo = self.rig.mode == RigMode::Servo;
-        for (k, p) in plates.iter().enumerate() {
+        for (k, p) in plates.iter().enumerate().take(self.model.plates.len()) {
             let exceeded = self.monitors.limits.observe_some(
                 k,
                 t,
@@ -236,7 +247,7 @@ impl Simulation {
                     .limits
                     .exceeded()
                     .into_iter()
-                    .find(|e| e.plate == Plate::ALL[k].as_str())
+                    .find(|e| e.plate == self.model.plates.name(Plate::at(k)))
                     .expect("a limit was exceeded");
                 return Err(MultibodyError::RigLimit(e.describe()));
             }
@@ -363,7 +374,11 @@ impl Simulation {
 
     /// The channels a run records, in order.
     pub fn channels(&self) -> Channels {
-        Channels::new(&self.model.sensors, &self.model.elements)
+        Channels::new(
+            &self.model.sensors,
+            &self.model.elements,
+            &self.model.plates,
+        )
     }
 
     /// Every channel's value in an observation, in the order of `channels`.
@@ -408,7 +423,9 @@ impl Simulation {
             steps: self.state.steps,
             frames,
             rig: RigRun {
-                peaks: std::array::from_fn(|k| limits.peaks(k)),
+                peaks: (0..self.model.plates.len())
+                    .map(|k| limits.peaks(k))
+                    .collect(),
                 limits_exceeded: limits.exceeded(),
                 achieved,
             },
@@ -416,7 +433,7 @@ impl Simulation {
     }
 
     /// Every body's pose before the coming step, the plates where `plates` put them.
-    pub fn poses(&self, plates: &[PlateMotion; 4]) -> Vec<BodyPose> {
+    pub fn poses(&self, plates: &PerPlate<PlateMotion>) -> Vec<BodyPose> {
         self.model
             .bodies
             .iter()

@@ -11,12 +11,12 @@ use super::kinematics::BodyNow;
 use super::simulation::Simulation;
 use super::step_stability::DAMPER_VELOCITY_WEIGHTS;
 use crate::excitation::PlateMotion;
-use crate::vehicle::BodyRole;
+use crate::vehicle::{BodyRole, PerPlate};
 
 impl Simulation {
     /// Reads the bodies at the start of a step; the plates from the excitation (their
     /// analytic position and velocity, not rapier's lagging kinematic velocity).
-    fn read_state(&mut self, plates: &[PlateMotion; 4]) {
+    fn read_state(&mut self, plates: &PerPlate<PlateMotion>) {
         let s = &mut self.state;
         for (i, b) in self.model.bodies.iter().enumerate() {
             if let BodyRole::Plate(p) = b.role
@@ -63,7 +63,10 @@ impl Simulation {
 
     /// Computes the element forces and hands them to rapier, with the servos' forces on
     /// their plates (each servo stepped with the command at the step's start).
-    fn apply_elements(&mut self, commands: &[PlateMotion; 4]) -> Result<(), super::MultibodyError> {
+    fn apply_elements(
+        &mut self,
+        commands: &PerPlate<PlateMotion>,
+    ) -> Result<(), super::MultibodyError> {
         let s = &mut self.state;
         let (step, dt) = (s.steps, self.dt_s);
         let controlled = &mut self.controlled;
@@ -110,7 +113,7 @@ impl Simulation {
     /// every step: their pose is taken from the excitation when it is recorded.
     pub(crate) fn integrate(
         &mut self,
-        plates: &[PlateMotion; 4],
+        plates: &PerPlate<PlateMotion>,
     ) -> Result<(), super::MultibodyError> {
         self.read_state(plates);
         self.apply_elements(plates)?;

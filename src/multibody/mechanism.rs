@@ -106,6 +106,9 @@ pub struct MechanismElement {
 /// Bodies, guides and force elements: the input of a multibody model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mechanism {
+    /// The rig's plates under it (their names; a mechanism of a test has a two-axle
+    /// truck's, [`Plates::default`]).
+    pub plates: crate::vehicle::Plates,
     /// Bodies (and plates, and the ground).
     pub bodies: Vec<MechanismBody>,
     /// Force elements.
@@ -190,6 +193,7 @@ impl Mechanism {
             })
             .collect();
         Ok(Mechanism {
+            plates: truck.plates.clone(),
             bodies,
             elements,
             gravity_m_s2: truck.gravity_m_s2,

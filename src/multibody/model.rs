@@ -20,6 +20,8 @@ const STATIC_ITERATIONS: usize = 20;
 /// The 3D truck on the four-post rig, as the simulation reads it.
 #[derive(Debug, Clone)]
 pub struct MultibodyModel {
+    /// The rig's plates under it.
+    pub plates: crate::vehicle::Plates,
     pub(crate) bodies: Vec<BodyModel>,
     /// Indices of the dynamic bodies, parents before children.
     pub(crate) dynamic: Vec<usize>,
@@ -74,13 +76,15 @@ impl MultibodyModel {
             &elements,
             mechanism.gravity_m_s2,
             &effects,
+            mechanism.plates.len(),
         )
         .ok_or_else(|| MultibodyError::NoEquilibrium {
             free: "the linearised truck's equations have no solution".into(),
         })?;
         statically_stable(&lin, &bodies, &dynamic)?;
-        let sensors = sensors::sensors(&bodies, &elements);
+        let sensors = sensors::sensors(&bodies, &elements, &mechanism.plates);
         Ok(MultibodyModel {
+            plates: mechanism.plates.clone(),
             stable_step_s: 1.0 / lin.fastest_rate_1_s,
             linearised: lin,
             bodies,
@@ -368,7 +372,7 @@ fn static_preloads(
             .filter(|e| e.law.carries_load())
             .cloned()
             .collect();
-        let (_, k, _, _, _, _) = Linearised::material(bodies, dynamic, &carrying, &basis);
+        let (_, k, _, _, _, _) = Linearised::material(bodies, dynamic, &carrying, &basis, 0);
         let q = k
             .clone()
             .lu()

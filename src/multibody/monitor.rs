@@ -9,7 +9,7 @@ use super::MultibodyError;
 use super::energy::EnergyAccount;
 use super::simulation::Simulation;
 use crate::excitation::PlateMotion;
-use crate::vehicle::Plate;
+use crate::vehicle::{PerPlate, Plates};
 
 /// The largest stable step for a mode of angular frequency `omega_rad_s`, s. Symplectic
 /// Euler is stable for `dt omega < 2`; truckride keeps a factor 2 of margin, `dt omega <= 1`,
@@ -149,13 +149,17 @@ impl Simulation {
 }
 
 /// Refuses a plate motion that is not finite (an excitation that produced NaN).
-pub fn check_plates(plates: &[PlateMotion; 4], t: f64) -> Result<(), MultibodyError> {
-    for p in Plate::ALL {
+pub fn check_plates(
+    names: &Plates,
+    plates: &PerPlate<PlateMotion>,
+    t: f64,
+) -> Result<(), MultibodyError> {
+    for p in names.iter() {
         let m = plates[p.index()];
         for value in [m.displacement_m, m.velocity_m_s] {
             if !value.is_finite() {
                 return Err(MultibodyError::BadExcitation {
-                    plate: p.as_str().to_string(),
+                    plate: names.name(p),
                     time_s: t,
                     value,
                 });

@@ -8,7 +8,7 @@ use crate::elements::Motion;
 use crate::excitation::{PlateMotion, PlateSamples};
 use crate::kinds::ElementRole;
 use crate::series::{Series, names};
-use crate::vehicle::Plate;
+use crate::vehicle::{PerPlate, Plates};
 
 /// One plate at one output instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -54,6 +54,8 @@ pub struct Channels {
     names: Vec<String>,
     /// The sensor columns each group channel is the mean of.
     groups: Vec<Vec<usize>>,
+    /// The plates whose own channels end a row.
+    plates: Plates,
 }
 
 /// A channel's name from its plate's.
@@ -73,7 +75,7 @@ const PLATE_CHANNELS: [(ChannelName, PlateValue); 6] = [
 
 impl Channels {
     /// The layout of a model's sensors and elements.
-    pub(crate) fn new(sensors: &[Sensor], elements: &[ElementModel]) -> Self {
+    pub(crate) fn new(sensors: &[Sensor], elements: &[ElementModel], plates: &Plates) -> Self {
         let mut names: Vec<String> = sensors.iter().map(|s| s.name.clone()).collect();
         let column = |n: &str| sensors.iter().position(|s| s.name == n);
         let mut groups = Vec::new();
@@ -95,12 +97,16 @@ impl Channels {
                 }
             }
         }
-        for p in Plate::ALL {
+        for p in plates.iter() {
             for (name, _) in PLATE_CHANNELS {
-                names.push(name(p.as_str()));
+                names.push(name(&plates.name(p)));
             }
         }
-        Channels { names, groups }
+        Channels {
+            names,
+            groups,
+            plates: plates.clone(),
+        }
     }
 
     /// Every channel's name, in the order of a row.
@@ -108,12 +114,17 @@ impl Channels {
         &self.names
     }
 
+    /// The plates whose channels end a row (the truck's).
+    pub fn plates(&self) -> &Plates {
+        &self.plates
+    }
+
     /// One row: the sensors' readings, the groups' means, the plates' samples.
     pub(crate) fn row(
         &self,
         sensors: &[Sensor],
         r: &Reading,
-        plates: &[PlateSample; 4],
+        plates: &PerPlate<PlateSample>,
         out: &mut Vec<f64>,
     ) {
         out.clear();
@@ -122,7 +133,7 @@ impl Channels {
             let mean = columns.iter().map(|&c| out[c]).sum::<f64>() / columns.len() as f64;
             out.push(mean);
         }
-        for p in plates {
+        for p in &plates[..self.plates.len()] {
             out.extend(PLATE_CHANNELS.iter().map(|(_, value)| value(p)));
         }
     }
@@ -158,7 +169,7 @@ pub struct Recorder {
     layout: Channels,
     columns: Vec<Vec<f64>>,
     time_s: Vec<f64>,
-    plates: [Vec<PlateSample>; 4],
+    plates: Vec<Vec<PlateSample>>,
     row: Vec<f64>,
 }
 
@@ -167,9 +178,11 @@ impl Recorder {
     pub fn new(layout: Channels, n: usize) -> Self {
         Recorder {
             columns: layout.names.iter().map(|_| Vec::with_capacity(n)).collect(),
+            plates: (layout.plates.iter())
+                .map(|_| Vec::with_capacity(n))
+                .collect(),
             layout,
             time_s: Vec::with_capacity(n),
-            plates: std::array::from_fn(|_| Vec::with_capacity(n)),
             row: Vec::new(),
         }
     }
@@ -201,15 +214,15 @@ impl Recorder {
         t: f64,
         sensors: &[Sensor],
         r: &Reading,
-        plates: [PlateSample; 4],
+        plates: PerPlate<PlateSample>,
     ) {
         self.layout.row(sensors, r, &plates, &mut self.row);
         self.time_s.push(t);
         for (col, v) in self.columns.iter_mut().zip(&self.row) {
             col.push(*v);
         }
-        for (k, p) in plates.into_iter().enumerate() {
-            self.plates[k].push(p);
+        for (k, samples) in self.plates.iter_mut().enumerate() {
+            samples.push(plates[k]);
         }
     }
 
@@ -224,14 +237,18 @@ impl Recorder {
             s.push(name, values);
         }
         static_forces(&mut s, elements);
-        let n = self.plates[0].len();
+        let n = s.time_s.len();
+        let at = |i: usize, k: usize, value: fn(&PlateSample) -> f64| {
+            self.plates.get(k).map_or(0.0, |p| value(&p[i]))
+        };
         let achieved = PlateSamples {
+            plates: self.layout.plates.clone(),
             step_s,
             displacement_m: (0..n)
-                .map(|i| std::array::from_fn(|k| self.plates[k][i].displacement_m))
+                .map(|i| std::array::from_fn(|k| at(i, k, |p| p.displacement_m)))
                 .collect(),
             velocity_m_s: (0..n)
-                .map(|i| std::array::from_fn(|k| self.plates[k][i].velocity_m_s))
+                .map(|i| std::array::from_fn(|k| at(i, k, |p| p.velocity_m_s)))
                 .collect(),
         };
         (s, achieved)

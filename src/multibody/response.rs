@@ -11,32 +11,52 @@ use super::model::MultibodyModel;
 use super::sensors::{Quantity, Sensor, add_group_channels};
 use crate::excitation::PlateSamples;
 use crate::series::Series;
-use crate::vehicle::Plate;
+use crate::vehicle::{MAX_PLATES, PerPlate, Plate};
 
 type C64 = Complex<f64>;
 
-/// Which plates move in a frequency response, per unit displacement: the chosen plates in
-/// phase, the rear ones delayed by `rear_delay_s` (wheelbase / speed on a road).
+/// Which plates move in a frequency response, per unit displacement, each with its delay
+/// (an axle's distance behind the front one over the speed, on a road; none on a rig
+/// driving its plates in phase).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrfInput {
-    /// The plates that move, in [`Plate::ALL`] order.
-    pub plates: [bool; 4],
-    /// Delay of the rear plates, s.
-    pub rear_delay_s: f64,
+    /// The plates that move, in the rig's order.
+    pub plates: PerPlate<bool>,
+    /// Each plate's delay, s.
+    pub delay_s: PerPlate<f64>,
 }
 
 impl FrfInput {
-    /// The plates' complex amplitudes at angular frequency `w`.
-    pub fn amplitudes(&self, w: f64) -> [C64; 4] {
-        std::array::from_fn(|i| {
-            if !self.plates[i] {
-                C64::new(0.0, 0.0)
-            } else if Plate::ALL[i].is_front() {
-                C64::new(1.0, 0.0)
-            } else {
-                C64::from_polar(1.0, -w * self.rear_delay_s)
-            }
-        })
+    /// These plates, in phase.
+    pub fn in_phase(plates: PerPlate<bool>) -> Self {
+        FrfInput {
+            plates,
+            delay_s: [0.0; MAX_PLATES],
+        }
+    }
+
+    /// These plates on a road at `speed_m_s`, each plate `behind_m` behind the front axle:
+    /// each later by its distance over the speed.
+    pub fn at_speed(plates: PerPlate<bool>, behind_m: &PerPlate<f64>, speed_m_s: f64) -> Self {
+        FrfInput {
+            plates,
+            delay_s: behind_m.map(|b| b / speed_m_s),
+        }
+    }
+
+    /// The complex amplitudes of the first `n` plates at angular frequency `w`.
+    pub fn amplitudes(&self, w: f64, n: usize) -> Vec<C64> {
+        (0..n)
+            .map(|i| {
+                if self.plates[i] && self.delay_s[i] == 0.0 {
+                    C64::new(1.0, 0.0)
+                } else if self.plates[i] {
+                    C64::from_polar(1.0, -w * self.delay_s[i])
+                } else {
+                    C64::new(0.0, 0.0)
+                }
+            })
+            .collect()
     }
 }
 
@@ -107,7 +127,7 @@ impl MultibodyModel {
                     )));
                 }
                 let w = std::f64::consts::TAU * f;
-                let u = input.amplitudes(w);
+                let u = input.amplitudes(w, self.plates.len());
                 let q = self.linearised.harmonic_response(f, &u).ok_or_else(|| {
                     MultibodyError::BadArgument(format!(
                         "the linearised truck is singular at {f} Hz"
@@ -140,7 +160,8 @@ impl MultibodyModel {
             )));
         }
         let (a, b) = lin.state_space();
-        let (nx, nw) = (2 * n, 8);
+        let np = self.plates.len();
+        let (nx, nw) = (2 * n, 2 * np);
         let na = nx + 2 * nw;
         let mut aug = DMatrix::<f64>::zeros(na, na);
         aug.view_mut((0, 0), (nx, nx)).copy_from(&a);
@@ -177,9 +198,9 @@ impl MultibodyModel {
         };
         let acc_w = {
             let mut m = DMatrix::<f64>::zeros(n, nw);
-            m.view_mut((0, 0), (n, 4))
+            m.view_mut((0, 0), (n, np))
                 .copy_from(&(&minv * &lin.plate_stiffness));
-            m.view_mut((0, 4), (n, 4))
+            m.view_mut((0, np), (n, np))
                 .copy_from(&(&minv * &lin.plate_damping));
             m
         };
@@ -193,8 +214,8 @@ impl MultibodyModel {
                 rx.rows_mut(n, n).copy_from(&r.dq);
                 rx += acc_x.transpose() * &r.ddq;
                 let mut rw = DVector::<f64>::zeros(nw);
-                rw.rows_mut(0, 4).copy_from_slice(&r.u);
-                rw.rows_mut(4, 4).copy_from_slice(&r.du);
+                rw.rows_mut(0, np).copy_from_slice(&r.u[..np]);
+                rw.rows_mut(np, np).copy_from_slice(&r.du[..np]);
                 rw += acc_w.transpose() * &r.ddq;
                 Some((s, rx, rw, r.offset))
             })
@@ -202,9 +223,9 @@ impl MultibodyModel {
         let samples = plates.displacement_m.len();
         let w_at = |i: usize| -> DVector<f64> {
             let mut w = DVector::zeros(nw);
-            for p in 0..4 {
+            for p in 0..np {
                 w[p] = plates.displacement_m[i][p];
-                w[4 + p] = plates.velocity_m_s[i][p];
+                w[np + p] = plates.velocity_m_s[i][p];
             }
             w
         };

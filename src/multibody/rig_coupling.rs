@@ -8,6 +8,7 @@ use rapier3d_f64::prelude::*;
 use super::simulation::Simulation;
 use super::state::PlateState;
 use crate::excitation::PlateMotion;
+use crate::vehicle::PerPlate;
 
 /// The steps between the servo loop's sampling and its gain: `K_p dt` at most this keeps
 /// the sampled loop's lag at its crossover (about `K_p dt / 2` rad) within 7 degrees.
@@ -21,13 +22,14 @@ impl Simulation {
 
     /// Steps each servo with the command at the step's start and adds its force to its
     /// plate's (servo mode).
-    pub(crate) fn apply_servos(&mut self, commands: &[PlateMotion; 4]) {
+    pub(crate) fn apply_servos(&mut self, commands: &PerPlate<PlateMotion>) {
         if self.servo_plates.is_empty() {
             return;
         }
         let g = self.model.gravity_m_s2;
         for (k, body) in self.plate_body.iter().enumerate() {
-            let (Some(i), Some(actuator)) = (*body, self.rig.actuators[k].servo) else {
+            let servo = self.rig.actuators.get(k).and_then(|a| a.servo);
+            let (Some(i), Some(actuator)) = (*body, servo) else {
                 continue;
             };
             let mass = actuator.moving_mass_kg;
@@ -59,7 +61,7 @@ impl Simulation {
 
     /// The plates' motion at the start of the coming step: the command's in ideal mode,
     /// rapier's bodies' in servo mode.
-    pub(crate) fn achieved(&self, command: &[PlateMotion; 4]) -> [PlateMotion; 4] {
+    pub(crate) fn achieved(&self, command: &PerPlate<PlateMotion>) -> PerPlate<PlateMotion> {
         let mut out = *command;
         for (k, body) in self.plate_body.iter().enumerate() {
             if let Some(i) = *body
@@ -83,17 +85,17 @@ impl Simulation {
     /// acceleration and gravity: the wheel's load on the plate.
     pub(crate) fn plate_state(
         &self,
-        before: &[PlateMotion; 4],
-        (previous, next): (&[PlateMotion; 4], &[PlateMotion; 4]),
+        before: &PerPlate<PlateMotion>,
+        (previous, next): (&PerPlate<PlateMotion>, &PerPlate<PlateMotion>),
         first: bool,
-    ) -> [PlateState; 4] {
+    ) -> PerPlate<PlateState> {
         let dt = self.dt_s;
         let g = self.model.gravity_m_s2;
         std::array::from_fn(|k| {
-            let mass = self.rig.actuators[k].moving_mass_kg;
-            let Some(i) = self.plate_body[k] else {
+            let (Some(i), Some(actuator)) = (self.plate_body[k], self.rig.actuators.get(k)) else {
                 return PlateState::default();
             };
+            let mass = actuator.moving_mass_kg;
             let wheel_n = -self.state.force[i].z;
             if self.servo_driven(i) {
                 let rb = &self.world.physics.bodies[self.world.handles[i]];

@@ -17,7 +17,7 @@ use super::state::ElementNow;
 use crate::elements::Motion;
 use crate::excitation::PlateMotion;
 use crate::series::names;
-use crate::vehicle::{BodyRole, ElementRole, Plate};
+use crate::vehicle::{BodyRole, ElementRole, PerPlate, Plate, Plates};
 
 /// Displacement (angle), velocity (rate) or acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -114,7 +114,7 @@ pub(crate) struct Reading<'a> {
     /// Acceleration (linear, angular) of each body.
     pub acceleration: &'a [(Vector, Vector)],
     pub elements: &'a [ElementNow],
-    pub plates: &'a [PlateMotion; 4],
+    pub plates: &'a PerPlate<PlateMotion>,
     pub energy: &'a EnergyAccount,
     pub large_rotations: bool,
 }
@@ -305,7 +305,7 @@ impl Sensor {
                     Motion::Translation => (2, e.extension_sign),
                 };
                 let q = reduce(g.row(axis).clone_owned() * sign);
-                let u: [f64; 4] = std::array::from_fn(|p| plates[(axis, p)] * sign);
+                let u: PerPlate<f64> = std::array::from_fn(|p| plates[(axis, p)] * sign);
                 match &self.kind {
                     SensorKind::Deflection { .. } | SensorKind::Twist { .. } => {
                         row.q = q;
@@ -341,14 +341,18 @@ impl Sensor {
 /// (seats at their cushions, cabin, chassis and axles at their CGs, the accelerometers of
 /// ISO 2631-1 and ISO 10326-1), a body's own channels for any other body, then every
 /// element's, the plates' and the energy balance's.
-pub(crate) fn sensors(bodies: &[BodyModel], elements: &[ElementModel]) -> Vec<Sensor> {
+pub(crate) fn sensors(
+    bodies: &[BodyModel],
+    elements: &[ElementModel],
+    plates: &Plates,
+) -> Vec<Sensor> {
     let mut out = Vec::new();
     body_sensors(bodies, &mut out);
     accelerometers(bodies, elements, &mut out);
     element_sensors(elements, &mut out);
-    for p in Plate::ALL {
+    for p in plates.iter() {
         out.push(Sensor::new(
-            names::plate(p.as_str()),
+            names::plate(&plates.name(p)),
             SensorKind::Plate { plate: p },
         ));
     }
@@ -416,8 +420,6 @@ fn body_sensors(bodies: &[BodyModel], out: &mut Vec<Sensor>) {
     for (role, name, pitch) in [
         (BodyRole::Cabin, "cabin", true),
         (BodyRole::Chassis, "chassis", true),
-        (BodyRole::FrontAxle, "front_axle", false),
-        (BodyRole::RearAxle, "rear_axle", false),
     ] {
         if let Some(b) = find(bodies, role) {
             vertical(out, name, b, com_local(bodies, b), false);
@@ -426,6 +428,19 @@ fn body_sensors(bodies: &[BodyModel], out: &mut Vec<Sensor>) {
             }
             angle(out, &format!("{name}_roll"), b, Angle::Roll);
         }
+    }
+    // The axles front first, each under its link's name (`front_axle`, `drive_1_axle`).
+    let mut axles: Vec<(usize, usize)> = (bodies.iter().enumerate())
+        .filter_map(|(i, b)| match b.role {
+            BodyRole::Axle(a) => Some((a, i)),
+            _ => None,
+        })
+        .collect();
+    axles.sort_unstable();
+    for (_, b) in axles {
+        let name = &bodies[b].name;
+        vertical(out, name, b, com_local(bodies, b), false);
+        angle(out, &format!("{name}_roll"), b, Angle::Roll);
     }
     for (i, b) in bodies.iter().enumerate() {
         if b.role == BodyRole::Other {

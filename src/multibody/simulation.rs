@@ -15,6 +15,7 @@ use super::state::State;
 use super::world::World;
 use crate::rig::{LimitMonitor, Rig};
 use crate::series::Series;
+use crate::vehicle::PerPlate;
 
 /// Whether and when a tyre first left its plate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -43,9 +44,9 @@ pub struct MultibodyRun {
 /// What the rig did in a run.
 #[derive(Debug, Clone)]
 pub struct RigRun {
-    /// Per plate, the largest absolute displacement (m), velocity (m/s), acceleration
-    /// (m/s^2) and actuator force (N) in the run.
-    pub peaks: [[f64; 4]; 4],
+    /// Per plate of the truck (in the rig's order), the largest absolute displacement
+    /// (m), velocity (m/s), acceleration (m/s^2) and actuator force (N) in the run.
+    pub peaks: Vec<[f64; 4]>,
     /// The limits the plates exceeded in the run.
     pub limits_exceeded: Vec<crate::rig::LimitExceeded>,
     /// The plate motion achieved, at the output rate (the command in ideal mode).
@@ -81,7 +82,7 @@ pub struct Observation {
     /// The energy account.
     pub energy: EnergyAccount,
     /// Each plate, in [`Plate::ALL`] order.
-    pub plates: [PlateSample; 4],
+    pub plates: PerPlate<PlateSample>,
 }
 
 /// The watches of a run: the rig's limits and the energy balance.
@@ -107,7 +108,7 @@ pub struct Simulation {
     /// The rig under the plates.
     pub(crate) rig: Rig,
     /// The model's body of each plate, in [`Plate::ALL`] order.
-    pub(crate) plate_body: [Option<usize>; 4],
+    pub(crate) plate_body: PerPlate<Option<usize>>,
     /// The plate bodies a servo moves (servo mode; none on an ideal rig).
     pub(crate) servo_plates: Vec<usize>,
     /// The bodies rapier moves: the truck's and, in servo mode, the plates.

@@ -7,6 +7,7 @@ use rapier3d_f64::prelude::Vector;
 use super::kinematics::BodyNow;
 use crate::excitation::PlateMotion;
 use crate::rig::ServoState;
+use crate::vehicle::{MAX_PLATES, PerPlate};
 
 /// What one element does at one instant.
 #[derive(Debug, Clone, Copy, Default)]
@@ -93,14 +94,14 @@ pub struct State {
     /// Kinetic energy given by initial velocities, J.
     pub initial_energy_j: f64,
     /// Each servo's state (servo mode).
-    pub(crate) servo: [Option<ServoState>; 4],
+    pub(crate) servo: PerPlate<Option<ServoState>>,
     /// The plates' command of the last step, and of the one before it.
-    pub(crate) command: [PlateMotion; 4],
-    pub(crate) previous_command: [PlateMotion; 4],
+    pub(crate) command: PerPlate<PlateMotion>,
+    pub(crate) previous_command: PerPlate<PlateMotion>,
     /// The plates' motion at the start of the last step (the command in ideal mode).
-    pub(crate) achieved: [PlateMotion; 4],
+    pub(crate) achieved: PerPlate<PlateMotion>,
     /// What each plate did over the last step.
-    pub(crate) plates: [PlateState; 4],
+    pub(crate) plates: PerPlate<PlateState>,
     /// When each tyre first left its plate, s.
     pub(crate) lift_off: Vec<Option<f64>>,
 }
@@ -122,11 +123,11 @@ impl State {
             input_work_j: 0.0,
             dissipated_j: 0.0,
             initial_energy_j: 0.0,
-            servo: [None; 4],
-            command: [PlateMotion::default(); 4],
-            previous_command: [PlateMotion::default(); 4],
-            achieved: [PlateMotion::default(); 4],
-            plates: [PlateState::default(); 4],
+            servo: [None; MAX_PLATES],
+            command: [PlateMotion::default(); MAX_PLATES],
+            previous_command: [PlateMotion::default(); MAX_PLATES],
+            achieved: [PlateMotion::default(); MAX_PLATES],
+            plates: [PlateState::default(); MAX_PLATES],
             lift_off: vec![None; elements],
         }
     }

@@ -12,10 +12,9 @@ pub fn linear_frames(truck: &Truck, series: &Series, every: usize) -> Vec<Frame>
         match b.role {
             BodyRole::Chassis => (get(names::CHASSIS_DISPLACEMENT), get(names::CHASSIS_PITCH)),
             BodyRole::Cabin => (get(names::CABIN_DISPLACEMENT), get(names::CABIN_PITCH)),
-            BodyRole::FrontAxle => (get(names::FRONT_AXLE_DISPLACEMENT), None),
-            BodyRole::RearAxle => (get(names::REAR_AXLE_DISPLACEMENT), None),
+            BodyRole::Axle(_) => (get(&names::dof(&b.name, false)[0]), None),
             BodyRole::DriverSeat | BodyRole::CodriverSeat => (get(names::SEAT_DISPLACEMENT), None),
-            BodyRole::Plate(p) => (get(&names::plate(p.as_str())), None),
+            BodyRole::Plate(p) => (get(&names::plate(&truck.plate_name(p))), None),
             BodyRole::Ground | BodyRole::Other => (None, None),
         }
     };

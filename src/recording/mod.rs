@@ -34,7 +34,7 @@ use crate::multibody::{BodyPose, Frame};
 use crate::report::RunSummary;
 use crate::run::RunOutput;
 use crate::series::{Series, names};
-use crate::vehicle::{BodyRole, ElementRole, Plate, Shape, Truck};
+use crate::vehicle::{BodyRole, ElementRole, Shape, Truck};
 
 pub use animation::linear_frames;
 pub use session::{Session, record};

@@ -143,9 +143,8 @@ pub(crate) fn log_series(
         )?;
     }
     if with_plates {
-        let plates: Vec<(&str, &[f64])> = Plate::ALL
-            .iter()
-            .filter_map(|p| s.get(&names::plate(p.as_str())).map(|z| (p.as_str(), z)))
+        let plates: Vec<(&str, &[f64])> = (s.plate_names().into_iter())
+            .filter_map(|p| s.get(&names::plate(p)).map(|z| (p, z)))
             .collect();
         scalar_series(rec, "plots/plates", &plates, [90, 90, 90, 255], t, every)?;
     }
@@ -160,8 +159,7 @@ fn log_rig(rec: &RecordingStream, s: &Series, every: usize) -> LogResult<()> {
     let mut achieved: Vec<(String, &[f64])> = Vec::new();
     let mut actuator: Vec<(String, &[f64])> = Vec::new();
     let mut cell: Vec<(String, &[f64])> = Vec::new();
-    for p in Plate::ALL {
-        let n = p.as_str();
+    for n in s.plate_names() {
         let (Some(c), Some(x), Some(f), Some(l)) = (
             s.get(&names::plate_command(n)),
             s.get(&names::plate(n)),

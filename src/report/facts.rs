@@ -11,7 +11,7 @@ use crate::rig::{LimitExceeded, PlatePeaks, Rig, RigSummary};
 use crate::run::output::ModelRun;
 use crate::scene::{ModelKind, Scene};
 use crate::series::MissingChannel;
-use crate::vehicle::{ElementRole, ForceElement, Plate, Truck};
+use crate::vehicle::{ElementRole, ForceElement, Truck};
 
 /// What the half truck does not represent.
 pub const LINEAR_NOT_MODELLED: [&str; 5] = [
@@ -126,12 +126,10 @@ fn three_d_groups(truck: &Truck) -> (Reported, Reported) {
 fn rig_summary(rig: &Rig, command_limits: &[LimitExceeded], r: &RigRun) -> RigSummary {
     RigSummary {
         mode: rig.mode,
-        plates: Plate::ALL
-            .iter()
-            .map(|p| {
-                let [d, v, a, f] = r.peaks[p.index()];
+        plates: (rig.plates.iter().zip(&r.peaks))
+            .map(|(p, &[d, v, a, f])| {
                 (
-                    p.as_str().to_string(),
+                    rig.plates.name(p),
                     PlatePeaks {
                         max_displacement_m: d,
                         max_velocity_m_s: v,

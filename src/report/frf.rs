@@ -3,11 +3,11 @@
 //! channel, any plates), by input, output and quantity; the CLI and the Python package
 //! share it.
 
-use crate::excitation::KMH_TO_M_S;
+use crate::excitation::{KMH_TO_M_S, behind_per_plate};
 use crate::linear::{FrfOutput, HalfTruck, HalfTruckDof, LinearError, Quantity, RoadInput};
 use crate::multibody::{self, FrfInput, MultibodyError, MultibodyModel, NonlinearEffects};
 use crate::series::names;
-use crate::vehicle::{Plate, Truck};
+use crate::vehicle::{MAX_PLATES, PerPlate, Plates, Truck};
 
 /// Which model answers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,17 +91,23 @@ type Response = (Vec<nalgebra::Complex<f64>>, String, String);
 fn linear(truck: &Truck, r: &FrfRequest) -> Result<Response, FrfError> {
     let model = HalfTruck::from_truck(truck)?;
     let (output, unit) = half_truck_output(r.output, &model)?;
-    let input = match (r.input, r.speed_kmh) {
-        ("front", None) => RoadInput::Axle(0),
-        ("rear", None) => RoadInput::Axle(model.n_axles() - 1),
-        ("both", None) => RoadInput::InPhase,
-        ("both", Some(v)) => RoadInput::at_speed(v * KMH_TO_M_S)?,
-        ("front" | "rear", Some(_)) => {
+    let axle = model.axles.iter().position(|a| a.name == r.input);
+    let input = match (r.input, axle, r.speed_kmh) {
+        (_, Some(i), None) => RoadInput::Axle(i),
+        ("both", _, None) => RoadInput::InPhase,
+        ("both", _, Some(v)) => RoadInput::at_speed(v * KMH_TO_M_S)?,
+        (_, Some(_), Some(_)) => {
             return Err(bad("--speed-kmh applies to --input both".into()));
         }
-        (other, _) => {
+        (other, None, _) => {
             return Err(bad(format!(
-                "--input '{other}': the half truck's inputs are its axles: front, rear or both (the 3D truck's, with --model multibody, also each plate)"
+                "--input '{other}': the half truck's inputs are its axles ({}) or both (the 3D truck's, with --model multibody, also each plate)",
+                model
+                    .axles
+                    .iter()
+                    .map(|a| a.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )));
         }
     };
@@ -111,10 +117,14 @@ fn linear(truck: &Truck, r: &FrfRequest) -> Result<Response, FrfError> {
 
 fn three_d(truck: &Truck, r: &FrfRequest) -> Result<Response, FrfError> {
     let model = MultibodyModel::from_truck(truck, NonlinearEffects::default())?;
-    let plates = plates_of(r.input)?;
-    let rear_delay_s = match r.speed_kmh {
-        None => 0.0,
-        Some(v) if v.is_finite() && v > 0.0 => truck.wheelbase_m() / (v * KMH_TO_M_S),
+    let plates = plates_of(r.input, &truck.plates)?;
+    let input = match r.speed_kmh {
+        None => FrfInput::in_phase(plates),
+        Some(v) if v.is_finite() && v > 0.0 => FrfInput::at_speed(
+            plates,
+            &behind_per_plate(&truck.axles_behind_front_m()),
+            v * KMH_TO_M_S,
+        ),
         Some(v) => return Err(bad(format!("--speed-kmh {v}: must be positive"))),
     };
     let channel = channel_of(r.output, truck);
@@ -134,15 +144,7 @@ fn three_d(truck: &Truck, r: &FrfRequest) -> Result<Response, FrfError> {
             r.quantity
         )));
     }
-    let h = model.frequency_response(
-        FrfInput {
-            plates,
-            rear_delay_s,
-        },
-        &channel,
-        mq,
-        r.frequency_hz,
-    )?;
+    let h = model.frequency_response(input, &channel, mq, r.frequency_hz)?;
     Ok((h, crate::series::unit_of(&channel).to_string(), channel))
 }
 
@@ -178,26 +180,28 @@ fn half_truck_output(text: &str, model: &HalfTruck) -> Result<(FrfOutput, &'stat
     }
 }
 
-/// The 3D truck's input: the plates that move.
-pub fn plates_of(text: &str) -> Result<[bool; 4], FrfError> {
-    let mut mask = [false; 4];
-    match text {
-        "front" => mask = [true, true, false, false],
-        "rear" => mask = [false, false, true, true],
-        "both" => mask = [true; 4],
-        list => {
-            for name in list.split(',') {
-                let p = Plate::ALL
-                    .iter()
-                    .position(|p| p.as_str() == name.trim())
-                    .ok_or_else(|| {
-                        bad(format!(
-                            "--input '{name}': not front, rear, both or a plate ({})",
-                            Plate::ALL.map(|p| p.as_str()).join(", ")
-                        ))
-                    })?;
-                mask[p] = true;
-            }
+/// The 3D truck's input: the plates that move, by `both` (every plate), an axle's name
+/// (its two plates) or a list of plates' names.
+pub fn plates_of(text: &str, plates: &Plates) -> Result<PerPlate<bool>, FrfError> {
+    let mut mask = [false; MAX_PLATES];
+    if text == "both" {
+        for p in plates.iter() {
+            mask[p.index()] = true;
+        }
+    } else if let Some(a) = plates.axles().iter().position(|a| a == text) {
+        for p in plates.iter().filter(|p| p.axle() == a) {
+            mask[p.index()] = true;
+        }
+    } else {
+        for name in text.split(',') {
+            let p = plates.by_name(name.trim()).ok_or_else(|| {
+                bad(format!(
+                    "--input '{name}': not both, an axle ({}) or a plate ({})",
+                    plates.axles().join(", "),
+                    plates.names().join(", ")
+                ))
+            })?;
+            mask[p.index()] = true;
         }
     }
     Ok(mask)

@@ -100,8 +100,6 @@ fn label(body: &ModeBody) -> String {
     match body.role {
         BodyRole::Chassis => "chassis".into(),
         BodyRole::Cabin => "cabin".into(),
-        BodyRole::FrontAxle => "front axle".into(),
-        BodyRole::RearAxle => "rear axle".into(),
         BodyRole::DriverSeat => "driver seat".into(),
         BodyRole::CodriverSeat => "co-driver seat".into(),
         _ => body.name.replace('_', " "),
@@ -149,7 +147,7 @@ fn pair_label(a: &ModeBody, b: &ModeBody) -> String {
 }
 
 fn word(role: BodyRole, motion: usize) -> &'static str {
-    let axle = matches!(role, BodyRole::FrontAxle | BodyRole::RearAxle);
+    let axle = matches!(role, BodyRole::Axle(_));
     let seat = matches!(role, BodyRole::DriverSeat | BodyRole::CodriverSeat);
     match (motion, axle, seat) {
         (0, _, _) => "fore-aft",

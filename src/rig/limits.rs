@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use crate::vehicle::Plate;
+use crate::vehicle::{MAX_PLATES, PerPlate, Plates};
 
 /// What a limit bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -153,25 +153,27 @@ fn significant(v: f64) -> String {
     crate::format::significant(v, 4)
 }
 
-/// Keeps watch on the four actuators' limits.
+/// Keeps watch on the actuators' limits.
 #[derive(Debug, Clone)]
 pub struct LimitMonitor {
-    limits: [ActuatorLimits; 4],
+    plates: Plates,
+    limits: PerPlate<ActuatorLimits>,
     source: LimitSource,
     /// Per plate and quantity: the first time, the largest excess and its demand.
-    seen: [[Option<(f64, f64, f64)>; 4]; 4],
+    seen: PerPlate<[Option<(f64, f64, f64)>; 4]>,
     /// Largest absolute value per plate and quantity.
-    peak: [[f64; 4]; 4],
+    peak: PerPlate<[f64; 4]>,
 }
 
 impl LimitMonitor {
-    /// A watch on these limits, for demands of `source`.
-    pub fn new(limits: [ActuatorLimits; 4], source: LimitSource) -> Self {
+    /// A watch on the limits of `plates`' actuators, for demands of `source`.
+    pub fn new(plates: &Plates, limits: PerPlate<ActuatorLimits>, source: LimitSource) -> Self {
         LimitMonitor {
+            plates: plates.clone(),
             limits,
             source,
-            seen: [[None; 4]; 4],
-            peak: [[0.0; 4]; 4],
+            seen: [[None; 4]; MAX_PLATES],
+            peak: [[0.0; 4]; MAX_PLATES],
         }
     }
 
@@ -232,12 +234,13 @@ impl LimitMonitor {
     /// Every limit exceeded so far, by plate and quantity.
     pub fn exceeded(&self) -> Vec<LimitExceeded> {
         let mut out = Vec::new();
-        for p in 0..4 {
+        for plate in self.plates.iter() {
+            let p = plate.index();
             for (q, seen) in self.seen[p].iter().enumerate() {
                 if let Some((first_s, _, demand)) = *seen {
                     let quantity = Self::QUANTITIES[q];
                     out.push(LimitExceeded {
-                        plate: Plate::ALL[p].as_str().to_string(),
+                        plate: self.plates.name(plate),
                         quantity,
                         limit: self.limits[p].excess(quantity, demand).1,
                         demand,
@@ -256,18 +259,19 @@ impl LimitMonitor {
 /// samples) and acceleration (the change of velocity over two steps, as the controller
 /// sees it). The force depends on the truck: it is checked in the run.
 pub fn check_command(
-    limits: &[ActuatorLimits; 4],
+    plates: &Plates,
+    limits: &PerPlate<ActuatorLimits>,
     command: &crate::excitation::Excitation,
     step_s: f64,
     duration_s: f64,
 ) -> Vec<LimitExceeded> {
-    let mut monitor = LimitMonitor::new(*limits, LimitSource::Command);
+    let mut monitor = LimitMonitor::new(plates, *limits, LimitSource::Command);
     let n = (duration_s / step_s + 1e-9).floor() as usize;
     let at = |i: usize| command.plates_at(i as f64 * step_s);
     let (mut previous, mut now) = (at(0), at(0));
     for i in 0..=n {
         let next = at(i + 1);
-        for p in 0..4 {
+        for p in 0..plates.len() {
             let mut v = now[p].velocity_m_s;
             if i > 0 {
                 let rate = (now[p].displacement_m - previous[p].displacement_m) / step_s;
@@ -301,8 +305,8 @@ mod tests {
             max_velocity_m_s: 1.0,
             max_acceleration_m_s2: 50.0,
             max_force_n: 1e5,
-        }; 4];
-        let mut m = LimitMonitor::new(limits, LimitSource::Run);
+        }; MAX_PLATES];
+        let mut m = LimitMonitor::new(&Plates::default(), limits, LimitSource::Run);
         assert!(!m.observe(0, 0.0, [Some(0.05), Some(0.5), Some(10.0), Some(5e4)]));
         assert!(m.observe(0, 0.1, [Some(-0.12), Some(-1.5), Some(10.0), Some(5e4)]));
         assert!(!m.observe(0, 0.2, [Some(-0.15), Some(1.2), Some(10.0), Some(5e4)]));

@@ -22,7 +22,7 @@ pub use limits::{
 };
 pub use servo::{LoopTerms, ServoActuator, ServoError, ServoParameters, ServoState};
 
-use crate::vehicle::{BodyRole, JointKind, Plate, Truck};
+use crate::vehicle::{BodyRole, JointKind, MAX_PLATES, PerPlate, Plate, Plates, Truck};
 
 /// How the plates move.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
@@ -191,15 +191,17 @@ pub struct Actuator {
     pub servo: Option<ServoActuator>,
 }
 
-/// The rig: the mode and the four actuators, in [`Plate::ALL`] order.
+/// The rig: the mode and an actuator per plate, in the rig's order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rig {
     /// How the plates move.
     pub mode: RigMode,
     /// What a limit exceeded does.
     pub on_limit: OnLimit,
-    /// The actuators.
-    pub actuators: [Actuator; 4],
+    /// The plates (their names).
+    pub plates: Plates,
+    /// The actuators, one per plate.
+    pub actuators: Vec<Actuator>,
     /// What is legal but implausible in the rig's description (its file, the scene's
     /// overrides).
     pub warnings: Vec<String>,
@@ -267,14 +269,14 @@ impl Rig {
         let actuator = |plate: Plate| -> Result<Actuator, RigError> {
             let missing = |problem: String| RigError::Plate {
                 urdf: truck.urdf_file.clone(),
-                plate: plate.as_str().to_string(),
+                plate: truck.plate_name(plate),
                 problem,
             };
             let link = truck
                 .bodies
                 .iter()
                 .find(|b| b.role == BodyRole::Plate(plate))
-                .ok_or_else(|| missing(format!("no link '{}'", plate.link())))?;
+                .ok_or_else(|| missing(format!("no link '{}'", truck.plates.link(plate))))?;
             let joint = truck
                 .joints
                 .iter()
@@ -345,37 +347,42 @@ impl Rig {
             mode: spec.mode,
             on_limit: spec.on_limit,
             warnings: rig_warnings(spec, servo.as_ref()),
-            actuators: [
-                actuator(Plate::ALL[0])?,
-                actuator(Plate::ALL[1])?,
-                actuator(Plate::ALL[2])?,
-                actuator(Plate::ALL[3])?,
-            ],
+            plates: truck.plates.clone(),
+            actuators: truck
+                .plates
+                .iter()
+                .map(actuator)
+                .collect::<Result<_, _>>()?,
         })
     }
 
-    /// An ideal rig without limits, with the plates' moving masses (kg) in
-    /// [`Plate::ALL`] order (for tests and studies that drive plates of no rig in
-    /// particular).
-    pub fn ideal_unlimited(moving_mass_kg: [f64; 4]) -> Self {
+    /// An ideal rig without limits under `plates`, with their moving masses (kg) in the
+    /// rig's order (for tests and studies that drive plates of no rig in particular).
+    pub fn ideal_unlimited(plates: &Plates, moving_mass_kg: &[f64]) -> Self {
         let actuator = |plate: Plate| Actuator {
             plate,
             joint: String::new(),
-            moving_mass_kg: moving_mass_kg[plate.index()],
+            moving_mass_kg: moving_mass_kg.get(plate.index()).copied().unwrap_or(0.0),
             limits: ActuatorLimits::unlimited(),
             servo: None,
         };
         Rig {
             mode: RigMode::Ideal,
             on_limit: OnLimit::Warn,
-            actuators: Plate::ALL.map(actuator),
+            plates: plates.clone(),
+            actuators: plates.iter().map(actuator).collect(),
             warnings: Vec::new(),
         }
     }
 
-    /// The four actuators' limits.
-    pub fn limits(&self) -> [ActuatorLimits; 4] {
-        std::array::from_fn(|i| self.actuators[i].limits)
+    /// Each actuator's limits, in the rig's order (the entries past its plates
+    /// unlimited).
+    pub fn limits(&self) -> PerPlate<ActuatorLimits> {
+        let mut out = [ActuatorLimits::unlimited(); MAX_PLATES];
+        for (o, a) in out.iter_mut().zip(&self.actuators) {
+            *o = a.limits;
+        }
+        out
     }
 }
 

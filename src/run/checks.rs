@@ -4,7 +4,7 @@
 
 use super::RunError;
 use crate::linear::HalfTruck;
-use crate::vehicle::{Plate, Truck};
+use crate::vehicle::Truck;
 
 /// Checks the truck's static state: an element compressed beyond its own length by the
 /// truck's weight is an error, one that sags more than
@@ -50,7 +50,7 @@ pub fn plate_refusals(
     scene: &std::path::Path,
 ) -> Result<(), RunError> {
     use crate::limits::MAX_PLATE_DISPLACEMENT_M;
-    for p in Plate::ALL {
+    for p in plates.plates.iter() {
         let k = p.index();
         let worst = plates
             .displacement_m
@@ -64,7 +64,7 @@ pub fn plate_refusals(
         if worst.1.abs() > MAX_PLATE_DISPLACEMENT_M {
             return Err(RunError::PlateBeyondAnyRig {
                 scene: scene.to_path_buf(),
-                plate: p.as_str(),
+                plate: plates.plates.name(p),
                 displacement_m: worst.1,
                 time_s: worst.0 as f64 * plates.step_s,
             });
@@ -78,7 +78,7 @@ pub fn plate_refusals(
 pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {
     use crate::limits::PLAUSIBLE_PLATE_DISPLACEMENT_M;
     let mut out = Vec::new();
-    for p in Plate::ALL {
+    for p in plates.plates.iter() {
         let k = p.index();
         let (i, d) = plates
             .displacement_m
@@ -89,7 +89,7 @@ pub fn plate_warnings(plates: &crate::excitation::PlateSamples) -> Vec<String> {
         if d > PLAUSIBLE_PLATE_DISPLACEMENT_M {
             out.push(format!(
                 "the excitation moves plate {} by {d:.3} m (at t = {:.3} s), more than a rig's stroke (about {PLAUSIBLE_PLATE_DISPLACEMENT_M} m at most): are the values in mm?",
-                p.as_str(),
+                plates.plates.name(p),
                 i as f64 * plates.step_s
             ));
         }

@@ -3,21 +3,21 @@
 
 use crate::linear::{HalfTruck, LinearError, LinearResponse, RoadSamples};
 use crate::series::{Series, names};
-use crate::vehicle::Plate;
 
 /// The half truck's inputs from plate samples: each axle's mean.
 pub fn road_samples(plates: &crate::excitation::PlateSamples) -> RoadSamples {
+    let n = plates.plates.axles().len();
     RoadSamples {
         step_s: plates.step_s,
         displacement_m: plates
             .displacement_m
             .iter()
-            .map(HalfTruck::axle_inputs)
+            .map(|d| HalfTruck::axle_inputs(d, n))
             .collect(),
         velocity_m_s: plates
             .velocity_m_s
             .iter()
-            .map(HalfTruck::axle_inputs)
+            .map(|v| HalfTruck::axle_inputs(v, n))
             .collect(),
     }
 }
@@ -49,9 +49,9 @@ pub fn linear_series(
         s.static_force_n
             .insert(e.name.clone(), model.static_force_n[i]);
     }
-    for p in Plate::ALL {
+    for p in plates.plates.iter() {
         s.push(
-            names::plate(p.as_str()),
+            names::plate(&plates.plates.name(p)),
             plates.displacement_m.iter().map(|d| d[p.index()]).collect(),
         );
     }

@@ -80,7 +80,7 @@ pub enum RunError {
         /// The scene file.
         scene: std::path::PathBuf,
         /// The plate.
-        plate: &'static str,
+        plate: String,
         /// Its largest displacement, m.
         displacement_m: f64,
         /// When, s.
@@ -168,13 +168,14 @@ fn inputs(
         None => scene.excitation_with(&truck, half.as_ref(), step)?,
     };
     warnings.extend(excitation.warnings().iter().map(here));
-    let plates = excitation.sample(step, scene.output_samples());
+    let plates = excitation.sample(&truck.plates, step, scene.output_samples());
     plate_refusals(&plates, &scene.path)?;
     let plate = plate_warnings(&plates);
     causes.extend(plate.iter().cloned());
     warnings.extend(plate.iter().map(here));
     // The command against the rig's limits, at the rig's (the physics) step.
     let command_limits = crate::rig::check_command(
+        &rig.plates,
         &rig.limits(),
         &excitation,
         scene.time_step_s,

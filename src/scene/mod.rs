@@ -401,29 +401,35 @@ impl Scene {
         step_s: f64,
     ) -> Result<Excitation, SceneError> {
         let dir = self.path.parent().unwrap_or(Path::new("."));
-        let tyres = crate::vehicle::Plate::ALL.map(|p| {
-            let Some((name, geometry)) = truck.tyre_on(p) else {
-                return crate::vehicle::TyreGeometry {
-                    radius_m: f64::NAN,
-                    width_m: f64::NAN,
-                    contact_length_m: 0.0,
+        let tyres: crate::vehicle::PerPlate<crate::vehicle::TyreGeometry> =
+            std::array::from_fn(|k| {
+                let p = crate::vehicle::Plate::at(k);
+                let Some((name, geometry)) =
+                    (k < truck.plates.len()).then(|| truck.tyre_on(p)).flatten()
+                else {
+                    return crate::vehicle::TyreGeometry {
+                        radius_m: f64::NAN,
+                        width_m: f64::NAN,
+                        contact_length_m: 0.0,
+                    };
                 };
-            };
-            // The contact length under the tyre's static load (its group's per side).
-            let element = truck.elements.iter().find(|e| e.name == name);
-            let load = half.zip(element).and_then(|(h, e)| {
-                let i = h.elements.iter().position(|g| g.name == e.group)?;
-                Some((h.static_force_n[i], e.vertical_rates().0))
+                // The contact length under the tyre's static load (its group's per side).
+                let element = truck.elements.iter().find(|e| e.name == name);
+                let load = half.zip(element).and_then(|(h, e)| {
+                    let i = h.elements.iter().position(|g| g.name == e.group)?;
+                    Some((h.static_force_n[i], e.vertical_rates().0))
+                });
+                match load {
+                    Some((f, k)) => geometry.with_static_load(f, k),
+                    None => geometry,
+                }
             });
-            match load {
-                Some((f, k)) => geometry.with_static_load(f, k),
-                None => geometry,
-            }
-        });
+        let behind = truck.axles_behind_front_m();
         let ex = Excitation::build(
             &self.excitation,
             BuildContext {
-                wheelbase_m: truck.wheelbase_m(),
+                plates: &truck.plates,
+                axles_behind_m: &behind,
                 duration_s: self.duration_s,
                 base_dir: dir,
                 tyres,

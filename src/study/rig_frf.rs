@@ -16,11 +16,11 @@ use std::f64::consts::TAU;
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 
-use crate::excitation::{Excitation, PlateSelection, TimeSignal, multisine_components};
+use crate::excitation::{Excitation, TimeSignal, multisine_components};
 use crate::multibody::{FrfInput, MultibodyError, MultibodyModel, Quantity, Simulation};
 use crate::rig::{Rig, RigMode};
 use crate::series::names;
-use crate::vehicle::Plate;
+use crate::vehicle::{MAX_PLATES, PerPlate, Plate};
 
 type C64 = Complex<f64>;
 
@@ -39,12 +39,13 @@ pub struct RigFrfOptions {
     pub settle_periods: usize,
     /// Periods measured.
     pub periods: usize,
-    /// The plates commanded (in phase), in [`Plate::ALL`] order.
-    pub plates: [bool; 4],
+    /// The plates commanded (in phase), in the rig's order (the entries past the rig's
+    /// plates are not looked at).
+    pub plates: PerPlate<bool>,
 }
 
 impl Default for RigFrfOptions {
-    /// 1 mm r.m.s. on all four plates, 0.5-30 Hz every 0.5 Hz, two periods of settling and
+    /// 1 mm r.m.s. on every plate, 0.5-30 Hz every 0.5 Hz, two periods of settling and
     /// four measured.
     fn default() -> Self {
         RigFrfOptions {
@@ -54,7 +55,7 @@ impl Default for RigFrfOptions {
             period_s: 2.0,
             settle_periods: 2,
             periods: 4,
-            plates: [true; 4],
+            plates: [true; MAX_PLATES],
         }
     }
 }
@@ -134,7 +135,7 @@ pub fn measure(
             return Err(MultibodyError::BadArgument(format!(
                 "amplitude {} m (r.m.s.) peaks at {peak_m:.4} m, beyond plate {}'s stroke of +-{room} m: lower the amplitude (about {:.4} m r.m.s. fits)",
                 o.amplitude_m,
-                a.plate.as_str(),
+                rig.plates.name(a.plate),
                 o.amplitude_m * room / peak_m
             )));
         }
@@ -146,12 +147,9 @@ pub fn measure(
             start_s: 0.0,
             taper_s: o.period_s,
         },
-        PlateSelection(
-            Plate::ALL
-                .into_iter()
-                .filter(|p| o.plates[p.index()])
-                .collect(),
-        ),
+        &(rig.plates.iter())
+            .filter(|p| o.plates[p.index()])
+            .collect::<Vec<_>>(),
     );
     let duration = (o.settle_periods + o.periods) as f64 * o.period_s;
     let run = Simulation::on_rig(model, rig, time_step_s)?.run(&command, duration, 1, 0)?;
@@ -170,15 +168,16 @@ pub fn measure(
     };
     let analytic = analytic(model, rig, &frequency_hz, o.plates)?;
     let mut plates = Vec::new();
-    for p in Plate::ALL {
+    for p in rig.plates.iter() {
         if !o.plates[p.index()] {
             continue;
         }
+        let name = rig.plates.name(p);
         let x = series
-            .channel("multibody", &names::plate(p.as_str()))
+            .channel("multibody", &names::plate(&name))
             .map_err(|e| MultibodyError::BadArgument(e.to_string()))?;
         let c = series
-            .channel("multibody", &names::plate_command(p.as_str()))
+            .channel("multibody", &names::plate_command(&name))
             .map_err(|e| MultibodyError::BadArgument(e.to_string()))?;
         let h: Vec<C64> = frequency_hz
             .iter()
@@ -186,7 +185,7 @@ pub fn measure(
             .collect();
         let a = &analytic[p.index()];
         plates.push(PlateFrf {
-            plate: p.as_str().to_string(),
+            plate: name,
             magnitude: h.iter().map(|z| z.norm()).collect(),
             phase_deg: unwrap_deg(&h),
             analytic_magnitude: a.iter().map(|z| z.norm()).collect(),
@@ -206,33 +205,30 @@ pub fn measure(
 }
 
 /// The actuator model's response of each plate to a unit command on the `commanded`
-/// plates (in phase), with the linearised truck as the load: per frequency, the four
+/// plates (in phase), with the linearised truck as the load: per frequency, the
 /// actuators' equations with the truck's dynamic stiffness `Z_ij` (the dynamic force of
 /// the tyres on plate `i` per unit displacement of plate `j`) between them.
 pub fn analytic(
     model: &MultibodyModel,
     rig: &Rig,
     frequency_hz: &[f64],
-    commanded: [bool; 4],
-) -> Result<[Vec<C64>; 4], MultibodyError> {
+    commanded: PerPlate<bool>,
+) -> Result<Vec<Vec<C64>>, MultibodyError> {
     // The plates on a servo that the model has.
-    let active: Vec<usize> = (0..4)
+    let active: Vec<usize> = (0..rig.actuators.len())
         .filter(|&k| {
-            rig.actuators[k].servo.is_some() && !model.tyres_on_plate(Plate::ALL[k]).is_empty()
+            rig.actuators[k].servo.is_some() && !model.tyres_on_plate(Plate::at(k)).is_empty()
         })
         .collect();
     let n = active.len();
     // z[i][j][f]: tyres on plate active[i] per unit displacement of plate active[j].
     let mut z = vec![vec![vec![C64::new(0.0, 0.0); frequency_hz.len()]; n]; n];
     for (j, &pj) in active.iter().enumerate() {
-        let mut plates = [false; 4];
+        let mut plates = [false; MAX_PLATES];
         plates[pj] = true;
-        let input = FrfInput {
-            plates,
-            rear_delay_s: 0.0,
-        };
+        let input = FrfInput::in_phase(plates);
         for (i, &pi) in active.iter().enumerate() {
-            for tyre in model.tyres_on_plate(Plate::ALL[pi]) {
+            for tyre in model.tyres_on_plate(Plate::at(pi)) {
                 let h = model.frequency_response(
                     input,
                     &names::force(&tyre),
@@ -245,7 +241,7 @@ pub fn analytic(
             }
         }
     }
-    let mut out: [Vec<C64>; 4] = Default::default();
+    let mut out: Vec<Vec<C64>> = vec![Vec::new(); rig.actuators.len()];
     for (f, &hz) in frequency_hz.iter().enumerate() {
         let w = TAU * hz;
         let mut a = DMatrix::<C64>::zeros(n, n);
@@ -370,20 +366,20 @@ pub fn on_scene(
             "period {period_s} s: must be positive and at most 100 s"
         )));
     }
-    let options = RigFrfOptions {
-        amplitude_m,
-        start_hz: fmin.max(1.0 / period_s),
-        end_hz: fmax,
-        period_s,
-        plates: crate::report::frf::plates_of(request.input)
-            .map_err(|e| Argument(e.to_string()))?,
-        ..RigFrfOptions::default()
-    };
     let mut scene = scene.clone();
     scene.rig.mode = RigMode::Servo;
     let truck = scene
         .truck(description)
         .map_err(crate::run::RunError::from)?;
+    let options = RigFrfOptions {
+        amplitude_m,
+        start_hz: fmin.max(1.0 / period_s),
+        end_hz: fmax,
+        period_s,
+        plates: crate::report::frf::plates_of(request.input, &truck.plates)
+            .map_err(|e| Argument(e.to_string()))?,
+        ..RigFrfOptions::default()
+    };
     let rig = scene
         .rig(&truck, description)
         .map_err(crate::run::RunError::from)?;

@@ -14,10 +14,8 @@ pub enum BodyRole {
     Chassis,
     /// The cabin, on its four mounts.
     Cabin,
-    /// The front axle.
-    FrontAxle,
-    /// The rear axle.
-    RearAxle,
+    /// An axle (0: the front axle; the rear axle of a two-axle truck is 1).
+    Axle(usize),
     /// The driver's seat (with the driver).
     DriverSeat,
     /// The co-driver's seat (with its occupant).

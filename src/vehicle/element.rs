@@ -253,6 +253,33 @@ fn unknown_keys(params: &toml::Table, law_name: &str) -> Result<(), String> {
     }
 }
 
+/// The plates of a truck file's `axles` (the default two-axle truck's without one):
+/// two to four axles of distinct names that can name links.
+pub(crate) fn axles(names: &Option<Vec<String>>) -> Result<super::Plates, String> {
+    let Some(names) = names else {
+        return Ok(super::Plates::default());
+    };
+    if !(2..=super::MAX_AXLES).contains(&names.len()) {
+        return Err(format!(
+            "{} axles: a truck on the rig has two to {} axles (one plate under each wheel station, so 4 to {} plates)",
+            names.len(),
+            super::MAX_AXLES,
+            super::MAX_PLATES
+        ));
+    }
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() || !n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(format!(
+                "'{n}' cannot name an axle (letters, digits and '_': its link is NAME_axle, its plates NAME_left and NAME_right)"
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(format!("axle '{n}' is named twice"));
+        }
+    }
+    Ok(super::Plates::of_axles(names.clone()))
+}
+
 /// One `[[constraint]]` entry of the truck file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -278,6 +305,10 @@ pub(crate) struct LumpEntry {
 pub(crate) struct TruckFile {
     pub urdf: String,
     pub gravity_m_s2: f64,
+    /// The axles' names, front first (default `["front", "rear"]`): each axle's link is
+    /// `NAME_axle`, its plates `plate_NAME_left` and `plate_NAME_right`.
+    #[serde(default)]
+    pub axles: Option<Vec<String>>,
     pub presets: Option<String>,
     pub scenarios: Option<String>,
     pub rig: Option<String>,

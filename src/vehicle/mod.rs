@@ -10,6 +10,7 @@ mod catalogue;
 mod element;
 mod error;
 mod overrides;
+mod plate;
 mod plausible;
 mod urdf;
 mod urdf_schema;
@@ -26,73 +27,15 @@ pub use catalogue::{Preset, Scenario};
 pub use element::{Constraint, Dof, ElementRole, ForceElement, Lump};
 pub use error::ModelError;
 pub use overrides::{LINK_FIELDS, Override, Settable, settable};
+pub use plate::{MAX_AXLES, MAX_PLATES, PerPlate, Plate, Plates, Side};
 pub use wheel::TyreGeometry;
 
 /// The default preset: Table 4.2, the existing Type-1 truck.
 pub const DEFAULT_PRESET: &str = "table-4.2";
 
-/// One of the rig's four shaker plates, one under each tyre.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Plate {
-    /// Under the front-left tyre.
-    FrontLeft,
-    /// Under the front-right tyre.
-    FrontRight,
-    /// Under the rear-left tyre(s).
-    RearLeft,
-    /// Under the rear-right tyre(s).
-    RearRight,
-}
-
-impl Plate {
-    /// The four plates in channel order: front-left, front-right, rear-left, rear-right.
-    pub const ALL: [Plate; 4] = [
-        Plate::FrontLeft,
-        Plate::FrontRight,
-        Plate::RearLeft,
-        Plate::RearRight,
-    ];
-
-    /// Channel index 0..4 in [`Plate::ALL`] order.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// Name as used in files (`front_left`, ...).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Plate::FrontLeft => "front_left",
-            Plate::FrontRight => "front_right",
-            Plate::RearLeft => "rear_left",
-            Plate::RearRight => "rear_right",
-        }
-    }
-
-    /// Whether the plate is under the front axle.
-    pub fn is_front(self) -> bool {
-        matches!(self, Plate::FrontLeft | Plate::FrontRight)
-    }
-
-    /// Whether the plate is on the left track.
-    pub fn is_left(self) -> bool {
-        matches!(self, Plate::FrontLeft | Plate::RearLeft)
-    }
-
-    /// The URDF link of the plate.
-    pub fn link(self) -> &'static str {
-        match self {
-            Plate::FrontLeft => links::PLATE_FRONT_LEFT,
-            Plate::FrontRight => links::PLATE_FRONT_RIGHT,
-            Plate::RearLeft => links::PLATE_REAR_LEFT,
-            Plate::RearRight => links::PLATE_REAR_RIGHT,
-        }
-    }
-}
-
 /// The URDF link names the truck is made of. Both models find their bodies by these.
 pub mod links {
-    use super::{BodyRole, Plate};
+    use super::{BodyRole, Plates};
 
     /// The rig's ground, root of the URDF tree.
     pub const WORLD: &str = "world";
@@ -100,53 +43,46 @@ pub mod links {
     pub const CHASSIS: &str = "chassis";
     /// The cabin.
     pub const CABIN: &str = "cabin";
-    /// The front axle.
+    /// The front axle of a truck whose axles have the default names.
     pub const FRONT_AXLE: &str = "front_axle";
-    /// The rear axle.
+    /// The rear axle of a two-axle truck whose axles have the default names.
     pub const REAR_AXLE: &str = "rear_axle";
     /// The driver's seat.
     pub const DRIVER_SEAT: &str = "driver_seat";
     /// The co-driver's seat.
     pub const CODRIVER_SEAT: &str = "codriver_seat";
-    /// Front-left shaker plate.
-    pub const PLATE_FRONT_LEFT: &str = "plate_front_left";
-    /// Front-right shaker plate.
-    pub const PLATE_FRONT_RIGHT: &str = "plate_front_right";
-    /// Rear-left shaker plate.
-    pub const PLATE_REAR_LEFT: &str = "plate_rear_left";
-    /// Rear-right shaker plate.
-    pub const PLATE_REAR_RIGHT: &str = "plate_rear_right";
 
-    /// Every link the truck needs.
-    pub const ALL: [&str; 11] = [
-        WORLD,
-        CHASSIS,
-        CABIN,
-        FRONT_AXLE,
-        REAR_AXLE,
-        DRIVER_SEAT,
-        CODRIVER_SEAT,
-        PLATE_FRONT_LEFT,
-        PLATE_FRONT_RIGHT,
-        PLATE_REAR_LEFT,
-        PLATE_REAR_RIGHT,
-    ];
+    /// The links every truck has, whatever its axles.
+    pub const BODIES: [&str; 5] = [WORLD, CHASSIS, CABIN, DRIVER_SEAT, CODRIVER_SEAT];
 
-    /// The role of a link, from its name.
-    pub fn role_of(name: &str) -> Option<BodyRole> {
+    /// An axle's link: `AXLE_axle` (`front_axle`, `drive_1_axle`).
+    pub fn axle(name: &str) -> String {
+        format!("{name}_axle")
+    }
+
+    /// Every link a truck of these plates (and so axles) needs: the bodies, each axle's
+    /// link and its two plates'.
+    pub fn all(plates: &Plates) -> Vec<String> {
+        let mut out: Vec<String> = BODIES.iter().map(|s| s.to_string()).collect();
+        out.extend(plates.axles().iter().map(|a| axle(a)));
+        out.extend(plates.iter().map(|p| plates.link(p)));
+        out
+    }
+
+    /// The role of a link of a truck of these plates, from its name.
+    pub fn role_of(name: &str, plates: &Plates) -> Option<BodyRole> {
         Some(match name {
             WORLD => BodyRole::Ground,
             CHASSIS => BodyRole::Chassis,
             CABIN => BodyRole::Cabin,
-            FRONT_AXLE => BodyRole::FrontAxle,
-            REAR_AXLE => BodyRole::RearAxle,
             DRIVER_SEAT => BodyRole::DriverSeat,
             CODRIVER_SEAT => BodyRole::CodriverSeat,
-            PLATE_FRONT_LEFT => BodyRole::Plate(Plate::FrontLeft),
-            PLATE_FRONT_RIGHT => BodyRole::Plate(Plate::FrontRight),
-            PLATE_REAR_LEFT => BodyRole::Plate(Plate::RearLeft),
-            PLATE_REAR_RIGHT => BodyRole::Plate(Plate::RearRight),
-            _ => return None,
+            other => {
+                if let Some(i) = plates.axles().iter().position(|a| axle(a) == other) {
+                    return Some(BodyRole::Axle(i));
+                }
+                return plates.by_link(other).map(BodyRole::Plate);
+            }
         })
     }
 }
@@ -196,6 +132,8 @@ pub struct Truck {
     pub urdf_file: PathBuf,
     /// Gravitational acceleration, m/s^2.
     pub gravity_m_s2: f64,
+    /// Its axles' names, front first, and so the rig's plates (two per axle).
+    pub plates: Plates,
     /// Bodies (and plates, and the ground).
     pub bodies: Vec<Body>,
     /// URDF joints.
@@ -243,11 +181,29 @@ impl Truck {
         out
     }
 
-    /// Wheelbase: front axle CG ahead of rear axle CG, m. The rear plates see a road
-    /// event one wheelbase after the front plates.
+    /// Wheelbase: the front axle's CG ahead of the last axle's, m (of a two-axle truck,
+    /// the distance after which its rear plates see a road event its front plates saw).
     pub fn wheelbase_m(&self) -> f64 {
-        self.body_with_role(BodyRole::FrontAxle).cg_m.x
-            - self.body_with_role(BodyRole::RearAxle).cg_m.x
+        self.axle_behind_front_m(self.plates.axles().len() - 1)
+    }
+
+    /// How far axle `axle` (from the front) rides behind the front axle, m: a road event
+    /// reaches its plates that much later.
+    pub fn axle_behind_front_m(&self, axle: usize) -> f64 {
+        self.body_with_role(BodyRole::Axle(0)).cg_m.x
+            - self.body_with_role(BodyRole::Axle(axle)).cg_m.x
+    }
+
+    /// Each axle's distance behind the front axle, m, front first.
+    pub fn axles_behind_front_m(&self) -> Vec<f64> {
+        (0..self.plates.axles().len())
+            .map(|i| self.axle_behind_front_m(i))
+            .collect()
+    }
+
+    /// A plate's name (`front_left`, `drive_1_right`).
+    pub fn plate_name(&self, p: Plate) -> String {
+        self.plates.name(p)
     }
 
     /// How a link is held on another, if it is: a guide of the truck file, or a URDF
@@ -394,12 +350,20 @@ impl Description {
                 other => other,
             }
         };
-        let model = urdf::read(&urdf_file).map_err(referenced("urdf", &file.urdf))?;
+        let plates = element::axles(&file.axles).map_err(|problem| ModelError::Syntax {
+            path: truck_file.to_path_buf(),
+            message: match urdf::line_of(text, "axles = ") {
+                Some(line) => format!("line {line}: axles: {problem}"),
+                None => format!("axles: {problem}"),
+            },
+        })?;
+        let model = urdf::read(&urdf_file, &plates).map_err(referenced("urdf", &file.urdf))?;
         let base = Truck {
             name: model.robot_name.clone(),
             truck_file: truck_file.to_path_buf(),
             urdf_file,
             gravity_m_s2: file.gravity_m_s2,
+            plates,
             bodies: model.bodies.clone(),
             joints: model.joints.clone(),
             elements: file
@@ -568,7 +532,7 @@ impl Description {
 /// Reads a URDF's text as truckride does (strictly, then with urdf-rs), without the rest
 /// of a truck description: the links as bodies. For tools and tests of the reader.
 pub fn parse_urdf(text: &str, path: &Path) -> Result<Vec<Body>, ModelError> {
-    Ok(urdf::parse(text, path)?.bodies)
+    Ok(urdf::parse(text, path, &Plates::default())?.bodies)
 }
 
 pub(crate) fn read_text(path: &Path) -> Result<String, ModelError> {

@@ -84,7 +84,7 @@ fn mass_kg(role: BodyRole) -> Option<Range> {
         // The sprung frame with what it carries: a light rigid's to a laden tractor's.
         BodyRole::Chassis => Range::new(300.0, 4e4),
         BodyRole::Cabin => Range::new(200.0, 5000.0),
-        BodyRole::FrontAxle | BodyRole::RearAxle => Range::new(100.0, 3000.0),
+        BodyRole::Axle(_) => Range::new(100.0, 3000.0),
         // A seat with its occupant (or the occupant's share on the seat).
         BodyRole::DriverSeat | BodyRole::CodriverSeat => Range::new(20.0, 400.0),
         BodyRole::Plate(_) => Range::new(5.0, 5000.0),
@@ -162,7 +162,7 @@ fn findings(t: &Truck) -> Vec<(String, bool, Where)> {
         // (chassis, cabin, axles) a thousand times too light is refused.
         let structural = matches!(
             b.role,
-            BodyRole::Chassis | BodyRole::Cabin | BodyRole::FrontAxle | BodyRole::RearAxle
+            BodyRole::Chassis | BodyRole::Cabin | BodyRole::Axle(_)
         );
         if let Some(refused) =
             judge(b.mass_kg, range).map(|r| r && structural && b.mass_kg < range.low)
@@ -201,7 +201,7 @@ fn role_name(role: BodyRole) -> &'static str {
     match role {
         BodyRole::Chassis => "chassis",
         BodyRole::Cabin => "cabin",
-        BodyRole::FrontAxle | BodyRole::RearAxle => "axle",
+        BodyRole::Axle(_) => "axle",
         BodyRole::DriverSeat | BodyRole::CodriverSeat => "seat with its occupant",
         BodyRole::Plate(_) => "rig's plate",
         BodyRole::Other | BodyRole::Ground => "truck's body",

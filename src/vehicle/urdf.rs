@@ -11,7 +11,7 @@ use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3
 
 use super::body::{Body, BodyRole, Joint, JointKind, Shape, Visual};
 use super::error::ModelError;
-use super::links;
+use super::{Plates, links};
 
 /// Bodies and joints read from a URDF.
 pub(crate) struct UrdfModel {
@@ -39,9 +39,9 @@ pub(crate) fn line_of(text: &str, needle: &str) -> Option<usize> {
         .map(|at| text[..at].bytes().filter(|&b| b == b'\n').count() + 1)
 }
 
-pub(crate) fn read(path: &Path) -> Result<UrdfModel, ModelError> {
+pub(crate) fn read(path: &Path, plates: &Plates) -> Result<UrdfModel, ModelError> {
     let text = super::read_text(path)?;
-    parse(&text, path)
+    parse(&text, path, plates)
 }
 
 /// A URDF being read: its text (for the lines of messages), its path, what urdf-rs made
@@ -50,6 +50,8 @@ struct Reader<'a> {
     text: &'a str,
     path: &'a Path,
     robot: urdf_rs::Robot,
+    /// The truck's plates (its axles), by which links are known.
+    plates: &'a Plates,
 }
 
 impl Reader<'_> {
@@ -147,7 +149,7 @@ impl Reader<'_> {
         for l in &self.robot.links {
             // A link the models do not know by name (an engine, a frame part, a seat's frame)
             // is another body that moves under its elements' forces.
-            let role = links::role_of(&l.name).unwrap_or(BodyRole::Other);
+            let role = links::role_of(&l.name, self.plates).unwrap_or(BodyRole::Other);
             let frame = vehicle_from_link[l.name.as_str()];
             let inertial_frame = frame * pose(&l.inertial.origin);
             let i = &l.inertial.inertia;
@@ -235,15 +237,15 @@ impl Reader<'_> {
             let moving = matches!(kind, JointKind::Prismatic | JointKind::Revolute);
             // A plate's joint is its actuator: its <limit> is the rig's stroke, velocity and
             // force, so one that is missing or makes no sense is refused, not dropped.
-            if let Some(plate) = crate::vehicle::Plate::ALL
-                .iter()
-                .find(|p| p.link() == j.child.link)
-            {
+            if let Some(plate) = self.plates.by_link(&j.child.link) {
                 let bad = |problem: String| ModelError::BadJoint {
                     path: self.path.to_path_buf(),
                     line: self.joint_line(&j.name),
                     joint: j.name.clone(),
-                    problem: format!("plate '{}' (its actuator): {problem}", plate.as_str()),
+                    problem: format!(
+                        "plate '{}' (its actuator): {problem}",
+                        self.plates.name(plate)
+                    ),
                 };
                 let element = self.text
                     .find(&format!("<joint name=\"{}\"", j.name))
@@ -334,13 +336,18 @@ impl Reader<'_> {
     }
 }
 
-pub(crate) fn parse(text: &str, path: &Path) -> Result<UrdfModel, ModelError> {
+pub(crate) fn parse(text: &str, path: &Path, plates: &Plates) -> Result<UrdfModel, ModelError> {
     let warnings = super::urdf_schema::check(text, path)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Syntax {
         path: path.to_path_buf(),
         message: format!("not a valid URDF: {e}"),
     })?;
-    let r = Reader { text, path, robot };
+    let r = Reader {
+        text,
+        path,
+        robot,
+        plates,
+    };
     let parent_joint = r.parent_joints()?;
     let vehicle_from_link = r.poses(&parent_joint)?;
     let bodies = r.bodies(&vehicle_from_link);

@@ -81,13 +81,14 @@ fn gravity(t: &Truck) -> Result<(), ModelError> {
 /// Every link the models need, by name.
 fn links_present(t: &Truck) -> Result<(), ModelError> {
     let urdf = &t.urdf_file;
-    for name in links::ALL {
+    let all = links::all(&t.plates);
+    for name in &all {
         if t.body(name).is_none() {
             return Err(ModelError::MissingLink {
                 path: urdf.clone(),
                 link: name.to_string(),
                 needed_by: "both models need it (the truck's links are: ".to_string()
-                    + &links::ALL.join(", ")
+                    + &all.join(", ")
                     + ")",
             });
         }
@@ -204,7 +205,7 @@ fn elements(t: &Truck) -> Result<(), ModelError> {
                 .count();
             let axle = [&e.parent, &e.child]
                 .iter()
-                .filter(|l| matches!(role_of(l), Some(BodyRole::FrontAxle | BodyRole::RearAxle)))
+                .filter(|l| matches!(role_of(l), Some(BodyRole::Axle(_))))
                 .count();
             let parent_is_plate = matches!(role_of(&e.parent), Some(BodyRole::Plate(_)));
             if plate != 1 || axle != 1 || !parent_is_plate {

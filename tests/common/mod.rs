@@ -130,9 +130,14 @@ pub fn one_mass(
         free_rotations: vec![],
     });
     Mechanism {
+        plates: Default::default(),
         bodies: vec![
             MechanismBody::fixed("world", BodyRole::Ground, Vector3::zeros()),
-            MechanismBody::fixed("plate", BodyRole::Plate(Plate::FrontLeft), Vector3::zeros()),
+            MechanismBody::fixed(
+                "plate",
+                BodyRole::Plate(Plate::FRONT_LEFT),
+                Vector3::zeros(),
+            ),
             mass,
         ],
         elements: vec![MechanismElement {

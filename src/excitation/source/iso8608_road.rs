@@ -71,7 +71,7 @@ impl Iso8608Spec {
             ));
         }
         let v = c.positive("speed_kmh", self.speed_kmh)? * KMH_TO_M_S;
-        let length = v * ctx.duration_s.max(0.0) + ctx.wheelbase_m + 10.0;
+        let length = v * ctx.duration_s.max(0.0) + ctx.longest_behind_m() + 10.0;
         // Ten samples per shortest wavelength.
         let spacing = 0.1 / n_max;
         let samples = 2.0 * length / spacing;

@@ -6,32 +6,22 @@
 use super::envelope::TyreEnvelope;
 use super::road::RoadProfile;
 use super::{BuildContext, ExcitationError, KMH_TO_M_S, Signal};
-use crate::vehicle::Plate;
+use crate::vehicle::{MAX_PLATES, PerPlate, Plates};
 
-/// The plates a source drives (default: all four).
-#[derive(Debug, Clone, PartialEq, Eq, serde::Deserialize)]
+/// The plates a source drives, by name (default: every plate of the truck).
+#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Deserialize)]
 #[serde(transparent)]
-pub struct PlateSelection(pub Vec<Plate>);
-
-impl Default for PlateSelection {
-    fn default() -> Self {
-        PlateSelection(Plate::ALL.to_vec())
-    }
-}
+pub struct PlateSelection(pub Option<Vec<String>>);
 
 impl PlateSelection {
-    /// All four plates.
+    /// Every plate.
     pub fn all() -> Self {
         Self::default()
     }
 
-    /// A mask in [`Plate::ALL`] order.
-    pub fn mask(&self) -> [bool; 4] {
-        let mut m = [false; 4];
-        for p in &self.0 {
-            m[p.index()] = true;
-        }
-        m
+    /// These plates, by name.
+    pub fn of(names: &[&str]) -> Self {
+        PlateSelection(Some(names.iter().map(|n| n.to_string()).collect()))
     }
 }
 
@@ -121,21 +111,46 @@ impl Check {
 
     /// At least one plate, each once.
     pub fn plates(&self, p: &PlateSelection) -> Result<PlateSelection, ExcitationError> {
-        if p.0.is_empty() {
+        let Some(names) = &p.0 else {
+            return Ok(p.clone());
+        };
+        if names.is_empty() {
             return Err(self.bad("plates", "select at least one plate".into()));
         }
-        if let Some((i, twice)) = p.0.iter().enumerate().find(|(i, q)| p.0[..*i].contains(q)) {
+        if let Some((i, twice)) = names
+            .iter()
+            .enumerate()
+            .find(|(i, q)| names[..*i].contains(q))
+        {
             return Err(self.bad(
                 "plates",
                 format!(
-                    "'{}' is listed twice (at {} and {}): a source drives each plate once",
-                    twice.as_str(),
-                    p.0.iter().position(|q| q == twice).unwrap_or(0) + 1,
+                    "'{twice}' is listed twice (at {} and {}): a source drives each plate once",
+                    names.iter().position(|q| q == twice).unwrap_or(0) + 1,
                     i + 1
                 ),
             ));
         }
         Ok(p.clone())
+    }
+
+    /// The selection as a mask over the truck's plates; a name that is not one of its
+    /// plates is refused, naming those it has.
+    pub fn mask(
+        &self,
+        p: &PlateSelection,
+        plates: &Plates,
+    ) -> Result<PerPlate<bool>, ExcitationError> {
+        let mut mask = [false; MAX_PLATES];
+        match &p.0 {
+            None => plates.iter().for_each(|q| mask[q.index()] = true),
+            Some(names) => {
+                for q in plates.parse(names).map_err(|e| self.bad("plates", e))? {
+                    mask[q.index()] = true;
+                }
+            }
+        }
+        Ok(mask)
     }
 
     /// An amplitude taper that ends within the run: one that ends after it (from
@@ -174,7 +189,7 @@ impl Check {
             profile,
             speed_m_s: self.positive("speed_kmh", speed_kmh)? * KMH_TO_M_S,
             start_s: self.non_negative("start_s", start_s)?,
-            wheelbase_m: ctx.wheelbase_m,
+            behind_m: super::behind_per_plate(ctx.axles_behind_m),
             envelope: None,
         })
     }

@@ -8,7 +8,6 @@ use serde::Deserialize;
 use super::{BuildContext, BuiltSource, Check, ExcitationError, PlateSelection, SourceSpec};
 use crate::excitation::replay::{ChannelRef, Replay};
 use crate::excitation::Signal;
-use crate::vehicle::Plate;
 
 /// Replay of plate motions from a CSV or an RPC III file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -19,10 +18,10 @@ pub struct ReplaySpec {
     /// `csv` or `rpc3` (default: by the extension, `.rsp`, `.drv`, `.tim`, `.rpc` for RPC
     /// III, else CSV).
     pub format: Option<ReplayFormat>,
-    /// RPC III: which channel drives which plate, by description or number from 1
-    /// (default: the channels whose descriptions are the plates' names).
+    /// RPC III: which channel drives which plate (by the plate's name), by description
+    /// or number from 1 (default: the channels whose descriptions are the plates' names).
     #[serde(default)]
-    pub channels: std::collections::BTreeMap<Plate, ChannelRef>,
+    pub channels: std::collections::BTreeMap<String, ChannelRef>,
 }
 
 /// A replay file's format.
@@ -57,10 +56,19 @@ impl SourceSpec for ReplaySpec {
                 "a channel map applies to an RPC III file (format = \"rpc3\")".into(),
             ));
         }
+        if let Some(name) = self.channels.keys().find(|n| ctx.plates.by_name(n).is_none()) {
+            return Err(c.bad(
+                "channels",
+                format!(
+                    "'{name}' is not a plate of this truck (its plates: {})",
+                    ctx.plates.names().join(", ")
+                ),
+            ));
+        }
         let r = if rpc3 {
-            Replay::read_rpc3(&path, &self.channels)?
+            Replay::read_rpc3(&path, &self.channels, ctx.plates)?
         } else {
-            Replay::read(&path)?
+            Replay::read(&path, ctx.plates)?
         };
         let dt = r.min_interval_s();
         let what = format!(

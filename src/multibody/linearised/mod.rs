@@ -81,6 +81,7 @@ impl Linearised {
         dynamic: &[usize],
         elements: &[ElementModel],
         basis: &DMatrix<f64>,
+        n_plates: usize,
     ) -> (
         DMatrix<f64>,
         DMatrix<f64>,
@@ -102,8 +103,8 @@ impl Linearised {
         }
         let mut kfull = DMatrix::<f64>::zeros(nfull, nfull);
         let mut cfull = DMatrix::<f64>::zeros(nfull, nfull);
-        let mut pk = DMatrix::<f64>::zeros(nfull, 4);
-        let mut pc = DMatrix::<f64>::zeros(nfull, 4);
+        let mut pk = DMatrix::<f64>::zeros(nfull, n_plates);
+        let mut pc = DMatrix::<f64>::zeros(nfull, n_plates);
         for e in elements {
             let t = e.law.tangent(&e.preload);
             // Element axes to the parent's: z flipped when the child is below.
@@ -115,11 +116,12 @@ impl Linearised {
             let kd = DMatrix::from_fn(3, 3, |i, j| kt[(i, j)]);
             let cd = DMatrix::from_fn(3, 3, |i, j| ct[(i, j)]);
             let (g, plates) = element_rows(bodies, dynamic, e);
+            let plates = plates.columns(0, n_plates);
             kfull += g.transpose() * &kd * &g;
             cfull += g.transpose() * &cd * &g;
             // d = G q + S u: the element force -(K d + C d') gives -G^T K S u.
-            pk -= g.transpose() * &kd * &plates;
-            pc -= g.transpose() * &cd * &plates;
+            pk -= g.transpose() * &kd * plates;
+            pc -= g.transpose() * &cd * plates;
         }
         let bt = basis.transpose();
         (
@@ -140,11 +142,12 @@ impl Linearised {
         elements: &[ElementModel],
         gravity_m_s2: f64,
         effects: &NonlinearEffects,
+        n_plates: usize,
     ) -> Option<Self> {
         let basis = reduced_basis(bodies, dynamic);
         let nr = basis.ncols();
         let (mass, material_stiffness, damping, plate_stiffness, plate_damping, body_mass) =
-            Self::material(bodies, dynamic, elements, &basis);
+            Self::material(bodies, dynamic, elements, &basis, n_plates);
         let geometry: Vec<ElementGeometry> = elements
             .iter()
             .map(|e| ElementGeometry::of(e, bodies))
@@ -283,7 +286,7 @@ impl Linearised {
 
     /// Complex reduced coordinates for harmonic plate amplitudes `u` at `frequency_hz`:
     /// `(K - w^2 M + j w C) Q = (P_k + j w P_c) U`.
-    pub fn harmonic_response(&self, frequency_hz: f64, u: &[C64; 4]) -> Option<DVector<C64>> {
+    pub fn harmonic_response(&self, frequency_hz: f64, u: &[C64]) -> Option<DVector<C64>> {
         let w = std::f64::consts::TAU * frequency_hz;
         let dynamic = modal::pencil(&self.mass, &self.damping, &self.stiffness, C64::new(0.0, w));
         let uv = DVector::from_column_slice(u);
@@ -294,13 +297,13 @@ impl Linearised {
 
     /// An output's complex amplitude for reduced amplitudes `q` and plate amplitudes `u`
     /// at angular frequency `w`.
-    pub(crate) fn output(row: &OutputRow, q: &DVector<C64>, u: &[C64; 4], w: f64) -> C64 {
+    pub(crate) fn output(row: &OutputRow, q: &DVector<C64>, u: &[C64], w: f64) -> C64 {
         let jw = C64::new(0.0, w);
         let c = |v: &DVector<f64>| -> C64 { v.iter().zip(q.iter()).map(|(a, b)| b * *a).sum() };
         c(&row.q)
             + c(&row.dq) * jw
             + c(&row.ddq) * (jw * jw)
-            + (0..4)
+            + (0..u.len())
                 .map(|i| u[i] * (row.u[i] + jw * row.du[i]))
                 .sum::<C64>()
     }

@@ -5,7 +5,7 @@ use nalgebra::{Complex, DMatrix, DVector, Matrix3, Vector3};
 
 use crate::elements::Motion;
 use crate::multibody::parts::{BodyModel, ElementModel};
-use crate::vehicle::BodyRole;
+use crate::vehicle::{BodyRole, MAX_PLATES, PerPlate};
 
 type C64 = Complex<f64>;
 
@@ -54,7 +54,7 @@ pub(crate) fn element_rows(
     dynamic: &[usize],
     e: &ElementModel,
 ) -> (DMatrix<f64>, DMatrix<f64>) {
-    let mut plates = DMatrix::zeros(3, 4);
+    let mut plates = DMatrix::zeros(3, MAX_PLATES);
     let g = match e.motion {
         Motion::Torsion => {
             let mut g = DMatrix::zeros(3, 6 * dynamic.len());
@@ -87,8 +87,8 @@ pub(crate) struct OutputRow {
     pub q: DVector<f64>,
     pub dq: DVector<f64>,
     pub ddq: DVector<f64>,
-    pub u: [f64; 4],
-    pub du: [f64; 4],
+    pub u: PerPlate<f64>,
+    pub du: PerPlate<f64>,
     /// A constant (a tyre's static load), in the output's unit.
     pub offset: f64,
 }
@@ -99,8 +99,8 @@ impl OutputRow {
             q: DVector::zeros(n),
             dq: DVector::zeros(n),
             ddq: DVector::zeros(n),
-            u: [0.0; 4],
-            du: [0.0; 4],
+            u: [0.0; MAX_PLATES],
+            du: [0.0; MAX_PLATES],
             offset: 0.0,
         }
     }

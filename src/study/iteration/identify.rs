@@ -1,5 +1,5 @@
-//! Identification for a drive-file iteration: the frequency response from the four plate
-//! commands to the target channels, from four uncorrelated band-limited random commands
+//! Identification for a drive-file iteration: the frequency response from the plate
+//! commands to the target channels, from uncorrelated (one per plate) band-limited random commands
 //! played on the rig under the (nonlinear) 3D truck, by the H1 estimator from Welch
 //! cross-spectra (`crate::dsp::mimo_h1`), with each channel's multiple coherence.
 //!
@@ -14,6 +14,7 @@ use serde::Serialize;
 
 use super::super::StudyError;
 use crate::dsp::{ifft_real, mimo_h1};
+use crate::vehicle::PerPlate;
 
 type C64 = Complex<f64>;
 
@@ -75,12 +76,18 @@ pub struct IdentificationSummary {
     pub coherence_min_per_channel: std::collections::BTreeMap<String, f64>,
 }
 
-/// Four uncorrelated band-limited random commands of `n` samples every `step_s`.
-pub fn commands(spec: &IdentificationSpec, step_s: f64, n: usize) -> Vec<[f64; 4]> {
+/// Uncorrelated band-limited random commands of `n` samples every `step_s`, one for each
+/// of `plates` plates.
+pub fn commands(
+    spec: &IdentificationSpec,
+    step_s: f64,
+    n: usize,
+    plates: usize,
+) -> Vec<PerPlate<f64>> {
     let nfft = n.next_power_of_two();
     let df = 1.0 / (nfft as f64 * step_s);
     let taper = (1.0 / step_s).round() as usize;
-    let columns: Vec<Vec<f64>> = (0..4)
+    let columns: Vec<Vec<f64>> = (0..plates)
         .map(|p| {
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
                 spec.seed.wrapping_mul(31).wrapping_add(p as u64),
@@ -106,7 +113,7 @@ pub fn commands(spec: &IdentificationSpec, step_s: f64, n: usize) -> Vec<[f64; 4
         })
         .collect();
     (0..n)
-        .map(|i| std::array::from_fn(|p| columns[p][i]))
+        .map(|i| std::array::from_fn(|p| columns.get(p).map_or(0.0, |c| c[i])))
         .collect()
 }
 
@@ -115,10 +122,11 @@ pub fn commands(spec: &IdentificationSpec, step_s: f64, n: usize) -> Vec<[f64; 4
 pub fn estimate(
     spec: &IdentificationSpec,
     step_s: f64,
-    commands: &[[f64; 4]],
+    commands: &[PerPlate<f64>],
+    plates: usize,
     responses: &[Vec<f64>],
 ) -> Result<Identification, StudyError> {
-    let inputs: Vec<Vec<f64>> = (0..4)
+    let inputs: Vec<Vec<f64>> = (0..plates)
         .map(|p| commands.iter().map(|c| c[p]).collect())
         .collect();
     let ins: Vec<&[f64]> = inputs.iter().map(|v| v.as_slice()).collect();

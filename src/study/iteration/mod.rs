@@ -41,7 +41,7 @@ use crate::multibody::{MultibodyModel, Simulation};
 use crate::rig::Rig;
 use crate::scene::Scene;
 use crate::series::Series;
-use crate::vehicle::Description;
+use crate::vehicle::{Description, MAX_PLATES, PerPlate, Plates};
 
 type C64 = Complex<f64>;
 
@@ -134,7 +134,9 @@ pub struct IterationOutcome {
     /// The report.
     pub report: IterationReport,
     /// The drive (plate commands), m, every `report.drive_step_s`.
-    pub drive: Vec<[f64; 4]>,
+    pub drive: Vec<PerPlate<f64>>,
+    /// The plates it drives (the rig's).
+    pub plates: Plates,
     /// The 3D truck's series with that drive.
     pub series: Series,
     /// The target.
@@ -152,17 +154,25 @@ struct Runner<'a> {
 }
 
 impl Runner<'_> {
-    fn limits_exceeded(&self, drive: &[[f64; 4]]) -> Vec<String> {
-        let ex = Excitation::from_samples(self.step_s, drive.to_vec(), "the drive");
+    fn limits_exceeded(&self, drive: &[PerPlate<f64>]) -> Vec<String> {
+        let ex =
+            Excitation::from_samples(&self.rig.plates, self.step_s, drive.to_vec(), "the drive");
         let duration = (drive.len() - 1) as f64 * self.step_s;
-        crate::rig::check_command(&self.rig.limits(), &ex, self.scene.time_step_s, duration)
-            .iter()
-            .map(|e| e.describe())
-            .collect()
+        crate::rig::check_command(
+            &self.rig.plates,
+            &self.rig.limits(),
+            &ex,
+            self.scene.time_step_s,
+            duration,
+        )
+        .iter()
+        .map(|e| e.describe())
+        .collect()
     }
 
-    fn run(&self, drive: &[[f64; 4]]) -> Result<Series, StudyError> {
-        let ex = Excitation::from_samples(self.step_s, drive.to_vec(), "the drive");
+    fn run(&self, drive: &[PerPlate<f64>]) -> Result<Series, StudyError> {
+        let ex =
+            Excitation::from_samples(&self.rig.plates, self.step_s, drive.to_vec(), "the drive");
         let duration = (drive.len() - 1) as f64 * self.step_s;
         let every = (self.step_s / self.scene.time_step_s).round() as usize;
         let run = Simulation::on_rig(&self.model, &self.rig, self.scene.time_step_s)
@@ -224,12 +234,13 @@ fn identify_truck(
     spec: &IdentificationSpec,
     step: f64,
 ) -> Result<Identification, StudyError> {
-    let probe = runner.run(&[[0.0; 4]; 2])?;
+    let probe = runner.run(&[[0.0; MAX_PLATES]; 2])?;
     for n in names {
         channel(&probe, n)?;
     }
     let n_id = (spec.duration_s / step).round() as usize;
-    let commands = identify::commands(spec, step, n_id);
+    let plates = runner.rig.plates.len();
+    let commands = identify::commands(spec, step, n_id, plates);
     if let Some(e) = runner.limits_exceeded(&commands).first() {
         return Err(StudyError::Argument(format!(
             "the identification's commands exceed the rig's limits ({e}): lower their amplitude"
@@ -240,7 +251,7 @@ fn identify_truck(
         .iter()
         .map(|n| channel(&series, n).map(|v| v.to_vec()))
         .collect::<Result<_, _>>()?;
-    identify::estimate(spec, step, &commands, &responses)
+    identify::estimate(spec, step, &commands, plates, &responses)
 }
 
 /// How spectra become drives: the identified response's pseudo-inverse on every bin of
@@ -248,17 +259,20 @@ fn identify_truck(
 /// the fade of its last ramp.
 struct Shaping {
     n: usize,
+    /// The plates driven.
+    plates: usize,
     nfft: usize,
     ramp: usize,
     inverse: Vec<Option<DMatrix<C64>>>,
 }
 
 impl Shaping {
-    fn new(id: &Identification, n: usize, step: f64, rcond: f64) -> Self {
+    fn new(id: &Identification, plates: usize, n: usize, step: f64, rcond: f64) -> Self {
         let nfft = (2 * n).next_power_of_two();
         let df = 1.0 / (nfft as f64 * step);
         Shaping {
             n,
+            plates,
             nfft,
             // Ramped in over a tenth of a second (as a lab ramps its drives), so that the
             // plates start at rest at their design height, where the run starts.
@@ -272,7 +286,7 @@ impl Shaping {
     /// H+ applied to the channels' spectra: the plates' spectra.
     fn apply(&self, channels: &[Vec<C64>]) -> Vec<Vec<C64>> {
         let nfft = self.nfft;
-        let mut d = vec![vec![C64::new(0.0, 0.0); nfft]; 4];
+        let mut d = vec![vec![C64::new(0.0, 0.0); nfft]; self.plates];
         for (k, inv) in self.inverse.iter().enumerate() {
             let Some(inv) = inv else { continue };
             for (p, dp) in d.iter_mut().enumerate() {
@@ -289,7 +303,7 @@ impl Shaping {
     }
 
     /// The drive of the plates' spectra, ramped in.
-    fn to_drive(&self, d: &[Vec<C64>]) -> Vec<[f64; 4]> {
+    fn to_drive(&self, d: &[Vec<C64>]) -> Vec<PerPlate<f64>> {
         let cols: Vec<Vec<f64>> = d.iter().map(|s| ifft_real(s)).collect();
         (0..self.n)
             .map(|i| {
@@ -298,7 +312,7 @@ impl Shaping {
                 } else {
                     1.0
                 };
-                std::array::from_fn(|p| w * cols[p][i])
+                std::array::from_fn(|p| cols.get(p).map_or(0.0, |c| w * c[i]))
             })
             .collect()
     }
@@ -421,7 +435,7 @@ pub fn iterate(
     let names: Vec<String> = target.channels.iter().map(|c| c.0.clone()).collect();
     let id = identify_truck(&runner, &names, &spec.identification, step)?;
     let n = target.len();
-    let shaping = Shaping::new(&id, n, step, spec.rcond);
+    let shaping = Shaping::new(&id, runner.rig.plates.len(), n, step, spec.rcond);
     // The judged record: all but the lead-out, where the drive anticipates the record's
     // end (the padding's silence). The lead-out's error still feeds the corrections, so
     // that what they anticipate falls there; it is faded out over the record's last ramp.
@@ -429,7 +443,7 @@ pub fn iterate(
     let targets: Vec<Vec<f64>> = target.channels.iter().map(|c| c.1.clone()).collect();
     let mut d_spectrum = shaping.apply(&shaping.spectra(&targets));
     let mut iterations: Vec<IterationRecord> = Vec::new();
-    let mut kept: Option<(Vec<[f64; 4]>, Series)> = None;
+    let mut kept: Option<(Vec<PerPlate<f64>>, Series)> = None;
     let mut rising = 0;
     let (converged, stop_reason) = loop {
         let k = iterations.len() + 1;
@@ -491,6 +505,7 @@ pub fn iterate(
             rcond: spec.rcond,
         },
         drive,
+        plates: runner.rig.plates.clone(),
         series,
         target: target.clone(),
         identification: id,

@@ -470,7 +470,8 @@ impl PreparedRoad {
                 let ex = scene
                     .excitation(truck, scene.output_step_s())
                     .map_err(crate::run::RunError::from)?;
-                let plates = ex.sample(scene.output_step_s(), scene.output_samples());
+                let plates =
+                    ex.sample(&truck.plates, scene.output_step_s(), scene.output_samples());
                 (
                     PreparedRoad::Time(StudyRoad::new(road_samples(&plates))?),
                     scene_label(scene),
