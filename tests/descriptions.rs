@@ -124,7 +124,7 @@ fn modes_are_named_after_the_body_with_the_most_energy() {
                     );
                 }
             }
-            let holder = mode_names::holder(m, &pairs);
+            let holder = mode_names::holder(m, &pairs, &[]);
             let named: Vec<&str> = holder
                 .bodies()
                 .iter()

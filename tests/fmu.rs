@@ -221,6 +221,38 @@ fn the_fmu_runs_the_full_truck_on_a_class_c_road_as_run_does() {
     );
 }
 
+/// The 6x4 tractor's FMU: twelve plate inputs (displacement and velocity of six plates)
+/// and its run, the same.
+#[test]
+fn the_fmu_of_the_6x4_tractor_has_twelve_plate_inputs_and_runs_as_run_does() {
+    if python_with_fmpy().is_none() {
+        return;
+    }
+    let scene = common::scene_path("tractor-6x4/iso8608-class-c-60kmh.toml");
+    let truck = common::root().join("models/tractor-6x4/truck.toml");
+    let dir = common::scratch("fmu-6x4-inputs");
+    let fmu = export(&dir, "t.fmu", &["--truck", truck.to_str().unwrap()]);
+    let problems: Vec<String> =
+        serde_json::from_str(&driver(&["validate", fmu.to_str().unwrap()])).unwrap();
+    assert!(problems.is_empty(), "{problems:?}");
+    let inputs: Vec<String> =
+        serde_json::from_str(&driver(&["inputs", fmu.to_str().unwrap()])).unwrap();
+    assert_eq!(inputs.len(), 12, "{inputs:?}");
+    assert!(
+        inputs
+            .iter()
+            .any(|i| i == "plate.drive_2_right.velocity_m_s"),
+        "{inputs:?}"
+    );
+    same_as_run(
+        &scene,
+        &["--truck", truck.to_str().unwrap(), "--scenario", "1"],
+        RigMode::Ideal,
+        "cabin_roll.angle_rad",
+        "fmu-6x4",
+    );
+}
+
 #[test]
 fn the_fmu_runs_the_servo_rig_as_run_does() {
     if python_with_fmpy().is_none() {

@@ -417,7 +417,7 @@ fn the_full_trucks_energy_balance_closes() {
 fn the_half_truck_lumps_what_the_file_says() {
     let t = truck(&[]);
     let half = HalfTruck::from_truck(&t).unwrap();
-    let p = &half.parameters;
+    let p = half.parameters.as_ref().expect("the thesis layout");
     let parts: Vec<_> = ["chassis", "rear_frame", "engine"]
         .iter()
         .map(|n| t.body(n).unwrap())
@@ -736,7 +736,10 @@ fn the_scenarios_set_the_cab_and_the_modes_name_the_frames_torsion() {
             ..Variant::default()
         })
         .unwrap();
-    let p = HalfTruck::from_truck(&t).unwrap().parameters;
+    let p = HalfTruck::from_truck(&t)
+        .unwrap()
+        .parameters
+        .expect("the thesis layout");
     assert!(common::relative_error(p.k_n_m[4], sc.k5) < 1e-12);
     assert!(common::relative_error(p.c_n_s_m[4], sc.c5) < 1e-12);
     assert!(

@@ -629,9 +629,9 @@ fn air_spring_cab_mounts_are_linearised_at_their_static_load_in_both_models() {
     assert!(load > 500.0, "rear mount load {load} N");
     let rate = 1.3 * (ATMOSPHERE_PA + load / 0.005) * 0.005 * 0.005 / 0.0015;
     assert!(
-        (half.parameters.k_n_m[5] / rate - 1.0).abs() < 1e-9,
+        (half.parameters.unwrap().k_n_m[5] / rate - 1.0).abs() < 1e-9,
         "k6 {} against {rate}",
-        half.parameters.k_n_m[5]
+        half.parameters.unwrap().k_n_m[5]
     );
     let model = MultibodyModel::from_truck(&truck, NonlinearEffects::default()).unwrap();
     let loads = model.static_force_n();

@@ -29,7 +29,7 @@ fn matrices_are_symmetric_and_stiffness_positive_definite() {
 #[test]
 fn matrices_equal_the_thesis_equations_of_motion() {
     let m = half_truck("table-4.2", Some(3), &[]);
-    let p = m.parameters;
+    let p = m.parameters.unwrap();
     let (l1, l2, l3, l4) = (p.l1_m, p.l2_m, p.l3_m, p.l4_m);
     let build = |v: [f64; 7]| {
         let [a1, a2, a3, a4, a5, a6, a7] = v;
@@ -123,7 +123,7 @@ fn transmissibility_tends_to_one_at_low_frequency() {
 #[test]
 fn static_tyre_loads_sum_to_the_weight() {
     let m = half_truck("table-4.2", Some(1), &[]);
-    let p = m.parameters;
+    let p = m.parameters.unwrap();
     let weight = (p.m1_kg + p.m2_kg + p.m3_kg + p.m4_kg + p.m5_kg) * 9.81;
     let tyres: f64 = m
         .elements

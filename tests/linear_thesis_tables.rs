@@ -10,7 +10,7 @@ use truckride::linear::HalfTruckDof;
 /// Table 4.2: the parameters derived from the full-truck description are the thesis'.
 #[test]
 fn table_4_2_parameters_are_derived_from_the_description() {
-    let p = half_truck("table-4.2", None, &[]).parameters;
+    let p = half_truck("table-4.2", None, &[]).parameters.unwrap();
     let close = |a: f64, b: f64| (a - b).abs() < 1e-9 * b.abs().max(1.0);
     for (got, want, name) in [
         (p.m1_kg, 225.0, "m1"),
@@ -50,7 +50,7 @@ fn table_4_2_parameters_are_derived_from_the_description() {
 /// The MATLAB listing of Section 2.2.2 as a preset.
 #[test]
 fn matlab_listing_preset_has_the_listing_values() {
-    let p = half_truck("matlab-listing", None, &[]).parameters;
+    let p = half_truck("matlab-listing", None, &[]).parameters.unwrap();
     assert_eq!(p.m3_kg, 2089.0 / 2.0);
     assert_eq!(p.i3_kg_m2, 2993.0 / 2.0);
     assert_eq!(p.m5_kg, 125.0);

@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::Args;
-use truckride::linear::{HalfTruck, THESIS_GROUPS};
+use truckride::linear::{HalfTruck, HalfTruckParameters, THESIS_GROUPS};
 
 use super::{TruckArgs, print_json};
 
@@ -27,12 +27,43 @@ pub fn run(a: ParamsArgs) -> Result<()> {
     }
     let (truck, _) = a.truck.build_with_description()?;
     let model = HalfTruck::from_truck(&truck)?;
-    let p = model.parameters;
     outln!(
-        "7-DOF half truck derived from {} (preset {})",
+        "{}-DOF half truck derived from {} (preset {})",
+        model.n_dof(),
         truck.truck_file.display(),
         truck.variant.preset
     );
+    match model.parameters {
+        Some(p) => thesis_table(&p, model.wheelbase_m)?,
+        None => any_axles(&model)?,
+    }
+    let others: Vec<_> = model
+        .elements
+        .iter()
+        .skip(model.required_groups())
+        .collect();
+    if !others.is_empty() {
+        outln!("  other elements of the half truck (per side):");
+        for e in others {
+            outln!(
+                "     {:<21} {:>10.0} N/m       {:>8.0} N s/m",
+                e.name,
+                e.stiffness_n_m,
+                e.damping_n_s_m
+            );
+        }
+    }
+    if !truck.lumps.is_empty() {
+        outln!("  lumped (moving rigidly with a body of the half truck):");
+        for l in &truck.lumps {
+            outln!("     {} with the {}: {}", l.link, l.into, l.why);
+        }
+    }
+    Ok(())
+}
+
+/// Table 4.2's parameters, for a truck of the thesis' layout.
+fn thesis_table(p: &HalfTruckParameters, wheelbase_m: f64) -> Result<()> {
     outln!(
         "  m1 front axle   {:>10.1} kg      I3 chassis pitch {:>8.1} kg m^2",
         p.m1_kg,
@@ -55,30 +86,47 @@ pub fn run(a: ParamsArgs) -> Result<()> {
         );
     }
     outln!(
-        "  L1 {:.3} m  L2 {:.3} m  L3 {:.3} m  L4 {:.3} m  wheelbase {:.3} m",
+        "  L1 {:.3} m  L2 {:.3} m  L3 {:.3} m  L4 {:.3} m  wheelbase {wheelbase_m:.3} m",
         p.l1_m,
         p.l2_m,
         p.l3_m,
         p.l4_m,
-        model.wheelbase_m
     );
-    let others: Vec<_> = model.elements.iter().skip(THESIS_GROUPS.len()).collect();
-    if !others.is_empty() {
-        outln!("  other elements of the half truck (per side):");
-        for e in others {
-            outln!(
-                "     {:<21} {:>10.0} N/m       {:>8.0} N s/m",
-                e.name,
-                e.stiffness_n_m,
-                e.damping_n_s_m
-            );
-        }
+    Ok(())
+}
+
+/// Any half truck's coordinates (each with its mass or pitch inertia) and the groups every
+/// half truck has, per side.
+fn any_axles(model: &HalfTruck) -> Result<()> {
+    outln!(
+        "  axles: {}",
+        model
+            .axles
+            .iter()
+            .map(|a| format!("{} ({:.3} m behind the front)", a.name, a.behind_front_m))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    outln!("  coordinates (per side):");
+    for (i, d) in model.dofs().into_iter().enumerate() {
+        let (value, unit) = (
+            model.mass[(i, i)],
+            if d.is_rotation() { "kg m^2" } else { "kg" },
+        );
+        outln!(
+            "     {:<4} {:<16} {value:>10.1} {unit}",
+            model.dof_symbol(d),
+            model.dof_name(d)
+        );
     }
-    if !truck.lumps.is_empty() {
-        outln!("  lumped (moving rigidly with a body of the half truck):");
-        for l in &truck.lumps {
-            outln!("     {} with the {}: {}", l.link, l.into, l.why);
-        }
+    outln!("  groups (per side):");
+    for e in model.elements.iter().take(model.required_groups()) {
+        outln!(
+            "     {:<21} {:>10.0} N/m       {:>8.0} N s/m",
+            e.name,
+            e.stiffness_n_m,
+            e.damping_n_s_m
+        );
     }
     Ok(())
 }

@@ -348,13 +348,22 @@ fn mean_x(truck: &Truck, group: &str) -> f64 {
     xs.iter().sum::<f64>() / xs.len().max(1) as f64
 }
 
-/// Table 4.2's parameters of the half truck.
-fn parameters(truck: &Truck, m: &[f64], elements: &[HalfElement]) -> HalfTruckParameters {
+/// Table 4.2's parameters of the half truck, for a truck of the thesis' layout (its seven
+/// groups: two axles named `front` and `rear`).
+fn parameters(truck: &Truck, m: &[f64], elements: &[HalfElement]) -> Option<HalfTruckParameters> {
+    let thesis = elements.len() >= THESIS_GROUPS.len()
+        && THESIS_GROUPS
+            .iter()
+            .zip(elements)
+            .all(|(g, e)| *g == e.name);
+    if !thesis || m.len() != 7 {
+        return None;
+    }
     let body = |role| truck.body_with_role(role);
     let x = |role| cg_x(truck, body(role));
     let k = |i: usize| elements[i].stiffness_n_m;
     let c = |i: usize| elements[i].damping_n_s_m;
-    HalfTruckParameters {
+    Some(HalfTruckParameters {
         m1_kg: m[0],
         m2_kg: m[1],
         m3_kg: m[2],
@@ -368,7 +377,7 @@ fn parameters(truck: &Truck, m: &[f64], elements: &[HalfElement]) -> HalfTruckPa
         l3_m: x(BodyRole::Chassis) - x(BodyRole::Axle(truck.plates.axles().len() - 1)),
         l2_m: mean_x(truck, crate::kinds::groups::CABIN_MOUNT_FRONT) - x(BodyRole::Cabin),
         l4_m: x(BodyRole::Cabin) - mean_x(truck, crate::kinds::groups::CABIN_MOUNT_REAR),
-    }
+    })
 }
 
 impl HalfTruck {

@@ -236,8 +236,9 @@ pub enum LinearError {
 pub struct HalfTruck {
     /// Its axles, front first.
     pub axles: Vec<HalfAxle>,
-    /// Parameters in the thesis' names.
-    pub parameters: HalfTruckParameters,
+    /// Parameters in the thesis' names (Table 4.2), for a truck of the thesis' layout: two
+    /// axles, `front` and `rear`, and so its seven groups; `None` for any other.
+    pub parameters: Option<HalfTruckParameters>,
     /// Elements: the seven of the thesis first (k1..k7), then any other vertical
     /// spring-dampers of the truck.
     pub elements: Vec<HalfElement>,
@@ -279,9 +280,12 @@ impl HalfTruck {
         m.damping += &bbt * (damping_n_s_m - e.damping_n_s_m);
         e.stiffness_n_m = stiffness_n_m;
         e.damping_n_s_m = damping_n_s_m;
-        if let Some(k) = THESIS_GROUPS.iter().position(|g| *g == name) {
-            m.parameters.k_n_m[k] = stiffness_n_m;
-            m.parameters.c_n_s_m[k] = damping_n_s_m;
+        if let (Some(p), Some(k)) = (
+            m.parameters.as_mut(),
+            THESIS_GROUPS.iter().position(|g| *g == name),
+        ) {
+            p.k_n_m[k] = stiffness_n_m;
+            p.c_n_s_m[k] = damping_n_s_m;
         }
         Ok(m)
     }
@@ -289,6 +293,18 @@ impl HalfTruck {
     /// Index of an element by group name.
     pub fn element_index(&self, name: &str) -> Option<usize> {
         self.elements.iter().position(|e| e.name == name)
+    }
+
+    /// An element by group name.
+    pub fn element(&self, name: &str) -> Option<&HalfElement> {
+        self.elements.iter().find(|e| e.name == name)
+    }
+
+    /// How many of its elements are the groups every half truck has (each axle's tyres and
+    /// suspension, the cabin's two mounts, the seat: `2 N + 3`, the thesis' seven for two
+    /// axles); the elements after them are the truck's others.
+    pub fn required_groups(&self) -> usize {
+        2 * self.n_axles() + 3
     }
 
     /// Number of coordinates.

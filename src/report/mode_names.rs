@@ -1,7 +1,7 @@
 //! Names of the 3D truck's modes for a person: the body (or mirrored pair of bodies) that
 //! holds the largest share of the mode's kinetic energy, and its motion that holds most of
 //! that body's share ("cabin pitch", "front axle tramp", "seats heave in phase",
-//! "seat frames bounce in antiphase", "frame torsion").
+//! "seat frames bounce in antiphase", "tandem axles hop in antiphase", "frame torsion").
 //!
 //! A mirrored pair (two bodies of one mass whose centres of gravity mirror each other
 //! across the vehicle's x-z plane, as the two seats and the two seat frames) shares a
@@ -58,9 +58,37 @@ pub fn mirrored_pairs(bodies: &[ModeBody]) -> Vec<(usize, usize)> {
     out
 }
 
-/// The holder of a mode: the body or mirrored pair with the largest share of its kinetic
-/// energy.
-pub fn holder(mode: &LinearisedMode, pairs: &[(usize, usize)]) -> Holder {
+/// The tandems among `bodies`: two axles one behind the other (consecutive from the front)
+/// within [`TANDEM_SPREAD_M`] of each other, as a bogie's.
+pub fn tandem_pairs(bodies: &[ModeBody]) -> Vec<(usize, usize)> {
+    let axle = |i: usize| bodies.iter().position(|b| b.role == BodyRole::Axle(i));
+    let mut out = Vec::new();
+    for i in 0.. {
+        let (Some(a), Some(b)) = (axle(i), axle(i + 1)) else {
+            break;
+        };
+        if (bodies[a].cg_m[0] - bodies[b].cg_m[0]).abs() < TANDEM_SPREAD_M {
+            out.push((a, b));
+        }
+    }
+    out
+}
+
+/// Axles closer than this are a tandem (a bogie's axles are 1.2-1.5 m apart; a 4x2's or a
+/// steer axle's are more than 2.5 m from the next), m.
+pub const TANDEM_SPREAD_M: f64 = 2.0;
+
+/// Each of a tandem's axles holds at least this share of the pair's energy in a mode
+/// named after the tandem (below it the mode is the one axle's).
+const TANDEM_SHARE: f64 = 0.2;
+
+/// The holder of a mode: the body, mirrored pair or tandem with the largest share of its
+/// kinetic energy (a tandem only when both its axles take part).
+pub fn holder(
+    mode: &LinearisedMode,
+    pairs: &[(usize, usize)],
+    tandems: &[(usize, usize)],
+) -> Holder {
     let energy = |b: usize| mode.energy_j[b].iter().sum::<f64>();
     let mut best = (Holder::Body(0), f64::NEG_INFINITY);
     for b in 0..mode.energy_j.len() {
@@ -74,6 +102,12 @@ pub fn holder(mode: &LinearisedMode, pairs: &[(usize, usize)]) -> Holder {
     for &(p, q) in pairs {
         let e = energy(p) + energy(q);
         if e > best.1 {
+            best = (Holder::Pair(p, q), e);
+        }
+    }
+    for &(p, q) in tandems {
+        let e = energy(p) + energy(q);
+        if e > best.1 && energy(p).min(energy(q)) >= TANDEM_SHARE * e {
             best = (Holder::Pair(p, q), e);
         }
     }
@@ -106,9 +140,12 @@ fn label(body: &ModeBody) -> String {
     }
 }
 
-/// What a pair is called: `seats` for the two seats, else the words their names share
-/// (`driver_seat_frame`, `codriver_seat_frame`: `seat frames`).
+/// What a pair is called: `seats` for the two seats, `tandem axles` for a tandem, else the
+/// words their names share (`driver_seat_frame`, `codriver_seat_frame`: `seat frames`).
 fn pair_label(a: &ModeBody, b: &ModeBody) -> String {
+    if matches!((a.role, b.role), (BodyRole::Axle(_), BodyRole::Axle(_))) {
+        return "tandem axles".into();
+    }
     if matches!(
         (a.role, b.role),
         (BodyRole::DriverSeat, BodyRole::CodriverSeat)
@@ -178,7 +215,7 @@ pub fn name(modes: &LinearisedModes, i: usize) -> String {
     let mode = &modes.modes[i];
     let bodies = &modes.bodies;
     let pairs = mirrored_pairs(bodies);
-    let h = holder(mode, &pairs);
+    let h = holder(mode, &pairs, &tandem_pairs(bodies));
     // The frame's torsion: the holder is a body that a frame-torsion element joins to
     // another, and the two roll mostly against each other.
     let twists = modes.torsion_pairs.iter().any(|&(p, c)| {

@@ -12,6 +12,7 @@ mod error;
 mod overrides;
 mod plate;
 mod plausible;
+mod stations;
 mod urdf;
 mod urdf_schema;
 mod validate;
@@ -28,6 +29,7 @@ pub use element::{Constraint, Dof, ElementRole, ForceElement, Lump};
 pub use error::ModelError;
 pub use overrides::{LINK_FIELDS, Override, Settable, settable};
 pub use plate::{MAX_AXLES, MAX_PLATES, PerPlate, Plate, Plates, Side};
+pub use stations::MIN_AXLE_SPACING_M;
 pub use wheel::TyreGeometry;
 
 /// The default preset: Table 4.2, the existing Type-1 truck.

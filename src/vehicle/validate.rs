@@ -55,6 +55,7 @@ pub(crate) fn truck(t: &Truck) -> Result<(), ModelError> {
     links_present(t)?;
     bodies(t)?;
     elements(t)?;
+    super::stations::check(t)?;
     groups_carry_load(t)?;
     others_held(t)?;
     lumps(t)?;
@@ -321,9 +322,13 @@ fn lumps(t: &Truck) -> Result<(), ModelError> {
             role(&l.into)?,
             BodyRole::Other | BodyRole::Ground | BodyRole::Plate(_)
         ) {
+            let mut bodies: Vec<String> = vec![links::CHASSIS.into(), links::CABIN.into()];
+            bodies.extend(t.plates.axles().iter().map(|a| links::axle(a)));
+            bodies.extend([links::DRIVER_SEAT.into(), links::CODRIVER_SEAT.into()]);
             return Err(bad(format!(
-                "'{}' is not one of the half truck's bodies (chassis, cabin, front_axle, rear_axle, driver_seat, codriver_seat)",
-                l.into
+                "'{}' is not one of the half truck's bodies ({})",
+                l.into,
+                bodies.join(", ")
             )));
         }
         if t.lumps.iter().filter(|m| m.link == l.link).count() > 1 {

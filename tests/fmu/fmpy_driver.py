@@ -1,6 +1,7 @@
 """Drives a truckride FMU with FMPy (an FMI master no one here wrote) for tests/fmu.rs.
 
     validate FMU                               -> JSON list of FMPy's problems
+    inputs FMU                                 -> JSON list of the input variables' names
     simulate FMU INPUTS.csv OUT.csv STEP_S [NAME=VALUE ...]
                                                -> every output at every communication
                                                   point, the inputs of that point set
@@ -417,6 +418,9 @@ if __name__ == "__main__":
     cmd, fmu = sys.argv[1], sys.argv[2]
     if cmd == "validate":
         print(json.dumps(list(validate_fmu(fmu))))
+    elif cmd == "inputs":
+        md = read_model_description(fmu)
+        print(json.dumps([v.name for v in md.modelVariables if v.causality == "input"]))
     elif cmd == "simulate":
         simulate(fmu, sys.argv[3], sys.argv[4], float(sys.argv[5]), sys.argv[6:])
     elif cmd == "plain":

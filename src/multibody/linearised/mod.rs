@@ -264,10 +264,11 @@ impl Linearised {
         let a = modal::state_matrix(&self.mass, &self.damping, &self.stiffness)
             .expect("a linearised model has an invertible mass matrix");
         let minv = self.mass.clone().try_inverse().expect("invertible");
-        let mut b = DMatrix::<f64>::zeros(2 * n, 8);
-        b.view_mut((n, 0), (n, 4))
+        let np = self.plate_stiffness.ncols();
+        let mut b = DMatrix::<f64>::zeros(2 * n, 2 * np);
+        b.view_mut((n, 0), (n, np))
             .copy_from(&(&minv * &self.plate_stiffness));
-        b.view_mut((n, 4), (n, 4))
+        b.view_mut((n, np), (n, np))
             .copy_from(&(&minv * &self.plate_damping));
         (a, b)
     }

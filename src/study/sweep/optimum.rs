@@ -77,7 +77,15 @@ pub(super) fn base_design(
         .truck(description)
         .map_err(crate::run::RunError::from)?;
     let half = HalfTruck::from_truck(&truck)?;
-    let p = &half.parameters;
-    let mounts = [p.k_n_m[4], p.c_n_s_m[4], p.k_n_m[5], p.c_n_s_m[5]];
+    let mount = |g: &str| {
+        half.element(g)
+            .map(|e| (e.stiffness_n_m, e.damping_n_s_m))
+            .expect("every half truck has the cabin's mounts")
+    };
+    let (front, rear) = (
+        mount(crate::kinds::groups::CABIN_MOUNT_FRONT),
+        mount(crate::kinds::groups::CABIN_MOUNT_REAR),
+    );
+    let mounts = [front.0, front.1, rear.0, rear.1];
     Ok((truck, half, mounts))
 }
