@@ -36,11 +36,12 @@ import subprocess
 import tempfile
 import time
 import tomllib
-import xml.etree.ElementTree as ET
 
 import mujoco
 import mujoco.rollout
 import numpy as np
+
+from mujoco_truck import origin_of, rms, urdf_model
 
 root = pathlib.Path(__file__).resolve().parents[1]
 target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", root / "target"))
@@ -50,48 +51,6 @@ DURATION_S = 10.0
 STEPS_S = [0.004, 0.002, 0.001, 0.0005, 0.00025]
 CONVERGED_S = 0.0000625
 TOLERANCE = 1e-3
-
-
-def floats(text):
-    return [float(v) for v in text.split()]
-
-
-def urdf_model(path):
-    """Links (mass, CG offset, inertia) and joints (type, parent, child, origin, axis)."""
-    robot = ET.parse(path).getroot()
-    links = {}
-    for link in robot.findall("link"):
-        inertial = link.find("inertial")
-        if inertial is None:
-            continue
-        origin = inertial.find("origin")
-        i = inertial.find("inertia").attrib
-        links[link.get("name")] = {
-            "mass": float(inertial.find("mass").get("value")),
-            "cg": floats(origin.get("xyz")) if origin is not None else [0.0, 0.0, 0.0],
-            "inertia": [float(i[k]) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")],
-        }
-    joints = {}
-    for joint in robot.findall("joint"):
-        origin = joint.find("origin")
-        axis = joint.find("axis")
-        joints[joint.find("child").get("link")] = {
-            "type": joint.get("type"),
-            "parent": joint.find("parent").get("link"),
-            "xyz": np.array(floats(origin.get("xyz"))),
-            "rpy": floats(origin.get("rpy")) if origin.get("rpy") else [0.0, 0.0, 0.0],
-            "axis": floats(axis.get("xyz")) if axis is not None else None,
-        }
-    return links, joints
-
-
-def origin_of(link, joints):
-    """A link's origin in the vehicle frame (the shipped truck's joints do not rotate)."""
-    if link == "world":
-        return np.zeros(3)
-    j = joints[link]
-    assert j["rpy"] == [0.0, 0.0, 0.0], f"{link}: a rotated joint frame"
-    return origin_of(j["parent"], joints) + j["xyz"]
 
 
 def mjcf(truck_file):
@@ -293,10 +252,6 @@ def truckride_modes():
 # The bench leaves out the lateral rates and the anti-roll bar, idle on the symmetric bump:
 # only the symmetric modes are the same truck's.
 ANTISYMMETRIC = ("lateral", "roll", "yaw", "antiphase", "tramp")
-
-
-def rms(x):
-    return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
 
 
 def at(t_ref, x_ref, t):

@@ -1,6 +1,7 @@
 //! # truckride
 //!
-//! Ride comfort of heavy trucks on a virtual four-post shaker rig: the open counterpart
+//! Ride comfort of heavy trucks on a virtual shaker rig (one plate per wheel station: four,
+//! six or eight posts): the open counterpart
 //! of a thesis on the vibration comfort of heavy trucks, with two models of one truck
 //! built from one description of it and driven by the same excitation.
 //!

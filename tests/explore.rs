@@ -522,19 +522,11 @@ fn the_http_layer_answers_in_json_and_a_body_that_never_arrives_times_out() {
 /// The page's fields, presets and scenarios are the loaded truck's own: on the full truck
 /// its presets file's names, its dampers' rebound and compression dampings beside its
 /// leaf springs' rates (not a damping on the leaf spring under the damper's name).
-#[test]
-fn the_fields_are_the_loaded_trucks() {
-    let truck = common::root().join("models/full-truck/truck.toml");
+/// The explorer on a truck and a scene folder of the repository: its process and URL.
+fn explorer_on(truck: &std::path::Path, scenes: &str) -> (std::process::Child, String) {
     let mut child = std::process::Command::new(binary())
-        .args([
-            "explore",
-            "--port",
-            "0",
-            "--scenes",
-            "scenes/full-truck",
-            "--truck",
-        ])
-        .arg(&truck)
+        .args(["explore", "--port", "0", "--scenes", scenes, "--truck"])
+        .arg(truck)
         .current_dir(common::root())
         .stdout(std::process::Stdio::piped())
         .spawn()
@@ -546,6 +538,94 @@ fn the_fields_are_the_loaded_trucks() {
     )
     .unwrap();
     let url = line.trim().trim_start_matches("listening on ").to_string();
+    (child, url)
+}
+
+/// On the 6x4 tractor the explorer answers as the CLI does: the 8-DOF half truck's and
+/// the 3D truck's modes, the seat's FRF to one drive axle, its fields the tandem's groups,
+/// and a scene's seat a_w in time.
+#[test]
+fn on_a_three_axle_truck_the_api_answers_as_the_cli() {
+    let truck = common::root().join("models/tractor-6x4/truck.toml");
+    let t = truck.to_str().unwrap();
+    let (mut child, u) = explorer_on(&truck, "scenes/tractor-6x4");
+    let (s, modes) = get(&format!("{u}/api/modes"));
+    let (s3, modes3d) = get(&format!("{u}/api/modes?model=multibody"));
+    let (sf, frf) = get(&format!(
+        "{u}/api/frf?input=drive_2&output=seat&quantity=acceleration&fmin=0.5&fmax=15&points=40"
+    ));
+    let (sk, fields) = get(&format!("{u}/api/fields"));
+    let (sc, comfort) = get(&format!(
+        "{u}/api/comfort?scene=bump-10kmh.toml&class=C&speed_kmh=60"
+    ));
+    let _ = child.kill();
+    let _ = child.wait();
+    assert_eq!(
+        (s, s3, sf, sk, sc),
+        (200, 200, 200, 200, 200),
+        "{modes} {frf} {comfort}"
+    );
+    assert_eq!(modes, cli_json(&["modes", "--truck", t, "--json"]));
+    assert_eq!(modes["modes"].as_array().unwrap().len(), 8, "{modes}");
+    assert_eq!(
+        modes3d,
+        cli_json(&["modes", "--truck", t, "--model", "multibody", "--json"])
+    );
+    assert_eq!(
+        frf,
+        cli_json(&[
+            "frf",
+            "--truck",
+            t,
+            "--input",
+            "drive_2",
+            "--output",
+            "seat",
+            "--quantity",
+            "acceleration",
+            "--fmin",
+            "0.5",
+            "--fmax",
+            "15",
+            "--points",
+            "40",
+            "--json",
+        ])
+    );
+    let keys: Vec<&str> = fields["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["key"].as_str().unwrap())
+        .collect();
+    for k in [
+        "suspension_drive_1.k",
+        "tyre_drive_2.k",
+        "cabin_mount_front.k",
+    ] {
+        assert!(keys.contains(&k), "{k} not in {keys:?}");
+    }
+    let run = cli_json(&[
+        "run",
+        "scenes/tractor-6x4/bump-10kmh.toml",
+        "--model",
+        "linear",
+        "--json",
+        "--rrd",
+        "/dev/null",
+    ]);
+    assert_eq!(
+        comfort["time_domain"]["a_w_m_s2"].as_f64().unwrap(),
+        run["models"]["linear"]["seat"]["a_w_m_s2"]
+            .as_f64()
+            .unwrap()
+    );
+}
+
+#[test]
+fn the_fields_are_the_loaded_trucks() {
+    let truck = common::root().join("models/full-truck/truck.toml");
+    let (mut child, url) = explorer_on(&truck, "scenes/full-truck");
     let (s, v) = get(&format!("{url}/api/fields"));
     let _ = child.kill();
     let _ = child.wait();

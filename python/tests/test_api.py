@@ -40,6 +40,7 @@ def cli_json(*args):
         ("models/truck.toml", {}),
         ("models/truck.toml", {"scenario": 4, "set": ["seat.c=900"]}),
         ("models/full-truck/truck.toml", {}),
+        ("models/tractor-6x4/truck.toml", {"set": ["suspension_drive_2.k=120000"]}),
     ],
 )
 def test_parameters_are_params_json(truck, extra):
@@ -51,7 +52,9 @@ def test_parameters_are_params_json(truck, extra):
     assert truckride.Truck(ROOT / truck, **extra).parameters() == cli_json(*args)
 
 
-@pytest.mark.parametrize("truck", ["models/truck.toml", "models/full-truck/truck.toml"])
+@pytest.mark.parametrize(
+    "truck", ["models/truck.toml", "models/full-truck/truck.toml", "models/tractor-6x4/truck.toml"]
+)
 @pytest.mark.parametrize("model", ["linear", "multibody"])
 def test_modes_are_modes_json(truck, model):
     expected = cli_json("modes", "--truck", truck, "--model", model, "--json")
@@ -81,6 +84,23 @@ def test_frf_is_frf_json(args, kwargs):
     got = truckride.Truck(ROOT / "models/truck.toml").frf(**kwargs)
     for k in ("frequency_hz", "magnitude", "phase_deg"):
         assert got[k].dtype == np.float64
+        got[k] = got[k].tolist()
+    assert got == expected
+
+
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [
+        (["--input", "drive_2", "--points", "40"], {"input": "drive_2", "points": 40}),
+        (["--model", "multibody", "--input", "drive_1_left", "--points", "30"],
+         {"model": "multibody", "input": "drive_1_left", "points": 30}),
+    ],
+)
+def test_the_tractors_frf_per_axle_and_plate_is_frf_json(args, kwargs):
+    truck = "models/tractor-6x4/truck.toml"
+    expected = cli_json("frf", "--truck", truck, "--json", *args)
+    got = truckride.Truck(ROOT / truck).frf(**kwargs)
+    for k in ("frequency_hz", "magnitude", "phase_deg"):
         got[k] = got[k].tolist()
     assert got == expected
 
@@ -115,6 +135,7 @@ def read_csv(path):
     [
         ("scenes/bump-10kmh.toml", "both"),
         ("scenes/full-truck/bump-10kmh.toml", "multibody"),
+        ("scenes/tractor-6x4/pothole-drive-2-left.toml", "both"),
     ],
 )
 def test_run_is_run_json_and_csv(tmp_path, scene, model):

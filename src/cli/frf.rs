@@ -12,7 +12,7 @@ use super::{OutputArgs, TruckArgs, print_json};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum ModelArg {
-    /// The 7-DOF half truck.
+    /// The half truck (7 DOF for two axles).
     Linear,
     /// The 3D truck, linearised about its static equilibrium.
     Multibody,
@@ -46,9 +46,10 @@ pub struct FrfArgs {
     /// Which model: the 7-DOF half truck, or the linearised 3D truck.
     #[arg(long, value_enum, default_value = "linear")]
     model: ModelArg,
-    /// Road input: front axle, rear axle, or both (in phase, or delayed by the
-    /// wheelbase at --speed-kmh); for the 3D truck also plates, comma-separated
-    /// (front_left,rear_right).
+    /// Road input: one axle by its name (front, rear; front, drive_1, drive_2 on a
+    /// three-axle truck), or both (every axle: in phase, or each delayed by its distance
+    /// behind the front axle at --speed-kmh); for the 3D truck also plates,
+    /// comma-separated (front_left,rear_right).
     #[arg(long, default_value = "both")]
     input: String,
     /// Output: seat, cabin, chassis, front_axle, rear_axle, cabin_pitch,
@@ -60,7 +61,8 @@ pub struct FrfArgs {
     /// Displacement, velocity or acceleration of the output.
     #[arg(long, value_enum, default_value = "displacement")]
     quantity: QuantityArg,
-    /// Driving speed for --input both: the rear input lags by wheelbase / speed.
+    /// Driving speed for --input both: each axle's input lags the front's by its distance
+    /// behind the front axle / speed.
     #[arg(long, value_name = "KMH")]
     speed_kmh: Option<f64>,
     /// Lowest frequency, Hz [default: 0.1; with --rig 0.5].

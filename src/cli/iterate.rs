@@ -249,6 +249,12 @@ pub fn run(a: IterateArgs) -> Result<()> {
     for c in &charts {
         set.stage(&c.path, &c.bytes)?;
     }
+    let warnings: Vec<String> = report
+        .warnings
+        .iter()
+        .chain(&summary.warnings)
+        .cloned()
+        .collect();
     super::commit_with(set, || {
         if a.json {
             let mut v = serde_json::to_value(report)?;
@@ -262,10 +268,10 @@ pub fn run(a: IterateArgs) -> Result<()> {
                     .map(|c| c.path.display().to_string())
                     .collect::<Vec<_>>()
             );
-            v["warnings"] = json!(summary.warnings);
+            v["warnings"] = json!(warnings);
             return print_json(&v);
         }
-        super::warn(&summary.warnings);
+        super::warn(&warnings);
         outln!(
             "Drive-file iteration of {} on {} ({} channels; identification {} m r.m.s., {}-{} Hz, coherence at least {:.3})",
             a.target.display(),

@@ -144,7 +144,8 @@ pub fn register_inputs(
     }
 }
 
-/// Ride comfort of heavy trucks on a virtual four-post shaker rig.
+/// Ride comfort of heavy trucks on a virtual shaker rig of one plate per wheel station
+/// (four, six or eight posts).
 #[derive(Debug, Parser)]
 #[command(name = "truckride", version, about, long_about = None)]
 pub struct Cli {
@@ -156,13 +157,13 @@ pub struct Cli {
 enum Command {
     /// Run a scene (default: the thesis bump, scenes/bump-10kmh.toml) and summarise it.
     Run(run::RunArgs),
-    /// Modes of the 7-DOF half truck: natural frequencies, damping ratios, shapes.
+    /// Modes of the half truck (7 DOF for two axles, 5 + N for N): natural frequencies, damping ratios, shapes.
     Modes(modes::ModesArgs),
-    /// Frequency response of the 7-DOF half truck to road input.
+    /// Frequency response of the half truck (or the linearised 3D truck) to road input.
     Frf(frf::FrfArgs),
     /// ISO 2631-1 evaluation of measured accelerations (CSV): a_w, VDV, MTVV, comfort.
     Comfort(comfort::ComfortArgs),
-    /// The 7-DOF parameters derived from the truck description (Table 4.2's names).
+    /// The half truck's parameters derived from the truck description (Table 4.2's names).
     Params(params::ParamsArgs),
     /// The twelve cabin-suspension design scenarios (Table 4.3) through both models.
     Scenarios(scenarios::ScenariosArgs),

@@ -9,7 +9,7 @@ use super::{TruckArgs, print_json};
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
 enum ModelArg {
-    /// The 7-DOF half truck.
+    /// The half truck (7 DOF for two axles).
     Linear,
     /// The 3D truck, linearised about its static equilibrium (every effect that is linear
     /// there on, preload geometry included).

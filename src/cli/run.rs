@@ -13,7 +13,7 @@ use super::{OutputArgs, TruckArgs};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum ModelArg {
-    /// The 7-DOF half truck.
+    /// The half truck (7 DOF for two axles).
     Linear,
     /// The 3D truck linearised about its static equilibrium, exact in time.
     Linearised,

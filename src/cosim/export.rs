@@ -65,9 +65,10 @@ pub fn export_fmu(
             .is_none_or(|c| c.binding.fmu.description.can_get_and_set_state)
     });
     let about = format!(
-        "truckride's 3D truck ({}, preset {}) on a four-post {} rig",
+        "truckride's 3D truck ({}, preset {}) on a {}-post {} rig",
         truck_file.display(),
         config.preset,
+        truck.plates.len(),
         config.rig.as_str()
     );
     let xml = model_description::xml(version, &config, &variables, &about, can_get_and_set_state);

@@ -59,6 +59,22 @@ impl Replay {
                 )
             })?);
         }
+        // A plate's column this truck has no plate for: a replay of another rig's truck
+        // (six columns on a four-poster), which would drop plates in silence.
+        if let Some(other) = table.headers().iter().find(|h| {
+            (h.ends_with("_left") || h.ends_with("_right")) && plates.by_name(h).is_none()
+        }) {
+            return Err(table
+                .error(
+                    Some(1),
+                    None,
+                    format!(
+                        "column '{other}' is not a plate of this truck (its plates: {}): a replay for another truck's rig? Remove the column or run the truck it was made for",
+                        plates.names().join(", ")
+                    ),
+                )
+                .into());
+        }
         let mut time_s = Vec::new();
         let mut displacement_m = Vec::new();
         while table.next_row()? {

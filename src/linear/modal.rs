@@ -108,17 +108,26 @@ pub fn modes(
 
 /// The null vector of the pencil at `lambda`, by inverse iteration, with the eigenvalue
 /// refined; the shape scaled so that its largest component is 1 + 0j.
+///
+/// The start vector is no symmetric pattern: a vector of ones has no component along a
+/// mode in antiphase (two tandem axles tramping against each other), and iterating from
+/// it once walked onto the neighbouring mode's eigenvalue. The refined eigenvalue is kept
+/// only where it stays within [`REFINE_MAX_MOVE`] of the one given (the state matrix's
+/// eigenvalue is already accurate to far better; the step only polishes it).
 pub fn refine(
     mass: &DMatrix<f64>,
     damping: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
-    mut lam: C64,
+    given: C64,
     is_real: bool,
 ) -> (C64, DVector<C64>) {
     let n = mass.nrows();
     let (cm, cc, ck) = (complex(mass), complex(damping), complex(stiffness));
     let quad = |m: &DMatrix<C64>, phi: &DVector<C64>| (phi.transpose() * m * phi)[(0, 0)];
-    let mut phi = DVector::from_element(n, C64::new(1.0, 0.0));
+    let mut phi = DVector::from_fn(n, |k, _| {
+        C64::new(1.0 + 0.5 * (1.7 * k as f64 + 0.3).sin(), 0.0)
+    });
+    let mut lam = given;
     for _ in 0..3 {
         let shift = lam * (1.0 + 1e-10);
         let p = &cm * (shift * shift) + &cc * shift + &ck;
@@ -134,16 +143,19 @@ pub fn refine(
         let disc = (b * b - a * c * 4.0).sqrt();
         let r1 = (-b + disc) / (a * 2.0);
         let r2 = (-b - disc) / (a * 2.0);
-        let next = if (r1 - lam).norm() <= (r2 - lam).norm() {
+        let mut next = if (r1 - lam).norm() <= (r2 - lam).norm() {
             r1
         } else {
             r2
         };
-        if next.re.is_finite() && next.im.is_finite() {
-            lam = next;
-        }
         if is_real {
-            lam.im = 0.0;
+            next.im = 0.0;
+        }
+        if next.re.is_finite()
+            && next.im.is_finite()
+            && (next - given).norm() <= REFINE_MAX_MOVE * given.norm()
+        {
+            lam = next;
         }
     }
     let imax = (0..n)
@@ -155,6 +167,10 @@ pub fn refine(
     }
     (lam, phi)
 }
+
+/// How far (relative) a refinement may move an eigenvalue of the state matrix: far more
+/// than its rounding, far less than the gap to any mode it could be confused with.
+pub const REFINE_MAX_MOVE: f64 = 1e-6;
 
 /// The seat mode is the lightly damped mode (damping ratio below this) in which the seat
 /// holds the largest share of the modal kinetic energy. The bound leaves out the nearly
@@ -218,5 +234,33 @@ mod tests {
         let zeta = c / (2.0 * (k * m).sqrt());
         assert!((ms[0].undamped_hz() - wn / std::f64::consts::TAU).abs() < 1e-9);
         assert!((ms[0].damping_ratio() - zeta).abs() < 1e-9);
+    }
+
+    /// Two equal masses, each on its spring and damper to the ground, joined by a soft
+    /// spring (two tandem axles): the in-phase mode at `sqrt(k / m)`, the antiphase one
+    /// at `sqrt((k + 2 k_c) / m)`, 0.2 % apart. Each found once, with its own shape: the
+    /// antiphase mode has no component along a vector of ones, from which the inverse
+    /// iteration once started and walked onto the in-phase mode.
+    #[test]
+    fn two_coupled_masses_in_phase_and_in_antiphase() {
+        let (m, c, k, kc) = (500.0, 3000.0, 1e6, 2e3);
+        let mass = DMatrix::from_diagonal_element(2, 2, m);
+        let damping = DMatrix::from_diagonal_element(2, 2, c);
+        let stiffness = DMatrix::from_row_slice(2, 2, &[k + kc, -kc, -kc, k + kc]);
+        let ms = modes(&mass, &damping, &stiffness).unwrap();
+        assert_eq!(ms.len(), 2);
+        let hz = |kk: f64| (kk / m).sqrt() / std::f64::consts::TAU;
+        for (mode, (expected, sign)) in ms.iter().zip([(hz(k), 1.0), (hz(k + 2.0 * kc), -1.0)]) {
+            assert!(
+                (mode.undamped_hz() / expected - 1.0).abs() < 1e-12,
+                "{} Hz against {expected} Hz",
+                mode.undamped_hz()
+            );
+            let ratio = mode.shape[1] / mode.shape[0];
+            assert!(
+                (ratio - C64::new(sign, 0.0)).norm() < 1e-9,
+                "shape ratio {ratio}"
+            );
+        }
     }
 }

@@ -1,6 +1,6 @@
-//! The 3D multibody truck on a four-post shaker rig, simulated with rapier: chassis,
-//! cabin on four mounts and an anti-roll bar, two seats sliding in the cabin, two axles
-//! heaving and rolling under the chassis, four kinematic plates. Built from the same
+//! The 3D multibody truck on its shaker rig, simulated with rapier: chassis, cabin on
+//! four mounts and an anti-roll bar, two seats sliding in the cabin, two to four axles
+//! heaving and rolling under the chassis, one kinematic plate per wheel station. Built from the same
 //! [`Truck`](crate::vehicle::Truck) as the half truck and driven by the same
 //! [`Excitation`](crate::excitation::Excitation).
 //!

@@ -1,4 +1,4 @@
-//! The four-post rig as a lab has it: under each plate an actuator with its limits
+//! The shaker rig as a lab has it (one post per wheel station): under each plate an actuator with its limits
 //! (stroke, velocity, acceleration, force), either `ideal` (the plate moves exactly as
 //! commanded, as the thesis' motion-driven joints did) or `servo` (a displacement-
 //! controlled servo-hydraulic actuator, [`servo`]), and its load cell.

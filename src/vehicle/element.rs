@@ -261,7 +261,7 @@ pub(crate) fn axles(names: &Option<Vec<String>>) -> Result<super::Plates, String
     };
     if !(2..=super::MAX_AXLES).contains(&names.len()) {
         return Err(format!(
-            "{} axles: a truck on the rig has two to {} axles (one plate under each wheel station, so 4 to {} plates)",
+            "{} axle(s): a truck on the rig has 2 to {} axles (one plate under each wheel station, so 4 to {} plates)",
             names.len(),
             super::MAX_AXLES,
             super::MAX_PLATES

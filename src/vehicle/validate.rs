@@ -85,12 +85,28 @@ fn links_present(t: &Truck) -> Result<(), ModelError> {
     let all = links::all(&t.plates);
     for name in &all {
         if t.body(name).is_none() {
+            // Axle links the truck file's `axles` does not name: the likely cause.
+            let unnamed: Vec<&str> = t
+                .bodies
+                .iter()
+                .map(|b| b.name.as_str())
+                .filter(|b| b.ends_with("_axle") && !all.iter().any(|a| a == b))
+                .collect();
+            let hint = if unnamed.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; the URDF has the axle links {}: name the truck's axles, front first, in the truck file's `axles = [...]` (without it a truck has two, front and rear)",
+                    unnamed.join(", ")
+                )
+            };
             return Err(ModelError::MissingLink {
                 path: urdf.clone(),
                 link: name.to_string(),
-                needed_by: "both models need it (the truck's links are: ".to_string()
-                    + &all.join(", ")
-                    + ")",
+                needed_by: format!(
+                    "both models need it (the links they read: {}){hint}",
+                    all.join(", ")
+                ),
             });
         }
     }

@@ -126,6 +126,9 @@ pub struct IterationReport {
     pub gain: f64,
     /// The pseudo-inverse's cutoff.
     pub rcond: f64,
+    /// What is legal but likely not meant (fewer target channels than plates).
+    #[serde(skip)]
+    pub warnings: Vec<String>,
 }
 
 /// An iteration's result: the report, the drive kept, and its run.
@@ -183,10 +186,27 @@ impl Runner<'_> {
     }
 }
 
+/// Fewer target channels than plates: the targets leave some drive free, and the
+/// pseudo-inverse gives the smallest drive that reproduces them (legal, likely not meant).
+fn underdetermined(channels: usize, plates: usize) -> Option<String> {
+    (channels < plates).then(|| {
+        format!(
+            "{channels} target channel(s) for {plates} plates: the targets do not determine the drive, and the iteration finds the smallest one that reproduces them (a rig lab gives at least one channel per plate, e.g. each axle's heave and roll)"
+        )
+    })
+}
+
 fn channel<'s>(series: &'s Series, name: &str) -> Result<&'s [f64], StudyError> {
     series.get(name).ok_or_else(|| {
+        let axles: Vec<&str> = series
+            .channels
+            .iter()
+            .map(|c| c.name.as_str())
+            .filter(|n| n.ends_with("_axle.acceleration_m_s2"))
+            .collect();
         StudyError::Argument(format!(
-            "the 3D truck has no channel '{name}' to reproduce (channels are named as in the run's CSV without 'multibody.', e.g. front_axle.acceleration_m_s2)"
+            "the 3D truck has no channel '{name}' to reproduce (channels are named as in the run's CSV without 'multibody.'; this truck's axle channels: {})",
+            axles.join(", ")
         ))
     })
 }
@@ -503,6 +523,9 @@ pub fn iterate(
             tolerance: spec.tolerance,
             gain: spec.gain,
             rcond: spec.rcond,
+            warnings: underdetermined(target.channels.len(), runner.rig.plates.len())
+                .into_iter()
+                .collect(),
         },
         drive,
         plates: runner.rig.plates.clone(),
