@@ -73,10 +73,12 @@ fn comparison_values_are_the_models_values() {
             "{row}"
         );
     }
-    // The symmetric bump rolls neither 3D truck beyond round-off (1e-17 rad against
-    // 1e-15): their difference is not a percentage.
+    // The symmetric bump rolls the 3D truck's cab only by what the joint solver's passes
+    // leave (3.7e-12 rad with two), the linearised one by round-off (4e-15): both below the
+    // row's floor, so their difference is not a percentage.
     let roll = &c["cabin_roll_rms_rad"];
-    assert!(roll["multibody"].as_f64().unwrap() < 1e-12, "{roll}");
+    let roll_floor = truckride::report::comparison::difference_floor("cabin_roll_rms_rad");
+    assert!(roll["multibody"].as_f64().unwrap() < roll_floor, "{roll}");
     assert_eq!(roll["difference_vs_linearised_percent"], Value::Null);
     // The half truck has no roll and no a_v: said, not zero.
     assert_eq!(c["cabin_roll_rms_rad"]["linear"], Value::Null);

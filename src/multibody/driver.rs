@@ -200,8 +200,8 @@ impl Simulation {
         s.older_velocity[i] = (v, w);
         let b = &self.model.bodies[i];
         let wl = s.now[i].rotation.inverse() * w;
-        s.initial_energy_j +=
-            0.5 * b.mass_kg * v.length_squared() + 0.5 * wl.dot(self.world.inertia_local[i] * wl);
+        s.initial_energy_j += 0.5 * b.mass_kg * v.length_squared()
+            + 0.5 * wl.dot(self.world.inertia_local[i].body * wl);
         Ok(())
     }
 

@@ -30,6 +30,7 @@ mod parts;
 mod recorder;
 mod response;
 mod rig_coupling;
+mod sensor_layout;
 mod sensors;
 mod simulation;
 mod snapshot;

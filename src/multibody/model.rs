@@ -9,7 +9,8 @@ use nalgebra::{DVector, Vector3};
 use super::linearised::{Linearised, LinearisedModes, reduced_basis};
 use super::mechanism::Mechanism;
 use super::parts::{BodyModel, ElementModel, Mount};
-use super::sensors::{self, Sensor};
+use super::sensor_layout;
+use super::sensors::Sensor;
 use super::{MultibodyError, NonlinearEffects};
 use crate::elements::{LawOptions, Motion};
 use crate::vehicle::Truck;
@@ -82,7 +83,7 @@ impl MultibodyModel {
             free: "the linearised truck's equations have no solution".into(),
         })?;
         statically_stable(&lin, &bodies, &dynamic)?;
-        let sensors = sensors::sensors(&bodies, &elements, &mechanism.plates);
+        let sensors = sensor_layout::sensors(&bodies, &elements, &mechanism.plates);
         Ok(MultibodyModel {
             plates: mechanism.plates.clone(),
             stable_step_s: 1.0 / lin.fastest_rate_1_s,

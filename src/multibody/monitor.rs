@@ -31,7 +31,7 @@ impl Simulation {
             let (v, w) = velocity[i];
             let wl = s.now[i].rotation.inverse() * w;
             kinetic += 0.5 * b.mass_kg * v.length_squared()
-                + 0.5 * wl.dot(self.world.inertia_local[i] * wl);
+                + 0.5 * wl.dot(self.world.inertia_local[i].body * wl);
             gravity += b.mass_kg * g * (s.now[i].com.z - self.designs[i].com.z);
         }
         EnergyAccount {

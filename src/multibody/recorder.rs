@@ -128,7 +128,8 @@ impl Channels {
         out: &mut Vec<f64>,
     ) {
         out.clear();
-        out.extend(sensors.iter().map(|s| s.read(r)));
+        let mut cache = super::sensors::ReadCache::default();
+        out.extend(sensors.iter().map(|s| s.read_cached(r, &mut cache)));
         for columns in &self.groups {
             let mean = columns.iter().map(|&c| out[c]).sum::<f64>() / columns.len() as f64;
             out.push(mean);

@@ -20,7 +20,7 @@ use crate::vehicle::BodyRole;
 pub(crate) struct World {
     pub physics: PhysicsWorld,
     pub handles: Vec<RigidBodyHandle>,
-    pub inertia_local: Vec<Matrix>,
+    pub inertia_local: Vec<super::gyroscopic::BodyInertia>,
     pub com_local: Vec<Vector>,
 }
 
@@ -36,7 +36,7 @@ pub(crate) fn build(
     let mut com_local = Vec::with_capacity(model.bodies.len());
     for (i, b) in model.bodies.iter().enumerate() {
         let local = LocalMass::of(b);
-        inertia_local.push(local.inertia);
+        inertia_local.push(super::gyroscopic::BodyInertia::new(local.inertia));
         com_local.push(local.com);
         let servo_mass_kg = match b.role {
             BodyRole::Plate(plate) if servo_plates.contains(&i) => {
@@ -78,12 +78,14 @@ pub(crate) fn build(
 }
 
 /// Gauss-Seidel passes of rapier's joint solver per step, for the velocities and for the
-/// position correction. One of each leaves mirrored guides (the two seats) solved one side
-/// first: the symmetric thesis truck on the symmetric bump rolled 1.3e-9 rad, the full
-/// truck 1.0e-6 rad. Five of each solve them to rounding (3e-17 and 1e-15 rad; four leave
-/// the full truck's seat lateral acceleration at 2e-10 m/s^2), for about 15 % more time
-/// per step (`benches/step_accuracy.py`).
-pub(crate) const JOINT_SOLVER_PASSES: usize = 5;
+/// position correction. Mirrored guides (the two seats, a cushion on its seat frame) are
+/// solved one side first, so a symmetric truck on a symmetric road rolls by what the passes
+/// leave: on the thesis bump the full truck rolled 5.9e-8 rad with one pass, 1.0e-9 rad
+/// with two and to rounding with five; 1e-8 rad is below anything a comfort figure sees
+/// (`tests/symmetry.rs`). Two passes instead of five took 12 % of the step's instructions
+/// (thesis truck 114 431 to 99 971 per step, full truck 218 736 to 192 223, callgrind); the
+/// shipped scenes moved by at most 3.2e-5 in the 3D seat a_w.
+pub(crate) const JOINT_SOLVER_PASSES: usize = 2;
 
 /// An empty world stepped by symplectic Euler at `dt_s`.
 fn physics_world(gravity_m_s2: f64, dt_s: f64) -> PhysicsWorld {
