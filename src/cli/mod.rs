@@ -8,6 +8,7 @@ macro_rules! outln {
     };
 }
 
+pub(crate) mod check;
 mod comfort;
 mod compare;
 mod explore;
@@ -165,6 +166,9 @@ enum Command {
     Comfort(comfort::ComfortArgs),
     /// The half truck's parameters derived from the truck description (Table 4.2's names).
     Params(params::ParamsArgs),
+    /// The truck as truckride reads it: mass and CG, axle loads, each element's static
+    /// force, deflection and travel to its stop, the bodies, the lowest modes, warnings.
+    Check(check::CheckArgs),
     /// The twelve cabin-suspension design scenarios (Table 4.3) through both models.
     Scenarios(scenarios::ScenariosArgs),
     /// A grid over cabin-mount rate and damping: seat a_w, constraints, the optimum.
@@ -351,6 +355,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Modes(a) => modes::run(a),
         Command::Frf(a) => frf::run(a),
         Command::Params(a) => params::run(a),
+        Command::Check(a) => check::run(a),
         Command::Comfort(a) => comfort::run(a),
         Command::Scenarios(a) => scenarios::run(a),
         Command::Sweep(a) => sweep::run(a),

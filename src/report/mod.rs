@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+pub mod check;
 pub mod comparison;
 pub mod facts;
 
