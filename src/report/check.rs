@@ -124,127 +124,22 @@ pub fn check(truck: &Truck) -> Result<Check, ModesError> {
     let cg = moving.iter().fold(nalgebra::Vector3::zeros(), |s, b| {
         s + b.cg_m.coords * b.mass_kg
     }) / mass_kg;
-    let weight_n = mass_kg * truck.gravity_m_s2;
     let statics = model.static_force_n();
-    let static_of = |name: &str| statics.iter().find(|s| s.0 == name).map_or(0.0, |s| s.2);
     let mut warnings = Vec::new();
-
-    let axles = truck.plates.axles();
-    let mut axle_loads_n = serde_json::Map::new();
-    let mut axle_load_shares = serde_json::Map::new();
-    for axle in axles {
-        let link = crate::vehicle::links::axle(axle);
-        let load: f64 = truck
-            .elements
-            .iter()
-            .filter(|e| e.role == ElementRole::Tyre && e.child == link)
-            .map(|e| static_of(&e.name))
-            .sum();
-        let share = load / weight_n;
-        axle_loads_n.insert(axle.clone(), load.into());
-        axle_load_shares.insert(axle.clone(), share.into());
-        if share < MIN_AXLE_LOAD_SHARE {
-            warnings.push(format!(
-                "the {axle} axle carries {:.1} % of the weight ({load:.0} N), under {:.0} %: is a CG or an axle in the wrong place?",
-                100.0 * share,
-                100.0 * MIN_AXLE_LOAD_SHARE
-            ));
-        }
-    }
-    let axle_x: Vec<f64> = (0..axles.len())
-        .map(|i| truck.body_with_role(BodyRole::Axle(i)).cg_m.x)
-        .collect();
-    let (rear, front) = (
-        axle_x.iter().copied().fold(f64::INFINITY, f64::min),
-        axle_x.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
-    if cg.x < rear || cg.x > front {
-        warnings.push(format!(
-            "the CG is at x = {:.3} m, outside the wheelbase ({rear:.3} to {front:.3} m): the truck would tip off its rear or front axle",
-            cg.x
-        ));
-    }
-
-    let elements: Vec<ElementCheck> = truck
-        .elements
-        .iter()
-        .filter_map(|e| {
-            let s = statics.iter().find(|s| s.0 == e.name)?;
-            let (rate, _) = e.law.vertical_tangent(s.2);
-            let travel = e.travel_m();
-            if let Some(t) = travel
-                && t < MIN_TRAVEL_TO_STOP_M
-            {
-                warnings.push(format!(
-                    "element '{}' is {:.1} mm from its stop at rest (under {:.0} mm): it rides on the stop at the smallest motion",
-                    e.name,
-                    1e3 * t,
-                    1e3 * MIN_TRAVEL_TO_STOP_M
-                ));
-            }
-            Some(ElementCheck {
-                name: e.name.clone(),
-                group: e.group.clone(),
-                law: e.law.name().to_string(),
-                static_force_n: s.2,
-                rate_n_m: rate,
-                static_deflection_m: (rate > 0.0 && s.2 != 0.0).then(|| s.2 / rate),
-                travel_to_stop_m: travel,
-            })
-        })
-        .collect();
-
+    let (axle_loads_n, axle_load_shares) =
+        axle_loads(truck, &statics, mass_kg * truck.gravity_m_s2, &mut warnings);
+    cg_in_wheelbase(truck, cg.x, &mut warnings);
+    let elements = element_checks(truck, &statics, &mut warnings);
     let bodies = moving
         .iter()
-        .map(|b| {
-            let mut held_by: Vec<String> = truck
-                .elements
-                .iter()
-                .filter(|e| e.child == b.name)
-                .map(|e| e.name.clone())
-                .collect();
-            if let Some(j) = truck.joints.iter().find(|j| j.child == b.name)
-                && j.kind != JointKind::Floating
-            {
-                held_by.push(format!("joint to {}", j.parent));
-            }
-            if let Some(c) = truck.constraints.iter().find(|c| c.link == b.name) {
-                held_by.push(format!("guide on {}", c.relative_to));
-            }
-            BodyCheck {
-                name: b.name.clone(),
-                mass_kg: b.mass_kg,
-                cg_m: [b.cg_m.x, b.cg_m.y, b.cg_m.z],
-                held_by,
-            }
+        .map(|b| BodyCheck {
+            name: b.name.clone(),
+            mass_kg: b.mass_kg,
+            cg_m: [b.cg_m.x, b.cg_m.y, b.cg_m.z],
+            held_by: held_by(truck, &b.name),
         })
         .collect();
-
-    let linear: Vec<ModeCheck> = HalfTruck::from_truck(truck)?
-        .modes()?
-        .modes
-        .iter()
-        .enumerate()
-        .map(|(k, m)| ModeCheck {
-            name: format!("half truck mode {}", k + 1),
-            undamped_hz: m.undamped_hz,
-            damping_ratio: m.damping_ratio,
-            time_constant_s: m.time_constant_s.filter(|_| m.overdamped),
-        })
-        .collect();
-    let m3 = multibody_modes(truck, true)?;
-    let names = mode_names::names(&m3);
-    let multibody: Vec<ModeCheck> = m3
-        .modes
-        .iter()
-        .zip(names)
-        .map(|(m, name)| ModeCheck {
-            name,
-            undamped_hz: m.undamped_hz,
-            damping_ratio: m.damping_ratio,
-            time_constant_s: m.time_constant_s.filter(|_| m.overdamped),
-        })
-        .collect();
+    let (linear, multibody) = lowest_modes(truck)?;
     for (model_name, modes) in [("half truck", &linear), ("3D truck", &multibody)] {
         // A mode that does not oscillate has no frequency to judge.
         for m in modes.iter().filter(|m| m.time_constant_s.is_none()) {
@@ -272,4 +167,138 @@ pub fn check(truck: &Truck) -> Result<Check, ModesError> {
         },
         warnings,
     })
+}
+
+type Statics = [(String, String, f64)];
+type ByAxle = serde_json::Map<String, serde_json::Value>;
+
+/// Each axle's static tyre load, N, and its share of the weight; a light axle warned.
+fn axle_loads(
+    truck: &Truck,
+    statics: &Statics,
+    weight_n: f64,
+    warnings: &mut Vec<String>,
+) -> (ByAxle, ByAxle) {
+    let static_of = |name: &str| statics.iter().find(|s| s.0 == name).map_or(0.0, |s| s.2);
+    let (mut loads, mut shares) = (ByAxle::new(), ByAxle::new());
+    for axle in truck.plates.axles() {
+        let link = crate::vehicle::links::axle(axle);
+        let load: f64 = truck
+            .elements
+            .iter()
+            .filter(|e| e.role == ElementRole::Tyre && e.child == link)
+            .map(|e| static_of(&e.name))
+            .sum();
+        let share = load / weight_n;
+        loads.insert(axle.clone(), load.into());
+        shares.insert(axle.clone(), share.into());
+        if share < MIN_AXLE_LOAD_SHARE {
+            warnings.push(format!(
+                "the {axle} axle carries {:.1} % of the weight ({load:.0} N), under {:.0} %: is a CG or an axle in the wrong place?",
+                100.0 * share,
+                100.0 * MIN_AXLE_LOAD_SHARE
+            ));
+        }
+    }
+    (loads, shares)
+}
+
+/// Warns of a CG ahead of the front axle or behind the rearmost.
+fn cg_in_wheelbase(truck: &Truck, cg_x: f64, warnings: &mut Vec<String>) {
+    let axle_x: Vec<f64> = (0..truck.plates.axles().len())
+        .map(|i| truck.body_with_role(BodyRole::Axle(i)).cg_m.x)
+        .collect();
+    let rear = axle_x.iter().copied().fold(f64::INFINITY, f64::min);
+    let front = axle_x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if cg_x < rear || cg_x > front {
+        warnings.push(format!(
+            "the CG is at x = {cg_x:.3} m, outside the wheelbase ({rear:.3} to {front:.3} m): the truck would tip off its rear or front axle"
+        ));
+    }
+}
+
+/// Every translational element at rest; one within a millimetre of its stop warned.
+fn element_checks(
+    truck: &Truck,
+    statics: &Statics,
+    warnings: &mut Vec<String>,
+) -> Vec<ElementCheck> {
+    truck
+        .elements
+        .iter()
+        .filter_map(|e| {
+            let s = statics.iter().find(|s| s.0 == e.name)?;
+            let (rate, _) = e.law.vertical_tangent(s.2);
+            let travel = e.travel_m();
+            if let Some(t) = travel
+                && t < MIN_TRAVEL_TO_STOP_M
+            {
+                warnings.push(format!(
+                    "element '{}' is {:.1} mm from its stop at rest (under {:.0} mm): it rides on the stop at the smallest motion",
+                    e.name,
+                    1e3 * t,
+                    1e3 * MIN_TRAVEL_TO_STOP_M
+                ));
+            }
+            Some(ElementCheck {
+                name: e.name.clone(),
+                group: e.group.clone(),
+                law: e.law.name().to_string(),
+                static_force_n: s.2,
+                rate_n_m: rate,
+                static_deflection_m: (rate > 0.0 && s.2 != 0.0).then(|| s.2 / rate),
+                travel_to_stop_m: travel,
+            })
+        })
+        .collect()
+}
+
+/// What holds a body: the elements it is the child of, its joint (other than floating)
+/// and its guide.
+fn held_by(truck: &Truck, body: &str) -> Vec<String> {
+    let mut out: Vec<String> = truck
+        .elements
+        .iter()
+        .filter(|e| e.child == body)
+        .map(|e| e.name.clone())
+        .collect();
+    if let Some(j) = truck.joints.iter().find(|j| j.child == body)
+        && j.kind != JointKind::Floating
+    {
+        out.push(format!("joint to {}", j.parent));
+    }
+    if let Some(c) = truck.constraints.iter().find(|c| c.link == body) {
+        out.push(format!("guide on {}", c.relative_to));
+    }
+    out
+}
+
+/// Every mode of the half truck (numbered) and of the linearised 3D truck (named).
+fn lowest_modes(truck: &Truck) -> Result<(Vec<ModeCheck>, Vec<ModeCheck>), ModesError> {
+    let linear = HalfTruck::from_truck(truck)?
+        .modes()?
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(k, m)| ModeCheck {
+            name: format!("half truck mode {}", k + 1),
+            undamped_hz: m.undamped_hz,
+            damping_ratio: m.damping_ratio,
+            time_constant_s: m.time_constant_s.filter(|_| m.overdamped),
+        })
+        .collect();
+    let m3 = multibody_modes(truck, true)?;
+    let names = mode_names::names(&m3);
+    let multibody = m3
+        .modes
+        .iter()
+        .zip(names)
+        .map(|(m, name)| ModeCheck {
+            name,
+            undamped_hz: m.undamped_hz,
+            damping_ratio: m.damping_ratio,
+            time_constant_s: m.time_constant_s.filter(|_| m.overdamped),
+        })
+        .collect();
+    Ok((linear, multibody))
 }
