@@ -342,6 +342,17 @@ for engine, integrator in sorted({(r[0], r[1]) for r in rows}):
         print(f"  {engine:<10} {integrator:<17} {best[2] * 1e3:g} ms, {best[3]:.0f}x real time")
     else:
         print(f"  {engine:<10} {integrator:<17} none of {', '.join(f'{s * 1e3:g}' for s in STEPS_S)} ms")
+# Issue 38's figure: each engine's real-time factor at the step it needs for 0.1 % on both
+# channels (its fastest integrator that meets it), and their ratio.
+fastest = {}
+for engine, integrator, step, rtf, e in rows:
+    if rtf is not None and abs(e[0]) < TOLERANCE and abs(e[1]) < TOLERANCE:
+        if rtf > fastest.get(engine, (0.0, None, None))[0]:
+            fastest[engine] = (rtf, integrator, step)
+if "truckride" in fastest and "MuJoCo" in fastest:
+    (tr, tri, trs), (mj, mji, mjs) = fastest["truckride"], fastest["MuJoCo"]
+    print(f"at 0.1 %: truckride {tr:.0f}x real time ({tri}, {trs * 1e3:g} ms), MuJoCo {mj:.0f}x ({mji}, "
+          f"{mjs * 1e3:g} ms): truckride at {tr / mj:.2f} of MuJoCo's speed")
 print(json.dumps({"input_error_m": input_error, "converged_difference": between,
                   "modes": mode_rows, "linear_limit_difference": in_the_limit, "mujoco_against_its_linear_limit": mujoco_geometry,
                   "truckride_against_its_linear_limit": truckride_geometry, "runs": report}))
