@@ -45,7 +45,7 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-from mujoco_truck import origin_of, rms, urdf_model
+from mujoco_truck import mujoco_modes, origin_of, rms, urdf_model
 
 root = pathlib.Path(__file__).resolve().parents[1]
 target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", root / "target"))
@@ -174,31 +174,6 @@ def mjcf(truck_file):
         '<framequat name="cabin" objtype="body" objname="cabin"/></sensor>',
         '</mujoco>'])
     return xml, inputs
-
-
-def mujoco_modes(xml):
-    """MuJoCo's linearisation at rest (central differences of the accelerations): (undamped
-    Hz, damping ratio) per mode, the rigid motions left out."""
-    model = mujoco.MjModel.from_xml_string(xml)
-    data = mujoco.MjData(model)
-    nv, eps = model.nv, 1e-6
-
-    def acceleration(dq, v):
-        data.qpos[:] = model.qpos0
-        mujoco.mj_integratePos(model, data.qpos, dq, 1.0)
-        data.qvel[:] = v
-        mujoco.mj_forward(model, data)
-        return data.qacc.copy()
-
-    k, c, zero = np.zeros((nv, nv)), np.zeros((nv, nv)), np.zeros(nv)
-    for j in range(nv):
-        e = np.zeros(nv)
-        e[j] = eps
-        k[:, j] = (acceleration(e, zero) - acceleration(-e, zero)) / (2 * eps)
-        c[:, j] = (acceleration(zero, e) - acceleration(zero, -e)) / (2 * eps)
-    a = np.block([[np.zeros((nv, nv)), np.eye(nv)], [k, c]])
-    lam = [x for x in np.linalg.eigvals(a) if abs(x) > 1e-3 and x.imag >= -1e-12]
-    return [(abs(x) / (2 * np.pi), -x.real / abs(x)) for x in lam]
 
 
 def truckride_modes():

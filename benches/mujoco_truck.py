@@ -1,8 +1,9 @@
 """What the MuJoCo benches share (not a test): a truckride URDF read as MuJoCo needs it,
-and the small signal helpers. `mujoco_peer.py` (the thesis truck) and
+its linearisation by MuJoCo, and the small signal helpers. `mujoco_peer.py` (the thesis truck) and
 `mujoco_peer_6x4.py` (the 6x4 tractor) write their MJCF from these."""
 import xml.etree.ElementTree as ET
 
+import mujoco
 import numpy as np
 
 
@@ -50,3 +51,29 @@ def origin_of(link, joints):
 
 def rms(x):
     return float(np.sqrt(np.mean(np.asarray(x) ** 2)))
+
+
+def mujoco_modes(xml):
+    """MuJoCo's linearisation of the model at rest: the accelerations' central differences
+    in position (on the joints' tangent space) and velocity, and the eigenvalues of the
+    first-order system, as (undamped Hz, damping ratio), the rigid motions left out."""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    nv, eps = model.nv, 1e-6
+
+    def acceleration(dq, v):
+        data.qpos[:] = model.qpos0
+        mujoco.mj_integratePos(model, data.qpos, dq, 1.0)
+        data.qvel[:] = v
+        mujoco.mj_forward(model, data)
+        return data.qacc.copy()
+
+    k, c, zero = np.zeros((nv, nv)), np.zeros((nv, nv)), np.zeros(nv)
+    for j in range(nv):
+        e = np.zeros(nv)
+        e[j] = eps
+        k[:, j] = (acceleration(e, zero) - acceleration(-e, zero)) / (2 * eps)
+        c[:, j] = (acceleration(zero, e) - acceleration(zero, -e)) / (2 * eps)
+    a = np.block([[np.zeros((nv, nv)), np.eye(nv)], [k, c]])
+    lam = [x for x in np.linalg.eigvals(a) if abs(x) > 1e-3 and x.imag >= -1e-12]
+    return [(abs(x) / (2 * np.pi), -x.real / abs(x)) for x in lam]

@@ -240,6 +240,32 @@ fn csv_of(columns: &str) -> String {
     s
 }
 
+/// The trucks as a scene in `scenes/` names them.
+const TRACTOR_FROM_SCENES: &str = "../models/tractor-6x4/truck.toml";
+const THESIS_FROM_SCENES: &str = "../models/truck.toml";
+
+/// A replay of a CSV of `columns` (beside `t`) on `truck`, run through `model`, refused
+/// with `needles`.
+fn replay_csv_case(
+    name: &str,
+    file: &str,
+    columns: &str,
+    truck: &str,
+    model: &str,
+    needles: &[&str],
+) -> Case {
+    case(
+        "plates",
+        name,
+        vec![
+            write(&format!("scenes/{file}"), &csv_of(columns)),
+            write("scenes/replay.toml", &replay_scene(truck, file)),
+        ],
+        &["run", "scenes/replay.toml", "--model", model],
+        refused(needles),
+    )
+}
+
 /// Consumers of plates given a plate the truck lacks or a file for another rig.
 fn consumer_cases() -> Vec<Case> {
     let c = "plates";
@@ -283,57 +309,33 @@ fn consumer_cases() -> Vec<Case> {
             &["run", "scenes/twist.toml", "--model", "linear"],
             refused(&["twist.toml: excitation", "'drive_1_right'", FOUR_PLATES]),
         ),
-        case(
-            c,
+        replay_csv_case(
             "a four-column replay CSV on the six-post rig",
-            vec![
-                write(
-                    "scenes/four.csv",
-                    &csv_of(FOUR_PLATES.replace(' ', "").as_str()),
-                ),
-                write(
-                    "scenes/replay.toml",
-                    &replay_scene("../models/tractor-6x4/truck.toml", "four.csv"),
-                ),
-            ],
-            &["run", "scenes/replay.toml", "--model", "multibody"],
-            refused(&["four.csv:1", "no column 'drive_1_left'", SIX_PLATES]),
+            "four.csv",
+            &FOUR_PLATES.replace(' ', ""),
+            TRACTOR_FROM_SCENES,
+            "multibody",
+            &["four.csv:1", "no column 'drive_1_left'", SIX_PLATES],
         ),
-        case(
-            c,
+        replay_csv_case(
             "a six-column replay CSV on the four-post rig",
-            vec![
-                write(
-                    "scenes/six.csv",
-                    &csv_of(SIX_PLATES.replace(' ', "").as_str()),
-                ),
-                write(
-                    "scenes/replay.toml",
-                    &replay_scene("../models/truck.toml", "six.csv"),
-                ),
-            ],
-            &["run", "scenes/replay.toml", "--model", "linear"],
-            refused(&["six.csv:1", "no column 'rear_left'", FOUR_PLATES]),
+            "six.csv",
+            &SIX_PLATES.replace(' ', ""),
+            THESIS_FROM_SCENES,
+            "linear",
+            &["six.csv:1", "no column 'rear_left'", FOUR_PLATES],
         ),
-        case(
-            c,
+        replay_csv_case(
             "a four-post replay CSV with the tandem's columns too",
-            vec![
-                write(
-                    "scenes/more.csv",
-                    &csv_of(&format!("{FOUR_PLATES},drive_1_left").replace(' ', "")),
-                ),
-                write(
-                    "scenes/replay.toml",
-                    &replay_scene("../models/truck.toml", "more.csv"),
-                ),
-            ],
-            &["run", "scenes/replay.toml", "--model", "linear"],
-            refused(&[
+            "more.csv",
+            &format!("{FOUR_PLATES},drive_1_left").replace(' ', ""),
+            THESIS_FROM_SCENES,
+            "linear",
+            &[
                 "more.csv:1",
                 "column 'drive_1_left' is not a plate of this truck",
                 FOUR_PLATES,
-            ]),
+            ],
         ),
         case(
             c,
@@ -345,7 +347,7 @@ fn consumer_cases() -> Vec<Case> {
                 },
                 write(
                     "scenes/replay.toml",
-                    &replay_scene("../models/tractor-6x4/truck.toml", "four.drv"),
+                    &replay_scene(TRACTOR_FROM_SCENES, "four.drv"),
                 ),
             ],
             &["run", "scenes/replay.toml", "--model", "multibody"],
@@ -365,7 +367,7 @@ fn consumer_cases() -> Vec<Case> {
                 },
                 write(
                     "scenes/replay.toml",
-                    &(replay_scene("../models/tractor-6x4/truck.toml", "four.drv")
+                    &(replay_scene(TRACTOR_FROM_SCENES, "four.drv")
                         + "channels = { rear_left = 3 }\n"),
                 ),
             ],

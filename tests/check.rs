@@ -89,13 +89,18 @@ fn urdf_masses(truck_file: &str) -> Vec<(String, f64, f64)> {
         .collect()
 }
 
+/// Total mass, kg, and CG x, m, of links (name, mass, CG x).
+fn mass_and_cg_x(links: &[(String, f64, f64)]) -> (f64, f64) {
+    let mass: f64 = links.iter().map(|l| l.1).sum();
+    (mass, links.iter().map(|l| l.1 * l.2).sum::<f64>() / mass)
+}
+
 #[test]
 fn the_mass_and_the_axle_loads_are_the_urdfs_and_statics() {
     for truck in TRUCKS {
         let c = check_json(&["--truck", truck]);
         let links = urdf_masses(truck);
-        let mass: f64 = links.iter().map(|l| l.1).sum();
-        let cg_x = links.iter().map(|l| l.1 * l.2).sum::<f64>() / mass;
+        let (mass, cg_x) = mass_and_cg_x(&links);
         let got = c["mass_kg"].as_f64().unwrap();
         assert!(
             (got - mass).abs() < 1e-9 * mass,
@@ -149,8 +154,7 @@ fn on_two_axles_each_load_is_the_lever_rule() {
     for truck in ["models/truck.toml", "models/full-truck/truck.toml"] {
         let c = check_json(&["--truck", truck]);
         let links = urdf_masses(truck);
-        let mass: f64 = links.iter().map(|l| l.1).sum();
-        let cg_x = links.iter().map(|l| l.1 * l.2).sum::<f64>() / mass;
+        let (mass, cg_x) = mass_and_cg_x(&links);
         let x = |axle: &str| {
             links
                 .iter()

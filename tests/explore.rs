@@ -522,6 +522,16 @@ fn the_http_layer_answers_in_json_and_a_body_that_never_arrives_times_out() {
 /// The page's fields, presets and scenarios are the loaded truck's own: on the full truck
 /// its presets file's names, its dampers' rebound and compression dampings beside its
 /// leaf springs' rates (not a damping on the leaf spring under the damper's name).
+/// The keys of the explorer's `/api/fields` answer.
+fn field_keys(fields: &Value) -> Vec<&str> {
+    fields["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["key"].as_str().unwrap())
+        .collect()
+}
+
 /// The explorer on a truck and a scene folder of the repository: its process and URL.
 fn explorer_on(truck: &std::path::Path, scenes: &str) -> (std::process::Child, String) {
     let mut child = std::process::Command::new(binary())
@@ -592,12 +602,7 @@ fn on_a_three_axle_truck_the_api_answers_as_the_cli() {
             "--json",
         ])
     );
-    let keys: Vec<&str> = fields["fields"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f["key"].as_str().unwrap())
-        .collect();
+    let keys = field_keys(&fields);
     for k in [
         "suspension_drive_1.k",
         "tyre_drive_2.k",
@@ -640,12 +645,7 @@ fn the_fields_are_the_loaded_trucks() {
     let own: Vec<&str> = d.presets().iter().map(|p| p.name.as_str()).collect();
     assert_eq!(presets, own);
     assert!(!presets.contains(&"matlab-listing"), "{presets:?}");
-    let keys: Vec<&str> = v["fields"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f["key"].as_str().unwrap())
-        .collect();
+    let keys = field_keys(&v);
     for k in [
         "damper_front.c_rebound",
         "damper_front.c_compression",

@@ -49,10 +49,15 @@ fn driver(args: &[&str]) -> String {
 
 /// Exports an FMU with the CLI into `dir`.
 fn export(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
+    export_from(&common::root(), dir, name, args)
+}
+
+/// Exports an FMU with the CLI run in `cwd` into `dir`.
+fn export_from(cwd: &Path, dir: &Path, name: &str, args: &[&str]) -> PathBuf {
     let out = dir.join(name);
     let mut all = vec!["fmu", "--out", out.to_str().unwrap()];
     all.extend_from_slice(args);
-    let (code, _, err) = common::truckride_in(&common::root(), &all);
+    let (code, _, err) = common::truckride_in(cwd, &all);
     assert_eq!(code, 0, "truckride fmu {args:?}: {err}");
     out
 }
@@ -554,19 +559,13 @@ fn a_truck_with_fmu_elements_exports_runs_as_run_does_and_rolls_back() {
         return;
     };
     let dir = common::scratch("fmu-of-fmus");
-    let fmu = dir.join("sky.fmu");
     let truck = built.join("models/truck-skyhook-fmu.toml");
-    let (code, _, err) = common::truckride_in(
+    let fmu = export_from(
         built,
-        &[
-            "fmu",
-            "--truck",
-            truck.to_str().unwrap(),
-            "--out",
-            fmu.to_str().unwrap(),
-        ],
+        &dir,
+        "sky.fmu",
+        &["--truck", truck.to_str().unwrap()],
     );
-    assert_eq!(code, 0, "{err}");
     // The FMU the four elements share is in the archive once.
     let archive = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
     let names: Vec<String> = archive
@@ -703,19 +702,13 @@ fn an_instance_freed_with_its_states_leaves_no_unpacked_fmus() {
         return;
     };
     let dir = common::scratch("fmu-leak");
-    let fmu = dir.join("sky.fmu");
     let truck = built.join("models/truck-skyhook-fmu.toml");
-    let (code, _, err) = common::truckride_in(
+    let fmu = export_from(
         built,
-        &[
-            "fmu",
-            "--truck",
-            truck.to_str().unwrap(),
-            "--out",
-            fmu.to_str().unwrap(),
-        ],
+        &dir,
+        "sky.fmu",
+        &["--truck", truck.to_str().unwrap()],
     );
-    assert_eq!(code, 0, "{err}");
     let scene =
         Scene::load(&built.join("scenes/semi-active/class-c-60kmh-skyhook-fmu.toml")).unwrap();
     let inputs = dir.join("inputs.csv");
